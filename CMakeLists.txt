@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(r2i2 VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(R2I2_WERROR "Treat warnings as errors" ON)
+option(R2I2_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+                    -Wvla -Wformat=2 -Wno-unused-parameter)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(R2I2_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(R2I2_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies: every one found through its CMake package or pkg-config ----
+find_package(PkgConfig REQUIRED)
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+find_package(SuiteSparse REQUIRED)           # cmake/FindSuiteSparse.cmake (5.x ships no config)
+find_package(GSL 2.6 REQUIRED)
+find_package(GEOS 3.10 REQUIRED CONFIG)
+find_package(cJSON REQUIRED CONFIG)
+find_package(Gmsh REQUIRED)                  # cmake/FindGmsh.cmake (Debian ships no config)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# ---- the library: infrastructure (src/) and physics (physics/) ----
+file(GLOB_RECURSE R2I2_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.c)
+list(FILTER R2I2_LIB_SOURCES EXCLUDE REGEX "/src/cli/main\\.c$")
+add_library(r2i2lib STATIC ${R2I2_LIB_SOURCES})
+target_include_directories(r2i2lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(r2i2lib PUBLIC
+  R2I2_VERSION="${PROJECT_VERSION}"
+  R2I2_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(r2i2lib PUBLIC
+  SUNDIALS::cvode_shared SUNDIALS::ida_shared SUNDIALS::sunlinsolklu_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
+  SuiteSparse::KLU SuiteSparse::CHOLMOD
+  GSL::gsl GEOS::geos_c cjson Gmsh::gmsh
+  PkgConfig::YAML PkgConfig::HDF5 PkgConfig::CAIRO m)
+
+add_executable(r2i2 src/cli/main.c)
+target_link_libraries(r2i2 PRIVATE r2i2lib)
+
+enable_testing()
+add_subdirectory(tests)

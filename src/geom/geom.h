@@ -1,0 +1,103 @@
+/* r2i2 — planar geometry: polygons, the parametric shapes of a case, and the
+ * validity checks an actuator layout must pass. Everything is in metres.
+ *
+ * Rings are closed implicitly (the last point is not repeated). Outer rings are
+ * counter-clockwise and holes clockwise after r2i2_polygon_normalize. */
+#ifndef R2I2_GEOM_GEOM_H
+#define R2I2_GEOM_GEOM_H
+
+#include <stddef.h>
+
+typedef struct {
+  double x, y;
+} r2i2_point;
+
+typedef struct {
+  int n;
+  r2i2_point *pts;
+} r2i2_ring;
+
+typedef struct {
+  r2i2_ring outer;
+  int nholes;
+  r2i2_ring *holes;
+} r2i2_polygon;
+
+/* A region: one or more disjoint polygons (a diamond band is one polygon with a hole). */
+typedef struct {
+  int n;
+  r2i2_polygon *polys;
+} r2i2_region;
+
+/* An open polyline (centreline of a strip, trace, serpentine, spiral). */
+typedef struct {
+  int n;
+  r2i2_point *pts;
+} r2i2_polyline;
+
+/* ---- memory ---- */
+void r2i2_ring_free(r2i2_ring *r);
+void r2i2_polygon_free(r2i2_polygon *p);
+void r2i2_region_free(r2i2_region *r);
+void r2i2_polyline_free(r2i2_polyline *l);
+int r2i2_ring_copy(const r2i2_ring *src, r2i2_ring *dst);
+int r2i2_region_copy(const r2i2_region *src, r2i2_region *dst);
+
+/* ---- measures ---- */
+double r2i2_ring_signed_area(const r2i2_ring *r);   /* > 0 counter-clockwise */
+double r2i2_polygon_area(const r2i2_polygon *p);    /* outer minus holes */
+double r2i2_region_area(const r2i2_region *r);
+void r2i2_region_bbox(const r2i2_region *r, double lo[2], double hi[2]);
+/* Orient outer rings CCW and holes CW; drop repeated consecutive points. */
+void r2i2_region_normalize(r2i2_region *r);
+
+/* ---- parametric shapes (all lengths in m, angles in rad) ----
+ * Each returns R2I2_GEOMETRY with a message naming the parameter when it is
+ * impossible (non-positive size, width too large for a hole, ...). */
+int r2i2_shape_rectangle(r2i2_point center, double width, double height, double angle,
+                         r2i2_region *out);
+int r2i2_shape_polygon(int n, const r2i2_point *pts, r2i2_region *out);
+/* Circle approximated by a regular polygon whose chord error is at most tol. */
+int r2i2_shape_disc(r2i2_point center, double radius, double tol, r2i2_region *out);
+int r2i2_shape_annulus(r2i2_point center, double r_inner, double r_outer, double tol,
+                       r2i2_region *out);
+/* Closed band of given width whose OUTER boundary is the polygon through the n
+ * vertices (the paper's diamond heaters are given by their outer vertices). */
+int r2i2_shape_band(int n, const r2i2_point *outer_vertices, double width, r2i2_region *out);
+/* Straight strip from a to b of the given width (square ends). */
+int r2i2_shape_strip(r2i2_point a, r2i2_point b, double width, r2i2_region *out);
+/* Band of constant width around an open polyline (square ends, mitred joins). */
+int r2i2_shape_polyline_band(const r2i2_polyline *centre, double width, r2i2_region *out);
+/* Band whose width varies linearly between polyline vertices (widths[i] at pts[i]). */
+int r2i2_shape_variable_trace(const r2i2_polyline *centre, const double *widths,
+                              r2i2_region *out);
+/* Centreline of a serpentine: nturns legs of given length, pitch apart, starting at
+ * origin along direction angle. */
+int r2i2_path_serpentine(r2i2_point origin, double leg_length, double pitch, int nlegs,
+                         double angle, r2i2_polyline *out);
+/* Centreline of an Archimedean spiral r = r0 + pitch*phi/(2 pi), for nturns turns,
+ * sampled so the chord error is at most tol. */
+int r2i2_path_spiral(r2i2_point center, double r0, double pitch, double nturns, double tol,
+                     r2i2_polyline *out);
+
+/* ---- set operations and checks (GEOS) ---- */
+int r2i2_region_union(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
+int r2i2_region_difference(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
+int r2i2_region_intersection(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
+/* Inward (d < 0) or outward (d > 0) offset with mitred corners. */
+int r2i2_region_offset(const r2i2_region *a, double d, r2i2_region *out);
+/* 1 if valid; otherwise 0 and a reason ("self-intersection at (x, y) mm") in buf. */
+int r2i2_region_is_valid(const r2i2_region *a, char *reason, size_t n);
+/* 1 if a lies within b (boundaries may touch). */
+int r2i2_region_within(const r2i2_region *a, const r2i2_region *b);
+/* Area of overlap of a and b (0 when they only touch). */
+double r2i2_region_overlap_area(const r2i2_region *a, const r2i2_region *b);
+/* 1 if segment p-q lies within region (boundary included, tolerance tol). */
+int r2i2_segment_within(r2i2_point p, r2i2_point q, const r2i2_region *a, double tol);
+/* 1 if the point is inside or on the boundary. */
+int r2i2_point_in_region(r2i2_point p, const r2i2_region *a);
+
+/* The GEOS version string, for --version. */
+const char *r2i2_geom_geos_version(void);
+
+#endif

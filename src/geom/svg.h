@@ -1,0 +1,35 @@
+/* r2i2 — import of laser-cut patterns drawn in Inkscape or Illustrator.
+ *
+ * Reads <path>, <rect>, <circle>, <ellipse>, <polygon>, <polyline>, <line> inside
+ * nested <g> with transforms (matrix, translate, scale, rotate, skewX, skewY), applies
+ * viewBox scaling against width/height in mm, cm, in, pt, pc or px (96 px per inch),
+ * flattens cubic and quadratic Béziers and elliptical arcs to a chord tolerance, and
+ * returns each closed shape in metres with y pointing up (SVG y points down). */
+#ifndef R2I2_GEOM_SVG_H
+#define R2I2_GEOM_SVG_H
+
+#include "geom/geom.h"
+
+typedef struct {
+  char id[64];          /* element id, "" if none */
+  char layer[64];       /* label (inkscape:label) or id of the enclosing top-level <g> */
+  int closed;           /* 1 for closed subpaths (regions), 0 for open (lines) */
+  r2i2_polyline path;   /* flattened, in metres, y up */
+} r2i2_svg_shape;
+
+typedef struct {
+  int n;
+  r2i2_svg_shape *shapes;
+  double bbox_lo[2], bbox_hi[2]; /* of all shapes, metres */
+} r2i2_svg;
+
+/* tol: chord tolerance in metres for curve flattening. Errors: R2I2_MISSING (no file),
+ * R2I2_CASE with "FILE:LINE: ..." for malformed XML, path data, transforms or units. */
+int r2i2_svg_load(const char *path, double tol, r2i2_svg *out);
+void r2i2_svg_free(r2i2_svg *svg);
+
+/* Build a region from every closed shape whose id or layer equals name (even-odd
+ * nesting: a shape inside another becomes a hole). R2I2_CASE if none matches. */
+int r2i2_svg_region(const r2i2_svg *svg, const char *name, r2i2_region *out);
+
+#endif

@@ -1,0 +1,21 @@
+/* r2i2 — summary.json: every scalar result with its unit, plus strings and small
+ * arrays, written with cJSON. Keys are dotted paths ("stages.heat.peak_temperature"). */
+#ifndef R2I2_IO_SUMMARY_H
+#define R2I2_IO_SUMMARY_H
+
+typedef struct r2i2_summary r2i2_summary;
+
+int r2i2_summary_create(r2i2_summary **s);
+void r2i2_summary_destroy(r2i2_summary **s);
+/* {"value": v, "unit": unit}; a non-finite v is written as null with "note". */
+int r2i2_summary_number(r2i2_summary *s, const char *path, double v, const char *unit);
+int r2i2_summary_string(r2i2_summary *s, const char *path, const char *text);
+int r2i2_summary_int(r2i2_summary *s, const char *path, long v);
+int r2i2_summary_bool(r2i2_summary *s, const char *path, int v);
+int r2i2_summary_array(r2i2_summary *s, const char *path, int n, const double *v,
+                       const char *unit);
+int r2i2_summary_write(const r2i2_summary *s, const char *file);
+
+const char *r2i2_summary_cjson_version(void);
+
+#endif

@@ -1,0 +1,34 @@
+/* r2i2 — PNG figures with cairo: line plots with labelled axes and units, and mesh
+ * previews coloured by region. */
+#ifndef R2I2_PLOT_PLOT_H
+#define R2I2_PLOT_PLOT_H
+
+typedef struct {
+  int n;
+  const double *x;
+  const double *y;
+  const char *label;   /* legend text, NULL for none */
+  int markers;         /* draw point markers */
+} r2i2_series;
+
+typedef struct {
+  const char *title;
+  const char *xlabel;  /* with unit: "time [s]" */
+  const char *ylabel;
+  int width, height;   /* pixels; 0 for 900 x 600 */
+  int logx, logy;
+} r2i2_plot_opts;
+
+int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
+                    const r2i2_series *series);
+
+/* Triangles filled by a class per triangle (colour from a fixed palette, legend from
+ * class_names), edges drawn when draw_edges; marked segments drawn thick (2*nseg node
+ * pairs, may be 0). Coordinates in m, labelled in mm. */
+int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const double *xy,
+                   int ntri, const int *tri, const int *tri_class, int nclasses,
+                   const char *const *class_names, int nseg, const int *seg, int draw_edges);
+
+const char *r2i2_plot_cairo_version(void);
+
+#endif

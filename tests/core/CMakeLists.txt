@@ -1,0 +1,1 @@
+r2i2_test(test_core_error LABEL unit SOURCES test_error.c)
