@@ -14,7 +14,7 @@ option(R2I2_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 
 add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
                     -Wvla -Wformat=2 -Wno-unused-parameter)
-add_compile_definitions(_POSIX_C_SOURCE=200809L)
+add_compile_definitions(_XOPEN_SOURCE=700)   # POSIX 2008 plus M_PI and friends
 if(R2I2_WERROR)
   add_compile_options(-Werror)
 endif()

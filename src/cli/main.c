@@ -1,1 +1,164 @@
-int main(void) { return 0; }
+/* r2i2 — the command line. Exit codes: 0 success, 64 usage, 65 bad case, 66 missing
+ * input, 70 internal error, 1 numerical failure with partial results kept. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case/case.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "scene/plan.h"
+#include "scene/scene.h"
+
+static const char usage_text[] =
+    "usage: r2i2 [options] COMMAND CASE_DIR\n"
+    "\n"
+    "Simulate rapidly reconfigurable inextensible inflatables: Joule-heated fabric\n"
+    "heaters that form and release seals between heat-sealable sheets.\n"
+    "\n"
+    "commands:\n"
+    "  run CASE_DIR     run the case's stages; results in CASE_DIR/results/\n"
+    "  check CASE_DIR   validate the case, print the resolved SI values and which\n"
+    "                   physics each stage would run, and why\n"
+    "  mesh CASE_DIR    mesh only: CASE_DIR/results/ gets mesh.png and fields.xdmf\n"
+    "\n"
+    "options:\n"
+    "  --set KEY=VALUE  override a case value, e.g. --set mesh.size_min=\"0.25 mm\"\n"
+    "                   or --set 'stages[0].heaters.diamond=\"5 W\"' (repeatable)\n"
+    "  -q, --quiet      warnings and errors only\n"
+    "  -v, --verbose    more detail (and the error trace on failure)\n"
+    "  --no-progress    no live progress line even on a terminal\n"
+    "  -h, --help       this text\n"
+    "  --version        versions of r2i2 and of every library it uses\n"
+    "\n"
+    "examples:\n"
+    "  r2i2 check cases/bend-diamond-28x28\n"
+    "  r2i2 mesh cases/heat-strip-30x4 --set mesh.size_min=\"0.25 mm\"\n"
+    "  r2i2 run cases/bend-diamond-28x28\n"
+    "\n"
+    "exit status: 0 success, 64 usage error, 65 bad case (syntax, unit, value,\n"
+    "geometry), 66 missing input file, 70 internal or library error, 1 numerical\n"
+    "failure (partial results kept in CASE_DIR/results.failed/).\n"
+    "See docs/cli.md and docs/case-format.md.\n";
+
+enum { MAX_SETS = 128 };
+
+typedef struct {
+  const char *command;
+  const char *case_dir;
+  const char *sets[MAX_SETS];
+  int nsets;
+  r2i2_log_level verbosity;
+  int progress;
+} cli_args;
+
+static int usage_error(const char *fmt, const char *arg)
+{
+  fprintf(stderr, "r2i2: ");
+  fprintf(stderr, fmt, arg);
+  fprintf(stderr, "\nTry 'r2i2 --help'.\n");
+  return 64;
+}
+
+/* Returns -1 to go on, or an exit status. */
+static int parse_args(int argc, char **argv, cli_args *a)
+{
+  memset(a, 0, sizeof *a);
+  a->verbosity = R2I2_LOG_INFO;
+  a->progress = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char *s = argv[i];
+    if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+      fputs(usage_text, stdout);
+      return 0;
+    } else if (!strcmp(s, "--version")) {
+      r2i2_versions_write(stdout);
+      return 0;
+    } else if (!strcmp(s, "-q") || !strcmp(s, "--quiet")) {
+      a->verbosity = R2I2_LOG_WARN;
+    } else if (!strcmp(s, "-v") || !strcmp(s, "--verbose")) {
+      a->verbosity = R2I2_LOG_DEBUG;
+    } else if (!strcmp(s, "--no-progress")) {
+      a->progress = 0;
+    } else if (!strcmp(s, "--set") || !strncmp(s, "--set=", 6)) {
+      const char *v = s[5] == '=' ? s + 6 : (i + 1 < argc ? argv[++i] : NULL);
+      if (!v)
+        return usage_error("%s needs KEY=VALUE", "--set");
+      if (!strchr(v, '='))
+        return usage_error("--set '%s': expected KEY=VALUE", v);
+      if (a->nsets == MAX_SETS)
+        return usage_error("too many --set options (at most %s)", "128");
+      a->sets[a->nsets++] = v;
+    } else if (s[0] == '-' && s[1]) {
+      return usage_error("unknown option '%s'", s);
+    } else if (!a->command) {
+      a->command = s;
+    } else if (!a->case_dir) {
+      a->case_dir = s;
+    } else {
+      return usage_error("unexpected argument '%s'", s);
+    }
+  }
+  if (!a->command)
+    return usage_error("%s", "no command given (run, check or mesh)");
+  if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh"))
+    return usage_error("unknown command '%s' (expected run, check or mesh)", a->command);
+  if (!a->case_dir)
+    return usage_error("'%s' needs a case directory", a->command);
+  return -1;
+}
+
+static int fail(int rc, const cli_args *a)
+{
+  r2i2_error_print(stderr, a->verbosity >= R2I2_LOG_DEBUG);
+  return r2i2_code_exit_status(rc);
+}
+
+static int cmd_check(const r2i2_case *c)
+{
+  printf("case '%s' (%s) is valid\n", c->name, c->file);
+  printf("----- resolved (SI units) -----\n");
+  int rc = r2i2_case_write_resolved(c, stdout);
+  if (rc < 0)
+    return rc;
+  r2i2_plan plan;
+  rc = r2i2_plan_make(c, &plan);
+  if (rc < 0)
+    return rc;
+  printf("-----\n");
+  r2i2_plan_print(c, &plan, stdout);
+  r2i2_plan_free(&plan);
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  cli_args a;
+  int status = parse_args(argc, argv, &a);
+  if (status >= 0)
+    return status;
+  r2i2_log *log = NULL;
+  if (r2i2_log_create(a.verbosity, &log) < 0)
+    return fail(R2I2_MEMORY, &a);
+  r2i2_case *c = NULL;
+  int rc = r2i2_case_load(a.case_dir, a.nsets, a.sets, log, &c);
+  if (rc == 0 && !strcmp(a.command, "check")) {
+    rc = cmd_check(c);
+  } else if (rc == 0) {
+    r2i2_run_opts o = {a.progress, !strcmp(a.command, "mesh")};
+    r2i2_run_report rep;
+    rc = r2i2_scene_run(c, log, &o, &rep);
+    if (rc == 0 && a.verbosity >= R2I2_LOG_INFO) {
+      printf("%s: %d nodes, %d triangles (min angle %.1f deg)\n", c->name, rep.nodes, rep.triangles, rep.min_angle);
+      if (o.mesh_only)
+        printf("mesh preview: %s/mesh.png, fields: %s/fields.xdmf\n", rep.results_dir, rep.results_dir);
+      else
+        printf("%d of %d stage(s) simulated; results in %s/ (open fields.xdmf in ParaView)\n", rep.stages_simulated,
+               rep.stages_total, rep.results_dir);
+    }
+  }
+  status = rc < 0 ? fail(rc, &a) : 0;
+  r2i2_case_destroy(&c);
+  r2i2_log_destroy(&log);
+  return status;
+}

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# r2i2 set-up on Debian 12: install what is missing, configure, build, then either
+# run the bundled default case (`run`) or the whole test suite through ctest (`test`).
+#
+#   scripts/setup.sh run     # build and run cases/bend-diamond-28x28
+#   scripts/setup.sh test    # build and run every test (ctest), also under ASan+UBSan
+#
+# As root, missing Debian packages are installed with apt-get; otherwise the script
+# prints the apt-get line to run and exits with status 1.
+set -euo pipefail
+
+mode=${1:-run}
+case "$mode" in
+  run|test) ;;
+  *) echo "usage: scripts/setup.sh run|test" >&2; exit 64 ;;
+esac
+
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+
+packages=(gcc make cmake pkg-config
+          libsundials-dev libsuitesparse-dev libgsl-dev libhdf5-dev hdf5-tools
+          libgmsh-dev libgeos-dev libyaml-dev libcjson-dev libcairo2-dev
+          python3 python3-meshio)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "r2i2 setup: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q
+    apt-get install -y -q --no-install-recommends "${missing[@]}"
+  else
+    echo "r2i2 setup: these Debian packages are missing; install them with" >&2
+    echo "  sudo apt-get update && sudo apt-get install -y --no-install-recommends ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DR2I2_WERROR=ON > build.log 2>&1 \
+  || { cat build.log >&2; exit 1; }
+cmake --build build -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+
+if [ "$mode" = run ]; then
+  ./build/r2i2 run cases/bend-diamond-28x28
+  echo "r2i2 setup: results are in cases/bend-diamond-28x28/results/ (open fields.xdmf in ParaView;"
+  echo "            summary.json, run.log, resolved.yaml and mesh.png beside it)"
+  exit 0
+fi
+
+# The whole suite, then again under AddressSanitizer + UndefinedBehaviorSanitizer.
+ctest --test-dir build --output-on-failure -j "$jobs"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DR2I2_WERROR=ON -DR2I2_SANITIZE=ON >> build.log 2>&1 \
+  || { tail -n 60 build.log >&2; exit 1; }
+cmake --build build-asan -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs"

@@ -1,0 +1,442 @@
+#include "case/case.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "case/case_private.h"
+#include "core/error.h"
+
+const char *r2i2_output_name(r2i2_output o)
+{
+  static const char *const names[] = {
+#define R2I2_OUTPUT_NAME(id, name, text) name,
+      R2I2_OUTPUT_LIST(R2I2_OUTPUT_NAME)
+#undef R2I2_OUTPUT_NAME
+  };
+  return (unsigned)o < R2I2_OUT_COUNT ? names[o] : "unknown";
+}
+
+const char *r2i2_output_text(r2i2_output o)
+{
+  static const char *const texts[] = {
+#define R2I2_OUTPUT_TEXT(id, name, text) text,
+      R2I2_OUTPUT_LIST(R2I2_OUTPUT_TEXT)
+#undef R2I2_OUTPUT_TEXT
+  };
+  return (unsigned)o < R2I2_OUT_COUNT ? texts[o] : "unknown";
+}
+
+int r2i2_case_heater_index(const r2i2_case *c, const char *name)
+{
+  for (int i = 0; i < c->layout.nheaters; ++i)
+    if (strcmp(c->layout.heaters[i].name, name) == 0)
+      return i;
+  return -1;
+}
+
+/* ---- materials ---- */
+static int read_materials(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  static const char *const defaults[R2I2_CARD_KIND_COUNT] = {"nylon-200d-tpu", "copper-taffeta",
+                                                            "tpu-bond", "still-air"};
+  r2i2_node *mat = r2i2_node_get(root, "materials");
+  if (mat)
+    R2I2_CALL(r2i2_reader_expect_map(mat, "materials"));
+  for (int k = 0; k < R2I2_CARD_KIND_COUNT; ++k) {
+    const char *role = r2i2_card_kind_name((r2i2_card_kind)k);
+    char name[64], path[64];
+    int found = 0;
+    snprintf(path, sizeof path, "materials.%s", role);
+    if (mat)
+      R2I2_CALL(r2i2_read_string(mat, role, path, R2I2_OPTIONAL, name, sizeof name, &found));
+    if (!found)
+      snprintf(name, sizeof name, "%s", defaults[k]);
+    const r2i2_node *ref = mat && found ? r2i2_node_get(mat, role) : (mat ? mat : root);
+    R2I2_CALL(r2i2_material_load(c->dir, name, (r2i2_card_kind)k, ref, path, &c->materials[k]));
+    snprintf(c->materials[k].role, sizeof c->materials[k].role, "%s", role);
+  }
+  if (!mat)
+    return 0;
+  r2i2_node *ov = r2i2_node_get(mat, "overrides");
+  if (ov) {
+    R2I2_CALL(r2i2_reader_expect_map(ov, "materials.overrides"));
+    for (int i = 0; i < ov->n; ++i) {
+      int k = 0;
+      while (k < R2I2_CARD_KIND_COUNT && strcmp(ov->keys[i], r2i2_card_kind_name((r2i2_card_kind)k)))
+        ++k;
+      char path[128];
+      snprintf(path, sizeof path, "materials.overrides.%s", ov->keys[i]);
+      if (k == R2I2_CARD_KIND_COUNT)
+        R2I2_CALL(r2i2_reader_fail(ov->items[i], path, "no material role '%s'; roles are sheet, heater, bond, environment",
+                                   ov->keys[i]));
+      ov->items[i]->used = 1;
+      R2I2_CALL(r2i2_material_override(rd, ov->items[i], path, &c->materials[k]));
+    }
+  }
+  R2I2_CALL(r2i2_reader_close_map(mat, "materials",
+                                  (const char *const[]){"sheet", "heater", "bond", "environment", "overrides", NULL}));
+  return 0;
+}
+
+/* ---- mesh ---- */
+static int read_mesh(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  r2i2_mesh_opts_default(&c->mesh);
+  r2i2_node *m = r2i2_node_get(root, "mesh");
+  if (!m)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_map(m, "mesh"));
+  r2i2_range size = {1e-6, 1.0, 0, 0};
+  R2I2_CALL(r2i2_read_quantity(rd, m, "size_max", "mesh.size_max", R2I2_Q_LENGTH, size, R2I2_OPTIONAL, &c->mesh.size_max, NULL));
+  R2I2_CALL(r2i2_read_quantity(rd, m, "size_min", "mesh.size_min", R2I2_Q_LENGTH, size, R2I2_OPTIONAL, &c->mesh.size_min, NULL));
+  R2I2_CALL(r2i2_read_quantity(rd, m, "grading", "mesh.grading", R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_OPTIONAL, &c->mesh.grading, NULL));
+  double angle = c->mesh.min_angle_warn * M_PI / 180;
+  int found = 0;
+  R2I2_CALL(r2i2_read_quantity(rd, m, "min_angle_warn", "mesh.min_angle_warn", R2I2_Q_ANGLE,
+                               (r2i2_range){0, M_PI / 3, 0, 0}, R2I2_OPTIONAL, &angle, &found));
+  if (found)
+    c->mesh.min_angle_warn = angle * 180 / M_PI;
+  R2I2_CALL(r2i2_read_bool(m, "optimize", "mesh.optimize", R2I2_OPTIONAL, &c->mesh.optimize, NULL));
+  if (c->mesh.size_min > c->mesh.size_max)
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(m, "size_min") ? r2i2_node_get(m, "size_min") : m, "mesh.size_min",
+                               "size_min (%.6g m) exceeds size_max (%.6g m)", c->mesh.size_min, c->mesh.size_max));
+  R2I2_CALL(r2i2_reader_close_map(m, "mesh", (const char *const[]){"size_max", "size_min", "grading",
+                                                                   "min_angle_warn", "optimize", NULL}));
+  return 0;
+}
+
+/* ---- stages ---- */
+static int read_drive(r2i2_node *node, const char *path, r2i2_drive *d)
+{
+  if (node->kind != R2I2_NODE_SCALAR)
+    R2I2_CALL(r2i2_reader_fail(node, path, "expected a power, voltage or current such as \"3 W\", \"1.2 V\" or \"2 A\", or \"off\""));
+  node->used = 1;
+  if (strcmp(node->text, "off") == 0) {
+    d->kind = R2I2_DRIVE_OFF;
+    d->value = 0;
+    return 0;
+  }
+  static const struct {
+    r2i2_quantity q;
+    r2i2_drive_kind kind;
+    const char *unit;
+  } kinds[] = {{R2I2_Q_POWER, R2I2_DRIVE_POWER, "W"},
+               {R2I2_Q_VOLTAGE, R2I2_DRIVE_VOLTAGE, "V"},
+               {R2I2_Q_CURRENT, R2I2_DRIVE_CURRENT, "A"}};
+  for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; ++i) {
+    double v;
+    if (r2i2_quantity_parse(node->text, kinds[i].q, &v) == 0) {
+      if (!(v >= 0 && v < 1e4))
+        R2I2_CALL(r2i2_reader_fail(node, path, "value \"%s\" is out of range; expected 0 to 1e4 %s",
+                                   node->text, kinds[i].unit));
+      d->kind = v > 0 ? kinds[i].kind : R2I2_DRIVE_OFF;
+      d->value = v;
+      return 0;
+    }
+    r2i2_error_clear();
+  }
+  char where[1024];
+  r2i2_reader_where(node, where, sizeof where);
+  R2I2_FAIL(R2I2_UNIT, "%skey '%s': \"%s\" is not a power, voltage or current; expected a value "
+                       "such as \"3 W\", \"1.2 V\", \"2 A\", or \"off\"", where, path, node->text);
+}
+
+static int read_stage(r2i2_reader *rd, r2i2_node *s, int index, r2i2_case *c, r2i2_stage *st)
+{
+  char path[64], sub[160];
+  snprintf(path, sizeof path, "stages[%d]", index);
+  R2I2_CALL(r2i2_reader_expect_map(s, path));
+  st->line = s->line;
+  snprintf(sub, sizeof sub, "%s.name", path);
+  R2I2_CALL(r2i2_read_string(s, "name", sub, R2I2_REQUIRED, st->name, sizeof st->name, NULL));
+  for (int i = 0; i < index; ++i)
+    if (strcmp(c->stages[i].name, st->name) == 0)
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "name"), sub, "stage name '%s' is used twice (also stages[%d])", st->name, i));
+  int nh = c->layout.nheaters;
+  st->drive = calloc((size_t)(nh ? nh : 1), sizeof *st->drive);
+  st->prescribed = calloc((size_t)(nh ? nh : 1), sizeof *st->prescribed);
+  R2I2_CHECK(st->drive && st->prescribed, R2I2_MEMORY, "cannot allocate stage '%s'", st->name);
+
+  snprintf(sub, sizeof sub, "%s.pressure", path);
+  R2I2_CALL(r2i2_read_quantity(rd, s, "pressure", sub, R2I2_Q_PRESSURE, (r2i2_range){-101325.0, 1e6, 1, 0},
+                               R2I2_OPTIONAL, &st->pressure, NULL));
+  r2i2_node *heat = r2i2_node_get(s, "heaters");
+  if (heat) {
+    snprintf(sub, sizeof sub, "%s.heaters", path);
+    R2I2_CALL(r2i2_reader_expect_map(heat, sub));
+    for (int i = 0; i < heat->n; ++i) {
+      char hp[256];
+      snprintf(hp, sizeof hp, "%s.heaters.%s", path, heat->keys[i]);
+      int h = r2i2_case_heater_index(c, heat->keys[i]);
+      if (h < 0) {
+        char names[512] = "";
+        size_t len = 0;
+        for (int k = 0; k < nh && len < sizeof names; ++k)
+          len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k ? ", " : "", c->layout.heaters[k].name);
+        R2I2_CALL(r2i2_reader_fail(heat->items[i], hp, "no heater named '%s'; heaters are: %s",
+                                   heat->keys[i], nh ? names : "(none)"));
+      }
+      R2I2_CALL(read_drive(heat->items[i], hp, &st->drive[h]));
+    }
+  }
+  r2i2_node *pre = r2i2_node_get(s, "sealed");
+  if (pre) {
+    snprintf(sub, sizeof sub, "%s.sealed", path);
+    R2I2_CALL(r2i2_reader_expect_seq(pre, sub));
+    for (int i = 0; i < pre->n; ++i) {
+      r2i2_node *it = pre->items[i];
+      it->used = 1;
+      int h = it->kind == R2I2_NODE_SCALAR ? r2i2_case_heater_index(c, it->text) : -1;
+      if (h < 0)
+        R2I2_CALL(r2i2_reader_fail(it, sub, "\"%s\" is not a heater name", it->kind == R2I2_NODE_SCALAR ? it->text : "(list)"));
+      st->prescribed[h] = 1;
+    }
+  }
+  static const char *const untils[] = {"duration", "set", "released", "converged", "cooled", "hot", NULL};
+  int until = 0, found_until = 0, found_dur = 0;
+  snprintf(sub, sizeof sub, "%s.until", path);
+  R2I2_CALL(r2i2_read_enum(s, "until", sub, R2I2_OPTIONAL, untils, &until, &found_until));
+  st->until = (r2i2_until)until;
+  snprintf(sub, sizeof sub, "%s.duration", path);
+  R2I2_CALL(r2i2_read_quantity(rd, s, "duration", sub, R2I2_Q_TIME, (r2i2_range){0, 1e7, 1, 0},
+                               R2I2_OPTIONAL, &st->duration, &found_dur));
+  if (!found_dur)
+    R2I2_CALL(r2i2_reader_fail(s, sub, "missing: every stage needs a duration (with 'until', the longest it may last)"));
+  if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
+    snprintf(sub, sizeof sub, "%s.until_temperature", path);
+    R2I2_CALL(r2i2_read_quantity(rd, s, "until_temperature", sub, R2I2_Q_TEMPERATURE, (r2i2_range){1, 2000, 0, 0},
+                                 R2I2_REQUIRED, &st->until_temperature, NULL));
+  }
+  (void)found_until;
+  R2I2_CALL(r2i2_reader_close_map(s, path, (const char *const[]){"name", "pressure", "heaters", "sealed", "duration",
+                                                                 "until", "until_temperature", NULL}));
+  return 0;
+}
+
+static int read_stages(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  r2i2_node *s = r2i2_node_get(root, "stages");
+  if (!s)
+    R2I2_CALL(r2i2_reader_fail(root, "stages", "missing: a case is a schedule of at least one stage"));
+  R2I2_CALL(r2i2_reader_expect_seq(s, "stages"));
+  if (s->n == 0)
+    R2I2_CALL(r2i2_reader_fail(s, "stages", "is empty: a case needs at least one stage"));
+  c->stages = calloc((size_t)s->n, sizeof *c->stages);
+  R2I2_CHECK(c->stages, R2I2_MEMORY, "cannot allocate %d stages", s->n);
+  for (int i = 0; i < s->n; ++i) {
+    c->nstages = i + 1;
+    R2I2_CALL(read_stage(rd, s->items[i], i, c, &c->stages[i]));
+  }
+  return 0;
+}
+
+/* ---- outputs ---- */
+static int read_outputs(r2i2_node *root, r2i2_case *c)
+{
+  c->outputs[R2I2_OUT_MESH] = 1;
+  r2i2_node *o = r2i2_node_get(root, "outputs");
+  if (!o)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_seq(o, "outputs"));
+  for (int i = 0; i < o->n; ++i) {
+    r2i2_node *it = o->items[i];
+    it->used = 1;
+    int k = 0;
+    while (k < R2I2_OUT_COUNT && !(it->kind == R2I2_NODE_SCALAR && strcmp(it->text, r2i2_output_name((r2i2_output)k)) == 0))
+      ++k;
+    if (k == R2I2_OUT_COUNT) {
+      char list[1024] = "";
+      size_t len = 0;
+      for (int j = 0; j < R2I2_OUT_COUNT && len < sizeof list; ++j)
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", j ? ", " : "", r2i2_output_name((r2i2_output)j));
+      char path[32];
+      snprintf(path, sizeof path, "outputs[%d]", i);
+      R2I2_CALL(r2i2_reader_fail(it, path, "\"%s\" is not an output; known outputs: %s",
+                                 it->kind == R2I2_NODE_SCALAR ? it->text : "(list)", list));
+    }
+    c->outputs[k] = 1;
+  }
+  return 0;
+}
+
+/* ---- solver ---- */
+static void solver_defaults(r2i2_solver_settings *s)
+{
+  s->output_interval = 0;
+  s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
+  s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED};
+  s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+}
+
+static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  r2i2_solver_settings *s = &c->solver;
+  solver_defaults(s);
+  r2i2_node *sv = r2i2_node_get(root, "solver");
+  if (!sv)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_map(sv, "solver"));
+  R2I2_CALL(r2i2_read_quantity(rd, sv, "output_interval", "solver.output_interval", R2I2_Q_TIME, R2I2_NONNEG,
+                               R2I2_OPTIONAL, &s->output_interval, NULL));
+  r2i2_node *t = r2i2_node_get(sv, "electrothermal");
+  if (t) {
+    int v = (int)s->thermal.fidelity;
+    long layers = s->thermal.layers;
+    R2I2_CALL(r2i2_reader_expect_map(t, "solver.electrothermal"));
+    R2I2_CALL(r2i2_read_enum(t, "fidelity", "solver.electrothermal.fidelity", R2I2_OPTIONAL,
+                             (const char *const[]){"lumped", "sheet", "layered", NULL}, &v, NULL));
+    s->thermal.fidelity = (r2i2_fidelity)v;
+    v = (int)s->thermal.convection;
+    R2I2_CALL(r2i2_read_enum(t, "convection", "solver.electrothermal.convection", R2I2_OPTIONAL,
+                             (const char *const[]){"constant", "natural", NULL}, &v, NULL));
+    s->thermal.convection = (r2i2_convection)v;
+    R2I2_CALL(r2i2_read_quantity(rd, t, "rtol", "solver.electrothermal.rtol", R2I2_Q_DIMENSIONLESS,
+                                 (r2i2_range){1e-12, 1e-1, 0, 0}, R2I2_OPTIONAL, &s->thermal.rtol, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, t, "atol", "solver.electrothermal.atol", R2I2_Q_TEMPERATURE_DIFF,
+                                 (r2i2_range){1e-12, 10, 0, 0}, R2I2_OPTIONAL, &s->thermal.atol, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, t, "max_step", "solver.electrothermal.max_step", R2I2_Q_TIME, R2I2_POSITIVE,
+                                 R2I2_OPTIONAL, &s->thermal.max_step, NULL));
+    R2I2_CALL(r2i2_read_int(t, "layers", "solver.electrothermal.layers", R2I2_OPTIONAL, 1, 64, &layers, NULL));
+    s->thermal.layers = (int)layers;
+    R2I2_CALL(r2i2_reader_close_map(t, "solver.electrothermal",
+                                    (const char *const[]){"fidelity", "convection", "rtol", "atol", "max_step", "layers", NULL}));
+  }
+  r2i2_node *se = r2i2_node_get(sv, "seal");
+  if (se) {
+    int v = (int)s->seal.mode;
+    R2I2_CALL(r2i2_reader_expect_map(se, "solver.seal"));
+    R2I2_CALL(r2i2_read_enum(se, "mode", "solver.seal.mode", R2I2_OPTIONAL, (const char *const[]){"fused", "cohesive", NULL}, &v, NULL));
+    s->seal.mode = (r2i2_seal_mode)v;
+    R2I2_CALL(r2i2_reader_close_map(se, "solver.seal", (const char *const[]){"mode", NULL}));
+  }
+  r2i2_node *m = r2i2_node_get(sv, "membrane");
+  if (m) {
+    r2i2_membrane_settings *ms = &s->membrane;
+    int v = (int)ms->damping;
+    long th = ms->threads, steps = ms->max_steps;
+    R2I2_CALL(r2i2_reader_expect_map(m, "solver.membrane"));
+    R2I2_CALL(r2i2_read_enum(m, "damping", "solver.membrane.damping", R2I2_OPTIONAL, (const char *const[]){"kinetic", "rayleigh", NULL}, &v, NULL));
+    ms->damping = (r2i2_damping)v;
+    v = (int)ms->wrinkles;
+    R2I2_CALL(r2i2_read_enum(m, "wrinkles", "solver.membrane.wrinkles", R2I2_OPTIONAL, (const char *const[]){"resolved", "tension_field", NULL}, &v, NULL));
+    ms->wrinkles = (r2i2_wrinkle_mode)v;
+    R2I2_CALL(r2i2_read_quantity(rd, m, "mass_scaling", "solver.membrane.mass_scaling", R2I2_Q_TIME, R2I2_NONNEG, R2I2_OPTIONAL, &ms->mass_scaling, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, m, "ramp_time", "solver.membrane.ramp_time", R2I2_Q_TIME, R2I2_NONNEG, R2I2_OPTIONAL, &ms->ramp_time, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, m, "residual_tol", "solver.membrane.residual_tol", R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-12, 1, 0, 0}, R2I2_OPTIONAL, &ms->residual_tol, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, m, "energy_tol", "solver.membrane.energy_tol", R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-14, 1, 0, 0}, R2I2_OPTIONAL, &ms->energy_tol, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, m, "imperfection", "solver.membrane.imperfection", R2I2_Q_LENGTH, R2I2_NONNEG, R2I2_OPTIONAL, &ms->imperfection, NULL));
+    R2I2_CALL(r2i2_read_int(m, "max_steps", "solver.membrane.max_steps", R2I2_OPTIONAL, 1, 1000000000L, &steps, NULL));
+    R2I2_CALL(r2i2_read_int(m, "threads", "solver.membrane.threads", R2I2_OPTIONAL, 1, 256, &th, NULL));
+    ms->max_steps = steps;
+    ms->threads = (int)th;
+    R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
+                                    (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
+                                                          "energy_tol", "imperfection", "max_steps", "threads", NULL}));
+  }
+  R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "electrothermal", "seal", "membrane", NULL}));
+  return 0;
+}
+
+/* ---- the case ---- */
+static int read_case(r2i2_case *c)
+{
+  r2i2_reader rd = {c->tree, NULL};
+  r2i2_node *root = r2i2_tree_root(c->tree);
+  R2I2_CALL(r2i2_reader_expect_map(root, "(document)"));
+  long schema = 0;
+  R2I2_CALL(r2i2_read_int(root, "schema", "schema", R2I2_REQUIRED, 1, 1, &schema, NULL));
+  R2I2_CALL(r2i2_read_string(root, "name", "name", R2I2_REQUIRED, c->name, sizeof c->name, NULL));
+  R2I2_CALL(r2i2_read_string(root, "description", "description", R2I2_OPTIONAL, c->description,
+                             sizeof c->description, NULL));
+  r2i2_node *geo = r2i2_node_get(root, "geometry");
+  if (!geo)
+    R2I2_CALL(r2i2_reader_fail(root, "geometry", "missing: a case needs a geometry with at least an outline"));
+  R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, &c->layout));
+  R2I2_CALL(read_materials(&rd, root, c));
+  R2I2_CALL(read_mesh(&rd, root, c));
+  R2I2_CALL(read_stages(&rd, root, c));
+  R2I2_CALL(read_outputs(root, c));
+  R2I2_CALL(read_solver(&rd, root, c));
+  R2I2_CALL(r2i2_reader_close_map(root, "", (const char *const[]){"schema", "name", "description", "geometry", "materials",
+                                                                   "mesh", "stages", "outputs", "solver", NULL}));
+  return 0;
+}
+
+int r2i2_case_load(const char *case_dir, int nsets, const char *const *sets, r2i2_log *log,
+                   r2i2_case **out)
+{
+  *out = NULL;
+  struct stat st;
+  R2I2_CHECK(stat(case_dir, &st) == 0, R2I2_MISSING, "case directory '%s' does not exist (%s)", case_dir, strerror(errno));
+  R2I2_CHECK(S_ISDIR(st.st_mode), R2I2_MISSING, "'%s' is not a directory; expected a case directory holding case.yaml", case_dir);
+  r2i2_case *c = calloc(1, sizeof *c);
+  R2I2_CHECK(c, R2I2_MEMORY, "cannot allocate the case");
+  int rc = 0;
+  snprintf(c->dir, sizeof c->dir, "%s", case_dir);
+  size_t len = strlen(c->dir);
+  while (len > 1 && c->dir[len - 1] == '/')
+    c->dir[--len] = '\0';
+  snprintf(c->file, sizeof c->file, "%s/case.yaml", c->dir);
+  r2i2_layout_init(&c->layout);
+  R2I2_CHECK_GOTO(rc, fail, stat(c->file, &st) == 0, R2I2_MISSING, "%s: no case file (a case directory holds case.yaml)", c->file);
+  R2I2_CALL_GOTO(rc, fail, r2i2_tree_load(c->file, &c->tree));
+  for (int i = 0; i < nsets; ++i)
+    R2I2_CALL_GOTO(rc, fail, r2i2_tree_set(c->tree, sets[i]));
+  R2I2_CALL_GOTO(rc, fail, read_case(c));
+  r2i2_log_debug(log, "case '%s' read from %s: %d heater(s), %d seal(s), %d stage(s)", c->name, c->file,
+                 c->layout.nheaters, c->layout.nseals, c->nstages);
+  *out = c;
+  return 0;
+fail:
+  r2i2_case_destroy(&c);
+  return rc;
+}
+
+void r2i2_case_destroy(r2i2_case **c)
+{
+  if (!c || !*c)
+    return;
+  r2i2_case *p = *c;
+  r2i2_layout_free(&p->layout);
+  for (int i = 0; i < p->nstages; ++i) {
+    free(p->stages[i].drive);
+    free(p->stages[i].prescribed);
+  }
+  free(p->stages);
+  r2i2_tree_destroy(&p->tree);
+  free(p);
+  *c = NULL;
+}
+
+int r2i2_case_write_resolved(const r2i2_case *c, FILE *out)
+{
+  fprintf(out, "# r2i2 %s: the case as resolved, every quantity in SI units\n", R2I2_VERSION);
+  R2I2_CALL(r2i2_tree_emit(c->tree, out));
+  fprintf(out, "resolved_materials:\n");
+  for (int k = 0; k < R2I2_CARD_KIND_COUNT; ++k) {
+    const r2i2_material *m = &c->materials[k];
+    fprintf(out, "  %s:\n    card: %s\n    file: \"%s\"\n    properties:\n", m->role, m->card, m->file);
+    for (int i = 0; i < m->nprops; ++i) {
+      const r2i2_property *p = &m->props[i];
+      if (!p->set)
+        continue;
+      fprintf(out, "      %s:\n", p->def->name);
+      if (p->def->qx == R2I2_Q_COUNT) {
+        fprintf(out, "        value: %.10g\n        unit: \"%s\"\n", p->value, r2i2_quantity_si_unit(p->def->q));
+      } else {
+        fprintf(out, "        x: [");
+        for (int j = 0; j < p->ntable; ++j)
+          fprintf(out, "%s%.10g", j ? ", " : "", p->x[j]);
+        fprintf(out, "]\n        x_unit: \"%s\"\n        y: [", r2i2_quantity_si_unit(p->def->qx));
+        for (int j = 0; j < p->ntable; ++j)
+          fprintf(out, "%s%.10g", j ? ", " : "", p->y[j]);
+        fprintf(out, "]\n        y_unit: \"%s\"\n", r2i2_quantity_si_unit(p->def->q));
+      }
+      fprintf(out, "        source: \"%s\"\n        from: \"%s\"\n", p->source, p->origin);
+    }
+  }
+  return ferror(out) ? r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write resolved.yaml") : 0;
+}

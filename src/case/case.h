@@ -1,0 +1,138 @@
+/* r2i2 — a case directory: CASE/case.yaml (schema 1) read, checked and resolved to SI.
+ * docs/case-format.md documents every key. */
+#ifndef R2I2_CASE_CASE_H
+#define R2I2_CASE_CASE_H
+
+#include <stdio.h>
+
+#include "case/material.h"
+#include "core/log.h"
+#include "geom/layout.h"
+#include "mesh/mesh.h"
+
+typedef enum {
+  R2I2_DRIVE_OFF,
+  R2I2_DRIVE_POWER,
+  R2I2_DRIVE_VOLTAGE,
+  R2I2_DRIVE_CURRENT
+} r2i2_drive_kind;
+
+typedef struct {
+  r2i2_drive_kind kind;
+  double value;             /* W, V or A */
+} r2i2_drive;
+
+typedef enum {
+  R2I2_UNTIL_DURATION,      /* run for the duration */
+  R2I2_UNTIL_SET,           /* every heater seal of the stage has set */
+  R2I2_UNTIL_RELEASED,      /* every reheated seal has released */
+  R2I2_UNTIL_CONVERGED,     /* the membrane is at rest */
+  R2I2_UNTIL_COOLED,        /* the interface everywhere below until_temperature */
+  R2I2_UNTIL_HOT            /* the interface somewhere above until_temperature */
+} r2i2_until;
+
+typedef struct {
+  char name[64];
+  int line;                 /* where it was written, for messages */
+  double pressure;          /* gauge, Pa; < 0 is vacuum pressing the sheets together */
+  r2i2_drive *drive;        /* per heater (layout order) */
+  int *prescribed;          /* per heater: 1 if its region is taken as an already set seal */
+  double duration;          /* s; with an event, the longest the stage may last */
+  r2i2_until until;
+  double until_temperature; /* K, for COOLED and HOT */
+} r2i2_stage;
+
+/* Outputs a case can ask for; each is provided by one physics (see scene). */
+#define R2I2_OUTPUT_LIST(X)                                                     \
+  X(MESH, "mesh", "the mesh and its region tags")                               \
+  X(TEMPERATURE, "temperature", "temperature fields and probe time series")    \
+  X(CURRENT, "current", "potential, current density and Joule heat")           \
+  X(HEATER_REPORT, "heater_report", "resistance, voltage, current, power")      \
+  X(SEAL_MAP, "seal_map", "bond degree, strength and set state")                \
+  X(SEAL_WIDTH, "seal_width", "effective seal width across each trace")         \
+  X(TRANSITION_TIMES, "transition_times", "formation and release times")       \
+  X(SHAPE, "shape", "the inflated shape (displacement field)")                  \
+  X(BEND_ANGLE, "bend_angle", "bend angle of the end arms")                     \
+  X(TWIST_ANGLE, "twist_angle", "twist between the end sections")               \
+  X(VOLUME, "volume", "enclosed volume per chamber")                            \
+  X(CURVATURE, "curvature", "discrete Gaussian curvature")                      \
+  X(STRESS, "stress", "principal stresses and the wrinkle map")
+
+typedef enum {
+#define R2I2_OUTPUT_ENUM(id, name, text) R2I2_OUT_##id,
+  R2I2_OUTPUT_LIST(R2I2_OUTPUT_ENUM)
+#undef R2I2_OUTPUT_ENUM
+  R2I2_OUT_COUNT
+} r2i2_output;
+
+const char *r2i2_output_name(r2i2_output o);
+const char *r2i2_output_text(r2i2_output o);
+
+typedef enum { R2I2_FIDELITY_LUMPED, R2I2_FIDELITY_SHEET, R2I2_FIDELITY_LAYERED } r2i2_fidelity;
+typedef enum { R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_NATURAL } r2i2_convection;
+typedef enum { R2I2_SEALMODE_FUSED, R2I2_SEALMODE_COHESIVE } r2i2_seal_mode;
+typedef enum { R2I2_DAMPING_KINETIC, R2I2_DAMPING_RAYLEIGH } r2i2_damping;
+typedef enum { R2I2_WRINKLE_RESOLVED, R2I2_WRINKLE_TENSION_FIELD } r2i2_wrinkle_mode;
+
+typedef struct {
+  r2i2_fidelity fidelity;
+  r2i2_convection convection;
+  double rtol;              /* relative tolerance of the time integrator */
+  double atol;              /* absolute temperature tolerance, K */
+  double max_step;          /* s */
+  int layers;               /* through-thickness cells per sheet for "layered" */
+} r2i2_thermal_settings;
+
+typedef struct {
+  r2i2_seal_mode mode;
+} r2i2_seal_settings;
+
+typedef struct {
+  r2i2_damping damping;
+  r2i2_wrinkle_mode wrinkles;
+  double mass_scaling;      /* target stable step, s (0: no mass scaling) */
+  double ramp_time;         /* load ramp, s */
+  double residual_tol;      /* residual force / (p * area) */
+  double energy_tol;        /* kinetic / internal energy */
+  double imperfection;      /* seeded out-of-plane imperfection amplitude, m */
+  long max_steps;
+  int threads;
+} r2i2_membrane_settings;
+
+typedef struct {
+  double output_interval;   /* s between field outputs (0: stage ends only) */
+  r2i2_thermal_settings thermal;
+  r2i2_seal_settings seal;
+  r2i2_membrane_settings membrane;
+} r2i2_solver_settings;
+
+typedef struct {
+  char dir[1024];
+  char file[1100];          /* CASE/case.yaml */
+  char name[128];
+  char description[1024];
+  r2i2_layout layout;
+  r2i2_material materials[R2I2_CARD_KIND_COUNT];
+  r2i2_mesh_opts mesh;
+  int nstages;
+  r2i2_stage *stages;
+  int outputs[R2I2_OUT_COUNT]; /* 1 if wanted */
+  r2i2_solver_settings solver;
+  r2i2_tree *tree;          /* the case as read, quantities rewritten to SI */
+} r2i2_case;
+
+/* Read CASE_DIR/case.yaml, apply "key=value" overrides, check and resolve everything.
+ * Errors: R2I2_MISSING (no such directory or case.yaml or a referenced file),
+ * R2I2_CASE / R2I2_UNIT / R2I2_GEOMETRY with file, line, key, value, expectation. */
+int r2i2_case_load(const char *case_dir, int nsets, const char *const *sets, r2i2_log *log,
+                   r2i2_case **c);
+void r2i2_case_destroy(r2i2_case **c);
+
+/* Write resolved.yaml: the case with every quantity in SI, then the resolved materials
+ * (value, unit, source, where it came from). */
+int r2i2_case_write_resolved(const r2i2_case *c, FILE *out);
+
+/* Index of a heater by name, -1 if none. */
+int r2i2_case_heater_index(const r2i2_case *c, const char *name);
+
+#endif

@@ -1,0 +1,429 @@
+/* The geometry section of a case: parametric shapes and SVG regions, by role. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case/case_private.h"
+#include "core/error.h"
+#include "geom/svg.h"
+
+static const char *const shape_names[] = {"rectangle", "polygon", "disc",   "annulus",
+                                          "diamond",   "band",    "strip",  "trace",
+                                          "serpentine", "spiral", "svg",    NULL};
+enum { S_RECT, S_POLY, S_DISC, S_ANNULUS, S_DIAMOND, S_BAND, S_STRIP, S_TRACE, S_SERP, S_SPIRAL, S_SVG };
+
+/* Keys a shape of each type may use (besides those of its role). */
+static const char *const *shape_keys(int type)
+{
+  static const char *const k_rect[] = {"shape", "center", "size", "angle", NULL};
+  static const char *const k_poly[] = {"shape", "points", NULL};
+  static const char *const k_disc[] = {"shape", "center", "radius", NULL};
+  static const char *const k_ann[] = {"shape", "center", "inner_radius", "outer_radius", NULL};
+  static const char *const k_dia[] = {"shape", "center", "span", "width", NULL};
+  static const char *const k_band[] = {"shape", "vertices", "width", NULL};
+  static const char *const k_strip[] = {"shape", "from", "to", "width", NULL};
+  static const char *const k_trace[] = {"shape", "points", "width", "widths", NULL};
+  static const char *const k_serp[] = {"shape", "origin", "leg", "pitch", "legs", "angle", "width", NULL};
+  static const char *const k_spiral[] = {"shape", "center", "inner_radius", "pitch", "turns", "width", NULL};
+  static const char *const k_svg[] = {"shape", "file", "id", NULL};
+  static const char *const *const all[] = {k_rect, k_poly, k_disc, k_ann, k_dia, k_band,
+                                          k_strip, k_trace, k_serp, k_spiral, k_svg};
+  return all[type];
+}
+
+typedef struct {
+  const char *case_dir;
+  double tol;
+  r2i2_svg svg;
+  char svg_file[1100];
+  int svg_loaded;
+} geo_ctx;
+
+static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
+                           r2i2_region *out)
+{
+  char file[512], id[64], sub[600];
+  snprintf(sub, sizeof sub, "%s.file", path);
+  R2I2_CALL(r2i2_read_string(spec, "file", sub, R2I2_REQUIRED, file, sizeof file, NULL));
+  snprintf(sub, sizeof sub, "%s.id", path);
+  R2I2_CALL(r2i2_read_string(spec, "id", sub, R2I2_REQUIRED, id, sizeof id, NULL));
+  char full[1100];
+  if (file[0] == '/')
+    snprintf(full, sizeof full, "%s", file);
+  else
+    snprintf(full, sizeof full, "%s/%s", g->case_dir, file);
+  if (!g->svg_loaded || strcmp(full, g->svg_file) != 0) {
+    r2i2_svg_free(&g->svg);
+    g->svg_loaded = 0;
+    int rc = r2i2_svg_load(full, g->tol, &g->svg);
+    if (rc < 0) {
+      char msg[1536];
+      snprintf(msg, sizeof msg, "%s", r2i2_error_message());
+      r2i2_error_clear();
+      char where[1024];
+      r2i2_reader_where(r2i2_node_get(spec, "file"), where, sizeof where);
+      R2I2_FAIL(rc, "%skey '%s.file': %s", where, path, msg);
+    }
+    g->svg_loaded = 1;
+    snprintf(g->svg_file, sizeof g->svg_file, "%s", full);
+  }
+  int rc = r2i2_svg_region(&g->svg, id, out);
+  if (rc < 0) {
+    char msg[1536];
+    snprintf(msg, sizeof msg, "%s", r2i2_error_message());
+    r2i2_error_clear();
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "id"), sub, "%s", msg));
+  }
+  return 0;
+}
+
+/* Wrap a geometry failure with where the shape was written. */
+static int shape_failed(int rc, r2i2_node *spec, const char *path)
+{
+  char msg[1536], where[1024];
+  snprintf(msg, sizeof msg, "%s", r2i2_error_message());
+  r2i2_error_clear();
+  r2i2_reader_where(spec, where, sizeof where);
+  R2I2_FAIL(rc, "%skey '%s': %s", where, path, msg);
+}
+
+static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
+                      const char *const *role_keys, r2i2_region *out)
+{
+  R2I2_CALL(r2i2_reader_expect_map(spec, path));
+  char sub[600];
+  int type = 0;
+  snprintf(sub, sizeof sub, "%s.shape", path);
+  R2I2_CALL(r2i2_read_enum(spec, "shape", sub, R2I2_REQUIRED, shape_names, &type, NULL));
+#define SUB(key) (snprintf(sub, sizeof sub, "%s.%s", path, key), sub)
+  r2i2_point c = {0, 0};
+  double width = 0, angle = 0;
+  int rc = 0, n = 0;
+  r2i2_point *pts = NULL;
+  double *widths = NULL;
+  switch (type) {
+  case S_RECT: {
+    double *size = NULL;
+    int ns = 0;
+    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "angle", SUB("angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL, &angle, NULL));
+    R2I2_CALL(r2i2_read_quantities(rd, spec, "size", SUB("size"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &ns, &size));
+    if (ns != 2) {
+      free(size);
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "size"), SUB("size"), "expected [width, height]"));
+    }
+    rc = r2i2_shape_rectangle(c, size[0], size[1], angle, out);
+    free(size);
+    break;
+  }
+  case S_POLY:
+    R2I2_CALL(r2i2_read_points(rd, spec, "points", SUB("points"), 3, &n, &pts));
+    rc = r2i2_shape_polygon(n, pts, out);
+    break;
+  case S_DISC: {
+    double r = 0;
+    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "radius", SUB("radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r, NULL));
+    rc = r2i2_shape_disc(c, r, g->tol, out);
+    break;
+  }
+  case S_ANNULUS: {
+    double r1 = 0, r2 = 0;
+    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "inner_radius", SUB("inner_radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r1, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "outer_radius", SUB("outer_radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r2, NULL));
+    if (!(r2 > r1))
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "outer_radius"), SUB("outer_radius"),
+                                 "must exceed inner_radius (%.6g m)", r1));
+    rc = r2i2_shape_annulus(c, r1, r2, g->tol, out);
+    break;
+  }
+  case S_DIAMOND: {
+    double *span = NULL;
+    int ns = 0;
+    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantities(rd, spec, "span", SUB("span"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &ns, &span));
+    if (ns != 2) {
+      free(span);
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "span"), SUB("span"), "expected [a, b]: the spans along x and y"));
+    }
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
+    r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
+                       {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
+    free(span);
+    rc = r2i2_shape_band(4, v, width, out);
+    break;
+  }
+  case S_BAND:
+    R2I2_CALL(r2i2_read_points(rd, spec, "vertices", SUB("vertices"), 3, &n, &pts));
+    rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
+    if (rc == 0)
+      rc = r2i2_shape_band(n, pts, width, out);
+    else
+      r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
+    break;
+  case S_STRIP: {
+    r2i2_point a, b;
+    R2I2_CALL(r2i2_read_point(rd, spec, "from", SUB("from"), R2I2_REQUIRED, &a, NULL));
+    R2I2_CALL(r2i2_read_point(rd, spec, "to", SUB("to"), R2I2_REQUIRED, &b, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
+    rc = r2i2_shape_strip(a, b, width, out);
+    break;
+  }
+  case S_TRACE: {
+    R2I2_CALL(r2i2_read_points(rd, spec, "points", SUB("points"), 2, &n, &pts));
+    r2i2_polyline line = {n, pts};
+    int has_w = r2i2_node_get(spec, "width") != NULL, has_ws = r2i2_node_get(spec, "widths") != NULL;
+    if (has_w == has_ws) {
+      free(pts);
+      R2I2_CALL(r2i2_reader_fail(spec, path, "a trace needs exactly one of 'width' (constant) or "
+                                             "'widths' (one per point)"));
+    }
+    if (has_w) {
+      rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
+      if (rc == 0)
+        rc = r2i2_shape_polyline_band(&line, width, out);
+    } else {
+      int nw = 0;
+      rc = r2i2_read_quantities(rd, spec, "widths", SUB("widths"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &nw, &widths);
+      if (rc == 0 && nw != n)
+        rc = r2i2_reader_fail(r2i2_node_get(spec, "widths"), SUB("widths"),
+                              "has %d widths for %d points; give one width per point", nw, n);
+      if (rc == 0)
+        rc = r2i2_shape_variable_trace(&line, widths, out);
+    }
+    if (rc < 0)
+      r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
+    break;
+  }
+  case S_SERP: {
+    double leg = 0, pitch = 0;
+    long legs = 0;
+    r2i2_polyline line = {0, NULL};
+    R2I2_CALL(r2i2_read_point(rd, spec, "origin", SUB("origin"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "leg", SUB("leg"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &leg, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "pitch", SUB("pitch"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &pitch, NULL));
+    R2I2_CALL(r2i2_read_int(spec, "legs", SUB("legs"), R2I2_REQUIRED, 1, 1000, &legs, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "angle", SUB("angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL, &angle, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
+    if (!(width < pitch))
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "width"), SUB("width"),
+                                 "trace width %.6g m must be below the pitch %.6g m or the legs merge", width, pitch));
+    rc = r2i2_path_serpentine(c, leg, pitch, (int)legs, angle, &line);
+    if (rc == 0)
+      rc = r2i2_shape_polyline_band(&line, width, out);
+    r2i2_polyline_free(&line);
+    break;
+  }
+  case S_SPIRAL: {
+    double r0 = 0, pitch = 0, turns = 0;
+    r2i2_polyline line = {0, NULL};
+    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "inner_radius", SUB("inner_radius"), R2I2_Q_LENGTH, R2I2_NONNEG, R2I2_REQUIRED, &r0, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "pitch", SUB("pitch"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &pitch, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "turns", SUB("turns"), R2I2_Q_DIMENSIONLESS, (r2i2_range){0, 200, 1, 0}, R2I2_REQUIRED, &turns, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
+    if (!(width < pitch))
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "width"), SUB("width"),
+                                 "trace width %.6g m must be below the pitch %.6g m or the turns merge", width, pitch));
+    rc = r2i2_path_spiral(c, r0, pitch, turns, g->tol, &line);
+    if (rc == 0)
+      rc = r2i2_shape_polyline_band(&line, width, out);
+    r2i2_polyline_free(&line);
+    break;
+  }
+  case S_SVG:
+    rc = read_svg_region(rd, g, spec, path, out);
+    break;
+  default:
+    break;
+  }
+#undef SUB
+  free(pts);
+  free(widths);
+  if (rc < 0)
+    return shape_failed(rc, spec, path);
+  r2i2_region_normalize(out);
+  /* unread keys: those of the shape plus those of the role */
+  const char *const *sk = shape_keys(type);
+  const char *allowed[32];
+  int na = 0;
+  for (int i = 0; sk[i] && na < 30; ++i)
+    allowed[na++] = sk[i];
+  for (int i = 0; role_keys && role_keys[i] && na < 31; ++i)
+    allowed[na++] = role_keys[i];
+  allowed[na] = NULL;
+  for (int i = 0; role_keys && role_keys[i]; ++i) {
+    r2i2_node *k = r2i2_node_get(spec, role_keys[i]);
+    if (k && !k->used)
+      k->used = 1; /* read by the role, after the shape */
+  }
+  R2I2_CALL(r2i2_reader_close_map(spec, path, allowed));
+  return 0;
+}
+
+static int read_name(r2i2_node *spec, const char *path, const char *fallback, char *name, size_t n)
+{
+  char sub[600];
+  snprintf(sub, sizeof sub, "%s.name", path);
+  int found = 0;
+  R2I2_CALL(r2i2_read_string(spec, "name", sub, R2I2_OPTIONAL, name, n, &found));
+  if (!found)
+    snprintf(name, n, "%s", fallback);
+  return 0;
+}
+
+static int read_electrodes(r2i2_reader *rd, geo_ctx *g, r2i2_node *list, const char *path,
+                           r2i2_heater *h)
+{
+  R2I2_CALL(r2i2_reader_expect_seq(list, path));
+  h->electrodes = calloc((size_t)(list->n ? list->n : 1), sizeof *h->electrodes);
+  R2I2_CHECK(h->electrodes, R2I2_MEMORY, "cannot allocate electrodes");
+  for (int i = 0; i < list->n; ++i) {
+    r2i2_node *e = list->items[i];
+    char sub[600], sub2[700];
+    snprintf(sub, sizeof sub, "%s[%d]", path, i);
+    R2I2_CALL(r2i2_reader_expect_map(e, sub));
+    r2i2_electrode *el = &h->electrodes[h->nelectrodes];
+    char fallback[32];
+    snprintf(fallback, sizeof fallback, "e%d", i + 1);
+    R2I2_CALL(read_name(e, sub, fallback, el->name, sizeof el->name));
+    r2i2_node *seg = r2i2_node_get(e, "segment"), *pad = r2i2_node_get(e, "pad");
+    if ((seg != NULL) == (pad != NULL))
+      R2I2_CALL(r2i2_reader_fail(e, sub, "an electrode is either a 'segment' [[x, y], [x, y]] or a 'pad' shape"));
+    if (seg) {
+      snprintf(sub2, sizeof sub2, "%s.segment", sub);
+      R2I2_CALL(r2i2_reader_expect_seq(seg, sub2));
+      if (seg->n != 2)
+        R2I2_CALL(r2i2_reader_fail(seg, sub2, "expected two end points [[x, y], [x, y]], got %d", seg->n));
+      R2I2_CALL(r2i2_read_point_node(rd, seg->items[0], sub2, &el->a));
+      R2I2_CALL(r2i2_read_point_node(rd, seg->items[1], sub2, &el->b));
+      if (hypot(el->b.x - el->a.x, el->b.y - el->a.y) <= 0)
+        R2I2_CALL(r2i2_reader_fail(seg, sub2, "the two end points coincide"));
+      el->kind = R2I2_ELECTRODE_SEGMENT;
+    } else {
+      snprintf(sub2, sizeof sub2, "%s.pad", sub);
+      R2I2_CALL(read_shape(rd, g, pad, sub2, NULL, &el->pad));
+      el->kind = R2I2_ELECTRODE_PAD;
+    }
+    h->nelectrodes++;
+    R2I2_CALL(r2i2_reader_close_map(e, sub, (const char *const[]){"name", "segment", "pad", NULL}));
+  }
+  if (h->nelectrodes < 2)
+    R2I2_CALL(r2i2_reader_fail(list, path, "heater '%s' has %d electrode(s); current needs at least two",
+                               h->name, h->nelectrodes));
+  return 0;
+}
+
+static int check_unique(r2i2_node *node, const char *path, const char *what, const char *name,
+                        const char *const *names, int n)
+{
+  for (int i = 0; i < n; ++i)
+    if (strcmp(names[i], name) == 0)
+      R2I2_CALL(r2i2_reader_fail(node, path, "%s name '%s' is used twice", what, name));
+  return 0;
+}
+
+int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_dir, r2i2_layout *L)
+{
+  geo_ctx g = {case_dir, 2e-5, {0}, "", 0};
+  int rc = 0;
+  R2I2_CALL(r2i2_reader_expect_map(geo, "geometry"));
+  char unit[16];
+  int found = 0;
+  R2I2_CALL(r2i2_read_string(geo, "units", "geometry.units", R2I2_OPTIONAL, unit, sizeof unit, &found));
+  if (found) {
+    double s, o;
+    r2i2_dim d;
+    if (r2i2_unit_parse(unit, &s, &o, &d) < 0 || memcmp(&d, &(r2i2_dim){{1, 0, 0, 0, 0, 0}}, sizeof d) != 0) {
+      r2i2_error_clear();
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(geo, "units"), "geometry.units",
+                                 "\"%s\" is not a length unit; expected mm, cm, m or in", unit));
+    }
+  }
+  rd->length_unit = found ? r2i2_node_get(geo, "units")->text : NULL;
+  R2I2_CALL(r2i2_read_quantity(rd, geo, "tolerance", "geometry.tolerance", R2I2_Q_LENGTH,
+                               (r2i2_range){1e-7, 1e-3, 0, 0}, R2I2_OPTIONAL, &g.tol, NULL));
+
+  /* outline */
+  r2i2_node *outline = r2i2_node_get(geo, "outline");
+  R2I2_CHECK_GOTO(rc, done, outline, R2I2_CASE, "%s: missing required key 'geometry.outline'", geo->file);
+  R2I2_CALL_GOTO(rc, done, read_shape(rd, &g, outline, "geometry.outline", (const char *const[]){"seal_width", NULL}, &L->outline));
+  R2I2_CALL_GOTO(rc, done, r2i2_read_quantity(rd, outline, "seal_width", "geometry.outline.seal_width", R2I2_Q_LENGTH,
+                                              R2I2_POSITIVE, R2I2_REQUIRED, &L->perimeter_width, NULL));
+  /* inlet */
+  r2i2_node *inlet = r2i2_node_get(geo, "inlet");
+  if (inlet) {
+    R2I2_CALL_GOTO(rc, done, r2i2_reader_expect_map(inlet, "geometry.inlet"));
+    R2I2_CALL_GOTO(rc, done, r2i2_read_point(rd, inlet, "at", "geometry.inlet.at", R2I2_REQUIRED, &L->inlet, NULL));
+    R2I2_CALL_GOTO(rc, done, r2i2_reader_close_map(inlet, "geometry.inlet", (const char *const[]){"at", NULL}));
+    L->has_inlet = 1;
+  }
+  /* heaters */
+  r2i2_node *heaters = r2i2_node_get(geo, "heaters");
+  if (heaters) {
+    R2I2_CALL_GOTO(rc, done, r2i2_reader_expect_seq(heaters, "geometry.heaters"));
+    L->heaters = calloc((size_t)(heaters->n ? heaters->n : 1), sizeof *L->heaters);
+    R2I2_CHECK_GOTO(rc, done, L->heaters, R2I2_MEMORY, "cannot allocate heaters");
+    const char *names[256];
+    for (int i = 0; i < heaters->n; ++i) {
+      r2i2_node *h = heaters->items[i];
+      char path[64], sub[128], fallback[32];
+      snprintf(path, sizeof path, "geometry.heaters[%d]", i);
+      R2I2_CALL_GOTO(rc, done, r2i2_reader_expect_map(h, path));
+      r2i2_heater *H = &L->heaters[L->nheaters];
+      snprintf(fallback, sizeof fallback, "heater%d", i + 1);
+      R2I2_CALL_GOTO(rc, done, read_name(h, path, fallback, H->name, sizeof H->name));
+      R2I2_CHECK_GOTO(rc, done, i < 256, R2I2_CASE, "%s: more than 256 heaters", geo->file);
+      R2I2_CALL_GOTO(rc, done, check_unique(h, path, "heater", H->name, names, i));
+      names[i] = H->name;
+      int side = 0;
+      snprintf(sub, sizeof sub, "%s.side", path);
+      R2I2_CALL_GOTO(rc, done, r2i2_read_enum(h, "side", sub, R2I2_REQUIRED, (const char *const[]){"top", "bottom", NULL}, &side, NULL));
+      H->side = side ? R2I2_SIDE_BOTTOM : R2I2_SIDE_TOP;
+      L->nheaters++;
+      R2I2_CALL_GOTO(rc, done, read_shape(rd, &g, h, path, (const char *const[]){"name", "side", "electrodes", NULL}, &H->shape));
+      r2i2_node *el = r2i2_node_get(h, "electrodes");
+      snprintf(sub, sizeof sub, "%s.electrodes", path);
+      R2I2_CHECK_GOTO(rc, done, el, R2I2_CASE, "%s:%d: key '%s': missing; a heater needs its electrodes",
+                      h->file, h->line, sub);
+      R2I2_CALL_GOTO(rc, done, read_electrodes(rd, &g, el, sub, H));
+    }
+  }
+  /* pre-patterned seals */
+  r2i2_node *seals = r2i2_node_get(geo, "seals");
+  if (seals) {
+    R2I2_CALL_GOTO(rc, done, r2i2_reader_expect_seq(seals, "geometry.seals"));
+    L->seals = calloc((size_t)(seals->n ? seals->n : 1), sizeof *L->seals);
+    R2I2_CHECK_GOTO(rc, done, L->seals, R2I2_MEMORY, "cannot allocate seals");
+    const char *names[256];
+    for (int i = 0; i < seals->n; ++i) {
+      char path[64], fallback[32];
+      snprintf(path, sizeof path, "geometry.seals[%d]", i);
+      r2i2_seal *S = &L->seals[L->nseals];
+      snprintf(fallback, sizeof fallback, "seal%d", i + 1);
+      R2I2_CALL_GOTO(rc, done, r2i2_reader_expect_map(seals->items[i], path));
+      R2I2_CALL_GOTO(rc, done, read_name(seals->items[i], path, fallback, S->name, sizeof S->name));
+      R2I2_CHECK_GOTO(rc, done, i < 256, R2I2_CASE, "%s: more than 256 seals", geo->file);
+      R2I2_CALL_GOTO(rc, done, check_unique(seals->items[i], path, "seal", S->name, names, i));
+      names[i] = S->name;
+      L->nseals++;
+      R2I2_CALL_GOTO(rc, done, read_shape(rd, &g, seals->items[i], path, (const char *const[]){"name", NULL}, &S->shape));
+    }
+  }
+  R2I2_CALL_GOTO(rc, done, r2i2_reader_close_map(geo, "geometry",
+                 (const char *const[]){"units", "tolerance", "outline", "inlet", "heaters", "seals", NULL}));
+  R2I2_CALL_GOTO(rc, done, r2i2_layout_build_perimeter(L));
+  rc = r2i2_layout_check(L);
+  if (rc < 0) {
+    char msg[1536];
+    snprintf(msg, sizeof msg, "%s", r2i2_error_message());
+    r2i2_error_clear();
+    rc = r2i2_error_set(rc, __FILE__, __LINE__, __func__, "%s: impossible geometry: %s", geo->file, msg);
+  }
+done:
+  rd->length_unit = NULL;
+  r2i2_svg_free(&g.svg);
+  return rc;
+}

@@ -1,0 +1,48 @@
+/* r2i2 — the one physics interface and the compile-time list of physics.
+ *
+ * A physics is an ops table (name, what it needs, setup, advance, write, destroy) and a
+ * content pointer it owns. Physics never include each other: they exchange named
+ * fields through the scene's field store (scene/fields.h). */
+#ifndef R2I2_SCENE_PHYSICS_H
+#define R2I2_SCENE_PHYSICS_H
+
+#include "case/case.h"
+
+typedef struct r2i2_scene r2i2_scene;
+
+typedef enum {
+  R2I2_PHYS_ELECTROTHERMAL,
+  R2I2_PHYS_SEAL,
+  R2I2_PHYS_MEMBRANE,
+  R2I2_PHYS_COUNT
+} r2i2_physics_id;
+
+typedef struct {
+  const char *name;
+  const char *summary;
+  /* Physics whose fields this one reads (bit set of 1u << r2i2_physics_id). */
+  unsigned needs;
+  /* Build solver state for the scene's mesh and case. */
+  int (*setup)(r2i2_scene *scene, void **content);
+  /* Advance over [t0, t1] of stage `stage`; may stop early on the stage's event and
+   * then sets *t_end. Returns a negative code on failure, R2I2_NUMERIC on divergence. */
+  int (*advance)(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end);
+  /* Write fields for the current output time and scalars into the summary. */
+  int (*write)(r2i2_scene *scene, void *content);
+  void (*destroy)(void **content);
+} r2i2_physics_ops;
+
+/* The product's physics, in coupling order. An entry whose ops is NULL is known but
+ * not part of this build; a case that needs it is told so. */
+typedef struct {
+  r2i2_physics_id id;
+  const char *name;
+  const char *summary;
+  const r2i2_physics_ops *ops;   /* NULL: not built */
+} r2i2_physics_entry;
+
+const r2i2_physics_entry *r2i2_physics_table(void);
+/* Entry by name; NULL (with an R2I2_CASE error listing the known names) if unknown. */
+const r2i2_physics_entry *r2i2_physics_find(const char *name);
+
+#endif

@@ -1,0 +1,43 @@
+/* r2i2 — a scene: one case being run. Owns the mesh, the results folder, the field
+ * store and the physics instances (case -> scene -> physics -> workspaces), and drives
+ * the stage schedule. */
+#ifndef R2I2_SCENE_SCENE_H
+#define R2I2_SCENE_SCENE_H
+
+#include "case/case.h"
+#include "core/log.h"
+#include "io/fields.h"
+#include "io/summary.h"
+#include "mesh/mesh.h"
+#include "scene/plan.h"
+#include "scene/store.h"
+
+typedef struct {
+  int progress;           /* live progress line on stderr (when it is a terminal) */
+  int mesh_only;          /* `r2i2 mesh`: mesh, preview, no stages */
+} r2i2_run_opts;
+
+/* What a run did, for the caller's report. */
+typedef struct {
+  char results_dir[1100];
+  int stages_total;
+  int stages_simulated;   /* stages all of whose physics are built and ran */
+  int nodes, triangles;
+  double min_angle;
+} r2i2_run_report;
+
+/* Run the case; results land in CASE/results (see io/results.h for the guarantee). */
+int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2i2_run_report *rep);
+
+/* For physics modules. */
+const r2i2_case *r2i2_scene_case(const r2i2_scene *s);
+const r2i2_mesh *r2i2_scene_mesh(const r2i2_scene *s);
+r2i2_store *r2i2_scene_store(r2i2_scene *s);
+r2i2_log *r2i2_scene_log(r2i2_scene *s);
+r2i2_fields *r2i2_scene_fields(r2i2_scene *s);
+r2i2_summary *r2i2_scene_summary(r2i2_scene *s);
+
+/* Versions of r2i2 and of every library it links, one per line. */
+void r2i2_versions_write(FILE *out);
+
+#endif
