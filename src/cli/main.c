@@ -1,5 +1,6 @@
 /* r2i2 — the command line. Exit codes: 0 success, 64 usage, 65 bad case, 66 missing
  * input, 70 internal error, 1 numerical failure with partial results kept. */
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,11 +53,14 @@ typedef struct {
   int progress;
 } cli_args;
 
-static int usage_error(const char *fmt, const char *arg)
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
 {
+  va_list ap;
+  va_start(ap, fmt);
   fprintf(stderr, "r2i2: ");
-  fprintf(stderr, fmt, arg);
+  vfprintf(stderr, fmt, ap);
   fprintf(stderr, "\nTry 'r2i2 --help'.\n");
+  va_end(ap);
   return 64;
 }
 
@@ -87,7 +91,7 @@ static int parse_args(int argc, char **argv, cli_args *a)
       if (!strchr(v, '='))
         return usage_error("--set '%s': expected KEY=VALUE", v);
       if (a->nsets == MAX_SETS)
-        return usage_error("too many --set options (at most %s)", "128");
+        return usage_error("too many --set options (at most %d)", MAX_SETS);
       a->sets[a->nsets++] = v;
     } else if (s[0] == '-' && s[1]) {
       return usage_error("unknown option '%s'", s);

@@ -1,1 +1,2 @@
 r2i2_test(test_core_error LABEL unit SOURCES test_error.c)
+r2i2_test(test_core_units LABEL unit SOURCES test_units.c)
