@@ -21,7 +21,7 @@ cd "$top"
 packages=(gcc make cmake pkg-config
           libsundials-dev libsuitesparse-dev libgsl-dev libhdf5-dev hdf5-tools
           libgmsh-dev libgeos-dev libyaml-dev libcjson-dev libcairo2-dev
-          python3 python3-meshio)
+          python3 python3-meshio python3-h5py)
 
 missing=()
 for p in "${packages[@]}"; do

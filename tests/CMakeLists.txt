@@ -1,3 +1,9 @@
+# Every test sees the source tree and the r2i2 binary. Under ASan, fontconfig's
+# process-lifetime caches (reached through cairo's text) are reported as leaks; they are
+# fontconfig's, freed only by FcFini, so tests/lsan.supp names them.
+set(R2I2_TEST_ENV "R2I2_SOURCE_DIR=${PROJECT_SOURCE_DIR};R2I2_BINARY=$<TARGET_FILE:r2i2>"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
 # One small program per behaviour, labelled unit / verification / stability /
 # regression / cli. r2i2_test(NAME LABEL <label> SOURCES <files...> [ARGS ...])
 function(r2i2_test name)
@@ -10,7 +16,7 @@ function(r2i2_test name)
     set(T_TIMEOUT 120)
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "R2I2_SOURCE_DIR=${PROJECT_SOURCE_DIR};R2I2_BINARY=$<TARGET_FILE:r2i2>")
+    ENVIRONMENT "${R2I2_TEST_ENV}")
 endfunction()
 
 # Scripted tests of the command line (shell or Debian's python3, never the pyenv one).
@@ -22,7 +28,7 @@ function(r2i2_script_test name)
     set(T_TIMEOUT 120)
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "R2I2_SOURCE_DIR=${PROJECT_SOURCE_DIR};R2I2_BINARY=$<TARGET_FILE:r2i2>")
+    ENVIRONMENT "${R2I2_TEST_ENV}")
 endfunction()
 
 file(GLOB R2I2_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -48,4 +48,4 @@ stages:
     pressure: 15 kPa
     until: converged
     duration: 5 s
-outputs: [temperature, seal_map, seal_width, transition_times, shape, bend_angle]
+outputs: [seal_map, seal_width, transition_times, bend_angle]

@@ -80,7 +80,12 @@ int r2i2_path_serpentine(r2i2_point origin, double leg_length, double pitch, int
 int r2i2_path_spiral(r2i2_point center, double r0, double pitch, double nturns, double tol,
                      r2i2_polyline *out);
 
-/* ---- set operations and checks (GEOS) ---- */
+/* ---- set operations and checks (GEOS) ----
+ * Outputs are normalized and must not alias an input (they are overwritten, not
+ * freed). The predicates return 1 / 0 and a negative code (error recorded) when GEOS
+ * fails; r2i2_region_overlap_area returns NAN then. An empty a is within anything. */
+/* Union of every polygon of a and b (b may be empty): polygons overlapping inside one
+ * region are dissolved too. */
 int r2i2_region_union(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
 int r2i2_region_difference(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
 int r2i2_region_intersection(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
@@ -88,7 +93,7 @@ int r2i2_region_intersection(const r2i2_region *a, const r2i2_region *b, r2i2_re
 int r2i2_region_offset(const r2i2_region *a, double d, r2i2_region *out);
 /* 1 if valid; otherwise 0 and a reason ("self-intersection at (x, y) mm") in buf. */
 int r2i2_region_is_valid(const r2i2_region *a, char *reason, size_t n);
-/* 1 if a lies within b (boundaries may touch). */
+/* 1 if a lies within b (boundaries may touch: b is grown by 1e-9 m for the test). */
 int r2i2_region_within(const r2i2_region *a, const r2i2_region *b);
 /* Area of overlap of a and b (0 when they only touch). */
 double r2i2_region_overlap_area(const r2i2_region *a, const r2i2_region *b);
@@ -96,6 +101,31 @@ double r2i2_region_overlap_area(const r2i2_region *a, const r2i2_region *b);
 int r2i2_segment_within(r2i2_point p, r2i2_point q, const r2i2_region *a, double tol);
 /* 1 if the point is inside or on the boundary. */
 int r2i2_point_in_region(r2i2_point p, const r2i2_region *a);
+
+/* Added by the geom module (not in the first contract):
+ * symmetric difference (even-odd combination of rings, used for SVG nesting); */
+int r2i2_region_symdifference(const r2i2_region *a, const r2i2_region *b, r2i2_region *out);
+/* how far the part of a outside b reaches: the largest distance from b of a vertex of
+ * a \ b, in m (0 when a lies within b) — the number quoted in layout messages; */
+int r2i2_region_outside_distance(const r2i2_region *a, const r2i2_region *b, double *d);
+/* the same for the segment p-q. */
+int r2i2_segment_outside_distance(r2i2_point p, r2i2_point q, const r2i2_region *a,
+                                  double *d);
+
+/* The planar arrangement of linework, for meshing: the boundary rings of every region
+ * and the extra segments (2 points each), noded together so that every crossing and
+ * overlap becomes a shared vertex with bit-identical coordinates. faces gets every
+ * bounded face (holes assigned, normalized); inner gets, as point pairs, every noded
+ * piece of linework that bounds no face (segments lying inside a face, to embed). */
+typedef struct {
+  r2i2_region faces;
+  int ninner;
+  r2i2_point *inner;   /* 2*ninner */
+} r2i2_arrangement;
+
+int r2i2_arrangement_build(int nregions, const r2i2_region *const *regions, int nsegs,
+                           const r2i2_point *segs, r2i2_arrangement *out);
+void r2i2_arrangement_free(r2i2_arrangement *a);
 
 /* The GEOS version string, for --version. */
 const char *r2i2_geom_geos_version(void);

@@ -4,7 +4,17 @@
  * nested <g> with transforms (matrix, translate, scale, rotate, skewX, skewY), applies
  * viewBox scaling against width/height in mm, cm, in, pt, pc or px (96 px per inch),
  * flattens cubic and quadratic Béziers and elliptical arcs to a chord tolerance, and
- * returns each closed shape in metres with y pointing up (SVG y points down). */
+ * returns each closed shape in metres with y pointing up (SVG y points down).
+ *
+ * Coordinates: y_out = -y_doc, x_out = x_doc, with the document in metres after the
+ * viewBox mapping (no shift by the page height), so the drawing keeps its numbers and
+ * a page drawn from its top-left corner lies at y <= 0. Without a viewBox, user units
+ * are CSS px (96 per inch) whatever width/height say; preserveAspectRatio is honoured
+ * (default xMidYMid meet). A subpath is closed only when it ends in Z/z; each subpath
+ * is one r2i2_svg_shape carrying its element's id. Elements with display:none (as an
+ * attribute or in style), everything inside defs, symbol, clipPath, mask, marker,
+ * pattern, text, use, image, and all prefixed elements (sodipodi:*, inkscape:*) draw
+ * nothing; nested <svg> elements act as groups (their own viewport is ignored). */
 #ifndef R2I2_GEOM_SVG_H
 #define R2I2_GEOM_SVG_H
 

@@ -17,6 +17,7 @@ int r2i2_results_open(const char *case_dir, r2i2_results **res);
 const char *r2i2_results_path(const r2i2_results *res, const char *name, char *buf, size_t n);
 /* The folder the results will finally be in (CASE/results). */
 const char *r2i2_results_final_dir(const r2i2_results *res);
+/* commit() and abandon() release *res and set it to NULL, whether or not they succeed. */
 int r2i2_results_commit(r2i2_results **res);
 /* reason is written to INCOMPLETE in the kept folder. */
 int r2i2_results_abandon(r2i2_results **res, const char *reason);

@@ -65,16 +65,16 @@ int r2i2_gmsh_set_number(const char *name, double value)
 int r2i2_gmsh_add_point(double x, double y, int *tag)
 {
   int ierr = 0;
-  *tag = gmshModelOccAddPoint(x, y, 0, 0, -1, &ierr);
-  GMSH_CHECK("occ addPoint", ierr);
+  *tag = gmshModelGeoAddPoint(x, y, 0, 0, -1, &ierr);
+  GMSH_CHECK("geo addPoint", ierr);
   return 0;
 }
 
 int r2i2_gmsh_add_line(int start, int end, int *tag)
 {
   int ierr = 0;
-  *tag = gmshModelOccAddLine(start, end, -1, &ierr);
-  GMSH_CHECK("occ addLine", ierr);
+  *tag = gmshModelGeoAddLine(start, end, -1, &ierr);
+  GMSH_CHECK("geo addLine", ierr);
   return 0;
 }
 
@@ -82,42 +82,32 @@ int r2i2_gmsh_add_line(int start, int end, int *tag)
 int r2i2_gmsh_add_curve_loop(const int *curves, int n, int *tag)
 {
   int ierr = 0;
-  *tag = gmshModelOccAddCurveLoop((int *)curves, (size_t)n, -1, &ierr);
-  GMSH_CHECK("occ addCurveLoop", ierr);
+  *tag = gmshModelGeoAddCurveLoop((int *)curves, (size_t)n, -1, 0, &ierr);
+  GMSH_CHECK("geo addCurveLoop", ierr);
   return 0;
 }
 
 int r2i2_gmsh_add_plane_surface(const int *loops, int n, int *tag)
 {
   int ierr = 0;
-  *tag = gmshModelOccAddPlaneSurface((int *)loops, (size_t)n, -1, &ierr);
-  GMSH_CHECK("occ addPlaneSurface", ierr);
+  *tag = gmshModelGeoAddPlaneSurface((int *)loops, (size_t)n, -1, &ierr);
+  GMSH_CHECK("geo addPlaneSurface", ierr);
   return 0;
 }
 
-int r2i2_gmsh_fragment(const int *object, int nobject, const int *tool, int ntool)
+int r2i2_gmsh_embed_lines(const int *lines, int n, int surface)
 {
   int ierr = 0;
-  int *out = NULL, **map = NULL;
-  size_t nout = 0, *map_n = NULL, map_nn = 0;
-  gmshModelOccFragment((int *)object, 2 * (size_t)nobject, (int *)tool, 2 * (size_t)ntool,
-                       &out, &nout, &map, &map_n, &map_nn, -1, 1, 1, &ierr);
-  if (ierr == 0) {
-    for (size_t i = 0; i < map_nn; ++i)
-      gmshFree(map[i]);
-    gmshFree(map);
-    gmshFree(map_n);
-    gmshFree(out);
-  }
-  GMSH_CHECK("occ fragment", ierr);
+  gmshModelMeshEmbed(1, (int *)lines, (size_t)n, 2, surface, &ierr);
+  GMSH_CHECK("mesh embed", ierr);
   return 0;
 }
 
 int r2i2_gmsh_synchronize(void)
 {
   int ierr = 0;
-  gmshModelOccSynchronize(&ierr);
-  GMSH_CHECK("occ synchronize", ierr);
+  gmshModelGeoSynchronize(&ierr);
+  GMSH_CHECK("geo synchronize", ierr);
   return 0;
 }
 
@@ -146,17 +136,6 @@ int r2i2_gmsh_entities(int dim, int **tags, int *n)
   *n = 0;
   gmshModelGetEntities(&dt, &ndt, dim, &ierr);
   GMSH_CHECK("getEntities", ierr);
-  return take_tags(dt, ndt, tags, n);
-}
-
-int r2i2_gmsh_occ_entities(int dim, int **tags, int *n)
-{
-  int ierr = 0, *dt = NULL;
-  size_t ndt = 0;
-  *tags = NULL;
-  *n = 0;
-  gmshModelOccGetEntities(&dt, &ndt, dim, &ierr);
-  GMSH_CHECK("occ getEntities", ierr);
   return take_tags(dt, ndt, tags, n);
 }
 

@@ -13,18 +13,15 @@ int r2i2_gmsh_initialize(int terminal);
 int r2i2_gmsh_finalize(void);
 int r2i2_gmsh_set_number(const char *name, double value);
 
-/* OpenCASCADE geometry. */
+/* Built-in ("geo") geometry: points, straight lines, curve loops of signed line tags
+ * in order (not reoriented), plane surfaces from an outer loop and hole loops. */
 int r2i2_gmsh_add_point(double x, double y, int *tag);
 int r2i2_gmsh_add_line(int start, int end, int *tag);
 int r2i2_gmsh_add_curve_loop(const int *curves, int n, int *tag);
 int r2i2_gmsh_add_plane_surface(const int *loops, int n, int *tag);
-/* Boolean fragments of (dim, tag) pairs; nobject and ntool count pairs. */
-int r2i2_gmsh_fragment(const int *object, int nobject, const int *tool, int ntool);
 int r2i2_gmsh_synchronize(void);
-
-/* OpenCASCADE entities of one dimension (before synchronize): *tags (malloc'd) holds
- * *n tags. */
-int r2i2_gmsh_occ_entities(int dim, int **tags, int *n);
+/* Embed lines in a surface (after synchronize): the mesh conforms to them. */
+int r2i2_gmsh_embed_lines(const int *lines, int n, int surface);
 /* Model entities of one dimension: *tags (malloc'd) holds *n tags. */
 int r2i2_gmsh_entities(int dim, int **tags, int *n);
 /* End points (x, y) of a curve. */

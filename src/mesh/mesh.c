@@ -1,14 +1,17 @@
 /* Meshing a layout with gmsh (through src/mesh/gmsh.c).
  *
- * Every region polygon becomes an OpenCASCADE plane surface and every electrode
- * segment a line; one boolean fragment of all of them gives a conforming partition
- * of the outline whose curves are exactly the layout's boundaries. Surfaces and
- * curves are then identified geometrically (point in polygon, point on segment), so
- * nothing depends on how gmsh numbers the fragments.
+ * The boundaries of every region (outline, perimeter band, heaters, pads, seals) and
+ * the electrode segments are noded together with GEOS into a planar arrangement
+ * (r2i2_arrangement_build); each face of it becomes a plane surface of gmsh's built-in
+ * kernel, sharing points and lines with its neighbours, and electrode pieces inside a
+ * face are embedded in it. So the partition is conforming by construction and gmsh is
+ * asked for no boolean operation (gmsh 4.8.4's OpenCASCADE fragment kept stale
+ * surfaces for some layouts, e.g. a single diamond heater in a rectangle). Surfaces
+ * and curves are then identified geometrically (point in polygon, point on segment),
+ * so nothing depends on how gmsh numbers them.
  *
- * The model is built in millimetres: OpenCASCADE's tolerances (1e-7 model units) are
- * meant for parts of order 1 to 1000 units, not 0.1 m. Coordinates go back to metres
- * when the mesh is read. */
+ * The model is built in millimetres so that gmsh's geometric tolerance (1e-7 model
+ * units) is well below any feature; coordinates go back to metres when read. */
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -24,8 +27,8 @@
 /* A point closer than this (mm) to a layout segment lies on it: far below any feature
  * of a layout (0.1 mm and up), far above the round-off of coordinates of 100 mm. */
 #define ON_TOL_MM 1e-6
-/* Geometric tolerance handed to OpenCASCADE (mm). */
-#define OCC_TOL_MM 1e-7
+/* Geometric tolerance handed to gmsh (mm). */
+#define GEO_TOL_MM 1e-7
 /* Samples per size_min along each graded curve in the Distance field. */
 #define SAMPLES_PER_SIZE 4.0
 /* Cap on the total number of Distance field samples. */
@@ -109,8 +112,6 @@ typedef struct {
   int nelec;
   const r2i2_electrode **elec;  /* heater by heater, in layout order */
   int *elec_heater;
-  int nobject, ntool, nlines;    /* (dim, tag) pairs for the fragments */
-  int *object, *tool, *lines;
   int ncurves;
   int *curves;
   double *ends;                  /* 4 per curve: end points, mm */
@@ -133,9 +134,6 @@ static void work_free(mesh_work *w)
 {
   free(w->elec);
   free(w->elec_heater);
-  free(w->object);
-  free(w->tool);
-  free(w->lines);
   for (int i = 0; i < w->ncurves; ++i)
     free(w->curve_edges ? w->curve_edges[i] : NULL);
   free(w->curve_edges);
@@ -167,15 +165,14 @@ static int check_opts(const r2i2_mesh_opts *o)
   return 0;
 }
 
-/* Count parts and electrodes; reject what gmsh could only fail on obscurely. */
+/* Count electrodes; reject what gmsh could only fail on obscurely. */
 static int plan(const r2i2_layout *L, mesh_work *w)
 {
   R2I2_CHECK(L->outline.n > 0, R2I2_GEOMETRY, "the layout has an empty outline: nothing to mesh");
-  int ntool = L->perimeter.n, nlines = 0, nelec = 0;
+  int nelec = 0;
   for (int h = 0; h < L->nheaters; ++h) {
     const r2i2_heater *H = &L->heaters[h];
     R2I2_CHECK(H->shape.n > 0, R2I2_GEOMETRY, "heater '%s' has an empty shape", H->name);
-    ntool += H->shape.n;
     for (int e = 0; e < H->nelectrodes; ++e) {
       const r2i2_electrode *E = &H->electrodes[e];
       if (E->kind == R2I2_ELECTRODE_SEGMENT) {
@@ -184,12 +181,10 @@ static int plan(const r2i2_layout *L, mesh_work *w)
                    R2I2_GEOMETRY,
                    "electrode '%s' of heater '%s' is a segment of zero length at (%g, %g) mm",
                    E->name, H->name, a[0], a[1]);
-        nlines += 1;
       } else {
         R2I2_CHECK(E->pad.n > 0, R2I2_GEOMETRY,
                    "electrode '%s' of heater '%s' is a pad with an empty region", E->name,
                    H->name);
-        ntool += E->pad.n;
       }
       ++nelec;
     }
@@ -197,15 +192,11 @@ static int plan(const r2i2_layout *L, mesh_work *w)
   for (int s = 0; s < L->nseals; ++s) {
     R2I2_CHECK(L->seals[s].shape.n > 0, R2I2_GEOMETRY, "seal '%s' has an empty shape",
                L->seals[s].name);
-    ntool += L->seals[s].shape.n;
   }
-  w->object = malloc(2 * (size_t)L->outline.n * sizeof *w->object);
-  w->tool = malloc(2 * (size_t)(ntool > 0 ? ntool : 1) * sizeof *w->tool);
-  w->lines = malloc(2 * (size_t)(nlines > 0 ? nlines : 1) * sizeof *w->lines);
   w->elec = malloc((size_t)(nelec > 0 ? nelec : 1) * sizeof *w->elec);
   w->elec_heater = malloc((size_t)(nelec > 0 ? nelec : 1) * sizeof *w->elec_heater);
-  R2I2_CHECK(w->object && w->tool && w->lines && w->elec && w->elec_heater, R2I2_MEMORY,
-             "cannot allocate the parts of a layout with %d regions", ntool);
+  R2I2_CHECK(w->elec && w->elec_heater, R2I2_MEMORY,
+             "cannot allocate the list of %d electrodes", nelec);
   for (int h = 0; h < L->nheaters; ++h)
     for (int e = 0; e < L->heaters[h].nelectrodes; ++e) {
       w->elec[w->nelec] = &L->heaters[h].electrodes[e];
@@ -216,101 +207,232 @@ static int plan(const r2i2_layout *L, mesh_work *w)
 
 /* ---- geometry ---- */
 
-static int add_ring(const r2i2_ring *r, const char *what, int *loop)
+typedef struct {
+  double x, y;   /* mm */
+  int tag;
+} pt_entry;
+
+typedef struct {
+  int a, b;      /* point indices, a < b */
+  int tag;       /* gmsh line a -> b */
+} ln_entry;
+
+static int cmp_pt(const void *p, const void *q)
 {
-  R2I2_CHECK(r->n >= 3, R2I2_GEOMETRY, "%s has a ring of %d points; a ring needs at least 3",
-             what, r->n);
-  int rc = 0, *pts = malloc(2 * (size_t)r->n * sizeof *pts), *lines = pts ? pts + r->n : NULL;
-  R2I2_CHECK(pts, R2I2_MEMORY, "cannot allocate a ring of %d points", r->n);
-  for (int i = 0; i < r->n; ++i) {
-    const r2i2_point *p = &r->pts[i], *q = &r->pts[(i + 1) % r->n];
-    R2I2_CHECK_GOTO(rc, done,
-                    hypot(q->x - p->x, q->y - p->y) * MM_PER_M > ON_TOL_MM, R2I2_GEOMETRY,
-                    "%s has two coincident consecutive vertices at (%g, %g) mm", what,
-                    p->x * MM_PER_M, p->y * MM_PER_M);
-    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_point(p->x * MM_PER_M, p->y * MM_PER_M, &pts[i]));
-  }
-  for (int i = 0; i < r->n; ++i)
-    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_line(pts[i], pts[(i + 1) % r->n], &lines[i]));
-  R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_curve_loop(lines, r->n, loop));
-done:
-  free(pts);
-  return rc;
+  const pt_entry *a = p, *b = q;
+  if (a->x != b->x)
+    return a->x < b->x ? -1 : 1;
+  return (a->y > b->y) - (a->y < b->y);
 }
 
-/* One plane surface per polygon of g, appended as (2, tag) pairs to dt[*n..]. */
-static int add_region(const r2i2_region *g, const char *what, int *dt, int *n)
+static int cmp_ln(const void *p, const void *q)
 {
-  for (int i = 0; i < g->n; ++i) {
-    const r2i2_polygon *p = &g->polys[i];
-    int rc = 0, *loops = malloc((size_t)(1 + p->nholes) * sizeof *loops);
-    R2I2_CHECK(loops, R2I2_MEMORY, "cannot allocate %d curve loops", 1 + p->nholes);
-    R2I2_CALL_GOTO(rc, done, add_ring(&p->outer, what, &loops[0]));
-    for (int h = 0; h < p->nholes; ++h)
-      R2I2_CALL_GOTO(rc, done, add_ring(&p->holes[h], what, &loops[1 + h]));
-    dt[2 * *n] = 2;
-    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_plane_surface(loops, 1 + p->nholes, &dt[2 * *n + 1]));
-    ++*n;
-  done:
-    free(loops);
-    R2I2_CALL(rc);
-  }
-  return 0;
+  const ln_entry *a = p, *b = q;
+  if (a->a != b->a)
+    return a->a < b->a ? -1 : 1;
+  return (a->b > b->b) - (a->b < b->b);
 }
 
-static int build_geometry(const r2i2_layout *L, mesh_work *w)
+typedef struct {
+  int npts, nlns;
+  pt_entry *pts;
+  ln_entry *lns;
+} geo_tables;
+
+static int point_index(const geo_tables *t, r2i2_point p)
 {
-  char what[200];
-  R2I2_CALL(add_region(&L->outline, "the outline", w->object, &w->nobject));
-  R2I2_CALL(add_region(&L->perimeter, "the perimeter band", w->tool, &w->ntool));
-  for (int h = 0; h < L->nheaters; ++h) {
-    const r2i2_heater *H = &L->heaters[h];
-    snprintf(what, sizeof what, "heater '%s'", H->name);
-    R2I2_CALL(add_region(&H->shape, what, w->tool, &w->ntool));
-    for (int e = 0; e < H->nelectrodes; ++e) {
-      const r2i2_electrode *E = &H->electrodes[e];
-      if (E->kind == R2I2_ELECTRODE_PAD) {
-        snprintf(what, sizeof what, "the pad of electrode '%s' of heater '%s'", E->name,
-                 H->name);
-        R2I2_CALL(add_region(&E->pad, what, w->tool, &w->ntool));
-      } else {
-        int a, b;
-        R2I2_CALL(r2i2_gmsh_add_point(E->a.x * MM_PER_M, E->a.y * MM_PER_M, &a));
-        R2I2_CALL(r2i2_gmsh_add_point(E->b.x * MM_PER_M, E->b.y * MM_PER_M, &b));
-        w->lines[2 * w->nlines] = 1;
-        R2I2_CALL(r2i2_gmsh_add_line(a, b, &w->lines[2 * w->nlines + 1]));
-        ++w->nlines;
+  pt_entry key = {p.x * MM_PER_M, p.y * MM_PER_M, 0};
+  const pt_entry *e = bsearch(&key, t->pts, (size_t)t->npts, sizeof key, cmp_pt);
+  return e ? (int)(e - t->pts) : -1;
+}
+
+/* Signed gmsh line tag of the edge p -> q (0 if unknown). */
+static int line_tag(const geo_tables *t, r2i2_point p, r2i2_point q)
+{
+  int i = point_index(t, p), j = point_index(t, q);
+  if (i < 0 || j < 0 || i == j)
+    return 0;
+  ln_entry key = {i < j ? i : j, i < j ? j : i, 0};
+  const ln_entry *e = bsearch(&key, t->lns, (size_t)t->nlns, sizeof key, cmp_ln);
+  return e ? (i < j ? e->tag : -e->tag) : 0;
+}
+
+static void arrangement_points(const r2i2_arrangement *A, pt_entry *out, int *n)
+{
+  int k = 0;
+  for (int f = 0; f < A->faces.n; ++f) {
+    const r2i2_polygon *p = &A->faces.polys[f];
+    for (int h = -1; h < p->nholes; ++h) {
+      const r2i2_ring *r = h < 0 ? &p->outer : &p->holes[h];
+      for (int i = 0; i < r->n; ++i)
+        out[k++] = (pt_entry){r->pts[i].x * MM_PER_M, r->pts[i].y * MM_PER_M, 0};
+    }
+  }
+  for (int i = 0; i < 2 * A->ninner; ++i)
+    out[k++] = (pt_entry){A->inner[i].x * MM_PER_M, A->inner[i].y * MM_PER_M, 0};
+  *n = k;
+}
+
+/* One gmsh point per distinct vertex and one line per distinct edge, so boundaries
+ * that regions share are a single gmsh curve. */
+static int build_tables(const r2i2_arrangement *A, geo_tables *t)
+{
+  int cap = 2 * A->ninner, nedges = A->ninner;
+  for (int f = 0; f < A->faces.n; ++f) {
+    const r2i2_polygon *p = &A->faces.polys[f];
+    cap += p->outer.n;
+    nedges += p->outer.n;
+    for (int h = 0; h < p->nholes; ++h) {
+      cap += p->holes[h].n;
+      nedges += p->holes[h].n;
+    }
+  }
+  t->pts = malloc((size_t)(cap > 0 ? cap : 1) * sizeof *t->pts);
+  t->lns = malloc((size_t)(nedges > 0 ? nedges : 1) * sizeof *t->lns);
+  R2I2_CHECK(t->pts && t->lns, R2I2_MEMORY, "cannot allocate %d mesh vertices", cap);
+  int n = 0;
+  arrangement_points(A, t->pts, &n);
+  qsort(t->pts, (size_t)n, sizeof *t->pts, cmp_pt);
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (m == 0 || cmp_pt(&t->pts[m - 1], &t->pts[i]) != 0)
+      t->pts[m++] = t->pts[i];
+  t->npts = m;
+  for (int i = 0; i < m; ++i)
+    R2I2_CALL(r2i2_gmsh_add_point(t->pts[i].x, t->pts[i].y, &t->pts[i].tag));
+  int k = 0;
+  for (int f = 0; f < A->faces.n; ++f) {
+    const r2i2_polygon *p = &A->faces.polys[f];
+    for (int h = -1; h < p->nholes; ++h) {
+      const r2i2_ring *r = h < 0 ? &p->outer : &p->holes[h];
+      for (int i = 0; i < r->n; ++i) {
+        int a = point_index(t, r->pts[i]), b = point_index(t, r->pts[(i + 1) % r->n]);
+        if (a != b)
+          t->lns[k++] = (ln_entry){a < b ? a : b, a < b ? b : a, 0};
       }
     }
   }
-  for (int s = 0; s < L->nseals; ++s) {
-    snprintf(what, sizeof what, "seal '%s'", L->seals[s].name);
-    R2I2_CALL(add_region(&L->seals[s].shape, what, w->tool, &w->ntool));
+  for (int i = 0; i < A->ninner; ++i) {
+    int a = point_index(t, A->inner[2 * i]), b = point_index(t, A->inner[2 * i + 1]);
+    if (a != b)
+      t->lns[k++] = (ln_entry){a < b ? a : b, a < b ? b : a, 0};
   }
-  /* Surfaces first, then lines into the resulting surfaces: gmsh 4.8 fragmenting
-   * surfaces and lines in one call keeps some of the original surfaces. */
-  if (w->ntool > 0)
-    R2I2_CALL(r2i2_gmsh_fragment(w->object, w->nobject, w->tool, w->ntool));
-  if (w->nlines > 0) {
-    int *surfs = NULL, ns = 0, rc = 0;
-    R2I2_CALL(r2i2_gmsh_occ_entities(2, &surfs, &ns));
-    int *dt = malloc(2 * (size_t)(ns > 0 ? ns : 1) * sizeof *dt);
-    R2I2_CHECK_GOTO(rc, done, dt, R2I2_MEMORY, "cannot allocate %d surfaces", ns);
-    for (int i = 0; i < ns; ++i) {
-      dt[2 * i] = 2;
-      dt[2 * i + 1] = surfs[i];
-    }
-    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_fragment(dt, ns, w->lines, w->nlines));
-  done:
-    free(dt);
-    free(surfs);
-    R2I2_CALL(rc);
-  }
-  R2I2_CALL(r2i2_gmsh_synchronize());
+  qsort(t->lns, (size_t)k, sizeof *t->lns, cmp_ln);
+  m = 0;
+  for (int i = 0; i < k; ++i)
+    if (m == 0 || cmp_ln(&t->lns[m - 1], &t->lns[i]) != 0)
+      t->lns[m++] = t->lns[i];
+  t->nlns = m;
+  for (int i = 0; i < m; ++i)
+    R2I2_CALL(r2i2_gmsh_add_line(t->pts[t->lns[i].a].tag, t->pts[t->lns[i].b].tag, &t->lns[i].tag));
   return 0;
 }
 
-/* Which layout curves does each fragment curve lie on? */
+static int add_loop(const geo_tables *t, const r2i2_ring *r, int *loop)
+{
+  int rc = 0, n = 0, *tags = malloc((size_t)r->n * sizeof *tags);
+  R2I2_CHECK(tags, R2I2_MEMORY, "cannot allocate a loop of %d curves", r->n);
+  for (int i = 0; i < r->n; ++i) {
+    int tag = line_tag(t, r->pts[i], r->pts[(i + 1) % r->n]);
+    if (tag != 0)
+      tags[n++] = tag;
+  }
+  R2I2_CHECK_GOTO(rc, done, n >= 3, R2I2_GEOMETRY,
+                  "a face of the layout near (%g, %g) mm has only %d distinct edges",
+                  r->pts[0].x * MM_PER_M, r->pts[0].y * MM_PER_M, n);
+  R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_curve_loop(tags, n, loop));
+done:
+  free(tags);
+  return rc;
+}
+
+static int polygon_contains(const r2i2_polygon *p, double x, double y)
+{
+  if (!ring_contains(&p->outer, x, y))
+    return 0;
+  for (int h = 0; h < p->nholes; ++h)
+    if (ring_contains(&p->holes[h], x, y))
+      return 0;
+  return 1;
+}
+
+/* The faces of the layout's arrangement become plane surfaces sharing their curves;
+ * electrode segments inside a face are embedded in it. No boolean operation is asked
+ * of gmsh: the arrangement (GEOS noding and polygonize) already is conforming. */
+static int build_geometry(const r2i2_layout *L, mesh_work *w)
+{
+  int nreg = 2 + L->nheaters + L->nseals, nseg = 0;
+  for (int h = 0; h < L->nheaters; ++h)
+    nreg += L->heaters[h].nelectrodes;
+  const r2i2_region **regs = malloc((size_t)nreg * sizeof *regs);
+  r2i2_point *segs = malloc(2 * (size_t)nreg * sizeof *segs);
+  int *surf = NULL, *loops = NULL, *embed = NULL, rc = 0, k = 0;
+  r2i2_arrangement A = {{0, NULL}, 0, NULL};
+  geo_tables t = {0, 0, NULL, NULL};
+  R2I2_CHECK_GOTO(rc, done, regs && segs, R2I2_MEMORY, "cannot allocate %d regions", nreg);
+  regs[k++] = &L->outline;
+  if (L->perimeter.n)
+    regs[k++] = &L->perimeter;
+  for (int h = 0; h < L->nheaters; ++h) {
+    const r2i2_heater *H = &L->heaters[h];
+    regs[k++] = &H->shape;
+    for (int e = 0; e < H->nelectrodes; ++e) {
+      const r2i2_electrode *E = &H->electrodes[e];
+      if (E->kind == R2I2_ELECTRODE_PAD) {
+        regs[k++] = &E->pad;
+      } else {
+        segs[2 * nseg] = E->a;
+        segs[2 * nseg + 1] = E->b;
+        ++nseg;
+      }
+    }
+  }
+  for (int s = 0; s < L->nseals; ++s)
+    regs[k++] = &L->seals[s].shape;
+  R2I2_CALL_GOTO(rc, done, r2i2_arrangement_build(k, regs, nseg, segs, &A));
+  R2I2_CHECK_GOTO(rc, done, A.faces.n > 0, R2I2_GEOMETRY, "the layout bounds no area: nothing to mesh");
+  R2I2_CALL_GOTO(rc, done, build_tables(&A, &t));
+  int maxloops = 1;
+  for (int f = 0; f < A.faces.n; ++f)
+    maxloops = A.faces.polys[f].nholes + 1 > maxloops ? A.faces.polys[f].nholes + 1 : maxloops;
+  surf = malloc((size_t)A.faces.n * sizeof *surf);
+  loops = malloc((size_t)maxloops * sizeof *loops);
+  embed = malloc((size_t)(A.ninner > 0 ? A.ninner : 1) * sizeof *embed);
+  R2I2_CHECK_GOTO(rc, done, surf && loops && embed, R2I2_MEMORY, "cannot allocate %d faces", A.faces.n);
+  for (int f = 0; f < A.faces.n; ++f) {
+    const r2i2_polygon *p = &A.faces.polys[f];
+    R2I2_CALL_GOTO(rc, done, add_loop(&t, &p->outer, &loops[0]));
+    for (int h = 0; h < p->nholes; ++h)
+      R2I2_CALL_GOTO(rc, done, add_loop(&t, &p->holes[h], &loops[1 + h]));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_add_plane_surface(loops, 1 + p->nholes, &surf[f]));
+  }
+  R2I2_CALL_GOTO(rc, done, r2i2_gmsh_synchronize());
+  /* embed the inner pieces, face by face */
+  for (int f = 0; f < A.faces.n; ++f) {
+    int n = 0;
+    for (int i = 0; i < A.ninner; ++i) {
+      const r2i2_point *q = &A.inner[2 * i];
+      double mx = 0.5 * (q[0].x + q[1].x), my = 0.5 * (q[0].y + q[1].y);
+      int tag = line_tag(&t, q[0], q[1]);
+      if (tag != 0 && polygon_contains(&A.faces.polys[f], mx, my))
+        embed[n++] = abs(tag);
+    }
+    if (n > 0)
+      R2I2_CALL_GOTO(rc, done, r2i2_gmsh_embed_lines(embed, n, surf[f]));
+  }
+done:
+  free(regs);
+  free(segs);
+  free(surf);
+  free(loops);
+  free(embed);
+  free(t.pts);
+  free(t.lns);
+  r2i2_arrangement_free(&A);
+  return rc;
+}
+
+/* Which layout curves does each model curve lie on? */
 static int classify_curves(const r2i2_layout *L, mesh_work *w)
 {
   R2I2_CALL(r2i2_gmsh_entities(1, &w->curves, &w->ncurves));
@@ -385,7 +507,7 @@ done:
 static int set_options(const r2i2_mesh_opts *o)
 {
   R2I2_CALL(r2i2_gmsh_set_number("General.NumThreads", o->threads));
-  R2I2_CALL(r2i2_gmsh_set_number("Geometry.Tolerance", OCC_TOL_MM));
+  R2I2_CALL(r2i2_gmsh_set_number("Geometry.Tolerance", GEO_TOL_MM));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.Algorithm", 6)); /* Frontal-Delaunay */
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeExtendFromBoundary", 0));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeFromPoints", 0));
@@ -546,13 +668,13 @@ static int classify_surfaces(const r2i2_layout *L, mesh_work *w, r2i2_mesh *m)
   return 0;
 }
 
-/* The fragments must tile the outline exactly (all boundaries are straight): a gap or
+/* The surfaces must tile the outline exactly (all boundaries are straight): a gap or
  * an overlap means gmsh kept a surface it should have split. */
 static int check_tiling(const r2i2_layout *L, const r2i2_mesh *m)
 {
   double want = r2i2_region_area(&L->outline), got = r2i2_mesh_area(m, 0);
   R2I2_CHECK(fabs(got - want) <= 1e-9 * want, R2I2_INTERNAL,
-             "the mesh covers %.9g mm2 but the outline has %.9g mm2: gmsh's fragments do "
+             "the mesh covers %.9g mm2 but the outline has %.9g mm2: the faces do "
              "not tile the layout", got * MM_PER_M * MM_PER_M, want * MM_PER_M * MM_PER_M);
   return 0;
 }

@@ -29,6 +29,9 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
                    int ntri, const int *tri, const int *tri_class, int nclasses,
                    const char *const *class_names, int nseg, const int *seg, int draw_edges);
 
+/* Colour k of the fixed palette (series k, mesh class k), as 8-bit sRGB; k wraps. */
+void r2i2_plot_palette_colour(int k, unsigned char rgb[3]);
+
 const char *r2i2_plot_cairo_version(void);
 
 #endif

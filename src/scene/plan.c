@@ -53,6 +53,8 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
   R2I2_CHECK(plan->stages, R2I2_MEMORY, "cannot allocate the plan");
   plan->nstages = c->nstages;
   int heated_before = 0;       /* an earlier stage drove a heater */
+  int thermal_live = 0;        /* the laminate may still be away from ambient */
+  int setting = 0;             /* bonds formed and have not yet been cooled until set */
   int bonded_before = 0;       /* an earlier stage could have formed a seal */
   for (int s = 0; s < c->nstages; ++s) {
     const r2i2_stage *st = &c->stages[s];
@@ -67,10 +69,10 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     if (hot) {
       et = 1;
       snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "heater '%s' is driven", hot);
-    } else if (heated_before && (wants_thermal(c) || seal_matters || st->until == R2I2_UNTIL_COOLED)) {
+    } else if (thermal_live && ((setting && seal_matters) || wants_thermal(c) || st->until == R2I2_UNTIL_COOLED)) {
       et = 1;
       snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "the laminate cools after heating%s",
-               seal_matters ? " and seals set as it cools" : " and the case wants temperatures");
+               setting && seal_matters ? " and the seals set as it cools" : " and the case wants temperatures");
     } else if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
       et = 1;
       snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "the stage ends on a temperature event");
@@ -88,11 +90,15 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     } else if (et && inflated && bonded_before && hot) {
       sl = 1;
       snprintf(p->why[R2I2_PHYS_SEAL], 256, "a formed seal is reheated while inflated: it may release");
-    } else if (et && bonded_before && seal_matters) {
+    } else if (et && setting && seal_matters) {
       sl = 1;
       snprintf(p->why[R2I2_PHYS_SEAL], 256, "formed bonds gain strength as the resin cools");
+    } else if (inflated && bonded_before && c->solver.seal.mode == R2I2_SEALMODE_COHESIVE) {
+      sl = 1;
+      snprintf(p->why[R2I2_PHYS_SEAL], 256, "cohesive seals carry the inflation load and may open");
     } else if (!et) {
-      snprintf(p->why[R2I2_PHYS_SEAL], 256, "no thermal change in this stage: seals stay as they are");
+      snprintf(p->why[R2I2_PHYS_SEAL], 256, "%s", bonded_before ? "no thermal change: the set seals enter the membrane as fused regions"
+                                                               : "no thermal change in this stage: seals stay as they are");
     } else if (!seal_matters) {
       snprintf(p->why[R2I2_PHYS_SEAL], 256, "no output or later stage depends on formed seals");
     } else {
@@ -120,7 +126,15 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     p->run[R2I2_PHYS_SEAL] = sl;
     p->run[R2I2_PHYS_MEMBRANE] = mb;
     heated_before |= hot != NULL;
+    thermal_live |= hot != NULL;
+    setting |= sl && vacuum;
     bonded_before |= sl && vacuum;
+    if (st->until == R2I2_UNTIL_SET) {
+      setting = 0;
+      thermal_live &= wants_thermal(c);
+    }
+    if (st->until == R2I2_UNTIL_COOLED)
+      thermal_live = setting = 0;
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
       plan->used[k] |= p->run[k];
   }

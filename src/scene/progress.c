@@ -51,6 +51,10 @@ void r2i2_progress_end(r2i2_progress *p, double t, const char *status)
   double wall = r2i2_wall_time() - p->wall_start;
   if (p->live)
     fprintf(stderr, "\r\033[K");
-  if (!p->quiet)
+  if (p->quiet)
+    return;
+  if (t >= 0)
     fprintf(stderr, "r2i2: stage '%s': %s (simulated %.6g s, wall %.2f s)\n", p->stage, status, t, wall);
+  else
+    fprintf(stderr, "r2i2: stage '%s': %s\n", p->stage, status);
 }

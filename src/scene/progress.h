@@ -17,6 +17,7 @@ void r2i2_progress_init(r2i2_progress *p, int enabled, int quiet);
 void r2i2_progress_begin(r2i2_progress *p, int index, int count, const char *stage, double duration);
 /* Simulated time t within the stage; rate-limited to a few updates per second. */
 void r2i2_progress_update(r2i2_progress *p, double t);
+/* t: simulated length of the stage, or negative when nothing was simulated. */
 void r2i2_progress_end(r2i2_progress *p, double t, const char *status);
 
 #endif

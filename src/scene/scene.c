@@ -211,7 +211,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
       t_end = t_stop;
       rep->stages_simulated++;
     }
-    r2i2_progress_end(&prog, t_end - t, status);
+    r2i2_progress_end(&prog, len ? -1.0 : t_end - t, status);
     snprintf(key, sizeof key, "stages.%s.status", stage->name);
     R2I2_CALL(r2i2_summary_string(s->summary, key, status));
     snprintf(key, sizeof key, "stages.%s.end", stage->name);
@@ -258,9 +258,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
 
   double tm = r2i2_wall_time();
   R2I2_CALL_GOTO(rc, fail, r2i2_mesh_generate(&c->layout, &c->mesh, log, &s.mesh));
-  r2i2_log_info(log, "mesh: %d nodes, %d triangles, edges %.3g to %.3g mm, min angle %.1f deg (%.2f s)",
-                s.mesh->nnodes, s.mesh->ntri, 1e3 * s.mesh->h_min, 1e3 * s.mesh->h_max, s.mesh->min_angle,
-                r2i2_wall_time() - tm);
+  R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "mesh.wall_time", r2i2_wall_time() - tm, "s"));
   rep->nodes = s.mesh->nnodes;
   rep->triangles = s.mesh->ntri;
   rep->min_angle = s.mesh->min_angle;

@@ -34,7 +34,7 @@ int main(void)
   double two[4] = {0, 0, 10, 0};
   fix_region(&L.outline, 2, two, 0, NULL);
   CHECK_FAILS(r2i2_mesh_generate(&L, &o, NULL, &m), R2I2_GEOMETRY,
-              "the outline has a ring of 2 points");
+              "a ring of 2 points cannot bound a region");
   fix_layout_free(&L);
 
   /* bad options name the option and value */
@@ -85,8 +85,8 @@ int main(void)
   CHECK(strstr(r2i2_error_message(), "NoSuchOption") != NULL);
   printf("gmsh error: %s\n", r2i2_error_message());
   r2i2_error_clear();
-  int lines[1] = {12345}, loop = 0;
-  CHECK_FAILS(r2i2_gmsh_add_curve_loop(lines, 1, &loop), R2I2_LIBRARY, "occ addCurveLoop");
+  int lines[1] = {12345};
+  CHECK_FAILS(r2i2_gmsh_embed_lines(lines, 1, 999), R2I2_LIBRARY, "mesh embed");
   CHECK_OK(r2i2_gmsh_finalize());
 
   /* after all of that, meshing still works */

@@ -1,0 +1,115 @@
+/* r2i2 — CSV time series. Header cells are "name [unit]" ("name" when the unit is
+ * empty), quoted when they hold a comma or a quote; values use %.10g (ten significant
+ * digits, more than any result is known to). Each row is flushed so a long run can be
+ * watched and an interrupted one keeps its rows. */
+#include "io/csv.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+
+struct r2i2_csv {
+  FILE *fp;
+  int ncols;
+  char *path;
+};
+
+static void put_header_cell(FILE *fp, const char *name, const char *unit)
+{
+  int quote = strpbrk(name, ",\"\n") || (unit && strpbrk(unit, ",\"\n"));
+  if (quote)
+    fputc('"', fp);
+  for (const char *c = name; *c; ++c) {
+    if (*c == '"')
+      fputc('"', fp);
+    fputc(*c, fp);
+  }
+  if (unit && unit[0]) {
+    fputs(" [", fp);
+    for (const char *c = unit; *c; ++c) {
+      if (*c == '"')
+        fputc('"', fp);
+      fputc(*c, fp);
+    }
+    fputc(']', fp);
+  }
+  if (quote)
+    fputc('"', fp);
+}
+
+int r2i2_csv_open(const char *path, int ncols, const char *const *names,
+                  const char *const *units, r2i2_csv **csv)
+{
+  R2I2_CHECK(csv, R2I2_INTERNAL, "r2i2_csv_open: csv is NULL");
+  *csv = NULL;
+  R2I2_CHECK(path && path[0], R2I2_INTERNAL, "r2i2_csv_open: no file name");
+  R2I2_CHECK(ncols > 0 && names, R2I2_INTERNAL,
+             "CSV file '%s': %d columns requested, expected at least one named column", path,
+             ncols);
+  for (int i = 0; i < ncols; ++i)
+    R2I2_CHECK(names[i] && names[i][0], R2I2_INTERNAL, "CSV file '%s': column %d has no name",
+               path, i + 1);
+
+  r2i2_csv *c = calloc(1, sizeof *c);
+  R2I2_CHECK(c, R2I2_MEMORY, "out of memory opening '%s'", path);
+  size_t n = strlen(path) + 1;
+  c->path = malloc(n);
+  c->ncols = ncols;
+  if (!c->path) {
+    free(c);
+    R2I2_FAIL(R2I2_MEMORY, "out of memory opening '%s'", path);
+  }
+  memcpy(c->path, path, n);
+  c->fp = fopen(path, "w");
+  if (!c->fp) {
+    int err = errno;
+    free(c->path);
+    free(c);
+    R2I2_FAIL(R2I2_IO, "cannot write the CSV file '%s': %s", path, strerror(err));
+  }
+  for (int i = 0; i < ncols; ++i) {
+    if (i)
+      fputc(',', c->fp);
+    put_header_cell(c->fp, names[i], units ? units[i] : NULL);
+  }
+  fputc('\n', c->fp);
+  if (fflush(c->fp) != 0 || ferror(c->fp)) {
+    int err = errno;
+    r2i2_csv_close(&c);
+    R2I2_FAIL(R2I2_IO, "cannot write the CSV file '%s': %s", path, strerror(err));
+  }
+  *csv = c;
+  return 0;
+}
+
+int r2i2_csv_row(r2i2_csv *csv, const double *values)
+{
+  R2I2_CHECK(csv && values, R2I2_INTERNAL, "r2i2_csv_row: no file or no values");
+  for (int i = 0; i < csv->ncols; ++i)
+    fprintf(csv->fp, i ? ",%.10g" : "%.10g", values[i]);
+  fputc('\n', csv->fp);
+  R2I2_CHECK(fflush(csv->fp) == 0 && !ferror(csv->fp), R2I2_IO,
+             "cannot write a row to the CSV file '%s': %s", csv->path, strerror(errno));
+  return 0;
+}
+
+int r2i2_csv_close(r2i2_csv **csv)
+{
+  if (!csv || !*csv)
+    return 0;
+  r2i2_csv *c = *csv;
+  *csv = NULL;
+  int bad = ferror(c->fp);
+  int closed = fclose(c->fp) == 0;
+  int err = errno;
+  int rc = 0;
+  if (bad || !closed)
+    rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__,
+                        "cannot finish the CSV file '%s': %s", c->path, strerror(err));
+  free(c->path);
+  free(c);
+  return rc;
+}

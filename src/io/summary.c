@@ -1,0 +1,222 @@
+/* r2i2 — summary.json with cJSON (the one file that calls cJSON to write).
+ *
+ * A dotted path "stages.heat.peak_temperature" makes nested objects "stages" and
+ * "heat" and a leaf "peak_temperature". Leaves are remembered so that a later path
+ * cannot nest inside a value ({"value", "unit"} objects are JSON objects too). Setting
+ * a leaf twice replaces it in place; keys keep their first insertion order. */
+#include "io/summary.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+
+struct r2i2_summary {
+  cJSON *root;
+  cJSON **leaves; /* every leaf item, to tell values from groups */
+  int nleaves, capleaves;
+};
+
+int r2i2_summary_create(r2i2_summary **s)
+{
+  R2I2_CHECK(s, R2I2_INTERNAL, "r2i2_summary_create: s is NULL");
+  *s = NULL;
+  r2i2_summary *p = calloc(1, sizeof *p);
+  R2I2_CHECK(p, R2I2_MEMORY, "out of memory creating the summary");
+  p->root = cJSON_CreateObject();
+  if (!p->root) {
+    free(p);
+    R2I2_FAIL(R2I2_MEMORY, "out of memory creating the summary");
+  }
+  *s = p;
+  return 0;
+}
+
+void r2i2_summary_destroy(r2i2_summary **s)
+{
+  if (!s || !*s)
+    return;
+  cJSON_Delete((*s)->root);
+  free((*s)->leaves);
+  free(*s);
+  *s = NULL;
+}
+
+static int leaf_index(const r2i2_summary *s, const cJSON *item)
+{
+  for (int i = 0; i < s->nleaves; ++i)
+    if (s->leaves[i] == item)
+      return i;
+  return -1;
+}
+
+/* Put item at path, taking ownership of it in every case (deleted on failure). */
+static int put(r2i2_summary *s, const char *path, cJSON *item)
+{
+  int rc = 0;
+  char *copy = NULL;
+  R2I2_CHECK_GOTO(rc, fail, s, R2I2_INTERNAL, "summary: no summary object");
+  R2I2_CHECK_GOTO(rc, fail, path && path[0], R2I2_INTERNAL, "summary: empty key");
+  R2I2_CHECK_GOTO(rc, fail, item, R2I2_MEMORY, "out of memory adding '%s' to the summary", path);
+  size_t len = strlen(path);
+  R2I2_CHECK_GOTO(rc, fail, path[0] != '.' && path[len - 1] != '.' && !strstr(path, ".."),
+                  R2I2_INTERNAL,
+                  "summary key '%s' has an empty part (expected names joined by single dots)",
+                  path);
+  if (s->nleaves == s->capleaves) {
+    int cap = s->capleaves ? 2 * s->capleaves : 32;
+    cJSON **grown = realloc(s->leaves, (size_t)cap * sizeof *grown);
+    R2I2_CHECK_GOTO(rc, fail, grown, R2I2_MEMORY, "out of memory adding '%s' to the summary",
+                    path);
+    s->leaves = grown;
+    s->capleaves = cap;
+  }
+  copy = malloc(len + 1);
+  R2I2_CHECK_GOTO(rc, fail, copy, R2I2_MEMORY, "out of memory adding '%s' to the summary", path);
+  memcpy(copy, path, len + 1);
+
+  cJSON *node = s->root;
+  char *part = copy;
+  for (char *dot = strchr(part, '.'); dot; part = dot + 1, dot = strchr(part, '.')) {
+    *dot = '\0';
+    cJSON *child = cJSON_GetObjectItemCaseSensitive(node, part);
+    if (!child) {
+      child = cJSON_AddObjectToObject(node, part);
+      R2I2_CHECK_GOTO(rc, fail, child, R2I2_MEMORY, "out of memory adding '%s' to the summary",
+                      path);
+    }
+    R2I2_CHECK_GOTO(rc, fail, leaf_index(s, child) < 0, R2I2_INTERNAL,
+                    "summary key '%s': '%s' already holds a value, it cannot also hold a group",
+                    path, part);
+    node = child;
+  }
+  cJSON *old = cJSON_GetObjectItemCaseSensitive(node, part);
+  if (old) {
+    int k = leaf_index(s, old);
+    R2I2_CHECK_GOTO(rc, fail, k >= 0, R2I2_INTERNAL,
+                    "summary key '%s' is already a group of results, it cannot hold a value",
+                    path);
+    R2I2_CHECK_GOTO(rc, fail, cJSON_ReplaceItemInObjectCaseSensitive(node, part, item), R2I2_MEMORY,
+                    "cannot replace '%s' in the summary", path);
+    s->leaves[k] = item;
+  } else {
+    R2I2_CHECK_GOTO(rc, fail, cJSON_AddItemToObject(node, part, item), R2I2_MEMORY,
+                    "out of memory adding '%s' to the summary", path);
+    s->leaves[s->nleaves++] = item;
+  }
+  free(copy);
+  return 0;
+fail:
+  free(copy);
+  cJSON_Delete(item);
+  return rc;
+}
+
+/* A dimensionless quantity is given unit "1" when the caller passes NULL. */
+static const char *unit_or_one(const char *unit)
+{
+  return unit ? unit : "1";
+}
+
+int r2i2_summary_number(r2i2_summary *s, const char *path, double v, const char *unit)
+{
+  cJSON *o = cJSON_CreateObject();
+  if (o) {
+    int ok = isfinite(v) ? cJSON_AddNumberToObject(o, "value", v) != NULL
+                         : cJSON_AddNullToObject(o, "value") != NULL;
+    ok = ok && cJSON_AddStringToObject(o, "unit", unit_or_one(unit));
+    if (ok && !isfinite(v))
+      ok = cJSON_AddStringToObject(o, "note", "not finite") != NULL;
+    if (!ok) {
+      cJSON_Delete(o);
+      o = NULL;
+    }
+  }
+  R2I2_CALL(put(s, path, o));
+  return 0;
+}
+
+int r2i2_summary_string(r2i2_summary *s, const char *path, const char *text)
+{
+  R2I2_CALL(put(s, path, text ? cJSON_CreateString(text) : cJSON_CreateNull()));
+  return 0;
+}
+
+int r2i2_summary_int(r2i2_summary *s, const char *path, long v)
+{
+  R2I2_CALL(put(s, path, cJSON_CreateNumber((double)v)));
+  return 0;
+}
+
+int r2i2_summary_bool(r2i2_summary *s, const char *path, int v)
+{
+  R2I2_CALL(put(s, path, cJSON_CreateBool(v != 0)));
+  return 0;
+}
+
+/* {"value": [...], "unit": u}; non-finite entries are null and a note says so. */
+int r2i2_summary_array(r2i2_summary *s, const char *path, int n, const double *v,
+                       const char *unit)
+{
+  R2I2_CHECK(n >= 0 && (n == 0 || v), R2I2_INTERNAL,
+             "summary array '%s': %d values with %s data", path ? path : "", n,
+             v ? "some" : "no");
+  cJSON *o = cJSON_CreateObject();
+  cJSON *arr = o ? cJSON_AddArrayToObject(o, "value") : NULL;
+  int ok = arr != NULL, nonfinite = 0;
+  for (int i = 0; ok && i < n; ++i) {
+    cJSON *e = isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull();
+    nonfinite += !isfinite(v[i]);
+    ok = e && cJSON_AddItemToArray(arr, e);
+    if (!ok)
+      cJSON_Delete(e);
+  }
+  ok = ok && cJSON_AddStringToObject(o, "unit", unit_or_one(unit));
+  if (ok && nonfinite)
+    ok = cJSON_AddStringToObject(o, "note", "not finite values written as null") != NULL;
+  if (!ok) {
+    cJSON_Delete(o);
+    o = NULL;
+  }
+  R2I2_CALL(put(s, path, o));
+  return 0;
+}
+
+/* Written to FILE.tmp and renamed, so a reader never sees half a file. */
+int r2i2_summary_write(const r2i2_summary *s, const char *file)
+{
+  R2I2_CHECK(s && file && file[0], R2I2_INTERNAL, "r2i2_summary_write: no summary or file");
+  int rc = 0;
+  char *text = cJSON_Print(s->root);
+  size_t n = strlen(file) + 5;
+  char *tmp = malloc(n);
+  FILE *fp = NULL;
+  R2I2_CHECK_GOTO(rc, done, text && tmp, R2I2_MEMORY, "out of memory writing '%s'", file);
+  snprintf(tmp, n, "%s.tmp", file);
+  fp = fopen(tmp, "w");
+  R2I2_CHECK_GOTO(rc, done, fp, R2I2_IO, "cannot write '%s': %s", tmp, strerror(errno));
+  size_t len = strlen(text);
+  int ok = fwrite(text, 1, len, fp) == len && fputc('\n', fp) != EOF;
+  ok = (fclose(fp) == 0) && ok;
+  fp = NULL;
+  R2I2_CHECK_GOTO(rc, done, ok, R2I2_IO, "cannot write '%s': %s", tmp, strerror(errno));
+  R2I2_CHECK_GOTO(rc, done, rename(tmp, file) == 0, R2I2_IO, "cannot rename '%s' to '%s': %s",
+                  tmp, file, strerror(errno));
+done:
+  if (fp)
+    fclose(fp);
+  if (rc < 0 && tmp)
+    remove(tmp);
+  free(tmp);
+  cJSON_free(text);
+  return rc;
+}
+
+const char *r2i2_summary_cjson_version(void)
+{
+  return cJSON_Version();
+}

@@ -1,0 +1,690 @@
+/* r2i2 — PNG figures with cairo (the one file that calls cairo).
+ *
+ * Line plots: frame, grid and ticks at "nice" values (1, 2 or 5 x 10^k; decades on log
+ * axes), tick labels, axis labels with units, title and legend. Points that are not
+ * finite (or not positive on a log axis) are skipped and break the line; an empty data
+ * set gets the range [0, 1] and a constant one a padded range, so every input draws.
+ *
+ * Mesh plots: triangles filled by class, optional edges, thick marked segments, legend
+ * to the right, axes in mm with equal scales on x and y. */
+#include "plot/plot.h"
+
+#include <cairo.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/error.h"
+
+enum { PLOT_MAX_TICKS = 64, PLOT_PALETTE = 10, PLOT_MAX_SIZE = 20000 };
+
+static const double plot_pi = 3.14159265358979323846;
+
+/* Tableau 10: distinct hues that stay apart for common colour-vision deficiencies. */
+static const unsigned char palette[PLOT_PALETTE][3] = {
+    {31, 119, 180}, {255, 127, 14}, {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+    {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+
+void r2i2_plot_palette_colour(int k, unsigned char rgb[3])
+{
+  int i = ((k % PLOT_PALETTE) + PLOT_PALETTE) % PLOT_PALETTE;
+  memcpy(rgb, palette[i], 3);
+}
+
+static void set_palette(cairo_t *cr, int k)
+{
+  unsigned char c[3];
+  r2i2_plot_palette_colour(k, c);
+  cairo_set_source_rgb(cr, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+}
+
+/* ---------------------------------------------------------------- axes and ticks */
+
+typedef struct {
+  double lo, hi;  /* axis limits, in data units */
+  int log;        /* log10 scale */
+  double step;    /* tick spacing (linear), decades (log) */
+  int nticks;
+  double ticks[PLOT_MAX_TICKS];
+} plot_axis;
+
+/* 1, 2 or 5 x 10^k, the smallest at least raw. */
+static double nice_step(double raw)
+{
+  if (!(raw > 0) || !isfinite(raw))
+    return 1.0;
+  double mag = pow(10.0, floor(log10(raw)));
+  double m = raw / mag;
+  return (m <= 1.0 ? 1.0 : m <= 2.0 ? 2.0 : m <= 5.0 ? 5.0 : 10.0) * mag;
+}
+
+/* Range of the data, made drawable: [0, 1] when empty, padded when constant. */
+static void usable_range(double *lo, double *hi, int found, int log)
+{
+  if (!found) {
+    *lo = log ? 1.0 : 0.0;
+    *hi = log ? 10.0 : 1.0;
+    return;
+  }
+  if (*hi - *lo <= 1e-12 * fmax(fabs(*lo), fabs(*hi))) {
+    double v = *lo;
+    if (log) {
+      *lo = v / 3.0;
+      *hi = v * 3.0;
+    } else {
+      double pad = v != 0 ? 0.1 * fabs(v) : 1.0;
+      *lo = v - pad;
+      *hi = v + pad;
+    }
+  }
+}
+
+/* Linear ticks about `target` of them; loose moves the limits out to whole steps. */
+static void linear_axis(plot_axis *a, double lo, double hi, int target, int loose)
+{
+  a->log = 0;
+  a->step = nice_step((hi - lo) / target);
+  if (!isfinite(a->step) || a->step <= 0 || !isfinite(lo) || !isfinite(hi)) {
+    lo = 0;
+    hi = 1;
+    a->step = 0.2;
+  }
+  if (loose) {
+    lo = floor(lo / a->step + 1e-9) * a->step;
+    hi = ceil(hi / a->step - 1e-9) * a->step;
+  }
+  a->lo = lo;
+  a->hi = hi;
+  a->nticks = 0;
+  double first = ceil(lo / a->step - 1e-9);
+  for (int i = 0; a->nticks < PLOT_MAX_TICKS; ++i) {
+    double t = (first + i) * a->step;
+    if (t > hi + 1e-9 * a->step)
+      break;
+    if (fabs(t) < 1e-9 * a->step)
+      t = 0.0; /* no "-0" */
+    a->ticks[a->nticks++] = t;
+  }
+}
+
+static void log_axis(plot_axis *a, double lo, double hi)
+{
+  a->log = 1;
+  double llo = floor(log10(lo) + 1e-9), lhi = ceil(log10(hi) - 1e-9);
+  if (lhi <= llo) {
+    llo -= 1;
+    lhi += 1;
+  }
+  llo = fmax(llo, -300.0);
+  lhi = fmin(lhi, 300.0);
+  int stride = (int)ceil((lhi - llo) / 8.0);
+  if (stride < 1)
+    stride = 1;
+  a->lo = pow(10.0, llo);
+  a->hi = pow(10.0, lhi);
+  a->step = stride;
+  a->nticks = 0;
+  for (double e = llo; e <= lhi + 1e-9 && a->nticks < PLOT_MAX_TICKS; e += stride)
+    a->ticks[a->nticks++] = pow(10.0, e);
+}
+
+static double axis_fraction(const plot_axis *a, double v)
+{
+  if (a->log)
+    return (log10(v) - log10(a->lo)) / (log10(a->hi) - log10(a->lo));
+  return (v - a->lo) / (a->hi - a->lo);
+}
+
+static void format_tick(const plot_axis *a, double v, char *buf, size_t n)
+{
+  if (a->log) {
+    snprintf(buf, n, "%g", v);
+    return;
+  }
+  if (v == 0.0) {
+    snprintf(buf, n, "0");
+    return;
+  }
+  double big = fmax(fabs(a->lo), fabs(a->hi));
+  if (big >= 1e5 || big < 1e-3) {
+    int digits = (int)(floor(log10(big)) - floor(log10(a->step) + 1e-9));
+    digits = digits < 0 ? 0 : digits > 6 ? 6 : digits;
+    snprintf(buf, n, "%.*e", digits, v);
+  } else {
+    int decimals = a->step >= 1 ? 0 : (int)ceil(-log10(a->step) - 1e-9);
+    decimals = decimals > 10 ? 10 : decimals;
+    snprintf(buf, n, "%.*f", decimals, v);
+  }
+}
+
+/* ---------------------------------------------------------------- text */
+
+typedef struct {
+  double x0, y0, w, h; /* plot rectangle in pixels */
+} plot_rect;
+
+static void set_font(cairo_t *cr, double size, int bold)
+{
+  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+}
+
+static double text_width(cairo_t *cr, const char *s)
+{
+  cairo_text_extents_t te;
+  cairo_text_extents(cr, s, &te);
+  return te.x_advance;
+}
+
+/* Text anchored at (x, y): ax 0 left, 0.5 centre, 1 right; ay 0 top, 0.5 middle,
+ * 1 bottom, measured on the font's ascent so labels of one row line up. */
+static void draw_text(cairo_t *cr, double x, double y, double ax, double ay, const char *s)
+{
+  cairo_font_extents_t fe;
+  cairo_font_extents(cr, &fe);
+  double w = text_width(cr, s);
+  double asc = fe.ascent * 0.75; /* cap height, about */
+  cairo_move_to(cr, x - ax * w, y + asc * (1.0 - ay));
+  cairo_show_text(cr, s);
+}
+
+static void draw_title(cairo_t *cr, double width, const char *title)
+{
+  if (!title || !title[0])
+    return;
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  set_font(cr, 18, 1);
+  draw_text(cr, width / 2, 16, 0.5, 0.0, title);
+}
+
+/* Unlabelled ticks at 2..9 x 10^k on a log axis with a tick every decade. */
+static void draw_minor_ticks(cairo_t *cr, const plot_rect *r, const plot_axis *a, int is_x)
+{
+  if (!a->log || a->step != 1)
+    return;
+  for (int i = 0; i + 1 < a->nticks; ++i)
+    for (int m = 2; m <= 9; ++m) {
+      double f = axis_fraction(a, m * a->ticks[i]);
+      if (is_x) {
+        double px = round(r->x0 + f * r->w) + 0.5;
+        cairo_move_to(cr, px, r->y0 + r->h);
+        cairo_line_to(cr, px, r->y0 + r->h + 3);
+      } else {
+        double py = round(r->y0 + r->h - f * r->h) + 0.5;
+        cairo_move_to(cr, r->x0 - 3, py);
+        cairo_line_to(cr, r->x0, py);
+      }
+    }
+  cairo_stroke(cr);
+}
+
+/* Frame, grid lines, tick marks, tick labels and axis labels. */
+static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                      const char *xlabel, const char *ylabel, int grid)
+{
+  char buf[64];
+  cairo_set_line_width(cr, 1.0);
+  if (grid) {
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    for (int i = 0; i < ax->nticks; ++i) {
+      double px = round(r->x0 + axis_fraction(ax, ax->ticks[i]) * r->w) + 0.5;
+      cairo_move_to(cr, px, r->y0);
+      cairo_line_to(cr, px, r->y0 + r->h);
+    }
+    for (int i = 0; i < ay->nticks; ++i) {
+      double py = round(r->y0 + r->h - axis_fraction(ay, ay->ticks[i]) * r->h) + 0.5;
+      cairo_move_to(cr, r->x0, py);
+      cairo_line_to(cr, r->x0 + r->w, py);
+    }
+    cairo_stroke(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, round(r->x0) + 0.5, round(r->y0) + 0.5, round(r->w), round(r->h));
+  cairo_stroke(cr);
+
+  draw_minor_ticks(cr, r, ax, 1);
+  draw_minor_ticks(cr, r, ay, 0);
+  set_font(cr, 12, 0);
+  double ylab_w = 0;
+  for (int i = 0; i < ax->nticks; ++i) {
+    double px = round(r->x0 + axis_fraction(ax, ax->ticks[i]) * r->w) + 0.5;
+    cairo_move_to(cr, px, r->y0 + r->h);
+    cairo_line_to(cr, px, r->y0 + r->h + 5);
+    cairo_stroke(cr);
+    format_tick(ax, ax->ticks[i], buf, sizeof buf);
+    draw_text(cr, px, r->y0 + r->h + 9, 0.5, 0.0, buf);
+  }
+  for (int i = 0; i < ay->nticks; ++i) {
+    double py = round(r->y0 + r->h - axis_fraction(ay, ay->ticks[i]) * r->h) + 0.5;
+    cairo_move_to(cr, r->x0 - 5, py);
+    cairo_line_to(cr, r->x0, py);
+    cairo_stroke(cr);
+    format_tick(ay, ay->ticks[i], buf, sizeof buf);
+    ylab_w = fmax(ylab_w, text_width(cr, buf));
+    draw_text(cr, r->x0 - 8, py, 1.0, 0.5, buf);
+  }
+  set_font(cr, 14, 0);
+  if (xlabel && xlabel[0])
+    draw_text(cr, r->x0 + r->w / 2, r->y0 + r->h + 34, 0.5, 0.0, xlabel);
+  if (ylabel && ylabel[0]) {
+    cairo_save(cr);
+    cairo_translate(cr, r->x0 - 14 - ylab_w, r->y0 + r->h / 2);
+    cairo_rotate(cr, -plot_pi / 2);
+    draw_text(cr, 0, 0, 0.5, 1.0, ylabel);
+    cairo_restore(cr);
+  }
+}
+
+/* Widest y tick label, to size the left margin. */
+static double widest_tick(cairo_t *cr, const plot_axis *a)
+{
+  char buf[64];
+  double w = 0;
+  set_font(cr, 12, 0);
+  for (int i = 0; i < a->nticks; ++i) {
+    format_tick(a, a->ticks[i], buf, sizeof buf);
+    w = fmax(w, text_width(cr, buf));
+  }
+  return w;
+}
+
+/* Half the width of the last x tick label, centred on the right edge of the plot. */
+static double last_tick_half_width(cairo_t *cr, const plot_axis *a)
+{
+  char buf[64];
+  if (a->nticks == 0)
+    return 0;
+  set_font(cr, 12, 0);
+  format_tick(a, a->ticks[a->nticks - 1], buf, sizeof buf);
+  return text_width(cr, buf) / 2;
+}
+
+/* ---------------------------------------------------------------- output */
+
+static int finish_png(cairo_t *cr, cairo_surface_t *surf, const char *png_path)
+{
+  cairo_status_t st = cairo_status(cr);
+  cairo_destroy(cr);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    cairo_surface_flush(surf);
+    st = cairo_surface_status(surf);
+  }
+  if (st == CAIRO_STATUS_SUCCESS)
+    st = cairo_surface_write_to_png(surf, png_path);
+  cairo_surface_destroy(surf);
+  R2I2_CHECK(st == CAIRO_STATUS_SUCCESS, R2I2_IO, "cannot write the figure '%s': %s (cairo)",
+             png_path, cairo_status_to_string(st));
+  return 0;
+}
+
+static int start_png(const char *png_path, int width, int height, cairo_surface_t **surf,
+                     cairo_t **cr)
+{
+  *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+  cairo_status_t st = cairo_surface_status(*surf);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(*surf);
+    *surf = NULL;
+    R2I2_FAIL(R2I2_LIBRARY, "cannot create a %d x %d image for '%s': %s (cairo)", width, height,
+              png_path, cairo_status_to_string(st));
+  }
+  *cr = cairo_create(*surf);
+  cairo_set_source_rgb(*cr, 1, 1, 1);
+  cairo_paint(*cr);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- line plots */
+
+static int point_usable(double x, double y, int logx, int logy)
+{
+  return isfinite(x) && isfinite(y) && (!logx || x > 0) && (!logy || y > 0);
+}
+
+/* Data points of all series inside a pixel box: the legend goes where it hides fewest. */
+static int points_in_box(const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                         int nseries, const r2i2_series *s, double bx, double by, double bw,
+                         double bh)
+{
+  int n = 0;
+  for (int k = 0; k < nseries; ++k)
+    for (int i = 0; i < s[k].n; ++i) {
+      if (!point_usable(s[k].x[i], s[k].y[i], ax->log, ay->log))
+        continue;
+      double px = r->x0 + axis_fraction(ax, s[k].x[i]) * r->w;
+      double py = r->y0 + r->h - axis_fraction(ay, s[k].y[i]) * r->h;
+      n += px >= bx && px <= bx + bw && py >= by && py <= by + bh;
+    }
+  return n;
+}
+
+static void draw_legend(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
+                        const plot_axis *ay, int nseries, const r2i2_series *s)
+{
+  int nlab = 0;
+  double wmax = 0;
+  set_font(cr, 12, 0);
+  for (int k = 0; k < nseries; ++k)
+    if (s[k].label && s[k].label[0]) {
+      ++nlab;
+      wmax = fmax(wmax, text_width(cr, s[k].label));
+    }
+  if (!nlab)
+    return;
+  const double row = 18, pad = 8, sample = 28;
+  double w = pad + sample + 6 + wmax + pad, h = pad + nlab * row + pad - 4;
+  /* Corners in order of preference: top right, top left, bottom right, bottom left. */
+  const double cx[4] = {r->x0 + r->w - w - 10, r->x0 + 10, r->x0 + r->w - w - 10, r->x0 + 10};
+  const double cy[4] = {r->y0 + 10, r->y0 + 10, r->y0 + r->h - h - 10, r->y0 + r->h - h - 10};
+  int best = 0, best_n = -1;
+  for (int c = 0; c < 4; ++c) {
+    int n = points_in_box(r, ax, ay, nseries, s, cx[c], cy[c], w, h);
+    if (best_n < 0 || n < best_n) {
+      best = c;
+      best_n = n;
+    }
+  }
+  double x = cx[best], y = cy[best];
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+  cairo_set_line_width(cr, 1);
+  cairo_stroke(cr);
+  int row_i = 0;
+  for (int k = 0; k < nseries; ++k) {
+    if (!s[k].label || !s[k].label[0])
+      continue;
+    double ly = y + pad + row_i * row + row / 2 - 2;
+    set_palette(cr, k);
+    cairo_set_line_width(cr, 2);
+    cairo_move_to(cr, x + pad, ly);
+    cairo_line_to(cr, x + pad + sample, ly);
+    cairo_stroke(cr);
+    if (s[k].markers) {
+      cairo_arc(cr, x + pad + sample / 2, ly, 3, 0, 2 * plot_pi);
+      cairo_fill(cr);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    draw_text(cr, x + pad + sample + 6, ly, 0.0, 0.5, s[k].label);
+    ++row_i;
+  }
+}
+
+static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
+                        const plot_axis *ay, int k, const r2i2_series *s)
+{
+  set_palette(cr, k);
+  cairo_set_line_width(cr, 2);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  static const double dash[] = {6, 3};
+  cairo_set_dash(cr, dash, k >= PLOT_PALETTE ? 2 : 0, 0); /* second round of colours dashed */
+  int pen_down = 0;
+  for (int i = 0; i < s->n; ++i) {
+    if (!point_usable(s->x[i], s->y[i], ax->log, ay->log)) {
+      pen_down = 0;
+      continue;
+    }
+    double px = r->x0 + axis_fraction(ax, s->x[i]) * r->w;
+    double py = r->y0 + r->h - axis_fraction(ay, s->y[i]) * r->h;
+    if (pen_down)
+      cairo_line_to(cr, px, py);
+    else
+      cairo_move_to(cr, px, py);
+    pen_down = 1;
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, NULL, 0, 0);
+  if (!s->markers)
+    return;
+  for (int i = 0; i < s->n; ++i) {
+    if (!point_usable(s->x[i], s->y[i], ax->log, ay->log))
+      continue;
+    double px = r->x0 + axis_fraction(ax, s->x[i]) * r->w;
+    double py = r->y0 + r->h - axis_fraction(ay, s->y[i]) * r->h;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, px, py, 3.0, 0, 2 * plot_pi);
+  }
+  cairo_fill(cr);
+}
+
+static int check_size(const char *png_path, int w, int h)
+{
+  R2I2_CHECK(w >= 100 && h >= 100 && w <= PLOT_MAX_SIZE && h <= PLOT_MAX_SIZE, R2I2_USAGE,
+             "figure '%s': size %d x %d pixels, expected 100 to %d on each side", png_path, w, h,
+             PLOT_MAX_SIZE);
+  return 0;
+}
+
+int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
+                    const r2i2_series *series)
+{
+  R2I2_CHECK(png_path && png_path[0], R2I2_INTERNAL, "r2i2_plot_lines: no file name");
+  R2I2_CHECK(nseries >= 0 && (nseries == 0 || series), R2I2_INTERNAL,
+             "figure '%s': %d series given without data", png_path, nseries);
+  for (int k = 0; k < nseries; ++k)
+    R2I2_CHECK(series[k].n >= 0 && (series[k].n == 0 || (series[k].x && series[k].y)),
+               R2I2_INTERNAL, "figure '%s': series %d has %d points but no x or y array",
+               png_path, k, series[k].n);
+  r2i2_plot_opts def = {0};
+  if (!o)
+    o = &def;
+  int width = o->width > 0 ? o->width : 900, height = o->height > 0 ? o->height : 600;
+  R2I2_CALL(check_size(png_path, width, height));
+
+  double xmin = DBL_MAX, xmax = -DBL_MAX, ymin = DBL_MAX, ymax = -DBL_MAX;
+  int found = 0;
+  for (int k = 0; k < nseries; ++k)
+    for (int i = 0; i < series[k].n; ++i) {
+      double x = series[k].x[i], y = series[k].y[i];
+      if (!point_usable(x, y, o->logx, o->logy))
+        continue;
+      found = 1;
+      xmin = fmin(xmin, x);
+      xmax = fmax(xmax, x);
+      ymin = fmin(ymin, y);
+      ymax = fmax(ymax, y);
+    }
+  usable_range(&xmin, &xmax, found, o->logx);
+  usable_range(&ymin, &ymax, found, o->logy);
+  plot_axis ax, ay;
+  if (o->logx)
+    log_axis(&ax, xmin, xmax);
+  else
+    linear_axis(&ax, xmin, xmax, 7, 1);
+  if (o->logy)
+    log_axis(&ay, ymin, ymax);
+  else
+    linear_axis(&ay, ymin, ymax, 6, 1);
+
+  cairo_surface_t *surf;
+  cairo_t *cr;
+  R2I2_CALL(start_png(png_path, width, height, &surf, &cr));
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  double left = 30 + widest_tick(cr, &ay) + (o->ylabel && o->ylabel[0] ? 16 : 0);
+  double top = o->title && o->title[0] ? 48 : 20;
+  double right = fmax(25, last_tick_half_width(cr, &ax) + 10);
+  plot_rect r = {left, top, width - left - right, height - top - 62};
+  draw_title(cr, width, o->title);
+  draw_axes(cr, &r, &ax, &ay, o->xlabel, o->ylabel, 1);
+  cairo_save(cr);
+  cairo_rectangle(cr, r.x0, r.y0, r.w, r.h);
+  cairo_clip(cr);
+  for (int k = 0; k < nseries; ++k)
+    draw_series(cr, &r, &ax, &ay, k, &series[k]);
+  cairo_restore(cr);
+  draw_legend(cr, &r, &ax, &ay, nseries, series);
+  R2I2_CALL(finish_png(cr, surf, png_path));
+  return 0;
+}
+
+/* ---------------------------------------------------------------- mesh plots */
+
+static void mesh_legend(cairo_t *cr, double x, double y, int nclasses,
+                        const char *const *class_names)
+{
+  set_font(cr, 12, 0);
+  int row = 0;
+  for (int k = 0; k < nclasses; ++k) {
+    if (!class_names[k])
+      continue;
+    double cy = y + row * 22;
+    cairo_rectangle(cr, x, cy, 14, 14);
+    set_palette(cr, k);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    draw_text(cr, x + 22, cy + 7, 0.0, 0.5, class_names[k]);
+    ++row;
+  }
+}
+
+static int nodes_finite(const double *xy, int n, const int *v)
+{
+  for (int i = 0; i < n; ++i)
+    if (!isfinite(xy[2 * v[i]]) || !isfinite(xy[2 * v[i] + 1]))
+      return 0;
+  return 1;
+}
+
+static int check_mesh(const char *png_path, int nnodes, const double *xy, int ntri,
+                      const int *tri, const int *tri_class, int nclasses, int nseg,
+                      const int *seg)
+{
+  R2I2_CHECK(nnodes > 0 && xy, R2I2_INTERNAL, "mesh figure '%s': %d nodes, expected some",
+             png_path, nnodes);
+  R2I2_CHECK(ntri >= 0 && (ntri == 0 || tri), R2I2_INTERNAL,
+             "mesh figure '%s': %d triangles without connectivity", png_path, ntri);
+  R2I2_CHECK(nseg >= 0 && (nseg == 0 || seg), R2I2_INTERNAL,
+             "mesh figure '%s': %d segments without node pairs", png_path, nseg);
+  for (int i = 0; i < 3 * ntri; ++i)
+    R2I2_CHECK(tri[i] >= 0 && tri[i] < nnodes, R2I2_INTERNAL,
+               "mesh figure '%s': triangle %d uses node %d, expected 0 to %d", png_path, i / 3,
+               tri[i], nnodes - 1);
+  for (int i = 0; i < 2 * nseg; ++i)
+    R2I2_CHECK(seg[i] >= 0 && seg[i] < nnodes, R2I2_INTERNAL,
+               "mesh figure '%s': segment %d uses node %d, expected 0 to %d", png_path, i / 2,
+               seg[i], nnodes - 1);
+  if (tri_class)
+    for (int i = 0; i < ntri; ++i)
+      R2I2_CHECK(tri_class[i] >= 0 && tri_class[i] < nclasses, R2I2_INTERNAL,
+                 "mesh figure '%s': triangle %d has class %d, expected 0 to %d", png_path, i,
+                 tri_class[i], nclasses - 1);
+  return 0;
+}
+
+int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const double *xy,
+                   int ntri, const int *tri, const int *tri_class, int nclasses,
+                   const char *const *class_names, int nseg, const int *seg, int draw_edges)
+{
+  R2I2_CHECK(png_path && png_path[0], R2I2_INTERNAL, "r2i2_plot_mesh: no file name");
+  R2I2_CALL(check_mesh(png_path, nnodes, xy, ntri, tri, tri_class, nclasses, nseg, seg));
+  const int width = 900, height = 600;
+
+  double xmin = DBL_MAX, xmax = -DBL_MAX, ymin = DBL_MAX, ymax = -DBL_MAX;
+  int found = 0;
+  for (int i = 0; i < nnodes; ++i) {
+    double x = 1e3 * xy[2 * i], y = 1e3 * xy[2 * i + 1];
+    if (!isfinite(x) || !isfinite(y))
+      continue;
+    found = 1;
+    xmin = fmin(xmin, x);
+    xmax = fmax(xmax, x);
+    ymin = fmin(ymin, y);
+    ymax = fmax(ymax, y);
+  }
+  usable_range(&xmin, &xmax, found, 0);
+  usable_range(&ymin, &ymax, found, 0);
+  /* Equal scales: pad both ranges by 3 % of the larger one. */
+  double pad = 0.03 * fmax(xmax - xmin, ymax - ymin);
+  xmin -= pad;
+  xmax += pad;
+  ymin -= pad;
+  ymax += pad;
+
+  cairo_surface_t *surf;
+  cairo_t *cr;
+  R2I2_CALL(start_png(png_path, width, height, &surf, &cr));
+  double legend_w = 0;
+  if (class_names && nclasses > 0) {
+    set_font(cr, 12, 0);
+    for (int k = 0; k < nclasses; ++k)
+      if (class_names[k])
+        legend_w = fmax(legend_w, 22 + text_width(cr, class_names[k]) + 20);
+  }
+  plot_axis ax, ay;
+  linear_axis(&ax, xmin, xmax, 6, 0);
+  linear_axis(&ay, ymin, ymax, 6, 0);
+  double left = 30 + widest_tick(cr, &ay) + 16, top = title && title[0] ? 48 : 20;
+  double right = fmax(25, last_tick_half_width(cr, &ax) + 10);
+  double aw = width - left - right - legend_w, ah = height - top - 62;
+  double scale = fmin(aw / (xmax - xmin), ah / (ymax - ymin)); /* pixels per mm */
+  plot_rect r = {left, top, (xmax - xmin) * scale, (ymax - ymin) * scale};
+  r.x0 += (aw - r.w) / 2;
+  r.y0 += (ah - r.h) / 2;
+
+  draw_title(cr, width, title);
+  draw_axes(cr, &r, &ax, &ay, "x [mm]", "y [mm]", 0);
+  cairo_save(cr);
+  cairo_rectangle(cr, r.x0, r.y0, r.w, r.h);
+  cairo_clip(cr);
+  /* Data (mm) to pixels: y up. */
+  cairo_translate(cr, r.x0 - xmin * scale, r.y0 + r.h + ymin * scale);
+  cairo_scale(cr, 1e3 * scale, -1e3 * scale); /* user units: m */
+  for (int t = 0; t < ntri; ++t) {
+    const int *v = &tri[3 * t];
+    if (!nodes_finite(xy, 3, v))
+      continue; /* a triangle with a non-finite corner cannot be drawn */
+    cairo_move_to(cr, xy[2 * v[0]], xy[2 * v[0] + 1]);
+    cairo_line_to(cr, xy[2 * v[1]], xy[2 * v[1] + 1]);
+    cairo_line_to(cr, xy[2 * v[2]], xy[2 * v[2] + 1]);
+    cairo_close_path(cr);
+    set_palette(cr, tri_class ? tri_class[t] : 0);
+    cairo_fill(cr);
+  }
+  cairo_identity_matrix(cr); /* line widths in pixels from here */
+  cairo_translate(cr, r.x0 - xmin * scale, r.y0 + r.h + ymin * scale);
+  double s = 1e3 * scale;
+  if (draw_edges) {
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    cairo_set_line_width(cr, 0.6);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (int t = 0; t < ntri; ++t) {
+      const int *v = &tri[3 * t];
+      if (!nodes_finite(xy, 3, v))
+        continue;
+      cairo_move_to(cr, s * xy[2 * v[0]], -s * xy[2 * v[0] + 1]);
+      cairo_line_to(cr, s * xy[2 * v[1]], -s * xy[2 * v[1] + 1]);
+      cairo_line_to(cr, s * xy[2 * v[2]], -s * xy[2 * v[2] + 1]);
+      cairo_close_path(cr);
+    }
+    cairo_stroke(cr);
+  }
+  if (nseg > 0) {
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 3.0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (int i = 0; i < nseg; ++i) {
+      int a = seg[2 * i], b = seg[2 * i + 1];
+      if (!nodes_finite(xy, 2, &seg[2 * i]))
+        continue;
+      cairo_move_to(cr, s * xy[2 * a], -s * xy[2 * a + 1]);
+      cairo_line_to(cr, s * xy[2 * b], -s * xy[2 * b + 1]);
+    }
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+  if (legend_w > 0)
+    mesh_legend(cr, width - right - legend_w + 16, r.y0, nclasses, class_names);
+  R2I2_CALL(finish_png(cr, surf, png_path));
+  return 0;
+}
+
+const char *r2i2_plot_cairo_version(void)
+{
+  return cairo_version_string();
+}

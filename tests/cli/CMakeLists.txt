@@ -1,0 +1,6 @@
+# The command line as a user meets it: every class of bad input gets the documented
+# exit status and a message naming file, line, key and value; a good case runs.
+r2i2_script_test(test_cli_bad_input LABEL cli TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py)
+r2i2_script_test(test_cli_run LABEL cli TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_run.py)

@@ -1,0 +1,179 @@
+#!/usr/bin/python3
+"""Every class of bad input: the exit status and the message (file, line, key, value,
+what was expected). Each case starts from a valid case.yaml and breaks one thing."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+R2I2 = os.environ["R2I2_BINARY"]
+SRC = os.environ["R2I2_SOURCE_DIR"]
+
+GOOD = """\
+schema: 1
+name: t
+geometry:
+  units: mm
+  outline:
+    shape: rectangle
+    size: [60, 40]
+    seal_width: 4 mm
+  heaters:
+    - name: strip
+      side: top
+      shape: strip
+      from: [-15, 0]
+      to: [15, 0]
+      width: 4 mm
+      electrodes:
+        - {name: a, segment: [[-15, -2], [-15, 2]]}
+        - {name: b, segment: [[15, -2], [15, 2]]}
+mesh:
+  size_max: 4 mm
+  size_min: 1 mm
+stages:
+  - name: heat
+    pressure: -80 kPa
+    heaters: {strip: 2 W}
+    duration: 30 s
+"""
+
+failures = 0
+
+
+def run(args, cwd=None):
+    p = subprocess.run([R2I2] + args, capture_output=True, text=True, cwd=cwd, timeout=120)
+    return p.returncode, p.stdout + p.stderr
+
+
+def case_dir(text, files=None):
+    d = tempfile.mkdtemp(prefix="r2i2-bad-")
+    with open(os.path.join(d, "case.yaml"), "w") as f:
+        f.write(text)
+    for name, body in (files or {}).items():
+        os.makedirs(os.path.dirname(os.path.join(d, name)) or d, exist_ok=True)
+        with open(os.path.join(d, name), "w") as f:
+            f.write(body)
+    return d
+
+
+def expect(label, args, status, needles, d=None):
+    global failures
+    code, out = run(args)
+    ok = code == status and all(re.search(n, out) for n in needles)
+    if not ok:
+        failures += 1
+        print(f"FAIL {label}: exit {code} (want {status})\n  wanted {needles}\n  got: {out.strip()}")
+    else:
+        print(f"ok   {label}: exit {code}: {out.strip().splitlines()[-1][:150]}")
+    if d:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def bad(label, old, new, status, needles, count=1, files=None):
+    """Replace old by new in the good case, run `check`, expect status and needles."""
+    assert GOOD.count(old) >= 1, (label, old)
+    text = GOOD.replace(old, new, count)
+    d = case_dir(text, files)
+    expect(label, ["check", d], status, [n.replace("CASE", re.escape(d)) for n in needles], d)
+
+
+# the good case is good
+d = case_dir(GOOD)
+expect("good case", ["check", d], 0, [r"case 't'.*is valid", r"0\.004 m", r"-80000 Pa"], d)
+
+# usage (64)
+expect("no command", [], 64, [r"no command given"])
+expect("unknown command", ["frobnicate", "x"], 64, [r"unknown command 'frobnicate'"])
+expect("unknown option", ["--frob", "check", "x"], 64, [r"unknown option '--frob'"])
+expect("no case dir", ["run"], 64, [r"'run' needs a case directory"])
+expect("--set without =", ["check", "x", "--set", "mesh.size_max"], 64, [r"expected KEY=VALUE"])
+
+# missing input (66)
+expect("missing case dir", ["check", "/nonexistent/case"], 66, [r"'/nonexistent/case' does not exist"])
+d = tempfile.mkdtemp()
+expect("no case.yaml", ["check", d], 66, [r"case\.yaml: no case file"], d)
+bad("missing material card", "stages:", "materials: {sheet: no-such-fabric}\nstages:", 66,
+    [r"CASE/case\.yaml:\d+: key 'materials\.sheet': material card 'no-such-fabric' not found"])
+bad("missing svg file", "      shape: strip\n      from: [-15, 0]\n      to: [15, 0]\n      width: 4 mm\n",
+    "      shape: svg\n      file: nothere.svg\n      id: heater\n", 66, [r"nothere\.svg"])
+
+# syntax (65)
+bad("yaml syntax", "  outline:\n", "  outline: [\n", 65, [r"CASE/case\.yaml:\d+:\d+: "])
+bad("duplicate key", "mesh:\n", "mesh:\n  size_max: 3 mm\n", 65, [r"duplicate key 'size_max'"])
+# unknown keys (65)
+bad("unknown top key", "mesh:", "meshh: {}\nmesh:", 65, [r"case\.yaml:\d+: unknown key 'meshh'", r"allowed here: .*mesh"])
+bad("unknown nested key", "  size_min: 1 mm", "  size_mni: 1 mm", 65, [r"case\.yaml:21: unknown key 'mesh\.size_mni'"])
+bad("unknown shape key", "      width: 4 mm\n      electrodes", "      widht: 4 mm\n      electrodes", 65,
+    [r"missing required key 'geometry\.heaters\[0\]\.width'"])
+# wrong types (65)
+bad("map for scalar", "duration: 30 s", "duration: {a: 1}", 65, [r"key 'stages\[0\]\.duration': is a map of keys"])
+bad("scalar for list", "stages:\n  - name: heat\n    pressure: -80 kPa\n    heaters: {strip: 2 W}\n    duration: 30 s\n",
+    "stages: heat\n", 65, [r"key 'stages': is a single value, expected a list"])
+bad("bad enum", "side: top", "side: up", 65, [r"key 'geometry\.heaters\[0\]\.side': value \"up\" is not one of: top, bottom"])
+# units (65)
+bad("missing unit", "duration: 30 s", "duration: 30", 65, [r"case\.yaml:26: key 'stages\[0\]\.duration': .*\"30\".*no unit"])
+bad("unknown unit", "duration: 30 s", "duration: 30 fortnights", 65, [r"key 'stages\[0\]\.duration'.*unknown unit"])
+bad("wrong dimension", "duration: 30 s", "duration: 30 mm", 65, [r"key 'stages\[0\]\.duration'.*length.*expected a time"])
+bad("bad drive unit", "{strip: 2 W}", "{strip: 2 kg}", 65, [r"key 'stages\[0\]\.heaters\.strip': \"2 kg\" is not a power, voltage or current"])
+bad("bad geometry units", "units: mm", "units: kg", 65, [r"key 'geometry\.units': \"kg\" is not a length unit"])
+# ranges (65)
+bad("vacuum beyond absolute zero pressure", "-80 kPa", "-150 kPa", 65, [r"key 'stages\[0\]\.pressure': value \"-150 kPa\".*out of range"])
+bad("negative width", "      width: 4 mm\n", "      width: -4 mm\n", 65, [r"key 'geometry\.heaters\[0\]\.width': value \"-4 mm\".*out of range; expected > 0 m"])
+bad("size_min above size_max", "size_min: 1 mm", "size_min: 9 mm", 65, [r"size_min .* exceeds size_max"])
+bad("schema version", "schema: 1", "schema: 2", 65, [r"key 'schema': value 2 is out of range; expected 1 to 1"])
+# required (65)
+bad("no stages", "stages:\n  - name: heat\n    pressure: -80 kPa\n    heaters: {strip: 2 W}\n    duration: 30 s\n",
+    "", 65, [r"key 'stages': missing"])
+bad("no duration", "    duration: 30 s\n", "", 65, [r"stages\[0\]\.duration': missing"])
+# references (65)
+bad("unknown heater in stage", "{strip: 2 W}", "{strap: 2 W}", 65, [r"no heater named 'strap'; heaters are: strip"])
+bad("unknown output", "stages:", "outputs: [temprature]\nstages:", 65, [r"\"temprature\" is not an output"])
+bad("unknown override property", "stages:", "materials:\n  overrides:\n    sheet: {youngs: 1 GPa}\nstages:", 65,
+    [r"key 'materials\.overrides\.sheet\.youngs': no such property for a sheet card"])
+# impossible geometry (65)
+bad("self-intersecting outline",
+    "    shape: rectangle\n    size: [60, 40]\n",
+    "    shape: polygon\n    points: [[-30, -20], [30, 20], [30, -20], [-30, 20]]\n", 65,
+    [r"impossible geometry.*(self-intersect|Self-intersect|not a valid)"])
+bad("heater outside outline", "to: [15, 0]", "to: [45, 0]", 65, [r"impossible geometry: .*heater 'strip'.*outside the outline"])
+bad("electrode not on heater", "[[15, -2], [15, 2]]", "[[25, -2], [25, 2]]", 65,
+    [r"impossible geometry: .*electrode 'b'.*not on"])
+bad("overlapping heaters on one side", "mesh:",
+    "    - name: other\n      side: top\n      shape: rectangle\n      size: [6, 6]\n"
+    "      electrodes:\n        - {segment: [[-3, -3], [-3, 3]]}\n        - {segment: [[3, -3], [3, 3]]}\nmesh:", 65,
+    [r"impossible geometry: .*heaters 'strip' and 'other'.*overlap"])
+bad("one electrode", "        - {name: b, segment: [[15, -2], [15, 2]]}\n", "", 65, [r"has 1 electrode\(s\)"])
+# --set (64 for syntax, 65 for a bad value)
+d = case_dir(GOOD)
+expect("--set bad path", ["check", d, "--set", "stages[7].duration=3 s"], 64, [r"stages\[7\]"])
+expect("--set bad value", ["check", d, "--set", "mesh.size_max=3 parsecs"], 65, [r"--set.*key 'mesh\.size_max'.*unknown unit"])
+expect("--set good value", ["check", d, "--set", "mesh.size_max=5 mm"], 0, [r"size_max: \"?0\.005 m"], d)
+
+# a bad material card next to the case
+card_ok = open(os.path.join(SRC, "materials", "nylon-200d-tpu.yaml")).read()
+bad("card: value without source", "stages:", "materials: {sheet: mine}\nstages:", 65,
+    [r"mine\.yaml:\d+: key 'properties\.density': has no source"],
+    files={"materials/mine.yaml": card_ok.replace("\n    source: assumed (nylon 6,6 1140 kg/m^3, TPU 1100-1200 kg/m^3)", "")})
+bad("card: unknown property", "stages:", "materials: {sheet: mine}\nstages:", 65,
+    [r"mine\.yaml:\d+: unknown property 'stiffness' for a sheet card"],
+    files={"materials/mine.yaml": card_ok + "  stiffness: {value: 1 Pa, source: x}\n"})
+bad("card: wrong kind", "stages:", "materials: {heater: nylon-200d-tpu}\nstages:", 65,
+    [r"is of kind 'sheet', but it is used as a heater card"])
+
+# a failed check never touches earlier results
+d = case_dir(GOOD.replace("30 s", "30"))
+os.makedirs(os.path.join(d, "results"))
+with open(os.path.join(d, "results", "summary.json"), "w") as f:
+    f.write("{\"earlier\": true}\n")
+expect("bad run keeps results", ["run", d], 65, [r"no unit"])
+with open(os.path.join(d, "results", "summary.json")) as f:
+    if f.read() != "{\"earlier\": true}\n":
+        failures += 1
+        print("FAIL bad run keeps results: results/summary.json changed")
+shutil.rmtree(d, ignore_errors=True)
+
+print(f"{failures} failed")
+sys.exit(1 if failures else 0)

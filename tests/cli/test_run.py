@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""`r2i2 run` and `r2i2 mesh` on a copy of the default case: exit 0, every results file
+present, summary.json consistent with the mesh in fields.h5 (read back through meshio),
+region areas equal to the layout's polygon areas, the plan recorded, and a second run
+replacing the first. `--version` names every library."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import meshio
+import numpy as np
+
+R2I2 = os.environ["R2I2_BINARY"]
+SRC = os.environ["R2I2_SOURCE_DIR"]
+failures = 0
+
+
+def check(cond, what):
+    global failures
+    if not cond:
+        failures += 1
+        print("FAIL", what)
+    else:
+        print("ok  ", what)
+
+
+def run(args):
+    p = subprocess.run([R2I2] + args, capture_output=True, text=True, timeout=250)
+    return p.returncode, p.stdout, p.stderr
+
+
+tmp = tempfile.mkdtemp(prefix="r2i2-run-")
+case = os.path.join(tmp, "bend")
+shutil.copytree(os.path.join(SRC, "cases", "bend-diamond-28x28"), case)
+
+code, out, err = run(["--version"])
+check(code == 0 and all(k in out for k in ["SUNDIALS", "KLU", "CHOLMOD", "GSL", "HDF5", "gmsh", "GEOS",
+                                           "libyaml", "cJSON", "cairo"]), "--version names every library")
+
+code, out, err = run(["run", case, "--no-progress"])
+check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
+res = os.path.join(case, "results")
+for f in ["run.log", "resolved.yaml", "summary.json", "fields.h5", "fields.xdmf", "mesh.png"]:
+    check(os.path.isfile(os.path.join(res, f)), f"results/{f} exists")
+check(not os.path.exists(os.path.join(case, "results.partial")), "no partial folder left behind")
+
+s = json.load(open(os.path.join(res, "summary.json")))
+log = open(os.path.join(res, "run.log")).read()
+check("SUNDIALS" in log and "resolved parameters" in log and "plan" in log, "run.log has versions, parameters, plan")
+check(s["stages"]["seal"]["physics"]["electrothermal"]["run"]["value"] if isinstance(
+    s["stages"]["seal"]["physics"]["electrothermal"]["run"], dict) else s["stages"]["seal"]["physics"]["electrothermal"]["run"],
+    "plan: the seal stage runs electrothermal")
+inflate = s["stages"]["inflate"]["physics"]
+check(not inflate["electrothermal"]["run"], "plan: inflation after cooling does not run electrothermal")
+check(inflate["membrane"]["run"], "plan: inflation runs the membrane")
+check(not s["stages"]["seal"]["physics"]["membrane"]["run"], "plan: sealing under vacuum does not run the membrane")
+
+# the fields round-trip through meshio, and match the summary
+with meshio.xdmf.TimeSeriesReader(os.path.join(res, "fields.xdmf")) as r:
+    points, cells = r.read_points_cells()
+    t, pd, cd = r.read_data(0)
+tri = cells[0].data
+check(len(points) == s["mesh"]["nodes"], f"meshio reads {len(points)} nodes = summary")
+check(len(tri) == s["mesh"]["triangles"], f"meshio reads {len(tri)} triangles = summary")
+p = points[:, :2]
+area = 0.5 * np.abs(np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]))
+region = cd["region"][0].ravel()
+total = area.sum()
+check(abs(total - 0.120 * 0.060) < 1e-12, f"total mesh area {total:.12g} m^2 = 120 x 60 mm")
+perim = area[(region & 1) != 0].sum()
+want_perim = 0.120 * 0.060 - 0.110 * 0.050
+check(abs(perim - want_perim) < 1e-12, f"perimeter band area {perim:.12g} = {want_perim:.12g} m^2")
+# diamond band: rhombus half-diagonals A = B = 14 mm, width 3 mm, inradius r = AB/sqrt(A^2+B^2)
+A = B = 0.014
+r_in = A * B / math.hypot(A, B)
+want_heater = 2 * A * B * (1 - (1 - 0.003 / r_in) ** 2)
+heater = area[(region & 4) != 0].sum()
+check(abs(heater - want_heater) < 1e-12 * 1e3, f"heater area {heater:.12g} = {want_heater:.12g} m^2")
+check(abs(s["mesh"]["area"]["heater_top"]["value"] - want_heater) < 1e-11, "summary heater area matches")
+
+# h5dump reads the file cleanly
+h5 = subprocess.run(["h5dump", "-H", os.path.join(res, "fields.h5")], capture_output=True)
+check(h5.returncode == 0, "h5dump -H fields.h5 exits 0")
+
+# a second run with an override replaces the first; a mesh-only run too
+first_nodes = s["mesh"]["nodes"]
+code, out, err = run(["mesh", case, "--set", "mesh.size_min=1.5 mm", "-q"])
+check(code == 0, "mesh with --set exits 0")
+s2 = json.load(open(os.path.join(res, "summary.json")))
+check(s2["mesh"]["nodes"] < first_nodes, f"coarser size_min gives fewer nodes ({s2['mesh']['nodes']} < {first_nodes})")
+check("size_min: \"0.0015 m\"" in open(os.path.join(res, "resolved.yaml")).read()
+      or "size_min: 0.0015 m" in open(os.path.join(res, "resolved.yaml")).read(), "resolved.yaml echoes the override in SI")
+check(not os.path.exists(os.path.join(case, "results.previous")), "previous results removed after commit")
+
+shutil.rmtree(tmp, ignore_errors=True)
+print(f"{failures} failed")
+sys.exit(1 if failures else 0)
