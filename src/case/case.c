@@ -341,7 +341,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 }
 
 /* ---- the case ---- */
-static int read_case(r2i2_case *c)
+static int read_case(r2i2_case *c, r2i2_log *log)
 {
   r2i2_reader rd = {c->tree, NULL};
   r2i2_node *root = r2i2_tree_root(c->tree);
@@ -354,7 +354,7 @@ static int read_case(r2i2_case *c)
   r2i2_node *geo = r2i2_node_get(root, "geometry");
   if (!geo)
     R2I2_CALL(r2i2_reader_fail(root, "geometry", "missing: a case needs a geometry with at least an outline"));
-  R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, &c->layout));
+  R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, log, &c->layout));
   R2I2_CALL(read_materials(&rd, root, c));
   R2I2_CALL(read_mesh(&rd, root, c));
   R2I2_CALL(read_stages(&rd, root, c));
@@ -385,7 +385,7 @@ int r2i2_case_load(const char *case_dir, int nsets, const char *const *sets, r2i
   R2I2_CALL_GOTO(rc, fail, r2i2_tree_load(c->file, &c->tree));
   for (int i = 0; i < nsets; ++i)
     R2I2_CALL_GOTO(rc, fail, r2i2_tree_set(c->tree, sets[i]));
-  R2I2_CALL_GOTO(rc, fail, read_case(c));
+  R2I2_CALL_GOTO(rc, fail, read_case(c, log));
   r2i2_log_debug(log, "case '%s' read from %s: %d heater(s), %d seal(s), %d stage(s)", c->name, c->file,
                  c->layout.nheaters, c->layout.nseals, c->nstages);
   *out = c;

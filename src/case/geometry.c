@@ -34,6 +34,7 @@ static const char *const *shape_keys(int type)
 
 typedef struct {
   const char *case_dir;
+  r2i2_log *log;
   double tol;
   r2i2_svg svg;
   char svg_file[1100];
@@ -67,6 +68,9 @@ static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const c
     }
     g->svg_loaded = 1;
     snprintf(g->svg_file, sizeof g->svg_file, "%s", full);
+    r2i2_log_info(g->log, "%s: %d shapes, bounding box x %.2f to %.2f mm, y %.2f to %.2f mm (y up: y = -y_svg)",
+                  full, g->svg.n, 1e3 * g->svg.bbox_lo[0], 1e3 * g->svg.bbox_hi[0], 1e3 * g->svg.bbox_lo[1],
+                  1e3 * g->svg.bbox_hi[1]);
   }
   int rc = r2i2_svg_region(&g->svg, id, out);
   if (rc < 0) {
@@ -325,9 +329,10 @@ static int check_unique(r2i2_node *node, const char *path, const char *what, con
   return 0;
 }
 
-int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_dir, r2i2_layout *L)
+int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_dir, r2i2_log *log,
+                            r2i2_layout *L)
 {
-  geo_ctx g = {case_dir, 2e-5, {0}, "", 0};
+  geo_ctx g = {case_dir, log, 2e-5, {0}, "", 0};
   int rc = 0;
   R2I2_CALL(r2i2_reader_expect_map(geo, "geometry"));
   char unit[16];

@@ -106,7 +106,7 @@ static int read_value(r2i2_reader *rd, r2i2_node *holder, const char *key, const
 {
   const r2i2_prop_def *d = p->def;
   r2i2_range range = {d->lo, d->hi, 0, 0};
-  char origin_where[600];
+  char origin_where[sizeof p->origin];
   r2i2_node *node = r2i2_node_get(holder, key);
   if (d->qx == R2I2_Q_COUNT) {
     R2I2_CALL(r2i2_read_quantity(rd, holder, key, path, d->q, range, R2I2_REQUIRED, &p->value, NULL));
