@@ -59,12 +59,8 @@ static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const c
     g->svg_loaded = 0;
     int rc = r2i2_svg_load(full, g->tol, &g->svg);
     if (rc < 0) {
-      char msg[1536];
-      snprintf(msg, sizeof msg, "%s", r2i2_error_message());
-      r2i2_error_clear();
-      char where[1024];
-      r2i2_reader_where(r2i2_node_get(spec, "file"), where, sizeof where);
-      R2I2_FAIL(rc, "%skey '%s.file': %s", where, path, msg);
+      snprintf(sub, sizeof sub, "%s.file", path);
+      return r2i2_reader_context(r2i2_node_get(spec, "file"), sub, rc);
     }
     g->svg_loaded = 1;
     snprintf(g->svg_file, sizeof g->svg_file, "%s", full);
@@ -73,23 +69,9 @@ static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const c
                   1e3 * g->svg.bbox_hi[1]);
   }
   int rc = r2i2_svg_region(&g->svg, id, out);
-  if (rc < 0) {
-    char msg[1536];
-    snprintf(msg, sizeof msg, "%s", r2i2_error_message());
-    r2i2_error_clear();
-    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "id"), sub, "%s", msg));
-  }
+  if (rc < 0)
+    return r2i2_reader_context(r2i2_node_get(spec, "id"), sub, R2I2_CASE);
   return 0;
-}
-
-/* Wrap a geometry failure with where the shape was written. */
-static int shape_failed(int rc, r2i2_node *spec, const char *path)
-{
-  char msg[1536], where[1024];
-  snprintf(msg, sizeof msg, "%s", r2i2_error_message());
-  r2i2_error_clear();
-  r2i2_reader_where(spec, where, sizeof where);
-  R2I2_FAIL(rc, "%skey '%s': %s", where, path, msg);
 }
 
 static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
@@ -247,7 +229,7 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
   free(pts);
   free(widths);
   if (rc < 0)
-    return shape_failed(rc, spec, path);
+    return r2i2_reader_context(spec, path, rc);
   r2i2_region_normalize(out);
   /* unread keys: those of the shape plus those of the role */
   const char *const *sk = shape_keys(type);
@@ -421,12 +403,8 @@ int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_di
                  (const char *const[]){"units", "tolerance", "outline", "inlet", "heaters", "seals", NULL}));
   R2I2_CALL_GOTO(rc, done, r2i2_layout_build_perimeter(L));
   rc = r2i2_layout_check(L);
-  if (rc < 0) {
-    char msg[1536];
-    snprintf(msg, sizeof msg, "%s", r2i2_error_message());
-    r2i2_error_clear();
-    rc = r2i2_error_set(rc, __FILE__, __LINE__, __func__, "%s: impossible geometry: %s", geo->file, msg);
-  }
+  if (rc < 0)
+    rc = r2i2_error_prefix(rc, "%s: impossible geometry: ", geo->file);
 done:
   rd->length_unit = NULL;
   r2i2_svg_free(&g.svg);

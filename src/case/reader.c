@@ -35,6 +35,13 @@ int r2i2_reader_fail(const r2i2_node *node, const char *path, const char *fmt, .
   R2I2_FAIL(R2I2_CASE, "%skey '%s': %s", where, path, what);
 }
 
+int r2i2_reader_context(const r2i2_node *node, const char *path, int code)
+{
+  char where[1024];
+  r2i2_reader_where(node, where, sizeof where);
+  return r2i2_error_prefix(code, "%skey '%s': ", where, path);
+}
+
 static const char *kind_name(r2i2_node_kind k)
 {
   switch (k) {
@@ -156,14 +163,8 @@ int r2i2_read_quantity_node(r2i2_reader *rd, r2i2_node *node, const char *path,
   if (with_default_unit(rd, text, q, buf, sizeof buf))
     text = buf;
   double v;
-  if (r2i2_quantity_parse(text, q, &v) < 0) {
-    char msg[1024];
-    snprintf(msg, sizeof msg, "%s", r2i2_error_message());
-    r2i2_error_clear();
-    char where[1024];
-    r2i2_reader_where(node, where, sizeof where);
-    R2I2_FAIL(R2I2_UNIT, "%skey '%s': %s", where, path, msg);
-  }
+  if (r2i2_quantity_parse(text, q, &v) < 0)
+    return r2i2_reader_context(node, path, R2I2_UNIT);
   if (!in_range(v, range)) {
     char rt[256], si[64];
     R2I2_CALL(r2i2_reader_fail(node, path, "value \"%s\" (%s) is out of range; expected %s",

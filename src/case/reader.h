@@ -24,6 +24,10 @@ const char *r2i2_reader_where(const r2i2_node *node, char *buf, size_t n);
 int r2i2_reader_fail(const r2i2_node *node, const char *path, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* The current error happened reading node: put "FILE:LINE: key 'path': " in front of
+ * its message (a unit or SVG failure that does not know where it was written). */
+int r2i2_reader_context(const r2i2_node *node, const char *path, int code);
+
 /* Require node to be a MAP / SEQ. */
 int r2i2_reader_expect_map(const r2i2_node *node, const char *path);
 int r2i2_reader_expect_seq(const r2i2_node *node, const char *path);

@@ -68,6 +68,20 @@ int r2i2_error_set(int code, const char *file, int line, const char *func, const
   return code;
 }
 
+int r2i2_error_prefix(int code, const char *fmt, ...)
+{
+  char prefix[R2I2_ERROR_MSG], joined[R2I2_ERROR_MSG];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(prefix, sizeof prefix, fmt, ap);
+  va_end(ap);
+  if (snprintf(joined, sizeof joined, "%s%s", prefix, error_record.message) >= (int)sizeof joined)
+    joined[sizeof joined - 1] = '\0';
+  memcpy(error_record.message, joined, sizeof joined);
+  error_record.code = code;
+  return code;
+}
+
 int r2i2_error_trace(int code, const char *file, int line, const char *func)
 {
   if (error_record.code == R2I2_OK) {

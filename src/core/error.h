@@ -44,6 +44,9 @@ int r2i2_code_exit_status(int code);
 /* Record an error; returns code so it can be used in a return statement. */
 int r2i2_error_set(int code, const char *file, int line, const char *func,
                    const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+/* Put context in front of the current error's message ("case.yaml:12: key 'x': " +
+ * message) and make code its code; returns code. */
+int r2i2_error_prefix(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Add a propagation frame (file, line, function) to the current error. */
 int r2i2_error_trace(int code, const char *file, int line, const char *func);
 /* The message of the first (innermost) error, "" when none. */
