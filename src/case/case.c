@@ -266,6 +266,7 @@ static int read_outputs(r2i2_node *root, r2i2_case *c)
 static void solver_defaults(r2i2_solver_settings *s)
 {
   s->output_interval = 0;
+  s->coupling_step = 0.1;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
@@ -281,6 +282,8 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   R2I2_CALL(r2i2_reader_expect_map(sv, "solver"));
   R2I2_CALL(r2i2_read_quantity(rd, sv, "output_interval", "solver.output_interval", R2I2_Q_TIME, R2I2_NONNEG,
                                R2I2_OPTIONAL, &s->output_interval, NULL));
+  R2I2_CALL(r2i2_read_quantity(rd, sv, "coupling_step", "solver.coupling_step", R2I2_Q_TIME, R2I2_POSITIVE,
+                               R2I2_OPTIONAL, &s->coupling_step, NULL));
   r2i2_node *t = r2i2_node_get(sv, "electrothermal");
   if (t) {
     int v = (int)s->thermal.fidelity;
@@ -336,7 +339,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
                                                           "energy_tol", "imperfection", "max_steps", "threads", NULL}));
   }
-  R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "electrothermal", "seal", "membrane", NULL}));
+  R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "electrothermal", "seal", "membrane", NULL}));
   return 0;
 }
 

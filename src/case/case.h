@@ -101,6 +101,7 @@ typedef struct {
 
 typedef struct {
   double output_interval;   /* s between field outputs (0: stage ends only) */
+  double coupling_step;     /* s: macro-step of physics advancing together in a stage */
   r2i2_thermal_settings thermal;
   r2i2_seal_settings seal;
   r2i2_membrane_settings membrane;

@@ -149,7 +149,7 @@ int main(int argc, char **argv)
   if (rc == 0 && !strcmp(a.command, "check")) {
     rc = cmd_check(c);
   } else if (rc == 0) {
-    r2i2_run_opts o = {a.progress, !strcmp(a.command, "mesh")};
+    r2i2_run_opts o = {a.progress, !strcmp(a.command, "mesh"), NULL};
     r2i2_run_report rep;
     rc = r2i2_scene_run(c, log, &o, &rep);
     if (rc == 0 && a.verbosity >= R2I2_LOG_INFO) {

@@ -21,6 +21,10 @@ struct r2i2_scene {
   r2i2_plan plan;
   void *content[R2I2_PHYS_COUNT];
   int built[R2I2_PHYS_COUNT];
+  int stage;                 /* the stage being run */
+  double stage_start;        /* its start time, s */
+  int have_step;             /* a field output time has begun */
+  double step_time;          /* the current field output time */
 };
 
 const r2i2_case *r2i2_scene_case(const r2i2_scene *s) { return s->c; }
@@ -29,6 +33,23 @@ r2i2_store *r2i2_scene_store(r2i2_scene *s) { return s->store; }
 r2i2_log *r2i2_scene_log(r2i2_scene *s) { return s->log; }
 r2i2_fields *r2i2_scene_fields(r2i2_scene *s) { return s->fields; }
 r2i2_summary *r2i2_scene_summary(r2i2_scene *s) { return s->summary; }
+int r2i2_scene_stage(const r2i2_scene *s) { return s->stage; }
+double r2i2_scene_stage_start(const r2i2_scene *s) { return s->stage_start; }
+
+const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n)
+{
+  return r2i2_results_path(s->res, name, buf, n);
+}
+
+int r2i2_scene_output_time(r2i2_scene *s, double t)
+{
+  if (s->have_step && s->step_time == t)
+    return 0;
+  R2I2_CALL(r2i2_fields_begin_step(s->fields, t));
+  s->have_step = 1;
+  s->step_time = t;
+  return 0;
+}
 
 /* Mesh preview classes. */
 enum { CLS_FREE, CLS_PERIMETER, CLS_SEAL, CLS_TOP, CLS_BOTTOM, CLS_BOTH, CLS_COUNT };
@@ -70,7 +91,7 @@ static int write_mesh_outputs(r2i2_scene *s)
   R2I2_CALL_GOTO(rc, done, r2i2_fields_create(r2i2_results_path(s->res, "fields.h5", h5, sizeof h5),
                                               r2i2_results_path(s->res, "fields.xdmf", xdmf, sizeof xdmf), 2,
                                               m->nnodes, m->xy, m->ntri, m->tri, &s->fields));
-  R2I2_CALL_GOTO(rc, done, r2i2_fields_begin_step(s->fields, 0.0));
+  R2I2_CALL_GOTO(rc, done, r2i2_scene_output_time(s, 0.0));
   for (int t = 0; t < m->ntri; ++t)
     ids[t] = (int)m->region[t];
   R2I2_CALL_GOTO(rc, done, r2i2_fields_cell_int(s->fields, "region", ids));
@@ -164,6 +185,46 @@ static int ensure_built(r2i2_scene *s, int k)
   return 0;
 }
 
+/* Advance every physics the stage runs from t0 to the stage's end or its event. One
+ * physics advances over the whole stage in one call; coupled physics advance together
+ * in macro-steps of solver.coupling_step, in coupling order (electrothermal, seal,
+ * membrane), each reading the fields the previous ones published for that step. An
+ * event (t_end < t1 from any physics) ends the stage at the earliest event time. */
+static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t0, r2i2_progress *prog,
+                         double *t_end)
+{
+  const r2i2_physics_entry *table = r2i2_physics_table();
+  const r2i2_stage *stage = &s->c->stages[st];
+  const r2i2_stage_plan *p = &s->plan.stages[st];
+  int nrun = 0;
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    nrun += p->run[k];
+  double t_final = t0 + stage->duration;
+  double step = nrun > 1 ? s->c->solver.coupling_step : stage->duration;
+  double tc = t0;
+  s->stage = st;
+  s->stage_start = t0;
+  while (tc < t_final) {
+    R2I2_CHECK(!(o->stop && *o->stop), R2I2_INTERRUPT, "interrupted in stage '%s' at t = %.6g s", stage->name, tc);
+    double t1 = tc + step;
+    if (t1 > t_final - 1e-12 * stage->duration)
+      t1 = t_final;
+    double t_stop = t1;
+    for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+      if (p->run[k]) {
+        double tk = t1;
+        R2I2_CALL(table[k].ops->advance(s, s->content[k], st, tc, t1, &tk));
+        t_stop = fmin(t_stop, tk);
+      }
+    tc = t_stop;
+    r2i2_progress_update(prog, tc - t0);
+    if (t_stop < t1)
+      break; /* an event ended the stage */
+  }
+  *t_end = tc;
+  return 0;
+}
+
 static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *rep)
 {
   const r2i2_physics_entry *table = r2i2_physics_table();
@@ -200,15 +261,10 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
       rep->stages_simulated++;
     } else {
       status = "simulated";
-      double t_stop = t_end;
       for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
-        if (p->run[k]) {
+        if (p->run[k])
           R2I2_CALL(ensure_built(s, k));
-          double tk = t_end;
-          R2I2_CALL(table[k].ops->advance(s, s->content[k], st, t, t_end, &tk));
-          t_stop = fmin(t_stop, tk);
-        }
-      t_end = t_stop;
+      R2I2_CALL(advance_stage(s, o, st, t, &prog, &t_end));
       rep->stages_simulated++;
     }
     r2i2_progress_end(&prog, len ? -1.0 : t_end - t, status);

@@ -12,9 +12,13 @@
 #include "scene/plan.h"
 #include "scene/store.h"
 
+#include <signal.h>
+
 typedef struct {
   int progress;           /* live progress line on stderr (when it is a terminal) */
   int mesh_only;          /* `r2i2 mesh`: mesh, preview, no stages */
+  /* Set (by the caller's signal handler) to ask the run to stop cleanly; may be NULL. */
+  volatile sig_atomic_t *stop;
 } r2i2_run_opts;
 
 /* What a run did, for the caller's report. */
@@ -36,6 +40,14 @@ r2i2_store *r2i2_scene_store(r2i2_scene *s);
 r2i2_log *r2i2_scene_log(r2i2_scene *s);
 r2i2_fields *r2i2_scene_fields(r2i2_scene *s);
 r2i2_summary *r2i2_scene_summary(r2i2_scene *s);
+/* The stage being run and its start time (s, on the case's clock). */
+int r2i2_scene_stage(const r2i2_scene *s);
+double r2i2_scene_stage_start(const r2i2_scene *s);
+/* Path of a file in the results being written (CSV, PNG). */
+const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n);
+/* Make t the current field output time (a new step in fields.h5 unless t is already
+ * the current one), so that several physics writing at one time share a step. */
+int r2i2_scene_output_time(r2i2_scene *s, double t);
 
 /* Versions of r2i2 and of every library it links, one per line. */
 void r2i2_versions_write(FILE *out);
