@@ -275,6 +275,12 @@ static int read_electrodes(r2i2_reader *rd, geo_ctx *g, r2i2_node *list, const c
     char fallback[32];
     snprintf(fallback, sizeof fallback, "e%d", i + 1);
     R2I2_CALL(read_name(e, sub, fallback, el->name, sizeof el->name));
+    /* terminals alternate positive, negative in the order listed unless given */
+    int term = i % 2 == 0 ? 0 : 1, found_term = 0;
+    snprintf(sub2, sizeof sub2, "%s.terminal", sub);
+    R2I2_CALL(r2i2_read_enum(e, "terminal", sub2, R2I2_OPTIONAL,
+                             (const char *const[]){"positive", "negative", "floating", NULL}, &term, &found_term));
+    el->terminal = term == 0 ? 1 : term == 1 ? -1 : 0;
     r2i2_node *seg = r2i2_node_get(e, "segment"), *pad = r2i2_node_get(e, "pad");
     if ((seg != NULL) == (pad != NULL))
       R2I2_CALL(r2i2_reader_fail(e, sub, "an electrode is either a 'segment' [[x, y], [x, y]] or a 'pad' shape"));
@@ -294,11 +300,19 @@ static int read_electrodes(r2i2_reader *rd, geo_ctx *g, r2i2_node *list, const c
       el->kind = R2I2_ELECTRODE_PAD;
     }
     h->nelectrodes++;
-    R2I2_CALL(r2i2_reader_close_map(e, sub, (const char *const[]){"name", "segment", "pad", NULL}));
+    R2I2_CALL(r2i2_reader_close_map(e, sub, (const char *const[]){"name", "segment", "pad", "terminal", NULL}));
   }
   if (h->nelectrodes < 2)
     R2I2_CALL(r2i2_reader_fail(list, path, "heater '%s' has %d electrode(s); current needs at least two",
                                h->name, h->nelectrodes));
+  int npos = 0, nneg = 0;
+  for (int i = 0; i < h->nelectrodes; ++i) {
+    npos += h->electrodes[i].terminal > 0;
+    nneg += h->electrodes[i].terminal < 0;
+  }
+  if (!npos || !nneg)
+    R2I2_CALL(r2i2_reader_fail(list, path, "heater '%s' needs at least one positive and one negative terminal "
+                               "(has %d positive, %d negative)", h->name, npos, nneg));
   return 0;
 }
 

@@ -13,6 +13,7 @@ typedef enum { R2I2_ELECTRODE_SEGMENT, R2I2_ELECTRODE_PAD } r2i2_electrode_kind;
 typedef struct {
   char name[64];
   r2i2_electrode_kind kind;
+  int terminal;         /* +1 positive, -1 negative (ground), 0 floating (not connected) */
   r2i2_point a, b;      /* SEGMENT: end points (on the heater boundary or inside it) */
   r2i2_region pad;      /* PAD: a region inside the heater */
 } r2i2_electrode;
