@@ -74,8 +74,53 @@ static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const c
   return 0;
 }
 
+/* The centreline of a trace-like shape, for heaters (seal width is measured across it). */
+typedef struct {
+  r2i2_polyline line;
+  int closed;
+  double width;
+} shape_centre;
+
+static int keep_centre(shape_centre *cl, int n, const r2i2_point *pts, int closed, double width)
+{
+  if (!cl)
+    return 0;
+  r2i2_polyline_free(&cl->line);
+  cl->line.pts = malloc((size_t)n * sizeof *cl->line.pts);
+  R2I2_CHECK(cl->line.pts, R2I2_MEMORY, "cannot allocate a centreline of %d points", n);
+  memcpy(cl->line.pts, pts, (size_t)n * sizeof *pts);
+  cl->line.n = n;
+  cl->closed = closed;
+  cl->width = width;
+  return 0;
+}
+
+/* The midline of a closed band of width w through the outer vertices: the hole of the
+ * band of half the width. */
+static int keep_band_centre(shape_centre *cl, int n, const r2i2_point *v, double width)
+{
+  if (!cl)
+    return 0;
+  r2i2_region half = {0, NULL};
+  R2I2_CALL(r2i2_shape_band(n, v, 0.5 * width, &half));
+  int rc = 0;
+  if (half.n == 1 && half.polys[0].nholes == 1)
+    rc = keep_centre(cl, half.polys[0].holes[0].n, half.polys[0].holes[0].pts, 1, width);
+  r2i2_region_free(&half);
+  return rc;
+}
+
+static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
+                             const char *const *role_keys, r2i2_region *out, shape_centre *cl);
+
 static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
                       const char *const *role_keys, r2i2_region *out)
+{
+  return read_shape_centre(rd, g, spec, path, role_keys, out, NULL);
+}
+
+static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
+                             const char *const *role_keys, r2i2_region *out, shape_centre *cl)
 {
   R2I2_CALL(r2i2_reader_expect_map(spec, path));
   char sub[600];
@@ -139,6 +184,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
                        {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
     free(span);
     rc = r2i2_shape_band(4, v, width, out);
+    if (rc == 0)
+      rc = keep_band_centre(cl, 4, v, width);
     break;
   }
   case S_BAND:
@@ -146,7 +193,9 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
     rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
     if (rc == 0)
       rc = r2i2_shape_band(n, pts, width, out);
-    else
+    if (rc == 0)
+      rc = keep_band_centre(cl, n, pts, width);
+    if (rc < 0)
       r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
     break;
   case S_STRIP: {
@@ -155,6 +204,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
     R2I2_CALL(r2i2_read_point(rd, spec, "to", SUB("to"), R2I2_REQUIRED, &b, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
     rc = r2i2_shape_strip(a, b, width, out);
+    if (rc == 0)
+      rc = keep_centre(cl, 2, (r2i2_point[]){a, b}, 0, width);
     break;
   }
   case S_TRACE: {
@@ -170,6 +221,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
       rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
       if (rc == 0)
         rc = r2i2_shape_polyline_band(&line, width, out);
+      if (rc == 0)
+        rc = keep_centre(cl, n, pts, 0, width);
     } else {
       int nw = 0;
       rc = r2i2_read_quantities(rd, spec, "widths", SUB("widths"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &nw, &widths);
@@ -178,6 +231,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
                               "has %d widths for %d points; give one width per point", nw, n);
       if (rc == 0)
         rc = r2i2_shape_variable_trace(&line, widths, out);
+      if (rc == 0)
+        rc = keep_centre(cl, n, pts, 0, 0.0);
     }
     if (rc < 0)
       r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
@@ -199,6 +254,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
     rc = r2i2_path_serpentine(c, leg, pitch, (int)legs, angle, &line);
     if (rc == 0)
       rc = r2i2_shape_polyline_band(&line, width, out);
+    if (rc == 0)
+      rc = keep_centre(cl, line.n, line.pts, 0, width);
     r2i2_polyline_free(&line);
     break;
   }
@@ -216,6 +273,8 @@ static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *
     rc = r2i2_path_spiral(c, r0, pitch, turns, g->tol, &line);
     if (rc == 0)
       rc = r2i2_shape_polyline_band(&line, width, out);
+    if (rc == 0)
+      rc = keep_centre(cl, line.n, line.pts, 0, width);
     r2i2_polyline_free(&line);
     break;
   }
@@ -384,7 +443,13 @@ int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_di
       R2I2_CALL_GOTO(rc, done, r2i2_read_enum(h, "side", sub, R2I2_REQUIRED, (const char *const[]){"top", "bottom", NULL}, &side, NULL));
       H->side = side ? R2I2_SIDE_BOTTOM : R2I2_SIDE_TOP;
       L->nheaters++;
-      R2I2_CALL_GOTO(rc, done, read_shape(rd, &g, h, path, (const char *const[]){"name", "side", "electrodes", NULL}, &H->shape));
+      shape_centre cl = {{0, NULL}, 0, 0};
+      rc = read_shape_centre(rd, &g, h, path, (const char *const[]){"name", "side", "electrodes", NULL}, &H->shape, &cl);
+      H->centreline = cl.line;
+      H->centreline_closed = cl.closed;
+      H->trace_width = cl.width;
+      if (rc < 0)
+        goto done;
       r2i2_node *el = r2i2_node_get(h, "electrodes");
       snprintf(sub, sizeof sub, "%s.electrodes", path);
       R2I2_CHECK_GOTO(rc, done, el, R2I2_CASE, "%s:%d: key '%s': missing; a heater needs its electrodes",

@@ -29,6 +29,7 @@ void r2i2_layout_free(r2i2_layout *L)
     for (int k = 0; k < h->nelectrodes; ++k)
       r2i2_region_free(&h->electrodes[k].pad);
     free(h->electrodes);
+    r2i2_polyline_free(&h->centreline);
   }
   free(L->heaters);
   for (int i = 0; i < L->nseals; ++i)

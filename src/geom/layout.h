@@ -24,6 +24,11 @@ typedef struct {
   r2i2_region shape;
   int nelectrodes;
   r2i2_electrode *electrodes;
+  /* Centreline of a trace-like heater (strip, trace, diamond, band, serpentine,
+   * spiral), where seal width is measured across it; n == 0 for other shapes. */
+  r2i2_polyline centreline;
+  int centreline_closed;  /* 1: the last point joins the first (diamond, band) */
+  double trace_width;     /* nominal width of the trace, m (0 when variable or unknown) */
 } r2i2_heater;
 
 typedef struct {
