@@ -108,6 +108,65 @@ static int read_mesh(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   return 0;
 }
 
+/* ---- limits ---- */
+static double region_boundary_length(const r2i2_region *r)
+{
+  double len = 0;
+  for (int i = 0; i < r->n; ++i)
+    for (int k = -1; k < r->polys[i].nholes; ++k) {
+      const r2i2_ring *g = k < 0 ? &r->polys[i].outer : &r->polys[i].holes[k];
+      for (int j = 0; j < g->n; ++j) {
+        r2i2_point a = g->pts[j], b = g->pts[(j + 1) % g->n];
+        len += hypot(b.x - a.x, b.y - a.y);
+      }
+    }
+  return len;
+}
+
+double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *o)
+{
+  const double tri = sqrt(3.0) / 4; /* area of an equilateral triangle of side 1 */
+  double area = r2i2_region_area(&L->outline), edges = 0;
+  for (int h = 0; h < L->nheaters; ++h)
+    edges += region_boundary_length(&L->heaters[h].shape);
+  for (int s = 0; s < L->nseals; ++s)
+    edges += region_boundary_length(&L->seals[s].shape);
+  /* per unit edge length, one side: integral over 0..g of dx / (tri h(x)^2) with h
+   * linear from h0 to h1 is g / (tri h0 h1) */
+  double h0 = o->size_min, h1 = o->size_max, g = o->grading;
+  double near_area = 2 * edges * g, near = 2 * edges * g / (tri * h0 * h1);
+  if (near_area > area) { /* graded bands overlap: scale down to the outline */
+    near *= area / near_area;
+    near_area = area;
+  }
+  return near + (area - near_area) / (tri * h1 * h1);
+}
+
+static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  c->limits.max_triangles = 2e6;
+  r2i2_node *lim = r2i2_node_get(root, "limits");
+  if (lim) {
+    R2I2_CALL(r2i2_reader_expect_map(lim, "limits"));
+    R2I2_CALL(r2i2_read_quantity(rd, lim, "max_triangles", "limits.max_triangles", R2I2_Q_DIMENSIONLESS,
+                                 (r2i2_range){1, 1e10, 0, 0}, R2I2_OPTIONAL, &c->limits.max_triangles, NULL));
+    R2I2_CALL(r2i2_reader_close_map(lim, "limits", (const char *const[]){"max_triangles", NULL}));
+  }
+  double n = r2i2_case_triangles_estimate(&c->layout, &c->mesh);
+  c->limits.triangles_estimate = n;
+  if (!(n <= c->limits.max_triangles)) {
+    r2i2_node *m = r2i2_node_get(root, "mesh");
+    R2I2_CALL(r2i2_reader_fail(m ? m : root, "mesh",
+                               "the mesh would have about %.3g triangles (outline %.4g mm^2, size_min %.4g mm, "
+                               "size_max %.4g mm, grading %.4g mm), more than limits.max_triangles = %.3g; "
+                               "coarsen the mesh or raise the limit (--set limits.max_triangles=%.0f)",
+                               n, 1e6 * r2i2_region_area(&c->layout.outline), 1e3 * c->mesh.size_min,
+                               1e3 * c->mesh.size_max, 1e3 * c->mesh.grading, c->limits.max_triangles,
+                               ceil(2 * n / 1e6) * 1e6));
+  }
+  return 0;
+}
+
 /* ---- stages ---- */
 static int read_drive(r2i2_node *node, const char *path, r2i2_drive *d)
 {
@@ -268,7 +327,7 @@ static void solver_defaults(r2i2_solver_settings *s)
   s->output_interval = 0;
   s->coupling_step = 0.1;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
-  s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED};
+  s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
 }
 
@@ -313,7 +372,14 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_reader_expect_map(se, "solver.seal"));
     R2I2_CALL(r2i2_read_enum(se, "mode", "solver.seal.mode", R2I2_OPTIONAL, (const char *const[]){"fused", "cohesive", NULL}, &v, NULL));
     s->seal.mode = (r2i2_seal_mode)v;
-    R2I2_CALL(r2i2_reader_close_map(se, "solver.seal", (const char *const[]){"mode", NULL}));
+    R2I2_CALL(r2i2_read_quantity(rd, se, "load_pressure", "solver.seal.load_pressure", R2I2_Q_PRESSURE,
+                                 (r2i2_range){0, 1e6, 1, 0}, R2I2_OPTIONAL, &s->seal.load_pressure, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, se, "load_radius", "solver.seal.load_radius", R2I2_Q_LENGTH,
+                                 (r2i2_range){1e-5, 10, 0, 0}, R2I2_OPTIONAL, &s->seal.load_radius, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, se, "viscosity", "solver.seal.viscosity", R2I2_Q_TIME, R2I2_NONNEG,
+                                 R2I2_OPTIONAL, &s->seal.viscosity, NULL));
+    R2I2_CALL(r2i2_reader_close_map(se, "solver.seal",
+                                    (const char *const[]){"mode", "load_pressure", "load_radius", "viscosity", NULL}));
   }
   r2i2_node *m = r2i2_node_get(sv, "membrane");
   if (m) {
@@ -360,11 +426,12 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, log, &c->layout));
   R2I2_CALL(read_materials(&rd, root, c));
   R2I2_CALL(read_mesh(&rd, root, c));
+  R2I2_CALL(read_limits(&rd, root, c));
   R2I2_CALL(read_stages(&rd, root, c));
   R2I2_CALL(read_outputs(root, c));
   R2I2_CALL(read_solver(&rd, root, c));
   R2I2_CALL(r2i2_reader_close_map(root, "", (const char *const[]){"schema", "name", "description", "geometry", "materials",
-                                                                   "mesh", "stages", "outputs", "solver", NULL}));
+                                                                   "mesh", "limits", "stages", "outputs", "solver", NULL}));
   return 0;
 }
 

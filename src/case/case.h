@@ -85,6 +85,10 @@ typedef struct {
 
 typedef struct {
   r2i2_seal_mode mode;
+  double load_pressure;     /* Pa: the inflation pressure the seal must hold (NAN: the
+                             * largest stage pressure of the case, 7 kPa if none) */
+  double load_radius;       /* m: radius of the inflated section at the seam root */
+  double viscosity;         /* s: viscous regularisation of the cohesive damage */
 } r2i2_seal_settings;
 
 typedef struct {
@@ -107,6 +111,12 @@ typedef struct {
   r2i2_membrane_settings membrane;
 } r2i2_solver_settings;
 
+/* Budgets a case must stay within, checked when it is read (before any meshing). */
+typedef struct {
+  double max_triangles;       /* refuse a case whose mesh estimate exceeds this */
+  double triangles_estimate;  /* the estimate, from the outline area and mesh sizes */
+} r2i2_limits;
+
 typedef struct {
   char dir[1024];
   char file[1100];          /* CASE/case.yaml */
@@ -115,6 +125,7 @@ typedef struct {
   r2i2_layout layout;
   r2i2_material materials[R2I2_CARD_KIND_COUNT];
   r2i2_mesh_opts mesh;
+  r2i2_limits limits;
   int nstages;
   r2i2_stage *stages;
   int outputs[R2I2_OUT_COUNT]; /* 1 if wanted */
@@ -132,6 +143,12 @@ void r2i2_case_destroy(r2i2_case **c);
 /* Write resolved.yaml: the case with every quantity in SI, then the resolved materials
  * (value, unit, source, where it came from). */
 int r2i2_case_write_resolved(const r2i2_case *c, FILE *out);
+
+/* Triangles the mesh of layout L with options o will have, about (within a factor of 2
+ * for gmsh's Frontal-Delaunay): equilateral triangles of the local size, size_min at
+ * heater and seal edges growing linearly to size_max over grading on both sides, size_max
+ * elsewhere in the outline. */
+double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *o);
 
 /* Index of a heater by name, -1 if none. */
 int r2i2_case_heater_index(const r2i2_case *c, const char *name);

@@ -3,13 +3,14 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "physics/seal/seal.h"
 
 /* The compile-time physics list. Each physics module, when it lands, provides its ops
  * table (physics/<name>/) and is named here. */
 static const r2i2_physics_entry physics_table[R2I2_PHYS_COUNT] = {
     {R2I2_PHYS_ELECTROTHERMAL, "electrothermal",
      "Joule heating in the heater fabric and heat flow in the laminate", NULL},
-    {R2I2_PHYS_SEAL, "seal", "bond formation and the temperature-dependent cohesive seal", NULL},
+    {R2I2_PHYS_SEAL, "seal", "bond formation and the temperature-dependent cohesive seal", &r2i2_seal_ops},
     {R2I2_PHYS_MEMBRANE, "membrane", "explicit membrane inflation of the two sheets", NULL},
 };
 

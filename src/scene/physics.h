@@ -24,8 +24,10 @@ typedef struct {
   unsigned needs;
   /* Build solver state for the scene's mesh and case. */
   int (*setup)(r2i2_scene *scene, void **content);
-  /* Advance over [t0, t1] of stage `stage`; may stop early on the stage's event and
-   * then sets *t_end. Returns a negative code on failure, R2I2_NUMERIC on divergence. */
+  /* Advance over [t0, t1] of stage `stage`. Returns 0 when it reached t1 with no event,
+   * 1 when the stage's event (`until`) happened: then *t_end (<= t1) is when; a
+   * negative code on failure (R2I2_NUMERIC on divergence). *t_end arrives set to t1.
+   * A *t_end below t1 with return 0 also counts as an event. */
   int (*advance)(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end);
   /* Write fields for the current output time and scalars into the summary. */
   int (*write)(r2i2_scene *scene, void *content);

@@ -172,6 +172,14 @@ static int record_plan(r2i2_scene *s)
   return 0;
 }
 
+/* A stop asked for by a signal (see r2i2_run_opts.stop), checked between the run's
+ * phases: where says which phase was done, for the INCOMPLETE note. */
+static int check_stop(const r2i2_run_opts *o, const char *where)
+{
+  R2I2_CHECK(!(o->stop && *o->stop), R2I2_INTERRUPT, "interrupted by a signal %s", where);
+  return 0;
+}
+
 /* Build the physics a stage needs, the first time it is needed (never before). */
 static int ensure_built(r2i2_scene *s, int k)
 {
@@ -210,15 +218,20 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
     if (t1 > t_final - 1e-12 * stage->duration)
       t1 = t_final;
     double t_stop = t1;
+    int event = 0;
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
       if (p->run[k]) {
         double tk = t1;
-        R2I2_CALL(table[k].ops->advance(s, s->content[k], st, tc, t1, &tk));
-        t_stop = fmin(t_stop, tk);
+        int rc = table[k].ops->advance(s, s->content[k], st, tc, t1, &tk);
+        R2I2_CALL(rc);
+        if (rc > 0 || tk < t1) {
+          event = 1;
+          t_stop = fmin(t_stop, tk);
+        }
       }
     tc = t_stop;
     r2i2_progress_update(prog, tc - t0);
-    if (t_stop < t1)
+    if (event)
       break; /* an event ended the stage */
   }
   *t_end = tc;
@@ -244,6 +257,9 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
       if (!table[k].ops)
         len += (size_t)snprintf(missing + len, sizeof missing - len, "%s%s", len ? ", " : "", table[k].name);
     }
+    char where[128];
+    snprintf(where, sizeof where, "before stage '%s'", stage->name);
+    R2I2_CALL(check_stop(o, where));
     r2i2_progress_begin(&prog, st, s->c->nstages, stage->name, stage->duration);
     snprintf(key, sizeof key, "stages.%s.start", stage->name);
     R2I2_CALL(r2i2_summary_number(s->summary, key, t, "s"));
@@ -274,6 +290,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     R2I2_CALL(r2i2_summary_number(s->summary, key, t_end, "s"));
     t = t_end;
   }
+  R2I2_CALL(check_stop(o, "after the last stage, before the physics wrote their results"));
   for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
     if (s->built[k] && table[k].ops->write)
       R2I2_CALL(table[k].ops->write(s, s->content[k]));
@@ -312,14 +329,17 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   R2I2_CALL_GOTO(rc, fail, r2i2_plan_make(c, &s.plan));
   R2I2_CALL_GOTO(rc, fail, record_plan(&s));
 
+  R2I2_CALL_GOTO(rc, fail, check_stop(o, "before meshing"));
   double tm = r2i2_wall_time();
   R2I2_CALL_GOTO(rc, fail, r2i2_mesh_generate(&c->layout, &c->mesh, log, &s.mesh));
+  R2I2_CALL_GOTO(rc, fail, check_stop(o, "after meshing"));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "mesh.wall_time", r2i2_wall_time() - tm, "s"));
   rep->nodes = s.mesh->nnodes;
   rep->triangles = s.mesh->ntri;
   rep->min_angle = s.mesh->min_angle;
   R2I2_CALL_GOTO(rc, fail, r2i2_store_create(s.mesh->nnodes, s.mesh->ntri, &s.store));
   R2I2_CALL_GOTO(rc, fail, write_mesh_outputs(&s));
+  R2I2_CALL_GOTO(rc, fail, check_stop(o, "after writing the mesh"));
   rep->stages_total = o->mesh_only ? 0 : c->nstages;
   if (!o->mesh_only)
     R2I2_CALL_GOTO(rc, fail, run_stages(&s, o, rep));

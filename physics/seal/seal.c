@@ -1,0 +1,232 @@
+/* The seal physics in the scene: a bond state at every node of the planar mesh (the
+ * interface between the sheets), advanced from the temperature the electrothermal
+ * physics publishes; the "seal_set" cell field the membrane reads; the seal map, seal
+ * width across each heater trace, and the set and release times. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "io/csv.h"
+#include "io/fields.h"
+#include "io/summary.h"
+#include "physics/seal/seal.h"
+#include "physics/seal/width.h"
+#include "scene/scene.h"
+
+#define DEFAULT_LOAD_PRESSURE 7e3 /* Pa: the paper's lower inflation pressure */
+
+int r2i2_seal_params_from_case(const r2i2_case *c, r2i2_seal_params *p)
+{
+  const r2i2_material *b = &c->materials[R2I2_CARD_BOND];
+  memset(p, 0, sizeof *p);
+  p->flow_onset = r2i2_material_value(b, "flow_onset");
+  p->full_melt = r2i2_material_value(b, "full_melt");
+  p->activation_energy = r2i2_material_value(b, "activation_energy");
+  p->healing_time = r2i2_material_value(b, "healing_time");
+  p->strength = r2i2_material_value(b, "cohesive_strength");
+  p->energy_ratio = r2i2_material_value(b, "fracture_energy_ratio");
+  if (isnan(p->energy_ratio))
+    p->energy_ratio = 1.0;
+  const r2i2_property *peel = r2i2_material_prop(b, "peel_table");
+  R2I2_CHECK(peel && peel->ntable >= 2 && peel->ntable <= R2I2_SEAL_TABLE_MAX, R2I2_CASE,
+             "bond card '%s' needs a peel_table of 2 to %d points", b->card, R2I2_SEAL_TABLE_MAX);
+  p->npeel = peel->ntable;
+  for (int i = 0; i < p->npeel; ++i) {
+    p->peel_T[i] = peel->x[i];
+    p->peel_F[i] = peel->y[i];
+  }
+  R2I2_CHECK(p->peel_F[0] > 0, R2I2_CASE, "%s: the peel force at the coldest table point must be positive",
+             peel->origin);
+  double pl = c->solver.seal.load_pressure;
+  if (isnan(pl)) {
+    pl = 0;
+    for (int s = 0; s < c->nstages; ++s)
+      pl = fmax(pl, c->stages[s].pressure);
+    if (pl <= 0)
+      pl = DEFAULT_LOAD_PRESSURE;
+  }
+  p->load = 2.0 * pl * c->solver.seal.load_radius;
+  return 0;
+}
+
+typedef struct {
+  r2i2_seal_params par;
+  int n;                       /* nodes */
+  r2i2_seal_point *pt;
+  double *T_prev;              /* temperature at the last step */
+  double *degree, *strength, *set_node; /* published node fields */
+  double *seal_set;            /* published cell field */
+  int have_T;
+  double t_power_off;          /* last time a heater was switched off, s (NAN: never) */
+  double t_power_on;           /* first time a heater was switched on in the current run-up */
+  double t_set, t_released;    /* first times the heaters' seals set / released */
+  int nbonded_peak;
+  r2i2_seal_width *width;
+  r2i2_csv *csv;
+} seal_content;
+
+static int seal_setup(r2i2_scene *scene, void **content)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *m = r2i2_scene_mesh(scene);
+  seal_content *S = calloc(1, sizeof *S);
+  R2I2_CHECK(S, R2I2_MEMORY, "cannot allocate the seal physics");
+  *content = S;
+  R2I2_CALL(r2i2_seal_params_from_case(c, &S->par));
+  S->n = m->nnodes;
+  S->pt = calloc((size_t)m->nnodes, sizeof *S->pt);
+  S->T_prev = malloc((size_t)m->nnodes * sizeof *S->T_prev);
+  R2I2_CHECK(S->pt && S->T_prev, R2I2_MEMORY, "cannot allocate seal states for %d nodes", m->nnodes);
+  r2i2_store *st = r2i2_scene_store(scene);
+  R2I2_CALL(r2i2_store_publish(st, "bond_degree", R2I2_ON_NODES, 1, &S->degree));
+  R2I2_CALL(r2i2_store_publish(st, "seal_strength", R2I2_ON_NODES, 1, &S->strength));
+  R2I2_CALL(r2i2_store_publish(st, "seal_set_node", R2I2_ON_NODES, 1, &S->set_node));
+  R2I2_CALL(r2i2_store_publish(st, "seal_set", R2I2_ON_CELLS, 1, &S->seal_set));
+  S->t_power_off = S->t_power_on = S->t_set = S->t_released = NAN;
+  R2I2_CALL(r2i2_seal_width_create(c, m, &S->width));
+  char path[1200];
+  static const char *const names[] = {"time", "bonded_area", "set_area", "max_degree", "min_set_temperature"};
+  static const char *const units[] = {"s", "m^2", "m^2", "1", "K"};
+  R2I2_CALL(r2i2_csv_open(r2i2_scene_path(scene, "seal.csv", path, sizeof path), 5, names, units, &S->csv));
+  r2i2_log_info(r2i2_scene_log(scene),
+                "seal: peel load G = %.4g J/m^2; a full bond holds it below %.1f K (%.1f degC)", S->par.load,
+                r2i2_seal_set_temperature(&S->par, 1.0), r2i2_seal_set_temperature(&S->par, 1.0) - 273.15);
+  return 0;
+}
+
+static int any_drive(const r2i2_case *c, int stage)
+{
+  for (int h = 0; h < c->layout.nheaters; ++h)
+    if (c->stages[stage].drive[h].kind != R2I2_DRIVE_OFF)
+      return 1;
+  return 0;
+}
+
+/* Area of the parts of triangles whose nodes have f >= threshold (each node a third). */
+static double area_where(const r2i2_mesh *m, const double *f, double threshold)
+{
+  double a = 0;
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    const double *p = &m->xy[2 * v[0]], *q = &m->xy[2 * v[1]], *r = &m->xy[2 * v[2]];
+    double at = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1]));
+    a += at * ((f[v[0]] >= threshold) + (f[v[1]] >= threshold) + (f[v[2]] >= threshold)) / 3.0;
+  }
+  return a;
+}
+
+static int write_fields(r2i2_scene *scene, seal_content *S, double t)
+{
+  r2i2_fields *f = r2i2_scene_fields(scene);
+  R2I2_CALL(r2i2_scene_output_time(scene, t));
+  R2I2_CALL(r2i2_fields_node(f, "bond_degree", 1, S->degree));
+  R2I2_CALL(r2i2_fields_node(f, "seal_strength", 1, S->strength));
+  R2I2_CALL(r2i2_fields_node(f, "seal_set", 1, S->set_node));
+  return 0;
+}
+
+static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end)
+{
+  seal_content *S = content;
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *m = r2i2_scene_mesh(scene);
+  const r2i2_stage *st = &c->stages[stage];
+  r2i2_store *store = r2i2_scene_store(scene);
+  const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
+  if (!T)
+    T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
+  R2I2_CHECK(T, R2I2_INTERNAL, "stage '%s': the seal needs a temperature field and no physics published one",
+             st->name);
+  double stage_start = r2i2_scene_stage_start(scene);
+  /* power switching times, for formation and set times */
+  if (t0 == stage_start) {
+    int on = any_drive(c, stage), before = stage > 0 && any_drive(c, stage - 1);
+    if (on && !before)
+      S->t_power_on = t0;
+    if (!on && before)
+      S->t_power_off = t0;
+    if (!S->have_T) {
+      memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
+      S->have_T = 1;
+    }
+  }
+  int contact = st->pressure < 0, loaded = st->pressure > 0;
+  double dt = t1 - t0;
+  int nbonded = 0, nset = 0, nreleased = 0;
+  double min_set_T = INFINITY;
+  for (int i = 0; i < S->n; ++i) {
+    r2i2_seal_point *p = &S->pt[i];
+    int was_set = p->set;
+    nreleased += r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, contact, loaded) && was_set;
+    S->degree[i] = p->degree;
+    S->strength[i] = r2i2_seal_fracture_energy(&S->par, T[i], p->degree, p->damage);
+    S->set_node[i] = p->set;
+    nbonded += p->degree >= 0.5;
+    nset += p->degree >= 0.5 && p->set;
+    if (p->degree >= 0.5 && !p->set)
+      min_set_T = fmin(min_set_T, T[i]);
+  }
+  memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    S->seal_set[t] = S->set_node[v[0]] > 0 && S->set_node[v[1]] > 0 && S->set_node[v[2]] > 0;
+  }
+  if (nbonded > S->nbonded_peak)
+    S->nbonded_peak = nbonded;
+  double max_degree = 0;
+  for (int i = 0; i < S->n; ++i)
+    max_degree = fmax(max_degree, S->degree[i]);
+  double row[5] = {t1, area_where(m, S->degree, 0.5), area_where(m, S->set_node, 0.5), max_degree,
+                   isinf(min_set_T) ? NAN : min_set_T};
+  R2I2_CALL(r2i2_csv_row(S->csv, row));
+
+  *t_end = t1;
+  int all_set = nbonded > 0 && nset == nbonded;
+  if (all_set && !any_drive(c, stage) && isnan(S->t_set))
+    S->t_set = t1;
+  if (loaded && nreleased > 0 && isnan(S->t_released) && nbonded == 0)
+    S->t_released = t1;
+  int event = (st->until == R2I2_UNTIL_SET && all_set && !any_drive(c, stage)) ||
+              (st->until == R2I2_UNTIL_RELEASED && S->nbonded_peak > 0 && nbonded == 0);
+  double stage_end = stage_start + st->duration;
+  if (event || t1 >= stage_end - 1e-12 * st->duration) {
+    R2I2_CALL(write_fields(scene, S, t1));
+    R2I2_CALL(r2i2_seal_width_measure(S->width, scene, st->name, S->set_node));
+  }
+  return event;
+}
+
+static int seal_write(r2i2_scene *scene, void *content)
+{
+  seal_content *S = content;
+  r2i2_summary *sm = r2i2_scene_summary(scene);
+  R2I2_CALL(r2i2_summary_number(sm, "seal.peel_load", S->par.load, "J/m^2"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.set_temperature_full_bond", r2i2_seal_set_temperature(&S->par, 1.0), "K"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.time_power_on", S->t_power_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.time_power_off", S->t_power_off, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.time_set", S->t_set, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.set_after_power_off", S->t_set - S->t_power_off, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation_time", S->t_set - S->t_power_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.time_released", S->t_released, "s"));
+  R2I2_CALL(r2i2_seal_width_write(S->width, scene));
+  return 0;
+}
+
+static void seal_destroy(void **content)
+{
+  seal_content *S = *content;
+  if (!S)
+    return;
+  free(S->pt);
+  free(S->T_prev);
+  r2i2_seal_width_destroy(&S->width);
+  r2i2_csv_close(&S->csv);
+  free(S);
+  *content = NULL;
+}
+
+const r2i2_physics_ops r2i2_seal_ops = {
+    "seal", "bond formation and the temperature-dependent cohesive seal", 1u << R2I2_PHYS_ELECTROTHERMAL,
+    seal_setup, seal_advance, seal_write, seal_destroy};
