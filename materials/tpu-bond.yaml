@@ -17,8 +17,8 @@ properties:
     source: assumed (calibrated so that the default cases form a seal in seconds at a few watts)
   peel_table:
     x: [23 degC, 180 degC]
-    y: [1.4 N/mm, 0.2 N/mm]
-    source: "ratio 7:1 from the paper's T-peel tests, Fig. 3C; the absolute level is assumed"
+    y: [0.7 N/mm, 0.1 N/mm]
+    source: "ratio 7:1 from the paper's T-peel tests, Fig. 3C; the absolute level is assumed, chosen so that a seal reheated to 180 degC releases under the paper's 7 kPa (peel load 2 p R = 280 J/m^2 at R = 20 mm) while a cold one holds 15 kPa"
   fracture_energy_ratio:
     value: 1
     source: "symmetric T-peel with inextensible arms: G = 2F/b, so G_c = 2 F/b (ratio 1)"

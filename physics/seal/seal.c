@@ -190,12 +190,18 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
     S->t_released = t1;
   int event = (st->until == R2I2_UNTIL_SET && all_set && !any_drive(c, stage)) ||
               (st->until == R2I2_UNTIL_RELEASED && S->nbonded_peak > 0 && nbonded == 0);
-  double stage_end = stage_start + st->duration;
-  if (event || t1 >= stage_end - 1e-12 * st->duration) {
-    R2I2_CALL(write_fields(scene, S, t1));
-    R2I2_CALL(r2i2_seal_width_measure(S->width, scene, st->name, S->set_node));
-  }
   return event;
+}
+
+/* At the end of each stage: the seal map and the width of the seal across each trace. */
+static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
+{
+  seal_content *S = content;
+  const char *name = r2i2_scene_case(scene)->stages[stage].name;
+  R2I2_CALL(write_fields(scene, S, t));
+  R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "bonded", S->degree));
+  R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "set", S->set_node));
+  return 0;
 }
 
 static int seal_write(r2i2_scene *scene, void *content)
@@ -229,4 +235,4 @@ static void seal_destroy(void **content)
 
 const r2i2_physics_ops r2i2_seal_ops = {
     "seal", "bond formation and the temperature-dependent cohesive seal", 1u << R2I2_PHYS_ELECTROTHERMAL,
-    seal_setup, seal_advance, seal_write, seal_destroy};
+    seal_setup, seal_advance, seal_write, seal_destroy, seal_stage_end};

@@ -109,19 +109,33 @@ void r2i2_seal_width_destroy(r2i2_seal_width **w)
   *w = NULL;
 }
 
-int r2i2_seal_width_measure(r2i2_seal_width *W, r2i2_scene *scene, const char *stage, const double *field)
+int r2i2_seal_width_measure(r2i2_seal_width *W, r2i2_scene *scene, const char *stage, const char *what,
+                            const double *field)
 {
   const r2i2_layout *L = &W->c->layout;
   r2i2_summary *sm = r2i2_scene_summary(scene);
   for (int h = 0; h < L->nheaters; ++h) {
     const r2i2_heater *H = &L->heaters[h];
-    heater_profile *P = &W->hp[h];
+    heater_profile keep, *P = &W->hp[h];
     if (H->centreline.n < 2)
       continue;
+    int is_set = strcmp(what, "set") == 0;
+    if (!is_set) {
+      keep = *P; /* a bonded measure must not replace the set profile */
+      P->s = malloc(MAX_STATIONS * sizeof(double));
+      P->w = malloc(MAX_STATIONS * sizeof(double));
+      if (!P->s || !P->w) {
+        free(P->s);
+        free(P->w);
+        *P = keep;
+        R2I2_FAIL(R2I2_MEMORY, "cannot allocate a seal width profile");
+      }
+    }
     double wn = H->trace_width > 0 ? H->trace_width : 3e-3;
     R2I2_CALL(r2i2_seal_width_profile(W->loc, field, &H->centreline, H->centreline_closed, 0.5 * wn, 1.5 * wn,
                                       W->step, 3 * wn, MAX_STATIONS, P->s, P->w, &P->nst));
-    snprintf(P->stage, sizeof P->stage, "%s", stage);
+    if (is_set)
+      snprintf(P->stage, sizeof P->stage, "%s", stage);
     double sum = 0, lo = INFINITY, hi = -INFINITY;
     for (int k = 0; k < P->nst; ++k) {
       sum += P->w[k];
@@ -129,7 +143,7 @@ int r2i2_seal_width_measure(r2i2_seal_width *W, r2i2_scene *scene, const char *s
       hi = fmax(hi, P->w[k]);
     }
     char key[256];
-    snprintf(key, sizeof key, "seal_width.%s.%s", H->name, stage);
+    snprintf(key, sizeof key, "seal_width.%s.%s.%s", H->name, stage, what);
     char sub[300];
     snprintf(sub, sizeof sub, "%s.mean", key);
     R2I2_CALL(r2i2_summary_number(sm, sub, P->nst ? sum / P->nst : NAN, "m"));
@@ -140,7 +154,13 @@ int r2i2_seal_width_measure(r2i2_seal_width *W, r2i2_scene *scene, const char *s
     snprintf(sub, sizeof sub, "%s.nominal", key);
     R2I2_CALL(r2i2_summary_number(sm, sub, H->trace_width > 0 ? H->trace_width : NAN, "m"));
     snprintf(sub, sizeof sub, "%s.stations", key);
-    R2I2_CALL(r2i2_summary_int(sm, sub, P->nst));
+    int rc = r2i2_summary_int(sm, sub, P->nst);
+    if (!is_set) {
+      free(P->s);
+      free(P->w);
+      *P = keep;
+    }
+    R2I2_CALL(rc);
   }
   return 0;
 }

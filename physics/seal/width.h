@@ -22,9 +22,11 @@ typedef struct r2i2_seal_width r2i2_seal_width;
 
 int r2i2_seal_width_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_seal_width **w);
 void r2i2_seal_width_destroy(r2i2_seal_width **w);
-/* Measure every heater on the node field (1 where set) and record mean, min, max in the
- * summary under seal_width.HEATER.STAGE. */
-int r2i2_seal_width_measure(r2i2_seal_width *w, r2i2_scene *scene, const char *stage, const double *field);
+/* Measure every heater on a node field (>= 0.5 inside the seal) and record mean, min,
+ * max in the summary under seal_width.HEATER.STAGE.WHAT ("bonded" or "set"). The
+ * profile of the last "set" measure is kept for the CSV and plot. */
+int r2i2_seal_width_measure(r2i2_seal_width *w, r2i2_scene *scene, const char *stage, const char *what,
+                            const double *field);
 /* The last profile of each heater: seal_width_HEATER.csv and .png. */
 int r2i2_seal_width_write(r2i2_seal_width *w, r2i2_scene *scene);
 

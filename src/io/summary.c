@@ -220,3 +220,99 @@ const char *r2i2_summary_cjson_version(void)
 {
   return cJSON_Version();
 }
+
+/* ---- reading back ---- */
+
+static int push_scalar(r2i2_scalar_list *l, int *cap, const char *key, double v, const char *unit)
+{
+  if (l->n == *cap) {
+    int ncap = *cap ? 2 * *cap : 64;
+    r2i2_scalar *p = realloc(l->items, (size_t)ncap * sizeof *p);
+    R2I2_CHECK(p, R2I2_MEMORY, "cannot allocate %d scalars", ncap);
+    l->items = p;
+    *cap = ncap;
+  }
+  r2i2_scalar *x = &l->items[l->n++];
+  snprintf(x->key, sizeof x->key, "%s", key);
+  snprintf(x->unit, sizeof x->unit, "%s", unit ? unit : "");
+  x->value = v;
+  return 0;
+}
+
+static int walk(const cJSON *node, const char *prefix, r2i2_scalar_list *l, int *cap)
+{
+  for (const cJSON *c = node->child; c; c = c->next) {
+    char key[160];
+    if (snprintf(key, sizeof key, "%s%s%s", prefix, *prefix ? "." : "", c->string ? c->string : "") >= (int)sizeof key)
+      continue; /* too deep to be a study quantity */
+    if (cJSON_IsNumber(c)) {
+      R2I2_CALL(push_scalar(l, cap, key, c->valuedouble, ""));
+    } else if (cJSON_IsBool(c)) {
+      R2I2_CALL(push_scalar(l, cap, key, cJSON_IsTrue(c) ? 1.0 : 0.0, ""));
+    } else if (cJSON_IsObject(c)) {
+      const cJSON *v = cJSON_GetObjectItemCaseSensitive(c, "value");
+      const cJSON *u = cJSON_GetObjectItemCaseSensitive(c, "unit");
+      if (v && u && cJSON_IsString(u) && (cJSON_IsNumber(v) || cJSON_IsNull(v)))
+        R2I2_CALL(push_scalar(l, cap, key, cJSON_IsNumber(v) ? v->valuedouble : NAN, u->valuestring));
+      else if (!v)
+        R2I2_CALL(walk(c, key, l, cap));
+    }
+  }
+  return 0;
+}
+
+int r2i2_summary_read_scalars(const char *file, r2i2_scalar_list *out)
+{
+  out->n = 0;
+  out->items = NULL;
+  FILE *f = fopen(file, "rb");
+  R2I2_CHECK(f, R2I2_MISSING, "cannot open summary '%s': %s", file, strerror(errno));
+  char *text = NULL;
+  size_t len = 0, cap = 0;
+  int rc = 0;
+  for (;;) {
+    if (len + 4096 + 1 > cap) {
+      cap = 2 * (len + 4096 + 1);
+      char *p = realloc(text, cap);
+      R2I2_CHECK_GOTO(rc, done, p, R2I2_MEMORY, "cannot read '%s'", file);
+      text = p;
+    }
+    size_t got = fread(text + len, 1, 4096, f);
+    len += got;
+    if (got < 4096)
+      break;
+  }
+  text[len] = '\0';
+  cJSON *root = cJSON_Parse(text);
+  if (!root || !cJSON_IsObject(root)) {
+    cJSON_Delete(root);
+    rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "'%s' is not a JSON object", file);
+    goto done;
+  }
+  int icap = 0;
+  rc = walk(root, "", out, &icap);
+  cJSON_Delete(root);
+  if (rc < 0)
+    r2i2_scalar_list_free(out);
+done:
+  free(text);
+  fclose(f);
+  return rc;
+}
+
+void r2i2_scalar_list_free(r2i2_scalar_list *l)
+{
+  if (!l)
+    return;
+  free(l->items);
+  l->items = NULL;
+  l->n = 0;
+}
+
+const r2i2_scalar *r2i2_scalar_find(const r2i2_scalar_list *l, const char *key)
+{
+  for (int i = 0; i < l->n; ++i)
+    if (strcmp(l->items[i].key, key) == 0)
+      return &l->items[i];
+  return NULL;
+}

@@ -16,6 +16,26 @@ int r2i2_summary_array(r2i2_summary *s, const char *path, int n, const double *v
                        const char *unit);
 int r2i2_summary_write(const r2i2_summary *s, const char *file);
 
+/* Reading a summary back (studies collect the scalars of many runs). */
+typedef struct {
+  char key[160];        /* dotted path */
+  char unit[24];        /* "" for counts and flags */
+  double value;         /* NAN for null */
+} r2i2_scalar;
+
+typedef struct {
+  int n;
+  r2i2_scalar *items;
+} r2i2_scalar_list;
+
+/* Every numeric leaf of a summary.json ({"value", "unit"} objects, plain numbers and
+ * booleans as 0/1), in file order. R2I2_MISSING if the file does not exist, R2I2_IO if it
+ * is not valid JSON. */
+int r2i2_summary_read_scalars(const char *file, r2i2_scalar_list *out);
+void r2i2_scalar_list_free(r2i2_scalar_list *l);
+/* The scalar at key, or NULL. */
+const r2i2_scalar *r2i2_scalar_find(const r2i2_scalar_list *l, const char *key);
+
 const char *r2i2_summary_cjson_version(void);
 
 #endif

@@ -32,6 +32,10 @@ typedef struct {
   /* Write fields for the current output time and scalars into the summary. */
   int (*write)(r2i2_scene *scene, void *content);
   void (*destroy)(void **content);
+  /* Optional (may be NULL): the stage this physics ran in has ended at time t, whether
+   * at its duration or at an event of any physics — the place for per-stage fields and
+   * measures. */
+  int (*stage_end)(r2i2_scene *scene, void *content, int stage, double t);
 } r2i2_physics_ops;
 
 /* The product's physics, in coupling order. An entry whose ops is NULL is known but

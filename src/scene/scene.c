@@ -36,6 +36,11 @@ r2i2_summary *r2i2_scene_summary(r2i2_scene *s) { return s->summary; }
 int r2i2_scene_stage(const r2i2_scene *s) { return s->stage; }
 double r2i2_scene_stage_start(const r2i2_scene *s) { return s->stage_start; }
 
+int r2i2_scene_runs(const r2i2_scene *s, int stage, int id)
+{
+  return stage >= 0 && stage < s->plan.nstages && id >= 0 && id < R2I2_PHYS_COUNT && s->plan.stages[stage].run[id];
+}
+
 const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n)
 {
   return r2i2_results_path(s->res, name, buf, n);
@@ -281,6 +286,9 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
         if (p->run[k])
           R2I2_CALL(ensure_built(s, k));
       R2I2_CALL(advance_stage(s, o, st, t, &prog, &t_end));
+      for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+        if (p->run[k] && table[k].ops->stage_end)
+          R2I2_CALL(table[k].ops->stage_end(s, s->content[k], st, t_end));
       rep->stages_simulated++;
     }
     r2i2_progress_end(&prog, len ? -1.0 : t_end - t, status);
@@ -319,7 +327,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   int rc = 0;
   double wall0 = r2i2_wall_time();
   char path[1200];
-  R2I2_CALL(r2i2_results_open(c->dir, &s.res));
+  R2I2_CALL(r2i2_results_open(o->results_parent ? o->results_parent : c->dir, &s.res));
   snprintf(rep->results_dir, sizeof rep->results_dir, "%s", r2i2_results_final_dir(s.res));
   R2I2_CALL_GOTO(rc, fail, r2i2_log_set_file(log, r2i2_results_path(s.res, "run.log", path, sizeof path)));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_create(&s.summary));

@@ -19,6 +19,8 @@ typedef struct {
   int mesh_only;          /* `r2i2 mesh`: mesh, preview, no stages */
   /* Set (by the caller's signal handler) to ask the run to stop cleanly; may be NULL. */
   volatile sig_atomic_t *stop;
+  /* Folder that gets results/ (NULL: the case directory); sweeps give each point its own. */
+  const char *results_parent;
 } r2i2_run_opts;
 
 /* What a run did, for the caller's report. */
@@ -43,6 +45,9 @@ r2i2_summary *r2i2_scene_summary(r2i2_scene *s);
 /* The stage being run and its start time (s, on the case's clock). */
 int r2i2_scene_stage(const r2i2_scene *s);
 double r2i2_scene_stage_start(const r2i2_scene *s);
+/* 1 if the plan runs physics id in stage (so a physics can leave an event to the one
+ * that owns it: `until: set` belongs to the seal when it runs). */
+int r2i2_scene_runs(const r2i2_scene *s, int stage, int id);
 /* Path of a file in the results being written (CSV, PNG). */
 const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n);
 /* Make t the current field output time (a new step in fields.h5 unless t is already

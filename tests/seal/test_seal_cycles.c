@@ -47,6 +47,6 @@ int main(void)
     CHECK(s.degree == 0.0 && !s.set);
   }
   CHECK(released_all);
-  CHECK_REL(first_cold, 2 * 1400.0, 1e-12);
+  CHECK_REL(first_cold, 2 * p.peel_F[0], 1e-12);
   return check_result("test_seal_cycles");
 }

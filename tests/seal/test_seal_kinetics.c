@@ -49,8 +49,10 @@ int main(void)
   CHECK_REL(r2i2_seal_peak_traction(&p, 296.15, 1, 0) / r2i2_seal_peak_traction(&p, 453.15, 1, 0), 7.0, 1e-12);
   /* G_c scales with D and (1 - d) */
   CHECK_REL(r2i2_seal_fracture_energy(&p, 300, 0.5, 0.2), 0.4 * r2i2_seal_fracture_energy(&p, 300, 1, 0), 1e-12);
-  /* set temperature: 2 F(T) = load with F linear from 1400 N/m at 296.15 K to 200 N/m at 453.15 K */
-  double Tset = 296.15 + (1400.0 - load / 2) / (1400.0 - 200.0) * (453.15 - 296.15);
+  /* set temperature: 2 F(T) = load with F linear between the card's two table points */
+  double Fc = p.peel_F[0], Fh = p.peel_F[1], Tc = p.peel_T[0], Th = p.peel_T[1];
+  CHECK(p.npeel == 2 && Tc == 296.15 && Th == 453.15);
+  double Tset = Tc + (Fc - load / 2) / (Fc - Fh) * (Th - Tc);
   CHECK_REL(r2i2_seal_set_temperature(&p, 1.0), Tset, 1e-12);
   /* a full bond above Tset does not hold, below it does */
   r2i2_seal_point q = full;

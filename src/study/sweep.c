@@ -1,0 +1,392 @@
+#include "study/sweep.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "case/case.h"
+#include "core/error.h"
+#include "core/units.h"
+#include "io/summary.h"
+#include "plot/plot.h"
+#include "scene/scene.h"
+
+typedef struct {
+  char key[256];
+  int nvalues;
+  char *values[R2I2_SWEEP_MAX_VALUES];
+} sweep_param;
+
+typedef struct {
+  int nparams;
+  sweep_param p[R2I2_SWEEP_MAX_PARAMS];
+  char *buf; /* storage of the split values */
+} sweep_grid;
+
+static void grid_free(sweep_grid *g) { free(g->buf); }
+
+/* "key=v1,v2" -> key and values; commas inside brackets belong to the value. */
+static int parse_param(const char *text, sweep_param *p, char **storage)
+{
+  const char *eq = strchr(text, '=');
+  R2I2_CHECK(eq && eq > text, R2I2_USAGE, "--param '%s': expected KEY=V1,V2,...", text);
+  R2I2_CHECK((size_t)(eq - text) < sizeof p->key, R2I2_USAGE, "--param '%s': key too long", text);
+  memcpy(p->key, text, (size_t)(eq - text));
+  p->key[eq - text] = '\0';
+  char *v = *storage;
+  strcpy(v, eq + 1);
+  *storage += strlen(eq + 1) + 1;
+  p->nvalues = 0;
+  int depth = 0;
+  char *start = v;
+  for (char *c = v;; ++c) {
+    if (*c == '[' || *c == '{')
+      ++depth;
+    else if (*c == ']' || *c == '}')
+      --depth;
+    if ((*c == ',' && depth == 0) || *c == '\0') {
+      int end = *c == '\0';
+      *c = '\0';
+      while (*start == ' ')
+        ++start;
+      R2I2_CHECK(*start, R2I2_USAGE, "--param '%s': an empty value", text);
+      R2I2_CHECK(p->nvalues < R2I2_SWEEP_MAX_VALUES, R2I2_USAGE, "--param '%s': more than %d values", text,
+                 R2I2_SWEEP_MAX_VALUES);
+      p->values[p->nvalues++] = start;
+      start = c + 1;
+      if (end)
+        break;
+    }
+  }
+  R2I2_CHECK(depth == 0, R2I2_USAGE, "--param '%s': unbalanced brackets", text);
+  return 0;
+}
+
+static int make_grid(int nparams, const char *const *params, sweep_grid *g, int *npoints)
+{
+  memset(g, 0, sizeof *g);
+  R2I2_CHECK(nparams >= 1 && nparams <= R2I2_SWEEP_MAX_PARAMS, R2I2_USAGE,
+             "a sweep needs 1 to %d --param options, got %d", R2I2_SWEEP_MAX_PARAMS, nparams);
+  size_t total = 0;
+  for (int i = 0; i < nparams; ++i)
+    total += strlen(params[i]) + 1;
+  g->buf = malloc(total);
+  R2I2_CHECK(g->buf, R2I2_MEMORY, "cannot allocate the sweep grid");
+  char *storage = g->buf;
+  long n = 1;
+  for (int i = 0; i < nparams; ++i) {
+    R2I2_CALL(parse_param(params[i], &g->p[i], &storage));
+    n *= g->p[i].nvalues;
+    R2I2_CHECK(n <= 100000, R2I2_USAGE, "the sweep grid has more than 100000 points");
+  }
+  g->nparams = nparams;
+  *npoints = (int)n;
+  return 0;
+}
+
+/* The value index of parameter j at point k (mixed radix, the last parameter fastest). */
+static int value_index(const sweep_grid *g, int k, int j)
+{
+  for (int i = g->nparams - 1; i > j; --i)
+    k /= g->p[i].nvalues;
+  return k % g->p[j].nvalues;
+}
+
+static int mkdir_p(const char *path)
+{
+  if (mkdir(path, 0777) == 0 || errno == EEXIST)
+    return 0;
+  R2I2_FAIL(R2I2_IO, "cannot create folder '%s': %s", path, strerror(errno));
+}
+
+/* point.yaml records the overrides; a point is done when it matches and results exist. */
+static int point_text(const sweep_grid *g, int k, char *buf, size_t n)
+{
+  size_t len = 0;
+  for (int j = 0; j < g->nparams; ++j) {
+    int w = snprintf(buf + len, len < n ? n - len : 0, "%s: \"%s\"\n", g->p[j].key, g->p[j].values[value_index(g, k, j)]);
+    R2I2_CHECK(w >= 0 && len + (size_t)w < n, R2I2_USAGE, "sweep point %d: overrides too long", k);
+    len += (size_t)w;
+  }
+  return 0;
+}
+
+static int point_done(const char *dir, const char *text)
+{
+  char path[1300], have[4096];
+  snprintf(path, sizeof path, "%s/results/summary.json", dir);
+  struct stat st;
+  if (stat(path, &st) != 0)
+    return 0;
+  snprintf(path, sizeof path, "%s/point.yaml", dir);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return 0;
+  size_t n = fread(have, 1, sizeof have - 1, f);
+  have[n] = '\0';
+  fclose(f);
+  return strcmp(have, text) == 0;
+}
+
+/* In the child: run one point and exit with the CLI's status. */
+static void run_point(const char *case_dir, const char *dir, const sweep_grid *g, int k, const r2i2_sweep_opts *o)
+{
+  const char *sets[R2I2_SWEEP_MAX_PARAMS + 128];
+  char text[R2I2_SWEEP_MAX_PARAMS][1024];
+  int n = 0;
+  for (int i = 0; i < o->nsets && n < 128; ++i)
+    sets[n++] = o->sets[i];
+  for (int j = 0; j < g->nparams; ++j) {
+    snprintf(text[j], sizeof text[j], "%s=%s", g->p[j].key, g->p[j].values[value_index(g, k, j)]);
+    sets[n++] = text[j];
+  }
+  r2i2_log *log = NULL;
+  r2i2_case *c = NULL;
+  int rc = r2i2_log_create(R2I2_LOG_WARN, &log);
+  if (rc == 0)
+    rc = r2i2_case_load(case_dir, n, sets, log, &c);
+  if (rc == 0) {
+    r2i2_run_opts ro = {0, 0, o->stop, dir};
+    r2i2_run_report rr;
+    rc = r2i2_scene_run(c, log, &ro, &rr);
+  }
+  if (rc < 0) {
+    fprintf(stderr, "r2i2: sweep point %d (%s): ", k, dir);
+    r2i2_error_print(stderr, 0);
+  }
+  r2i2_case_destroy(&c);
+  r2i2_log_destroy(&log);
+  fflush(NULL);
+  _exit(rc < 0 ? r2i2_code_exit_status(rc) : 0);
+}
+
+/* The SI value of a sweep value "3 mm" (0.003), and its unit text; 0 if it has none. */
+static int value_si(const char *v, double *si, char *unit, size_t n)
+{
+  char *end = NULL;
+  double num = strtod(v, &end), scale = 1, offset = 0;
+  r2i2_dim d;
+  if (end == v)
+    return 0;
+  while (*end == ' ')
+    ++end;
+  if (*end && r2i2_unit_parse(end, &scale, &offset, &d) < 0) {
+    r2i2_error_clear();
+    return 0;
+  }
+  *si = num * scale + offset;
+  snprintf(unit, n, "%s", end);
+  return 1;
+}
+
+static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, const int *status,
+                        const r2i2_scalar_list *lists, const r2i2_sweep_opts *o)
+{
+  double *xs = malloc((size_t)npoints * 3 * sizeof *xs), *xm = xs ? xs + npoints : NULL, *ym = xm ? xm + npoints : NULL;
+  R2I2_CHECK(xs, R2I2_MEMORY, "cannot allocate a plot");
+  char xunit[32] = "";
+  int ok = 1, rc = 0;
+  for (int k = 0; k < npoints && ok; ++k)
+    ok = value_si(g->p[0].values[k], &xs[k], xunit, sizeof xunit);
+  for (int r = 0; ok && rc == 0 && r < o->nreport; ++r) {
+    int m = 0;
+    const char *unit = "";
+    for (int k = 0; k < npoints; ++k) {
+      const r2i2_scalar *s = status[k] ? NULL : r2i2_scalar_find(&lists[k], o->report[r]);
+      if (s && isfinite(s->value)) {
+        xm[m] = xs[k];
+        ym[m++] = s->value;
+        unit = s->unit;
+      }
+    }
+    if (m < 1)
+      continue;
+    char xl[300], yl[300], path[1400], name[200];
+    snprintf(xl, sizeof xl, "%s [SI%s%s]", g->p[0].key, *xunit ? ", given in " : "", xunit);
+    snprintf(yl, sizeof yl, "%s [%s]", o->report[r], unit);
+    snprintf(name, sizeof name, "%s", o->report[r]);
+    for (char *c = name; *c; ++c)
+      if (*c == '.' || *c == '/')
+        *c = '_';
+    snprintf(path, sizeof path, "%s/sweep/sweep_%s.png", case_dir, name);
+    r2i2_series ser = {m, xm, ym, NULL, 1};
+    r2i2_plot_opts po = {"r2i2 sweep", xl, yl, 0, 0, 0, 0};
+    rc = r2i2_plot_lines(path, &po, 1, &ser);
+  }
+  free(xs);
+  return rc;
+}
+
+static int write_table(const char *case_dir, const sweep_grid *g, int npoints, const int *status,
+                       const r2i2_sweep_opts *o, r2i2_sweep_report *rep)
+{
+  r2i2_scalar_list *lists = calloc((size_t)npoints, sizeof *lists);
+  R2I2_CHECK(lists, R2I2_MEMORY, "cannot allocate the sweep table");
+  int rc = 0, first = -1;
+  for (int k = 0; k < npoints; ++k) {
+    char path[1300];
+    snprintf(path, sizeof path, "%s/sweep/%03d/results/summary.json", case_dir, k);
+    if (status[k] == 0 && r2i2_summary_read_scalars(path, &lists[k]) == 0 && first < 0)
+      first = k;
+    r2i2_error_clear();
+  }
+  snprintf(rep->table, sizeof rep->table, "%s/sweep/sweep.csv", case_dir);
+  FILE *f = fopen(rep->table, "w");
+  R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", rep->table, strerror(errno));
+  fprintf(f, "point");
+  for (int j = 0; j < g->nparams; ++j)
+    fprintf(f, ",%s", g->p[j].key);
+  fprintf(f, ",status");
+  const r2i2_scalar_list *cols = first >= 0 ? &lists[first] : NULL;
+  for (int i = 0; cols && i < cols->n; ++i)
+    fprintf(f, *cols->items[i].unit ? ",%s [%s]" : ",%s", cols->items[i].key, cols->items[i].unit);
+  fputc('\n', f);
+  for (int k = 0; k < npoints; ++k) {
+    fprintf(f, "%d", k);
+    for (int j = 0; j < g->nparams; ++j)
+      fprintf(f, ",\"%s\"", g->p[j].values[value_index(g, k, j)]);
+    fprintf(f, ",%d", status[k]);
+    for (int i = 0; cols && i < cols->n; ++i) {
+      const r2i2_scalar *x = r2i2_scalar_find(&lists[k], cols->items[i].key);
+      if (x && isfinite(x->value))
+        fprintf(f, ",%.10g", x->value);
+      else
+        fprintf(f, ",");
+    }
+    fputc('\n', f);
+  }
+  R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", rep->table);
+
+  /* stdout: the reported keys per point */
+  printf("%-6s", "point");
+  for (int j = 0; j < g->nparams; ++j)
+    printf("  %-18s", g->p[j].key);
+  for (int r = 0; r < o->nreport; ++r)
+    printf("  %-22s", o->report[r]);
+  printf("\n");
+  for (int k = 0; k < npoints; ++k) {
+    printf("%-6d", k);
+    for (int j = 0; j < g->nparams; ++j)
+      printf("  %-18s", g->p[j].values[value_index(g, k, j)]);
+    for (int r = 0; r < o->nreport; ++r) {
+      const r2i2_scalar *x = r2i2_scalar_find(&lists[k], o->report[r]);
+      char cell[64];
+      if (status[k])
+        snprintf(cell, sizeof cell, "failed (exit %d)", status[k]);
+      else if (x)
+        snprintf(cell, sizeof cell, "%.6g %s", x->value, x->unit);
+      else
+        snprintf(cell, sizeof cell, "-");
+      printf("  %-22s", cell);
+    }
+    printf("\n");
+  }
+
+  /* one parameter with values that have units: plot each reported key against it */
+  if (g->nparams == 1 && o->nreport > 0)
+    R2I2_CALL_GOTO(rc, done, plot_reports(case_dir, g, npoints, status, lists, o));
+done:
+  for (int k = 0; k < npoints; ++k)
+    r2i2_scalar_list_free(&lists[k]);
+  free(lists);
+  return rc;
+}
+
+int r2i2_sweep_run(const char *case_dir, int nparams, const char *const *params, const r2i2_sweep_opts *o,
+                   r2i2_log *log, r2i2_sweep_report *rep)
+{
+  memset(rep, 0, sizeof *rep);
+  sweep_grid g;
+  int npoints = 0, rc = 0;
+  int *status = NULL;
+  pid_t *pids = NULL;
+  R2I2_CALL_GOTO(rc, done, make_grid(nparams, params, &g, &npoints));
+  /* every point must be a valid case before anything runs */
+  for (int k = 0; k < npoints; ++k) {
+    const char *sets[R2I2_SWEEP_MAX_PARAMS + 128];
+    char text[R2I2_SWEEP_MAX_PARAMS][1024];
+    int n = 0;
+    for (int i = 0; i < o->nsets && n < 128; ++i)
+      sets[n++] = o->sets[i];
+    for (int j = 0; j < g.nparams; ++j) {
+      snprintf(text[j], sizeof text[j], "%s=%s", g.p[j].key, g.p[j].values[value_index(&g, k, j)]);
+      sets[n++] = text[j];
+    }
+    r2i2_case *c = NULL;
+    rc = r2i2_case_load(case_dir, n, sets, NULL, &c);
+    r2i2_case_destroy(&c);
+    if (rc < 0) {
+      r2i2_error_prefix(rc, "sweep point %d: ", k);
+      goto done;
+    }
+  }
+  rep->npoints = npoints;
+  status = calloc((size_t)npoints, sizeof *status);
+  pids = calloc((size_t)npoints, sizeof *pids);
+  R2I2_CHECK_GOTO(rc, done, status && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
+  char dir[1200];
+  snprintf(dir, sizeof dir, "%s/sweep", case_dir);
+  R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+  int jobs = o->jobs > 0 ? o->jobs : (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (jobs < 1)
+    jobs = 1;
+  int running = 0, next = 0;
+  while (next < npoints || running > 0) {
+    while (running < jobs && next < npoints && !(o->stop && *o->stop)) {
+      int k = next++;
+      char text[4096], path[1300];
+      snprintf(dir, sizeof dir, "%s/sweep/%03d", case_dir, k);
+      R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+      R2I2_CALL_GOTO(rc, done, point_text(&g, k, text, sizeof text));
+      if (point_done(dir, text)) {
+        rep->nreused++;
+        r2i2_log_info(log, "sweep point %d: done earlier (%s/results), not run again", k, dir);
+        continue;
+      }
+      snprintf(path, sizeof path, "%s/point.yaml", dir);
+      FILE *f = fopen(path, "w");
+      R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+      fputs(text, f);
+      fclose(f);
+      fflush(NULL);
+      pid_t pid = fork();
+      R2I2_CHECK_GOTO(rc, done, pid >= 0, R2I2_INTERNAL, "cannot start a process for sweep point %d: %s", k,
+                      strerror(errno));
+      if (pid == 0)
+        run_point(case_dir, dir, &g, k, o);
+      pids[k] = pid;
+      running++;
+      rep->nrun++;
+      r2i2_log_info(log, "sweep point %d/%d started (%s)", k + 1, npoints, dir);
+    }
+    if (running == 0)
+      break;
+    int ws = 0;
+    pid_t pid = wait(&ws);
+    if (pid < 0 && errno == EINTR)
+      continue;
+    R2I2_CHECK_GOTO(rc, done, pid > 0, R2I2_INTERNAL, "waiting for sweep points: %s", strerror(errno));
+    for (int k = 0; k < npoints; ++k)
+      if (pids[k] == pid) {
+        status[k] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        pids[k] = 0;
+        running--;
+        if (status[k])
+          rep->nfailed++;
+        r2i2_log_info(log, "sweep point %d %s", k, status[k] ? "failed" : "finished");
+      }
+  }
+  R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
+                  "sweep interrupted: finished points are kept and a rerun continues with the rest");
+  R2I2_CALL_GOTO(rc, done, write_table(case_dir, &g, npoints, status, o, rep));
+done:
+  free(status);
+  free(pids);
+  grid_free(&g);
+  return rc;
+}
