@@ -1,15 +1,18 @@
 /* r2i2 — the command line. Exit codes: 0 success, 64 usage, 65 bad case, 66 missing
  * input, 70 internal error, 1 numerical failure with partial results kept. */
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "case/case.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "scene/plan.h"
 #include "scene/scene.h"
+#include "study/sweep.h"
 
 static const char usage_text[] =
     "usage: r2i2 [options] COMMAND CASE_DIR\n"
@@ -22,6 +25,9 @@ static const char usage_text[] =
     "  check CASE_DIR   validate the case, print the resolved SI values and which\n"
     "                   physics each stage would run, and why\n"
     "  mesh CASE_DIR    mesh only: CASE_DIR/results/ gets mesh.png and fields.xdmf\n"
+    "  sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--jobs N] [--report KEY]\n"
+    "                   run the case at every point of the grid of values, each in\n"
+    "                   CASE_DIR/sweep/NNN/; table in CASE_DIR/sweep/sweep.csv\n"
     "\n"
     "options:\n"
     "  --set KEY=VALUE  override a case value, e.g. --set mesh.size_min=\"0.25 mm\"\n"
@@ -36,13 +42,47 @@ static const char usage_text[] =
     "  r2i2 check cases/bend-diamond-28x28\n"
     "  r2i2 mesh cases/heat-strip-30x4 --set mesh.size_min=\"0.25 mm\"\n"
     "  r2i2 run cases/bend-diamond-28x28\n"
+    "  r2i2 sweep cases/svg-diamond --param mesh.size_min=\"1.5 mm\",\"1 mm\",\"0.75 mm\" \\\n"
+    "       --report mesh.triangles --report wall_time\n"
     "\n"
     "exit status: 0 success, 64 usage error, 65 bad case (syntax, unit, value,\n"
     "geometry), 66 missing input file, 70 internal or library error, 1 numerical\n"
-    "failure (partial results kept in CASE_DIR/results.failed/).\n"
+    "failure (partial results kept in CASE_DIR/results.failed/), 130 interrupted\n"
+    "by SIGINT or SIGTERM (previous results kept, this run's in results.failed/).\n"
     "See docs/cli.md and docs/case-format.md.\n";
 
 enum { MAX_SETS = 128 };
+
+/* Set by SIGINT/SIGTERM; the run checks it between its phases and steps and stops
+ * cleanly (exit 130, previous results kept, this run's in results.failed/). A phase that
+ * cannot be cut short (gmsh meshing) runs to its end first; a second signal ends the
+ * process at once, as the default action would (results.partial/ is then left behind). */
+static volatile sig_atomic_t stop_requested;
+
+static void on_stop_signal(int sig)
+{
+  static const char note[] = "\nr2i2: stopping at the end of the current phase "
+                             "(signal again to quit at once)\n";
+  if (stop_requested) {
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
+  stop_requested = 1;
+  ssize_t ignored = write(STDERR_FILENO, note, sizeof note - 1);
+  (void)ignored;
+}
+
+static void install_stop_handlers(void)
+{
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART; /* a signal must not turn a file write into a failure */
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
 
 typedef struct {
   const char *command;
@@ -51,6 +91,11 @@ typedef struct {
   int nsets;
   r2i2_log_level verbosity;
   int progress;
+  const char *params[R2I2_SWEEP_MAX_PARAMS];
+  int nparams;
+  const char *report[R2I2_SWEEP_MAX_REPORT];
+  int nreport;
+  int jobs;
 } cli_args;
 
 __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
@@ -93,6 +138,25 @@ static int parse_args(int argc, char **argv, cli_args *a)
       if (a->nsets == MAX_SETS)
         return usage_error("too many --set options (at most %d)", MAX_SETS);
       a->sets[a->nsets++] = v;
+    } else if (!strcmp(s, "--param") || !strcmp(s, "--report") || !strcmp(s, "--jobs")) {
+      if (i + 1 >= argc)
+        return usage_error("%s needs a value", s);
+      const char *v = argv[++i];
+      if (!strcmp(s, "--param")) {
+        if (a->nparams == R2I2_SWEEP_MAX_PARAMS)
+          return usage_error("too many --param options (at most %d)", R2I2_SWEEP_MAX_PARAMS);
+        a->params[a->nparams++] = v;
+      } else if (!strcmp(s, "--report")) {
+        if (a->nreport == R2I2_SWEEP_MAX_REPORT)
+          return usage_error("too many --report options (at most %d)", R2I2_SWEEP_MAX_REPORT);
+        a->report[a->nreport++] = v;
+      } else {
+        char *end = NULL;
+        long j = strtol(v, &end, 10);
+        if (!*v || *end || j < 1 || j > 256)
+          return usage_error("--jobs '%s': expected a whole number from 1 to 256", v);
+        a->jobs = (int)j;
+      }
     } else if (s[0] == '-' && s[1]) {
       return usage_error("unknown option '%s'", s);
     } else if (!a->command) {
@@ -105,8 +169,13 @@ static int parse_args(int argc, char **argv, cli_args *a)
   }
   if (!a->command)
     return usage_error("%s", "no command given (run, check or mesh)");
-  if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh"))
-    return usage_error("unknown command '%s' (expected run, check or mesh)", a->command);
+  if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
+      strcmp(a->command, "sweep"))
+    return usage_error("unknown command '%s' (expected run, check, mesh or sweep)", a->command);
+  if (!strcmp(a->command, "sweep") && a->nparams == 0)
+    return usage_error("%s", "sweep needs at least one --param KEY=V1,V2,...");
+  if (strcmp(a->command, "sweep") && (a->nparams || a->nreport || a->jobs))
+    return usage_error("--param, --report and --jobs belong to '%s'", "sweep");
   if (!a->case_dir)
     return usage_error("'%s' needs a case directory", a->command);
   return -1;
@@ -148,8 +217,22 @@ int main(int argc, char **argv)
   int rc = r2i2_case_load(a.case_dir, a.nsets, a.sets, log, &c);
   if (rc == 0 && !strcmp(a.command, "check")) {
     rc = cmd_check(c);
+  } else if (rc == 0 && !strcmp(a.command, "sweep")) {
+    install_stop_handlers();
+    r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, a.nreport, {0}, &stop_requested};
+    for (int i = 0; i < a.nreport; ++i)
+      so.report[i] = a.report[i];
+    r2i2_sweep_report sr;
+    rc = r2i2_sweep_run(a.case_dir, a.nparams, a.params, &so, log, &sr);
+    if (rc == 0)
+      printf("%d point(s): %d run, %d done earlier, %d failed; table in %s\n", sr.npoints, sr.nrun, sr.nreused,
+             sr.nfailed, sr.table);
+    if (rc == 0 && sr.nfailed)
+      rc = r2i2_error_set(R2I2_NUMERIC, __FILE__, __LINE__, __func__, "%d of %d sweep point(s) failed (see their run.log)",
+                          sr.nfailed, sr.npoints);
   } else if (rc == 0) {
-    r2i2_run_opts o = {a.progress, !strcmp(a.command, "mesh"), NULL};
+    install_stop_handlers();
+    r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested};
     r2i2_run_report rep;
     rc = r2i2_scene_run(c, log, &o, &rep);
     if (rc == 0 && a.verbosity >= R2I2_LOG_INFO) {
