@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""`r2i2 sweep`: one folder per grid point with its own results; the table has one row per
+point and the scalar results (a finer size_min gives more triangles); a rerun does not
+redo finished points and runs only the new ones; a bad value is refused (exit 65) before
+anything runs; a 2 x 2 grid gives 4 points."""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+R2I2 = os.environ["R2I2_BINARY"]
+SRC = os.environ["R2I2_SOURCE_DIR"]
+failures = 0
+
+
+def check(cond, what):
+    global failures
+    print("ok  " if cond else "FAIL", what)
+    failures += 0 if cond else 1
+
+
+def sweep(case, *args):
+    p = subprocess.run([R2I2, "sweep", case, "--set", "stages[0].heaters.diamond=off", *args],
+                       capture_output=True, text=True, timeout=200)
+    return p.returncode, p.stdout, p.stderr
+
+
+tmp = tempfile.mkdtemp(prefix="r2i2-sweep-")
+case = os.path.join(tmp, "svg")
+shutil.copytree(os.path.join(SRC, "cases", "svg-diamond"), case)
+
+code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,1 mm", "--report", "mesh.triangles")
+check(code == 0, f"sweep exits 0 ({err.strip()[-300:]})")
+check("2 point(s): 2 run, 0 done earlier, 0 failed" in out, "two points run")
+rows = list(csv.DictReader(open(os.path.join(case, "sweep", "sweep.csv"))))
+check(len(rows) == 2, "the table has a row per point")
+tri = [int(float(r["mesh.triangles"])) for r in rows]
+check(tri[1] > tri[0], f"finer size_min, more triangles ({tri})")
+check(os.path.isfile(os.path.join(case, "sweep", "001", "results", "summary.json")), "each point has its results")
+check(os.path.isfile(os.path.join(case, "sweep", "sweep_mesh_triangles.png")), "a plot of the reported key")
+
+code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,1 mm,1.5 mm")
+check(code == 0 and "3 point(s): 1 run, 2 done earlier" in out, f"a rerun runs only the new point ({out.strip()[-80:]})")
+
+code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,3 parsecs")
+check(code == 65 and "sweep point 1" in err and "unknown unit" in err, f"a bad value is refused up front ({code})")
+check(not os.path.exists(os.path.join(case, "sweep", "001", "results.partial")), "nothing was started for it")
+
+code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,1.5 mm", "--param", "mesh.size_max=4 mm,5 mm", "--jobs", "2")
+check(code == 0 and "4 point(s)" in out, "a 2 x 2 grid has 4 points")
+
+code, out, err = sweep(case)
+check(code == 64 and "--param" in err, "sweep without --param is a usage error")
+shutil.rmtree(tmp, ignore_errors=True)
+print(f"{failures} failed")
+sys.exit(1 if failures else 0)
