@@ -11,6 +11,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(R2I2_WERROR "Treat warnings as errors" ON)
 option(R2I2_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(R2I2_FUZZ "Also build tests/fuzz as libFuzzer fuzzers (clang; adds ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
                     -Wvla -Wformat=2 -Wno-unused-parameter)
@@ -20,6 +21,15 @@ if(R2I2_WERROR)
 endif()
 if(R2I2_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(R2I2_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "R2I2_FUZZ needs clang (libFuzzer): configure with -DCMAKE_C_COMPILER=clang")
+  endif()
+  # coverage feedback everywhere; the fuzz targets alone link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -34,6 +44,7 @@ find_package(Gmsh REQUIRED)                  # cmake/FindGmsh.cmake (Debian ship
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(OpenMP REQUIRED COMPONENTS C)  # membrane force assembly
 
 # ---- the library: infrastructure (src/) and physics (physics/) ----
 file(GLOB_RECURSE R2I2_LIB_SOURCES CONFIGURE_DEPENDS
@@ -49,7 +60,7 @@ target_link_libraries(r2i2lib PUBLIC
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
   SuiteSparse::KLU SuiteSparse::CHOLMOD
   GSL::gsl GEOS::geos_c cjson Gmsh::gmsh
-  PkgConfig::YAML PkgConfig::HDF5 PkgConfig::CAIRO m)
+  PkgConfig::YAML PkgConfig::HDF5 PkgConfig::CAIRO OpenMP::OpenMP_C m)
 
 add_executable(r2i2 src/cli/main.c)
 target_link_libraries(r2i2 PRIVATE r2i2lib)

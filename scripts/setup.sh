@@ -3,7 +3,8 @@
 # run the bundled default case (`run`) or the whole test suite through ctest (`test`).
 #
 #   scripts/setup.sh run     # build and run cases/bend-diamond-28x28
-#   scripts/setup.sh test    # build and run every test (ctest), also under ASan+UBSan
+#   scripts/setup.sh test    # build and run every test (ctest), also under ASan+UBSan,
+#                            # then run the fuzzers for seconds each (clang, libFuzzer)
 #
 # As root, missing Debian packages are installed with apt-get; otherwise the script
 # prints the apt-get line to run and exits with status 1.
@@ -22,6 +23,10 @@ packages=(gcc make cmake pkg-config
           libsundials-dev libsuitesparse-dev libgsl-dev libhdf5-dev hdf5-tools
           libgmsh-dev libgeos-dev libyaml-dev libcjson-dev libcairo2-dev
           python3 python3-meshio python3-h5py)
+# test mode also fuzzes (clang's libFuzzer) and runs valgrind memcheck
+if [ "$mode" = test ]; then
+  packages+=(clang libclang-rt-14-dev valgrind)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -61,3 +66,12 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DR2I2_WERROR=ON -DR2I2_SANITI
 cmake --build build-asan -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
+
+# The fuzzers (tests/fuzz) built with clang + libFuzzer, ASan and UBSan, each run for a
+# few seconds from its seed corpus (scripts/fuzz.sh is the long run). Warnings are
+# enforced by the gcc builds above; clang warns differently.
+cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo -DR2I2_FUZZ=ON \
+      -DR2I2_WERROR=OFF -DR2I2_FUZZ_SECONDS=10 >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+cmake --build build-fuzz -j "$jobs" --target fuzz_case fuzz_svg fuzz_units test_fuzz_replay_case \
+      test_fuzz_replay_svg test_fuzz_replay_units >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+ctest --test-dir build-fuzz --output-on-failure -L fuzz

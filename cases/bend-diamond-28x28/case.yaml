@@ -35,6 +35,14 @@ mesh:
   size_max: 3 mm
   size_min: 0.75 mm
   grading: 6 mm
+solver:
+  membrane:                   # see docs/membrane.md, "Bending actuators"
+    ramp_time: 2 ms
+    mass_scaling: 1 us
+    imperfection: 0.2 mm
+    residual_tol: 1e-4
+    energy_tol: 1e-6
+    max_steps: 200000
 stages:
   - name: seal
     pressure: -80 kPa         # vacuum presses the sheets together

@@ -59,9 +59,11 @@ typedef struct {
   double *degree, *strength, *set_node; /* published node fields */
   double *seal_set;            /* published cell field */
   int have_T;
-  double t_power_off;          /* last time a heater was switched off, s (NAN: never) */
-  double t_power_on;           /* first time a heater was switched on in the current run-up */
-  double t_set, t_released;    /* first times the heaters' seals set / released */
+  double t_form_on;            /* power on under vacuum (forming), s (NAN: never) */
+  double t_power_off;          /* power off after forming */
+  double t_set;                /* every bonded point holds the load */
+  double t_release_on;         /* power on while inflated (releasing) */
+  double t_released;           /* no bonded point is left */
   int nbonded_peak;
   r2i2_seal_width *width;
   r2i2_csv *csv;
@@ -84,7 +86,7 @@ static int seal_setup(r2i2_scene *scene, void **content)
   R2I2_CALL(r2i2_store_publish(st, "seal_strength", R2I2_ON_NODES, 1, &S->strength));
   R2I2_CALL(r2i2_store_publish(st, "seal_set_node", R2I2_ON_NODES, 1, &S->set_node));
   R2I2_CALL(r2i2_store_publish(st, "seal_set", R2I2_ON_CELLS, 1, &S->seal_set));
-  S->t_power_off = S->t_power_on = S->t_set = S->t_released = NAN;
+  S->t_form_on = S->t_power_off = S->t_set = S->t_release_on = S->t_released = NAN;
   R2I2_CALL(r2i2_seal_width_create(c, m, &S->width));
   char path[1200];
   static const char *const names[] = {"time", "bonded_area", "set_area", "max_degree", "min_set_temperature"};
@@ -143,9 +145,15 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   /* power switching times, for formation and set times */
   if (t0 == stage_start) {
     int on = any_drive(c, stage), before = stage > 0 && any_drive(c, stage - 1);
-    if (on && !before)
-      S->t_power_on = t0;
-    if (!on && before)
+    if (on && !before && st->pressure < 0) { /* a new formation */
+      S->t_form_on = t0;
+      S->t_power_off = S->t_set = NAN;
+    }
+    if (on && !before && st->pressure > 0) { /* a new release */
+      S->t_release_on = t0;
+      S->t_released = NAN;
+    }
+    if (!on && before && isnan(S->t_power_off) && !isnan(S->t_form_on))
       S->t_power_off = t0;
     if (!S->have_T) {
       memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
@@ -210,12 +218,14 @@ static int seal_write(r2i2_scene *scene, void *content)
   r2i2_summary *sm = r2i2_scene_summary(scene);
   R2I2_CALL(r2i2_summary_number(sm, "seal.peel_load", S->par.load, "J/m^2"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.set_temperature_full_bond", r2i2_seal_set_temperature(&S->par, 1.0), "K"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.time_power_on", S->t_power_on, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.time_power_off", S->t_power_off, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.time_set", S->t_set, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.set_after_power_off", S->t_set - S->t_power_off, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.formation_time", S->t_set - S->t_power_on, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.time_released", S->t_released, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation.power_on", S->t_form_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation.power_off", S->t_power_off, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation.set", S->t_set, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation.set_after_power_off", S->t_set - S->t_power_off, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.formation.total", S->t_set - S->t_form_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.release.power_on", S->t_release_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.release.released", S->t_released, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
   R2I2_CALL(r2i2_seal_width_write(S->width, scene));
   return 0;
 }

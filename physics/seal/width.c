@@ -64,6 +64,7 @@ int r2i2_seal_width_profile(const r2i2_locator *loc, const double *field, const 
 typedef struct {
   int nst;
   double *s, *w;
+  double mean;
   double nominal;
   char stage[64];
 } heater_profile;
@@ -72,6 +73,7 @@ struct r2i2_seal_width {
   const r2i2_case *c;
   r2i2_locator *loc;
   double step;
+  double *s, *w;          /* workspace of one measure */
   heater_profile *hp;
 };
 
@@ -89,6 +91,9 @@ int r2i2_seal_width_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_seal_wid
     R2I2_CHECK(W->hp[h].s && W->hp[h].w, R2I2_MEMORY, "cannot allocate seal width profiles");
     W->hp[h].nominal = c->layout.heaters[h].trace_width;
   }
+  W->s = malloc(MAX_STATIONS * sizeof(double));
+  W->w = malloc(MAX_STATIONS * sizeof(double));
+  R2I2_CHECK(W->s && W->w, R2I2_MEMORY, "cannot allocate seal width profiles");
   /* march in steps of a quarter of the smallest edge: the field is linear per triangle */
   W->step = 0.25 * m->h_min;
   R2I2_CALL(r2i2_locator_create(m, &W->loc));
@@ -104,6 +109,8 @@ void r2i2_seal_width_destroy(r2i2_seal_width **w)
     free((*w)->hp[h].w);
   }
   free((*w)->hp);
+  free((*w)->s);
+  free((*w)->w);
   r2i2_locator_destroy(&(*w)->loc);
   free(*w);
   *w = NULL;
@@ -116,51 +123,40 @@ int r2i2_seal_width_measure(r2i2_seal_width *W, r2i2_scene *scene, const char *s
   r2i2_summary *sm = r2i2_scene_summary(scene);
   for (int h = 0; h < L->nheaters; ++h) {
     const r2i2_heater *H = &L->heaters[h];
-    heater_profile keep, *P = &W->hp[h];
+    heater_profile *P = &W->hp[h];
     if (H->centreline.n < 2)
       continue;
-    int is_set = strcmp(what, "set") == 0;
-    if (!is_set) {
-      keep = *P; /* a bonded measure must not replace the set profile */
-      P->s = malloc(MAX_STATIONS * sizeof(double));
-      P->w = malloc(MAX_STATIONS * sizeof(double));
-      if (!P->s || !P->w) {
-        free(P->s);
-        free(P->w);
-        *P = keep;
-        R2I2_FAIL(R2I2_MEMORY, "cannot allocate a seal width profile");
-      }
-    }
     double wn = H->trace_width > 0 ? H->trace_width : 3e-3;
+    int n = 0;
     R2I2_CALL(r2i2_seal_width_profile(W->loc, field, &H->centreline, H->centreline_closed, 0.5 * wn, 1.5 * wn,
-                                      W->step, 3 * wn, MAX_STATIONS, P->s, P->w, &P->nst));
-    if (is_set)
-      snprintf(P->stage, sizeof P->stage, "%s", stage);
+                                      W->step, 3 * wn, MAX_STATIONS, W->s, W->w, &n));
     double sum = 0, lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < P->nst; ++k) {
-      sum += P->w[k];
-      lo = fmin(lo, P->w[k]);
-      hi = fmax(hi, P->w[k]);
+    for (int k = 0; k < n; ++k) {
+      sum += W->w[k];
+      lo = fmin(lo, W->w[k]);
+      hi = fmax(hi, W->w[k]);
     }
-    char key[256];
+    double mean = n ? sum / n : NAN;
+    /* the plotted profile is the widest set seal of the run */
+    if (strcmp(what, "set") == 0 && n > 0 && (P->nst == 0 || mean > P->mean)) {
+      memcpy(P->s, W->s, (size_t)n * sizeof *W->s);
+      memcpy(P->w, W->w, (size_t)n * sizeof *W->w);
+      P->nst = n;
+      P->mean = mean;
+      snprintf(P->stage, sizeof P->stage, "%s", stage);
+    }
+    char key[256], sub[300];
     snprintf(key, sizeof key, "seal_width.%s.%s.%s", H->name, stage, what);
-    char sub[300];
     snprintf(sub, sizeof sub, "%s.mean", key);
-    R2I2_CALL(r2i2_summary_number(sm, sub, P->nst ? sum / P->nst : NAN, "m"));
+    R2I2_CALL(r2i2_summary_number(sm, sub, mean, "m"));
     snprintf(sub, sizeof sub, "%s.min", key);
-    R2I2_CALL(r2i2_summary_number(sm, sub, P->nst ? lo : NAN, "m"));
+    R2I2_CALL(r2i2_summary_number(sm, sub, n ? lo : NAN, "m"));
     snprintf(sub, sizeof sub, "%s.max", key);
-    R2I2_CALL(r2i2_summary_number(sm, sub, P->nst ? hi : NAN, "m"));
+    R2I2_CALL(r2i2_summary_number(sm, sub, n ? hi : NAN, "m"));
     snprintf(sub, sizeof sub, "%s.nominal", key);
     R2I2_CALL(r2i2_summary_number(sm, sub, H->trace_width > 0 ? H->trace_width : NAN, "m"));
     snprintf(sub, sizeof sub, "%s.stations", key);
-    int rc = r2i2_summary_int(sm, sub, P->nst);
-    if (!is_set) {
-      free(P->s);
-      free(P->w);
-      *P = keep;
-    }
-    R2I2_CALL(rc);
+    R2I2_CALL(r2i2_summary_int(sm, sub, n));
   }
   return 0;
 }
@@ -198,7 +194,8 @@ int r2i2_seal_width_write(r2i2_seal_width *W, r2i2_scene *scene)
     nom_s[1] = smm[P->nst - 1];
     nom_w[0] = nom_w[1] = 1e3 * P->nominal;
     r2i2_series ser[2] = {{P->nst, smm, wmm, "set seal width", 1}, {2, nom_s, nom_w, "heater trace width", 0}};
-    snprintf(title, sizeof title, "seal width across heater '%s' (end of stage '%s')", L->heaters[h].name, P->stage);
+    snprintf(title, sizeof title, "widest set seal across heater '%s' (end of stage '%s')", L->heaters[h].name,
+             P->stage);
     r2i2_plot_opts o = {title, "arc length along the centreline [mm]", "width [mm]", 0, 0, 0, 0};
     snprintf(name, sizeof name, "seal_width_%s.png", L->heaters[h].name);
     int rc = r2i2_plot_lines(r2i2_scene_path(scene, name, path, sizeof path), &o, P->nominal > 0 ? 2 : 1, ser);

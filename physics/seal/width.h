@@ -24,10 +24,10 @@ int r2i2_seal_width_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_seal_wid
 void r2i2_seal_width_destroy(r2i2_seal_width **w);
 /* Measure every heater on a node field (>= 0.5 inside the seal) and record mean, min,
  * max in the summary under seal_width.HEATER.STAGE.WHAT ("bonded" or "set"). The
- * profile of the last "set" measure is kept for the CSV and plot. */
+ * profile of the widest "set" measure of the run is kept for the CSV and plot. */
 int r2i2_seal_width_measure(r2i2_seal_width *w, r2i2_scene *scene, const char *stage, const char *what,
                             const double *field);
-/* The last profile of each heater: seal_width_HEATER.csv and .png. */
+/* The widest set profile of each heater: seal_width_HEATER.csv and .png. */
 int r2i2_seal_width_write(r2i2_seal_width *w, r2i2_scene *scene);
 
 #endif

@@ -174,12 +174,13 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
     double *span = NULL;
     int ns = 0;
     R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
+    /* width before span: span is allocated, and nothing may fail while it is held */
+    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
     R2I2_CALL(r2i2_read_quantities(rd, spec, "span", SUB("span"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &ns, &span));
     if (ns != 2) {
       free(span);
       R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "span"), SUB("span"), "expected [a, b]: the spans along x and y"));
     }
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
     r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
                        {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
     free(span);
@@ -340,6 +341,7 @@ static int read_electrodes(r2i2_reader *rd, geo_ctx *g, r2i2_node *list, const c
     R2I2_CALL(r2i2_read_enum(e, "terminal", sub2, R2I2_OPTIONAL,
                              (const char *const[]){"positive", "negative", "floating", NULL}, &term, &found_term));
     el->terminal = term == 0 ? 1 : term == 1 ? -1 : 0;
+    h->nelectrodes++; /* owned by the heater from here, so a failure below frees its pad */
     r2i2_node *seg = r2i2_node_get(e, "segment"), *pad = r2i2_node_get(e, "pad");
     if ((seg != NULL) == (pad != NULL))
       R2I2_CALL(r2i2_reader_fail(e, sub, "an electrode is either a 'segment' [[x, y], [x, y]] or a 'pad' shape"));
@@ -358,7 +360,6 @@ static int read_electrodes(r2i2_reader *rd, geo_ctx *g, r2i2_node *list, const c
       R2I2_CALL(read_shape(rd, g, pad, sub2, NULL, &el->pad));
       el->kind = R2I2_ELECTRODE_PAD;
     }
-    h->nelectrodes++;
     R2I2_CALL(r2i2_reader_close_map(e, sub, (const char *const[]){"name", "segment", "pad", "terminal", NULL}));
   }
   if (h->nelectrodes < 2)
@@ -480,8 +481,9 @@ int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_di
   }
   R2I2_CALL_GOTO(rc, done, r2i2_reader_close_map(geo, "geometry",
                  (const char *const[]){"units", "tolerance", "outline", "inlet", "heaters", "seals", NULL}));
-  R2I2_CALL_GOTO(rc, done, r2i2_layout_build_perimeter(L));
-  rc = r2i2_layout_check(L);
+  rc = r2i2_layout_build_perimeter(L);
+  if (rc == 0)
+    rc = r2i2_layout_check(L);
   if (rc < 0)
     rc = r2i2_error_prefix(rc, "%s: impossible geometry: ", geo->file);
 done:

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "geom/svg.h"
@@ -324,8 +325,9 @@ static int flatten_ellipse(point_buf *b, const affine *m, double cx, double cy, 
   double step = tol < R ? 2 * acos(1 - tol / R) : pi / 2;
   step = fmin(step, pi / 2);
   double nf = ceil(fabs(dt) / step);
-  if (nf > 1e7)
-    R2I2_FAIL(R2I2_CASE, "an arc would need %.3g segments at tolerance %g m", nf, tol);
+  if (!(nf <= 1e7)) /* also a radius so large that the step underflows to 0 */
+    R2I2_FAIL(R2I2_CASE, "an arc of radius %.3g m would need more than 1e7 segments at "
+                         "tolerance %g m", R, tol);
   int n = nf < 1 ? 1 : (int)nf;
   for (int i = 1; i < n; ++i) {
     double t = t0 + dt * i / n, ct = cos(t), st = sin(t);
@@ -512,7 +514,10 @@ static int parse_path(svg_element *el, const char *d, point_buf *b)
     case 'a': {
       R2I2_CALL(path_numbers(el, d, &s, 7, v, arc_flags));
       double x = ox + v[5], y = oy + v[6];
-      R2I2_CALL(flatten_arc(b, m, cx, cy, v[0], v[1], v[2], (int)v[3], (int)v[4], x, y, tol));
+      int rc = flatten_arc(b, m, cx, cy, v[0], v[1], v[2], (int)v[3], (int)v[4], x, y, tol);
+      if (rc < 0)
+        return r2i2_error_prefix(rc, "%s:%d: path%s%s: ", el->p->file, line_at(el, s),
+                                 el->id && *el->id ? " " : "", el->id ? el->id : "");
       cx = x;
       cy = y;
       break;
@@ -1147,8 +1152,15 @@ done:
   return rc;
 }
 
+/* Largest SVG file read: a laser-cut pattern is kilobytes; this stops /dev/zero or a
+ * wrong file from filling memory. */
+enum { SVG_MAX_BYTES = 64 << 20 };
+
 static int read_file(const char *path, char **text, size_t *len)
 {
+  struct stat st; /* before opening: opening a FIFO would block */
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    R2I2_FAIL(R2I2_CASE, "SVG file '%s' is not a regular file", path);
   FILE *f = fopen(path, "rb");
   if (!f) {
     int missing = errno == ENOENT;
@@ -1159,7 +1171,7 @@ static int read_file(const char *path, char **text, size_t *len)
   char *buf = malloc(cap + 1);
   while (buf) {
     n += fread(buf + n, 1, cap - n, f);
-    if (n < cap)
+    if (n < cap || cap >= SVG_MAX_BYTES)
       break;
     char *grown = realloc(buf, 2 * cap + 1);
     if (!grown) {
@@ -1178,29 +1190,32 @@ static int read_file(const char *path, char **text, size_t *len)
     free(buf);
     R2I2_FAIL(R2I2_IO, "cannot read SVG file '%s'", path);
   }
-  buf[n] = '\0';
-  if (strlen(buf) != n) {
+  if (n >= SVG_MAX_BYTES) {
     free(buf);
-    R2I2_FAIL(R2I2_CASE, "SVG file '%s' contains a NUL byte (not a text file?)", path);
+    R2I2_FAIL(R2I2_CASE, "SVG file '%s' is larger than %d MiB; is it the right file?", path,
+              SVG_MAX_BYTES >> 20);
   }
   *text = buf;
   *len = n;
   return 0;
 }
 
-int r2i2_svg_load(const char *path, double tol, r2i2_svg *out)
+int r2i2_svg_parse(const char *text, size_t len, const char *name, double tol, r2i2_svg *out)
 {
   memset(out, 0, sizeof *out);
-  R2I2_CHECK(path, R2I2_USAGE, "no SVG file name given");
+  R2I2_CHECK(text && name, R2I2_USAGE, "no SVG text or name given");
   R2I2_CHECK(tol > 0 && isfinite(tol), R2I2_USAGE,
              "SVG chord tolerance %g m must be positive", tol);
-  char *text = NULL;
-  size_t len = 0;
-  R2I2_CALL(read_file(path, &text, &len));
-  svg_parser p = {.file = path, .s = text, .len = len, .line = 1, .tol = tol, .out = out};
+  R2I2_CHECK(!memchr(text, '\0', len), R2I2_CASE,
+             "SVG file '%s' contains a NUL byte (not a text file?)", name);
+  char *copy = malloc(len + 1); /* the tokenizer relies on a terminating NUL */
+  R2I2_CHECK(copy, R2I2_MEMORY, "cannot hold SVG file '%s' (%zu bytes) in memory", name, len);
+  memcpy(copy, text, len);
+  copy[len] = '\0';
+  svg_parser p = {.file = name, .s = copy, .len = len, .line = 1, .tol = tol, .out = out};
   int rc = parse_document(&p);
   free(p.stack);
-  free(text);
+  free(copy);
   if (rc < 0) {
     r2i2_svg_free(out);
     R2I2_CALL(rc);
@@ -1217,6 +1232,21 @@ int r2i2_svg_load(const char *path, double tol, r2i2_svg *out)
       out->bbox_hi[0] = fmax(out->bbox_hi[0], q.x);
       out->bbox_hi[1] = fmax(out->bbox_hi[1], q.y);
     }
+  return 0;
+}
+
+int r2i2_svg_load(const char *path, double tol, r2i2_svg *out)
+{
+  memset(out, 0, sizeof *out);
+  R2I2_CHECK(path, R2I2_USAGE, "no SVG file name given");
+  R2I2_CHECK(tol > 0 && isfinite(tol), R2I2_USAGE,
+             "SVG chord tolerance %g m must be positive", tol);
+  char *text = NULL;
+  size_t len = 0;
+  R2I2_CALL(read_file(path, &text, &len));
+  int rc = r2i2_svg_parse(text, len, path, tol, out);
+  free(text);
+  R2I2_CALL(rc);
   return 0;
 }
 

@@ -36,6 +36,9 @@ typedef struct {
 /* tol: chord tolerance in metres for curve flattening. Errors: R2I2_MISSING (no file),
  * R2I2_CASE with "FILE:LINE: ..." for malformed XML, path data, transforms or units. */
 int r2i2_svg_load(const char *path, double tol, r2i2_svg *out);
+/* The same from memory: len bytes of SVG text (no NUL needed); name stands for the file
+ * in messages. Errors as r2i2_svg_load, less R2I2_MISSING. */
+int r2i2_svg_parse(const char *text, size_t len, const char *name, double tol, r2i2_svg *out);
 void r2i2_svg_free(r2i2_svg *svg);
 
 /* Build a region from every closed shape whose id or layer equals name (even-odd

@@ -107,16 +107,17 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
 
     /* membrane */
     int mb = 0;
-    if (inflated && (wants_shape(c) || st->until == R2I2_UNTIL_CONVERGED || st->until == R2I2_UNTIL_RELEASED ||
-                     sl)) {
+    int cohesive = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE;
+    if (inflated && (wants_shape(c) || st->until == R2I2_UNTIL_CONVERGED || (sl && cohesive))) {
       mb = 1;
       snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "the stage inflates to %.6g Pa%s", st->pressure,
-               sl ? " and the seal load comes from the inflated shape" : "");
+               sl && cohesive ? " and cohesive seals open under the inflated shape" : "");
     } else if (vacuum && wants(c, R2I2_OUT_SHAPE)) {
       mb = 1;
       snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "the case wants the shape under vacuum");
     } else if (inflated) {
-      snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "inflated, but nothing asks for the shape");
+      snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "%s", sl ? "inflated, but fused seals take the peel load 2 p R without the shape"
+                                                         : "inflated, but nothing asks for the shape");
     } else {
       snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "%s", vacuum ? "under vacuum the sheets lie flat against each other"
                                                              : "no pressure applied: the sheets stay flat");

@@ -1,0 +1,169 @@
+/* r2i2 electrothermal — the model's inside, shared by the files of this folder only. */
+#ifndef R2I2_ELECTROTHERMAL_PRIVATE_H
+#define R2I2_ELECTROTHERMAL_PRIVATE_H
+
+#include <stdint.h>
+
+#include "physics/electrothermal/electrothermal.h"
+#include "physics/electrothermal/spd.h"
+
+#define ET_STEFAN_BOLTZMANN 5.670374419e-8 /* W/m^2/K^4, CODATA 2018 (exact) */
+#define ET_RUNAWAY_TEMPERATURE 1000.0      /* K: a temperature the laminate never survives */
+#define ET_SIGMA_LAG_TOL 1e-3              /* re-solve the current when sigma moved this much */
+#define ET_CONTACT_CONDUCTANCE 1e6         /* W/m^2/K, pressed sheets (assumed; 1/600 of h/k of a sheet) */
+enum { ET_NENERGY = 4 };                   /* input, convection, radiation, edge (J) */
+
+/* P1 geometry of the mesh triangles. */
+typedef struct {
+  double *area;       /* ntri, m^2 */
+  double *gx, *gy;    /* 3 ntri: shape-function gradients, 1/m */
+} et_geometry;
+
+/* The current problem on one heater. */
+typedef struct {
+  int nn, ne, nfree, nnz;
+  int *node;          /* nn: mesh node of each heater node */
+  int *local;         /* nnodes of the mesh: heater node index, or -1 (shared per heater) */
+  int *elem;          /* ne: mesh triangles of the heater */
+  int *dof;           /* nn: free unknown, or -1 on an electrode */
+  double *bc;         /* nn: Dirichlet value at unit voltage (1 positive, 0 negative) */
+  int *positive;      /* nn: 1 on a positive electrode node */
+  int *emap;          /* 9 ne: index into the SPD values of (i, j), or -1 */
+  r2i2_spd *spd;
+  double *rhs, *x, *phi;
+  double *sigma;      /* ne: the conductance used in the last solve, S per square */
+  double *q_unit;     /* ne: Joule heat per area at 1 V, W/m^2 */
+  double r_unit;      /* ohm at the last solve */
+  double r_squares;   /* R / R_s at uniform sigma: the number of squares */
+  double joule_unit;  /* sum q_unit A at the last solve, W at 1 V */
+  /* card values */
+  double rs0, tcr, t_ref;
+  /* present drive */
+  double voltage, current, power;
+} et_heater;
+
+/* Coefficients of the laminate per triangle for one contact state. */
+typedef struct {
+  double *cap;        /* J/m^2/K */
+  double *cond;       /* W/K (in-plane sheet conductance) */
+  double *hconv;      /* W/m^2/K, both faces */
+  double *emis;       /* sum of the emissivities of the exposed faces */
+} et_coeffs;
+
+typedef struct et_cvode et_cvode;
+
+struct r2i2_et {
+  const r2i2_case *c;
+  const r2i2_mesh *m;
+  r2i2_log *log;
+  r2i2_fidelity fidelity;
+  int nnodes, ntri, nh;
+  /* through the thickness: 1 level (sheet, lumped) or, for layered, 2 N + 2 levels with
+   * N = solver.electrothermal.layers cells per sheet: 0 the top face, N the top sheet's
+   * inner face, N + 1 the bottom sheet's inner face, 2 N + 1 the bottom face */
+  int levels, ncell;
+  double h_contact;           /* W/m^2/K between the inner faces when in contact */
+  double *gv;                 /* nnodes (levels - 1): conductance from level l to l + 1, W/K */
+  double *pa, *pm, *pc;       /* layered preconditioner: sub-diagonal, 1/pivot, scaled super */
+  et_geometry g;
+  et_heater *heaters;
+  double t_amb, t_flow;
+  double h_edge, thickness;   /* edge convection and laminate thickness */
+  double *edge_len;           /* nnodes: half the outline edge length at each node, m */
+  /* the sheet model: CSR conductance on the node adjacency */
+  int *rowptr, *colind, *diag;/* nnodes+1, nnz, nnodes */
+  int *kmap;                  /* 9 ntri: CSR index of (i, j) */
+  double *kval;               /* levels x nnz, W/K */
+  /* per node and level (node-major, node * levels + level): J/K, W/K, W/K^4, W/K, W */
+  double *cap, *gconv, *grad, *gedge, *src;
+  et_coeffs coef;
+  double *tel;                /* ntri: element mean temperatures for sigma */
+  /* the lumped model */
+  double *lc, *lh_conv, *lh_rad;/* nh: C (J/K), convective and linearised radiative H (W/K) */
+  /* state */
+  int neq;                    /* unknowns of the integrator (temperatures + energies) */
+  double *y;                  /* neq: temperatures (node or heater) then energies */
+  double *temperature;        /* nnodes, K */
+  double *joule;              /* ntri, W/m^2 */
+  double stored_stage0;       /* stored heat (C T summed) at the current stage start */
+  double stored_prev;         /* stored-heat change of finished stages */
+  int stage;                  /* the stage begun, -1 none */
+  double t;                   /* where the last advance ended */
+  int event_fired;             /* the stage's event ended the last advance */
+  double threshold;           /* the stage's event temperature, K (0: none) */
+  int event_rising;           /* 1: until hot (max T rises through it), 0: falls */
+  int defer_set;              /* until: set belongs to the seal physics (it runs too) */
+  double t_sample;            /* next sample time */
+  double t_last_sample;       /* last sample time emitted (-inf: none) */
+  long resolves;              /* current re-solves for sigma(T) */
+  double *ys;                 /* neq: state at a sample time */
+  r2i2_spd *steady_spd;       /* Newton matrix of the steady solve (built on first use) */
+  int *steady_map;            /* its values: index into the CSR conductance */
+  int steady_nnz;
+  et_cvode *cv;
+  r2i2_et_sample_fn sample;
+  void *sample_ctx;
+  double sample_interval;
+};
+
+/* geometry and current (current.c) */
+int et_geometry_build(const r2i2_mesh *m, et_geometry *g);
+void et_geometry_free(et_geometry *g);
+int et_heater_build(r2i2_et *et, int h);
+void et_heater_free(et_heater *H);
+/* Conductances from the element temperatures tel (NULL: reference temperature). */
+void et_heater_sigma(et_heater *H, const double *tel, double *max_change);
+int et_heater_solve(r2i2_et *et, int h);
+/* Voltage, current and power for a drive at the last solve's resistance. */
+void et_heater_drive(et_heater *H, const r2i2_drive *d);
+
+/* heat (heat.c) */
+int et_sheet_build(r2i2_et *et);
+void et_sheet_free(r2i2_et *et);
+/* Coefficients and nodal sums for a stage's contact state. */
+void et_sheet_coefficients(r2i2_et *et, int stage);
+/* Nodal Joule sources and the cell field from the heaters' present drives. */
+void et_sources(r2i2_et *et);
+/* Element means of the temperatures of level `level` into tel. */
+void et_element_temperatures(r2i2_et *et, const double *T, int level);
+/* The level a heater lies on (its face of the laminate). */
+int et_heater_level(const r2i2_et *et, int h);
+void et_lumped_constants(r2i2_et *et);
+/* Right-hand side and Jacobian for the integrator; CSR pattern of the Jacobian. */
+int et_rhs(double t, const double *y, double *ydot, void *user);
+int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user);
+int et_jac_nnz(const r2i2_et *et);
+/* layered: the through-thickness columns of I - gamma J, factored (Thomas) per node */
+int et_psetup(double t, const double *y, double gamma, void *user);
+int et_psolve(const double *r, double *z, void *user);
+double et_max_temperature(const r2i2_et *et, const double *y, int *where);
+/* Stored heat sum C (T - T_amb) of a state, J. */
+double et_stored(const r2i2_et *et, const double *y);
+/* Node temperatures from the state. */
+void et_temperature_from_state(r2i2_et *et, const double *y);
+
+/* the integrator (cvode.c): CVODE BDF with KLU on the analytic sparse Jacobian */
+typedef int (*et_rhs_fn)(double t, const double *y, double *ydot, void *user);
+typedef int (*et_jac_fn)(double t, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user);
+typedef int (*et_root_fn)(double t, const double *y, double *g, void *user);
+/* Preconditioner for the iterative path: set up P ~ I - gamma J at y, solve P z = r. */
+typedef int (*et_psetup_fn)(double t, const double *y, double gamma, void *user);
+typedef int (*et_psolve_fn)(const double *r, double *z, void *user);
+/* With j: KLU on the analytic Jacobian. With psetup/psolve (j NULL): GMRES with that
+ * left preconditioner and CVODE's difference-quotient Jacobian-vector products. */
+int et_cvode_create(int n, int nnz, int ntemps, double rtol, double atol_t, double atol_e,
+                    double max_step, et_rhs_fn f, et_jac_fn j, et_psetup_fn psetup, et_psolve_fn psolve,
+                    void *user, et_cvode **cv);
+void et_cvode_destroy(et_cvode **cv);
+/* Restart at t0 from y0 with stop time t_stop and the root function (NULL: none). */
+int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g);
+int et_cvode_stop_time(et_cvode *cv, double t_stop);
+/* One internal step towards t_stop: *t reached, *root 1 when a root stopped it. */
+int et_cvode_step(et_cvode *cv, double t_stop, double *t, int *root);
+/* State at a time inside the last step (dense output), into y. */
+int et_cvode_state_at(et_cvode *cv, double t, double *y);
+/* Present state (after the last step). */
+const double *et_cvode_state(const et_cvode *cv);
+void et_cvode_stats(const et_cvode *cv, long *steps, long *rhs_evals, long *jac_evals);
+
+#endif

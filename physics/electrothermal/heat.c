@@ -1,0 +1,530 @@
+/* r2i2 electrothermal — heat in the laminate.
+ *
+ * `sheet`: P1 on every mesh node, lumped (row-sum) heat capacity,
+ *   C_i T_i' = S_i - sum_j K_ij T_j - (Gc_i + Ge_i)(T_i - Ta) - Gr_i (T_i^4 - Ta^4),
+ * with K the in-plane conductance matrix, S the Joule load, Gc face convection, Ge edge
+ * convection and Gr radiation (sigma_SB eps A). `lumped`: one temperature per heater,
+ * C T' = P(T) - (Hc + Hr)(T - Ta). Four more unknowns integrate the Joule input and the
+ * three losses so that the energy balance is checked with the integrator's accuracy. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "physics/electrothermal/et_private.h"
+
+static int cmp_pair(const void *a, const void *b)
+{
+  const int *p = a, *q = b;
+  if (p[0] != q[0])
+    return p[0] < q[0] ? -1 : 1;
+  return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+/* Outline edges (edges of one triangle only): half their length goes to each end. */
+static int outline_edges(r2i2_et *et, int *pairs)
+{
+  const r2i2_mesh *m = et->m;
+  int ne = 3 * m->ntri;
+  for (int t = 0; t < m->ntri; ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = m->tri[3 * t + k], b = m->tri[3 * t + (k + 1) % 3];
+      pairs[2 * (3 * t + k)] = a < b ? a : b;
+      pairs[2 * (3 * t + k) + 1] = a < b ? b : a;
+    }
+  qsort(pairs, (size_t)ne, 2 * sizeof *pairs, cmp_pair);
+  for (int k = 0; k < ne;) {
+    int r = k + 1;
+    while (r < ne && pairs[2 * r] == pairs[2 * k] && pairs[2 * r + 1] == pairs[2 * k + 1])
+      ++r;
+    if (r - k == 1) {
+      int a = pairs[2 * k], b = pairs[2 * k + 1];
+      double len = hypot(m->xy[2 * a] - m->xy[2 * b], m->xy[2 * a + 1] - m->xy[2 * b + 1]);
+      et->edge_len[a] += 0.5 * len;
+      et->edge_len[b] += 0.5 * len;
+    }
+    k = r;
+  }
+  return 0;
+}
+
+int et_sheet_build(r2i2_et *et)
+{
+  const r2i2_mesh *m = et->m;
+  size_t n = (size_t)m->nnodes, nt = (size_t)m->ntri;
+  int *pairs = malloc(2 * 9 * nt * sizeof *pairs);
+  et->edge_len = calloc(n, sizeof *et->edge_len);
+  et->rowptr = calloc(n + 1, sizeof *et->rowptr);
+  et->diag = malloc(n * sizeof *et->diag);
+  et->kmap = malloc(9 * nt * sizeof *et->kmap);
+  int rc = 0;
+  R2I2_CHECK_GOTO(rc, done, pairs && et->edge_len && et->rowptr && et->diag && et->kmap, R2I2_MEMORY,
+                  "cannot allocate the heat model for %d nodes", m->nnodes);
+  R2I2_CALL_GOTO(rc, done, outline_edges(et, pairs));
+  int np = 0;
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        pairs[2 * np] = m->tri[3 * t + i];
+        pairs[2 * np + 1] = m->tri[3 * t + j];
+        ++np;
+      }
+  qsort(pairs, (size_t)np, 2 * sizeof *pairs, cmp_pair);
+  int nu = 0;
+  for (int k = 0; k < np; ++k)
+    if (nu == 0 || pairs[2 * k] != pairs[2 * (nu - 1)] || pairs[2 * k + 1] != pairs[2 * (nu - 1) + 1]) {
+      pairs[2 * nu] = pairs[2 * k];
+      pairs[2 * nu + 1] = pairs[2 * k + 1];
+      ++nu;
+    }
+  et->colind = malloc((size_t)nu * sizeof *et->colind);
+  et->kval = calloc((size_t)nu * (size_t)et->levels, sizeof *et->kval);
+  R2I2_CHECK_GOTO(rc, done, et->colind && et->kval, R2I2_MEMORY, "cannot allocate the conductance matrix (%d)", nu);
+  for (int k = 0; k < nu; ++k) {
+    et->colind[k] = pairs[2 * k + 1];
+    et->rowptr[pairs[2 * k] + 1]++;
+  }
+  for (size_t i = 0; i < n; ++i)
+    et->rowptr[i + 1] += et->rowptr[i];
+  for (size_t i = 0; i < n; ++i)
+    for (int k = et->rowptr[i]; k < et->rowptr[i + 1]; ++k)
+      if (et->colind[k] == (int)i)
+        et->diag[i] = k;
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        int r = m->tri[3 * t + i], col = m->tri[3 * t + j], lo = et->rowptr[r], hi = et->rowptr[r + 1] - 1;
+        while (lo < hi) {
+          int mid = (lo + hi) / 2;
+          if (et->colind[mid] < col)
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
+        et->kmap[9 * t + 3 * i + j] = lo;
+      }
+done:
+  free(pairs);
+  return rc;
+}
+
+void et_sheet_free(r2i2_et *et)
+{
+  free(et->edge_len);
+  free(et->rowptr);
+  free(et->colind);
+  free(et->diag);
+  free(et->kmap);
+  free(et->kval);
+}
+
+/* The laminate's coefficients on one triangle. */
+typedef struct {
+  double sheet_cap, sheet_cond, sheet_eps;     /* one sheet: rho c h, k h, eps */
+  double heater_cap, heater_cond, heater_eps;  /* the heater fabric */
+  double h_top, h_bottom;
+} et_laminate;
+
+static inline void laminate_kernel(const et_laminate *L, int top, int bottom, int separated, int side_top,
+                                   double *cap, double *cond, double *hconv, double *emis)
+{
+  if (!separated) {
+    *cap = 2 * L->sheet_cap + (top + bottom) * L->heater_cap;
+    *cond = 2 * L->sheet_cond + (top + bottom) * L->heater_cond;
+    *hconv = L->h_top + L->h_bottom;
+    *emis = (top ? L->heater_eps : L->sheet_eps) + (bottom ? L->heater_eps : L->sheet_eps);
+    return;
+  }
+  /* inflated: the heater-side sheet alone, its inner face insulated by the gap */
+  int heated = side_top ? top : bottom;
+  *cap = L->sheet_cap + heated * L->heater_cap;
+  *cond = L->sheet_cond + heated * L->heater_cond;
+  *hconv = side_top ? L->h_top : L->h_bottom;
+  *emis = heated ? L->heater_eps : L->sheet_eps;
+}
+
+/* Layered: per triangle and sheet, N linear cells through the thickness with row-sum
+ * lumped capacity; level weights dz/2 at the faces of a sheet and dz inside. */
+static void layered_coefficients(r2i2_et *et, const r2i2_stage *st, const et_laminate *L, double h_s, double k_s)
+{
+  const r2i2_mesh *m = et->m;
+  int nl = et->levels, N = et->ncell, nnz = et->rowptr[et->nnodes];
+  double dz = h_s / N, rho_c = L->sheet_cap / h_s;
+  int inflated = st->pressure > 0;
+  for (int t = 0; t < m->ntri; ++t) {
+    int top = m->heater_top[t] >= 0, bottom = m->heater_bottom[t] >= 0;
+    int sealed = (m->region[t] & (R2I2_REGION_SEAL | R2I2_REGION_PERIMETER)) != 0 ||
+                 (top && st->prescribed[m->heater_top[t]]) || (bottom && st->prescribed[m->heater_bottom[t]]);
+    double a = et->g.area[t], a3 = a / 3.0;
+    const double *bx = &et->g.gx[3 * t], *by = &et->g.gy[3 * t];
+    double contact = inflated && !sealed ? 0.0 : et->h_contact;
+    for (int l = 0; l < nl; ++l) {
+      int inner = l % (N + 1);                     /* 0 .. N within its sheet */
+      double w = (inner == 0 || inner == N) ? 0.5 * dz : dz;
+      double cap = rho_c * w, cond = k_s * w, hc = 0, em = 0;
+      if (l == 0) {
+        cap += top * L->heater_cap;
+        cond += top * L->heater_cond;
+        hc = L->h_top;
+        em = top ? L->heater_eps : L->sheet_eps;
+      } else if (l == nl - 1) {
+        cap += bottom * L->heater_cap;
+        cond += bottom * L->heater_cond;
+        hc = L->h_bottom;
+        em = bottom ? L->heater_eps : L->sheet_eps;
+      }
+      for (int i = 0; i < 3; ++i) {
+        int v = m->tri[3 * t + i], d = v * nl + l;
+        et->cap[d] += cap * a3;
+        et->gconv[d] += hc * a3;
+        et->grad[d] += ET_STEFAN_BOLTZMANN * em * a3;
+        if (l < nl - 1)
+          et->gv[v * (nl - 1) + l] += (l == N ? contact : k_s / dz) * a3;
+        for (int j = 0; j < 3; ++j)
+          et->kval[(size_t)l * nnz + et->kmap[9 * t + 3 * i + j]] += cond * a * (bx[i] * bx[j] + by[i] * by[j]);
+      }
+    }
+    laminate_kernel(L, top, bottom, 0, 1, &et->coef.cap[t], &et->coef.cond[t], &et->coef.hconv[t], &et->coef.emis[t]);
+  }
+  /* edge convection on each level's share of the thickness */
+  for (int v = 0; v < m->nnodes; ++v)
+    for (int l = 0; l < nl; ++l) {
+      int inner = l % (N + 1);
+      double w = (inner == 0 || inner == N) ? 0.5 * dz : dz;
+      et->gedge[v * nl + l] = et->h_edge * w * et->edge_len[v];
+    }
+}
+
+void et_sheet_coefficients(r2i2_et *et, int stage)
+{
+  const r2i2_case *c = et->c;
+  const r2i2_mesh *m = et->m;
+  const r2i2_stage *st = &c->stages[stage];
+  const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET], *ht = &c->materials[R2I2_CARD_HEATER],
+                      *env = &c->materials[R2I2_CARD_ENVIRONMENT];
+  double h_s = r2i2_material_value(sh, "thickness");
+  et_laminate L = {
+      .sheet_cap = r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") * h_s,
+      .sheet_cond = r2i2_material_value(sh, "thermal_conductivity") * h_s,
+      .sheet_eps = r2i2_material_value(sh, "emissivity"),
+      .heater_cap = r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"),
+      .heater_cond = r2i2_material_value(ht, "sheet_conductance"),
+      .heater_eps = r2i2_material_value(ht, "emissivity"),
+      .h_top = r2i2_material_value(env, "convection_top"),
+      .h_bottom = r2i2_material_value(env, "convection_bottom"),
+  };
+  int inflated = st->pressure > 0, side_top = 1;
+  for (int h = 0; h < et->nh; ++h)
+    if (st->drive[h].kind != R2I2_DRIVE_OFF) {
+      side_top = c->layout.heaters[h].side == R2I2_SIDE_TOP;
+      break;
+    }
+  size_t n = (size_t)m->nnodes, nd = n * (size_t)et->levels;
+  memset(et->cap, 0, nd * sizeof *et->cap);
+  memset(et->gconv, 0, nd * sizeof *et->gconv);
+  memset(et->grad, 0, nd * sizeof *et->grad);
+  memset(et->gedge, 0, nd * sizeof *et->gedge);
+  memset(et->gv, 0, nd * sizeof *et->gv);
+  memset(et->kval, 0, (size_t)et->rowptr[n] * (size_t)et->levels * sizeof *et->kval);
+  if (et->fidelity == R2I2_FIDELITY_LAYERED) {
+    layered_coefficients(et, st, &L, h_s, r2i2_material_value(sh, "thermal_conductivity"));
+    return;
+  }
+  for (int t = 0; t < m->ntri; ++t) {
+    int top = m->heater_top[t] >= 0, bottom = m->heater_bottom[t] >= 0;
+    int sealed = (m->region[t] & (R2I2_REGION_SEAL | R2I2_REGION_PERIMETER)) != 0 ||
+                 (top && st->prescribed[m->heater_top[t]]) || (bottom && st->prescribed[m->heater_bottom[t]]);
+    double *cap = &et->coef.cap[t], *cond = &et->coef.cond[t], *hc = &et->coef.hconv[t], *em = &et->coef.emis[t];
+    laminate_kernel(&L, top, bottom, inflated && !sealed, side_top, cap, cond, hc, em);
+    double a3 = et->g.area[t] / 3.0;
+    const double *bx = &et->g.gx[3 * t], *by = &et->g.gy[3 * t];
+    for (int i = 0; i < 3; ++i) {
+      int v = m->tri[3 * t + i];
+      et->cap[v] += *cap * a3;
+      et->gconv[v] += *hc * a3;
+      et->grad[v] += ET_STEFAN_BOLTZMANN * *em * a3;
+      for (int j = 0; j < 3; ++j)
+        et->kval[et->kmap[9 * t + 3 * i + j]] += *cond * et->g.area[t] * (bx[i] * bx[j] + by[i] * by[j]);
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
+    et->gedge[i] = et->h_edge * et->thickness * et->edge_len[i];
+}
+
+void et_sources(r2i2_et *et)
+{
+  const r2i2_mesh *m = et->m;
+  memset(et->src, 0, (size_t)m->nnodes * (size_t)et->levels * sizeof *et->src);
+  memset(et->joule, 0, (size_t)m->ntri * sizeof *et->joule);
+  for (int h = 0; h < et->nh; ++h) {
+    const et_heater *H = &et->heaters[h];
+    double v2 = H->voltage * H->voltage;
+    int nl = et->levels, lev = et_heater_level(et, h);
+    for (int e = 0; e < H->ne; ++e) {
+      int t = H->elem[e];
+      double q = v2 * H->q_unit[e];
+      et->joule[t] += q;
+      for (int k = 0; k < 3; ++k)
+        et->src[m->tri[3 * t + k] * nl + lev] += q * et->g.area[t] / 3.0;
+    }
+  }
+}
+
+int et_heater_level(const r2i2_et *et, int h)
+{
+  return et->levels > 1 && et->c->layout.heaters[h].side == R2I2_SIDE_BOTTOM ? et->levels - 1 : 0;
+}
+
+void et_element_temperatures(r2i2_et *et, const double *T, int level)
+{
+  const int *tri = et->m->tri;
+  int nl = et->levels;
+  for (int t = 0; t < et->ntri; ++t)
+    et->tel[t] = (T[tri[3 * t] * nl + level] + T[tri[3 * t + 1] * nl + level] + T[tri[3 * t + 2] * nl + level]) / 3.0;
+}
+
+void et_lumped_constants(r2i2_et *et)
+{
+  double ta3 = et->t_amb * et->t_amb * et->t_amb;
+  for (int h = 0; h < et->nh; ++h) {
+    const et_heater *H = &et->heaters[h];
+    et->lc[h] = et->lh_conv[h] = et->lh_rad[h] = 0;
+    for (int e = 0; e < H->ne; ++e) {
+      int t = H->elem[e];
+      double a = et->g.area[t];
+      et->lc[h] += et->coef.cap[t] * a;
+      et->lh_conv[h] += et->coef.hconv[t] * a;
+      et->lh_rad[h] += 4.0 * ET_STEFAN_BOLTZMANN * et->coef.emis[t] * ta3 * a;
+    }
+  }
+}
+
+/* Lumped heater: R(theta) = R0 (1 + alpha' theta) referred to ambient. */
+static inline double lumped_power(const r2i2_drive *d, double R)
+{
+  switch (d->kind) {
+  case R2I2_DRIVE_POWER: return d->value;
+  case R2I2_DRIVE_VOLTAGE: return d->value * d->value / R;
+  case R2I2_DRIVE_CURRENT: return d->value * d->value * R;
+  case R2I2_DRIVE_OFF: return 0;
+  }
+  return 0;
+}
+
+static inline double lumped_dpower(const r2i2_drive *d, double R, double dR)
+{
+  switch (d->kind) {
+  case R2I2_DRIVE_VOLTAGE: return -d->value * d->value * dR / (R * R);
+  case R2I2_DRIVE_CURRENT: return d->value * d->value * dR;
+  default: return 0;
+  }
+}
+
+int r2i2_et_lumped_constants(const r2i2_et *et, int h, double *C, double *H, double *R0, double *alpha)
+{
+  R2I2_CHECK(h >= 0 && h < et->nh, R2I2_USAGE, "no heater %d", h);
+  const et_heater *hh = &et->heaters[h];
+  double f = 1.0 + hh->tcr * (et->t_amb - hh->t_ref);
+  *C = et->lc[h];
+  *H = et->lh_conv[h] + et->lh_rad[h];
+  *R0 = hh->r_squares * hh->rs0 * f;
+  *alpha = hh->tcr / f;
+  return 0;
+}
+
+int et_rhs(double t, const double *y, double *ydot, void *user)
+{
+  r2i2_et *et = user;
+  double ta = et->t_amb, ta4 = ta * ta * ta * ta;
+  double rate[ET_NENERGY] = {0};
+  if (et->fidelity == R2I2_FIDELITY_LUMPED) {
+    const r2i2_stage *st = &et->c->stages[et->stage];
+    for (int h = 0; h < et->nh; ++h) {
+      double C, H, R0, al;
+      r2i2_et_lumped_constants(et, h, &C, &H, &R0, &al);
+      double th = y[h] - ta, P = lumped_power(&st->drive[h], R0 * (1 + al * th));
+      ydot[h] = (P - H * th) / C;
+      rate[0] += P;
+      rate[1] += et->lh_conv[h] * th;
+      rate[2] += et->lh_rad[h] * th;
+    }
+  } else {
+    int nl = et->levels, nnz = et->rowptr[et->nnodes];
+    for (int i = 0; i < et->nnodes; ++i)
+      for (int l = 0; l < nl; ++l) {
+        int d = i * nl + l;
+        double T = y[d], ku = 0;
+        const double *kv = &et->kval[(size_t)l * nnz];
+        for (int k = et->rowptr[i]; k < et->rowptr[i + 1]; ++k)
+          ku += kv[k] * y[et->colind[k] * nl + l];
+        if (l > 0)
+          ku += et->gv[i * (nl - 1) + l - 1] * (T - y[d - 1]);
+        if (l < nl - 1)
+          ku += et->gv[i * (nl - 1) + l] * (T - y[d + 1]);
+        double conv = et->gconv[d] * (T - ta), rad = et->grad[d] * (T * T * T * T - ta4),
+               edge = et->gedge[d] * (T - ta);
+        ydot[d] = (et->src[d] - ku - conv - rad - edge) / et->cap[d];
+        rate[0] += et->src[d];
+        rate[1] += conv;
+        rate[2] += rad;
+        rate[3] += edge;
+      }
+  }
+  int n = et->neq - ET_NENERGY;
+  for (int k = 0; k < ET_NENERGY; ++k)
+    ydot[n + k] = rate[k];
+  return isfinite(rate[1]) && isfinite(rate[2]) ? 0 : 1; /* 1: recoverable, CVODE retries smaller */
+}
+
+int et_jac_nnz(const r2i2_et *et)
+{
+  if (et->fidelity == R2I2_FIDELITY_LUMPED)
+    return et->nh + ET_NENERGY;
+  return et->levels * et->rowptr[et->nnodes] + 2 * et->nnodes * (et->levels - 1) + ET_NENERGY;
+}
+
+/* The energy rows are left out of the Jacobian (zero diagonal): they depend on the
+ * temperatures only, so the Newton iteration still converges for them exactly. */
+int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user)
+{
+  r2i2_et *et = user;
+  int n = et->neq - ET_NENERGY, k = 0;
+  if (et->fidelity == R2I2_FIDELITY_LUMPED) {
+    const r2i2_stage *st = &et->c->stages[et->stage];
+    for (int h = 0; h < et->nh; ++h) {
+      double C, H, R0, al;
+      r2i2_et_lumped_constants(et, h, &C, &H, &R0, &al);
+      double R = R0 * (1 + al * (y[h] - et->t_amb));
+      rowptr[h] = k;
+      colind[k] = h;
+      val[k++] = (lumped_dpower(&st->drive[h], R, R0 * al) - H) / C;
+    }
+  } else {
+    /* rows node-major; in row (i, l) the columns (j, l) in node order with (i, l -+ 1)
+     * around the diagonal: sorted, since j < i gives j nl + l < i nl + l - 1 */
+    int nl = et->levels, nnz = et->rowptr[et->nnodes];
+    for (int i = 0; i < et->nnodes; ++i)
+      for (int l = 0; l < nl; ++l) {
+        int d = i * nl + l;
+        double inv = 1.0 / et->cap[d], T = y[d];
+        double dn = l > 0 ? et->gv[i * (nl - 1) + l - 1] : 0, up = l < nl - 1 ? et->gv[i * (nl - 1) + l] : 0;
+        const double *kv = &et->kval[(size_t)l * nnz];
+        rowptr[d] = k;
+        for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
+          int j = et->colind[p];
+          if (j == i && l > 0) {
+            colind[k] = d - 1;
+            val[k++] = dn * inv;
+          }
+          colind[k] = j * nl + l;
+          val[k] = -kv[p] * inv;
+          if (j == i)
+            val[k] -= (et->gconv[d] + 4.0 * et->grad[d] * T * T * T + et->gedge[d] + dn + up) * inv;
+          ++k;
+          if (j == i && l < nl - 1) {
+            colind[k] = d + 1;
+            val[k++] = up * inv;
+          }
+        }
+      }
+  }
+  for (int e = 0; e < ET_NENERGY; ++e) {
+    rowptr[n + e] = k;
+    colind[k] = n + e;
+    val[k++] = 0;
+  }
+  rowptr[n + ET_NENERGY] = k;
+  return 0;
+}
+
+/* The interface for layered (mean of the two inner faces), else every unknown. */
+static inline double reported(const r2i2_et *et, const double *y, int i)
+{
+  if (et->levels == 1)
+    return y[i];
+  const double *v = &y[i * et->levels + et->ncell];
+  return 0.5 * (v[0] + v[1]);
+}
+
+double et_max_temperature(const r2i2_et *et, const double *y, int *where)
+{
+  int n = et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nnodes, at = 0;
+  double tmax = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    double v = reported(et, y, i);
+    if (!(v <= tmax)) { /* NaN wins, so that it is reported */
+      tmax = v;
+      at = i;
+      if (isnan(tmax))
+        break;
+    }
+  }
+  if (where)
+    *where = at;
+  return tmax;
+}
+
+double et_stored(const r2i2_et *et, const double *y)
+{
+  double s = 0;
+  if (et->fidelity == R2I2_FIDELITY_LUMPED)
+    for (int h = 0; h < et->nh; ++h)
+      s += et->lc[h] * (y[h] - et->t_amb);
+  else
+    for (int i = 0; i < et->nnodes * et->levels; ++i)
+      s += et->cap[i] * (y[i] - et->t_amb);
+  return s;
+}
+
+void et_temperature_from_state(r2i2_et *et, const double *y)
+{
+  if (et->fidelity != R2I2_FIDELITY_LUMPED) {
+    for (int i = 0; i < et->nnodes; ++i)
+      et->temperature[i] = reported(et, y, i);
+    return;
+  }
+  for (int i = 0; i < et->nnodes; ++i)
+    et->temperature[i] = et->t_amb;
+  for (int h = 0; h < et->nh; ++h)
+    for (int i = 0; i < et->heaters[h].nn; ++i)
+      et->temperature[et->heaters[h].node[i]] = y[h];
+}
+
+int et_psetup(double t, const double *y, double gamma, void *user)
+{
+  r2i2_et *et = user;
+  int nl = et->levels, nnz = et->rowptr[et->nnodes];
+  for (int i = 0; i < et->nnodes; ++i)
+    for (int l = 0; l < nl; ++l) {
+      int d = i * nl + l;
+      double inv = 1.0 / et->cap[d], T = y[d];
+      double dn = l > 0 ? et->gv[i * (nl - 1) + l - 1] : 0, up = l < nl - 1 ? et->gv[i * (nl - 1) + l] : 0;
+      double jd = -(et->kval[(size_t)l * nnz + et->diag[i]] + et->gconv[d] + 4.0 * et->grad[d] * T * T * T +
+                    et->gedge[d] + dn + up) * inv;
+      double a = -gamma * dn * inv, b = 1.0 - gamma * jd, c = -gamma * up * inv;
+      double piv = l > 0 ? b - a * et->pc[d - 1] : b;
+      if (!(fabs(piv) > 0))
+        return 1; /* recoverable: CVODE retries with a smaller step */
+      et->pa[d] = a;
+      et->pm[d] = 1.0 / piv;
+      et->pc[d] = c / piv;
+    }
+  return 0;
+}
+
+int et_psolve(const double *r, double *z, void *user)
+{
+  r2i2_et *et = user;
+  int nl = et->levels;
+  for (int i = 0; i < et->nnodes; ++i) {
+    int d0 = i * nl;
+    z[d0] = r[d0] * et->pm[d0];
+    for (int l = 1; l < nl; ++l)
+      z[d0 + l] = (r[d0 + l] - et->pa[d0 + l] * z[d0 + l - 1]) * et->pm[d0 + l];
+    for (int l = nl - 2; l >= 0; --l)
+      z[d0 + l] -= et->pc[d0 + l] * z[d0 + l + 1];
+  }
+  for (int k = et->neq - ET_NENERGY; k < et->neq; ++k)
+    z[k] = r[k];
+  return 0;
+}

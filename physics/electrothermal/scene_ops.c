@@ -1,0 +1,441 @@
+/* r2i2 electrothermal — the physics ops table: the model inside a scene, its published
+ * "temperature" field, field outputs, electrothermal.csv, summary.json entries and the
+ * T_max(t) plot. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "io/csv.h"
+#include "plot/plot.h"
+#include "physics/electrothermal/et_private.h"
+#include "scene/scene.h"
+
+enum { PROFILE_SAMPLES = 4001 };
+
+typedef struct {
+  r2i2_et *et;
+  r2i2_scene *scene;
+  double *store_t;            /* the published node field "temperature" */
+  r2i2_csv *csv;
+  double *row;
+  int ncols;
+  int field_every;            /* samples per field output (0: stage ends only) */
+  long nsample_stage;         /* samples emitted in the present stage */
+  int cur_stage;
+  /* T_max history */
+  int nhist, caphist;
+  double *ht, *htmax;
+  int *hstage;
+  /* per stage */
+  double *peak, *heat_up, *cool_down, *start_tmax;
+  int *ran;
+  double last_t, last_tmax;
+  double last_field_t;        /* time of the last field output */
+  int *cand;
+} et_scene;
+
+static int sample_cb(void *ctx, int stage, double t, const double *T);
+
+static int open_csv(et_scene *s, const r2i2_case *c)
+{
+  int nh = c->layout.nheaters;
+  s->ncols = 1 + 4 * nh + 1 + 6;
+  const char **names = calloc((size_t)s->ncols, sizeof *names), **units = calloc((size_t)s->ncols, sizeof *units);
+  char(*buf)[96] = calloc((size_t)s->ncols, sizeof *buf);
+  s->row = calloc((size_t)s->ncols, sizeof *s->row);
+  int rc = 0, k = 0;
+  R2I2_CHECK_GOTO(rc, done, names && units && buf && s->row, R2I2_MEMORY, "cannot allocate the CSV header");
+  names[k] = "time";
+  units[k++] = "s";
+  static const char *const q[4] = {"power", "voltage", "current", "resistance"}, *const qu[4] = {"W", "V", "A", "ohm"};
+  for (int h = 0; h < nh; ++h)
+    for (int j = 0; j < 4; ++j) {
+      snprintf(buf[k], sizeof buf[k], "%s.%s", c->layout.heaters[h].name, q[j]);
+      names[k] = buf[k];
+      units[k++] = qu[j];
+    }
+  static const char *const e[7] = {"temperature_max", "energy_input", "energy_stored", "energy_convection",
+                                   "energy_radiation", "energy_edge", "energy_balance_error"};
+  static const char *const eu[7] = {"K", "J", "J", "J", "J", "J", "J"};
+  for (int j = 0; j < 7; ++j) {
+    names[k] = e[j];
+    units[k++] = eu[j];
+  }
+  char path[1200];
+  rc = r2i2_csv_open(r2i2_scene_path(s->scene, "electrothermal.csv", path, sizeof path), s->ncols, names, units,
+                     &s->csv);
+done:
+  free(names);
+  free(units);
+  free(buf);
+  return rc;
+}
+
+static void destroy(void **content);
+
+static int setup(r2i2_scene *scene, void **content)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *m = r2i2_scene_mesh(scene);
+  et_scene *s = calloc(1, sizeof *s);
+  R2I2_CHECK(s, R2I2_MEMORY, "cannot allocate the electrothermal physics");
+  s->scene = scene;
+  s->cur_stage = -1;
+  s->last_field_t = -INFINITY;
+  int ns = c->nstages, rc = 0;
+  s->peak = calloc((size_t)ns, sizeof(double));
+  s->heat_up = calloc((size_t)ns, sizeof(double));
+  s->cool_down = calloc((size_t)ns, sizeof(double));
+  s->start_tmax = calloc((size_t)ns, sizeof(double));
+  s->ran = calloc((size_t)ns, sizeof(int));
+  s->cand = malloc((size_t)m->ntri * sizeof(int));
+  R2I2_CHECK_GOTO(rc, fail, s->peak && s->heat_up && s->cool_down && s->start_tmax && s->ran && s->cand,
+                  R2I2_MEMORY, "cannot allocate the electrothermal outputs");
+  for (int i = 0; i < ns; ++i)
+    s->heat_up[i] = s->cool_down[i] = NAN;
+  R2I2_CALL_GOTO(rc, fail, r2i2_et_create(c, m, r2i2_scene_log(scene), &s->et));
+  R2I2_CALL_GOTO(rc, fail, r2i2_store_publish(r2i2_scene_store(scene), "temperature", R2I2_ON_NODES, 1, &s->store_t));
+  memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)m->nnodes * sizeof(double));
+  R2I2_CALL_GOTO(rc, fail, open_csv(s, c));
+  /* samples: fine enough for crossing times (1/200 of the shortest stage, but at most
+   * 20000 over the whole schedule, so a very short stage cannot make the sampling cost
+   * explode), and the field output interval an exact multiple of them */
+  double dmin = INFINITY, total = 0;
+  for (int i = 0; i < ns; ++i) {
+    dmin = fmin(dmin, c->stages[i].duration);
+    total += c->stages[i].duration;
+  }
+  double fine = fmax(dmin / 200.0, total / 20000.0), interval = fine;
+  if (c->solver.output_interval > 0) {
+    s->field_every = (int)ceil(c->solver.output_interval / fine - 1e-9);
+    interval = c->solver.output_interval / s->field_every;
+  }
+  r2i2_et_set_sampler(s->et, sample_cb, s, interval);
+  *content = s;
+  return 0;
+fail:
+  {
+    void *p = s;
+    destroy(&p);
+  }
+  return rc;
+}
+
+static int write_fields(et_scene *s, double t)
+{
+  if (!r2i2_scene_fields(s->scene) || t == s->last_field_t)
+    return 0;
+  s->last_field_t = t;
+  R2I2_CALL(r2i2_scene_output_time(s->scene, t));
+  R2I2_CALL(r2i2_fields_node(r2i2_scene_fields(s->scene), "temperature", 1, r2i2_et_temperature(s->et)));
+  R2I2_CALL(r2i2_fields_cell(r2i2_scene_fields(s->scene), "joule_heat", 1, r2i2_et_joule(s->et)));
+  return 0;
+}
+
+static int sample_cb(void *ctx, int stage, double t, const double *T)
+{
+  et_scene *s = ctx;
+  const r2i2_case *c = r2i2_scene_case(s->scene);
+  int n = r2i2_et_nnodes(s->et), nh = c->layout.nheaters, k = 0;
+  double tmax = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    tmax = fmax(tmax, T[i]);
+  memcpy(s->store_t, T, (size_t)n * sizeof *T);
+  double tflow = s->et->t_flow;
+  if (stage != s->cur_stage) {
+    s->cur_stage = stage;
+    s->nsample_stage = 0;
+    s->ran[stage] = 1;
+    s->start_tmax[stage] = s->peak[stage] = tmax;
+    s->last_t = t;
+    s->last_tmax = tmax;
+  }
+  int powered = 0;
+  for (int h = 0; h < nh; ++h)
+    powered |= c->stages[stage].drive[h].kind != R2I2_DRIVE_OFF;
+  double t0 = r2i2_scene_stage_start(s->scene);
+  /* crossing times of the flow onset by the hottest point, linear between samples */
+  if (powered && isnan(s->heat_up[stage]) && tmax >= tflow && s->nsample_stage > 0)
+    s->heat_up[stage] = s->last_t + (tflow - s->last_tmax) / (tmax - s->last_tmax) * (t - s->last_t) - t0;
+  if (!powered && isnan(s->cool_down[stage]) && s->start_tmax[stage] >= tflow && tmax <= tflow && s->nsample_stage > 0)
+    s->cool_down[stage] = s->last_t + (s->last_tmax - tflow) / (s->last_tmax - tmax) * (t - s->last_t) - t0;
+  s->peak[stage] = fmax(s->peak[stage], tmax);
+  s->last_t = t;
+  s->last_tmax = tmax;
+  s->row[k++] = t;
+  for (int h = 0; h < nh; ++h) {
+    r2i2_et_heater hs;
+    R2I2_CALL(r2i2_et_heater_state(s->et, h, &hs));
+    s->row[k++] = hs.power;
+    s->row[k++] = hs.voltage;
+    s->row[k++] = hs.current;
+    s->row[k++] = hs.resistance;
+  }
+  r2i2_et_energy e;
+  r2i2_et_energy_get(s->et, &e);
+  double err = e.input - e.stored - e.convection - e.radiation - e.edge;
+  double vals[7] = {tmax, e.input, e.stored, e.convection, e.radiation, e.edge, err};
+  for (int j = 0; j < 7; ++j)
+    s->row[k++] = vals[j];
+  R2I2_CALL(r2i2_csv_row(s->csv, s->row));
+  if (s->nhist == s->caphist) {
+    int cap = s->caphist ? 2 * s->caphist : 1024;
+    double *a = realloc(s->ht, (size_t)cap * sizeof *a);
+    if (a)
+      s->ht = a;
+    double *b = realloc(s->htmax, (size_t)cap * sizeof *b);
+    if (b)
+      s->htmax = b;
+    int *d = realloc(s->hstage, (size_t)cap * sizeof *d);
+    if (d)
+      s->hstage = d;
+    R2I2_CHECK(a && b && d, R2I2_MEMORY, "cannot grow the temperature history to %d samples", cap);
+    s->caphist = cap;
+  }
+  s->ht[s->nhist] = t;
+  s->htmax[s->nhist] = tmax;
+  s->hstage[s->nhist++] = stage;
+  if (s->field_every > 0 && s->nsample_stage > 0 && s->nsample_stage % s->field_every == 0)
+    R2I2_CALL(write_fields(s, t));
+  s->nsample_stage++;
+  return 0;
+}
+
+/* P1 value of a node field at p, searching the candidate triangles; 0 if outside. */
+static int locate(const r2i2_mesh *m, const int *cand, int ncand, double px, double py, const double *f,
+                  double *value)
+{
+  for (int k = 0; k < ncand; ++k) {
+    const int *v = &m->tri[3 * cand[k]];
+    double x0 = m->xy[2 * v[0]], y0 = m->xy[2 * v[0] + 1];
+    double x1 = m->xy[2 * v[1]] - x0, y1 = m->xy[2 * v[1] + 1] - y0;
+    double x2 = m->xy[2 * v[2]] - x0, y2 = m->xy[2 * v[2] + 1] - y0;
+    double d = x1 * y2 - x2 * y1, qx = px - x0, qy = py - y0;
+    double l1 = (qx * y2 - x2 * qy) / d, l2 = (x1 * qy - qx * y1) / d, tol = -1e-9;
+    if (l1 >= tol && l2 >= tol && l1 + l2 <= 1 - tol) {
+      *value = (1 - l1 - l2) * f[v[0]] + l1 * f[v[1]] + l2 * f[v[2]];
+      return cand[k];
+    }
+  }
+  return -1;
+}
+
+/* Across a trace at mid-length: the temperature at its centre and edges and the width
+ * above the flow onset, on the line through the heater's centroid along its minor
+ * principal axis. Skipped (returns 1) when the centroid lies off the heater. */
+static int trace_profile(et_scene *s, int h, const char *stage_name)
+{
+  const r2i2_case *c = r2i2_scene_case(s->scene);
+  const r2i2_mesh *m = r2i2_scene_mesh(s->scene);
+  const double *T = r2i2_et_temperature(s->et);
+  double A = 0, cx = 0, cy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int t = 0; t < m->ntri; ++t) {
+    if (m->heater_top[t] != h && m->heater_bottom[t] != h)
+      continue;
+    const int *v = &m->tri[3 * t];
+    double a = s->et->g.area[t];
+    double x = (m->xy[2 * v[0]] + m->xy[2 * v[1]] + m->xy[2 * v[2]]) / 3;
+    double y = (m->xy[2 * v[0] + 1] + m->xy[2 * v[1] + 1] + m->xy[2 * v[2] + 1]) / 3;
+    A += a;
+    cx += a * x;
+    cy += a * y;
+    sxx += a * x * x;
+    syy += a * y * y;
+    sxy += a * x * y;
+  }
+  cx /= A;
+  cy /= A;
+  sxx = sxx / A - cx * cx;
+  syy = syy / A - cy * cy;
+  sxy = sxy / A - cx * cy;
+  double ang = 0.5 * atan2(2 * sxy, sxx - syy) + 0.5 * M_PI; /* minor axis */
+  double dx = cos(ang), dy = sin(ang), L = 0;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  for (int i = 0; i < m->nnodes; ++i) {
+    xmin = fmin(xmin, m->xy[2 * i]);
+    xmax = fmax(xmax, m->xy[2 * i]);
+    ymin = fmin(ymin, m->xy[2 * i + 1]);
+    ymax = fmax(ymax, m->xy[2 * i + 1]);
+  }
+  L = hypot(xmax - xmin, ymax - ymin);
+  /* candidate triangles: those the line passes near */
+  int ncand = 0;
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    double side[3];
+    for (int k = 0; k < 3; ++k)
+      side[k] = (m->xy[2 * v[k]] - cx) * dy - (m->xy[2 * v[k] + 1] - cy) * dx;
+    if (fmin(side[0], fmin(side[1], side[2])) <= 1e-12 && fmax(side[0], fmax(side[1], side[2])) >= -1e-12)
+      s->cand[ncand++] = t;
+  }
+  double tc;
+  int tri = locate(m, s->cand, ncand, cx, cy, T, &tc);
+  if (tri < 0 || (m->heater_top[tri] != h && m->heater_bottom[tri] != h))
+    return 1;
+  double ds = L / (PROFILE_SAMPLES - 1), width = 0, edge[2] = {NAN, NAN}, trace[2] = {0, 0};
+  for (int dir = 0; dir < 2; ++dir) {
+    int inside = 1, hot = 1;
+    for (int k = 1; k < PROFILE_SAMPLES / 2; ++k) {
+      double sgn = dir ? -1.0 : 1.0, sk = sgn * k * ds, v;
+      int t = locate(m, s->cand, ncand, cx + sk * dx, cy + sk * dy, T, &v);
+      if (t < 0)
+        break;
+      if (inside && m->heater_top[t] != h && m->heater_bottom[t] != h) {
+        inside = 0;
+        trace[dir] = (k - 0.5) * ds;
+        locate(m, s->cand, ncand, cx + sgn * trace[dir] * dx, cy + sgn * trace[dir] * dy, T, &edge[dir]);
+      }
+      if (hot && v >= s->et->t_flow)
+        width += ds;
+      else
+        hot = 0;
+      if (!inside && !hot)
+        break;
+    }
+  }
+  if (tc >= s->et->t_flow)
+    width += ds;
+  char key[512];
+  const char *hn = c->layout.heaters[h].name;
+  r2i2_summary *sm = r2i2_scene_summary(s->scene);
+  snprintf(key, sizeof key, "stages.%s.electrothermal.%s.trace_centre_temperature", stage_name, hn);
+  R2I2_CALL(r2i2_summary_number(sm, key, tc, "K"));
+  snprintf(key, sizeof key, "stages.%s.electrothermal.%s.trace_edge_temperature", stage_name, hn);
+  R2I2_CALL(r2i2_summary_number(sm, key, 0.5 * (edge[0] + edge[1]), "K"));
+  snprintf(key, sizeof key, "stages.%s.electrothermal.%s.trace_width_measured", stage_name, hn);
+  R2I2_CALL(r2i2_summary_number(sm, key, trace[0] + trace[1], "m"));
+  snprintf(key, sizeof key, "stages.%s.electrothermal.%s.width_above_flow_onset", stage_name, hn);
+  R2I2_CALL(r2i2_summary_number(sm, key, width, "m"));
+  return 0;
+}
+
+static int advance(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end)
+{
+  et_scene *s = content;
+  const r2i2_case *c = r2i2_scene_case(scene);
+  r2i2_et_defer_set_event(s->et, r2i2_scene_runs(scene, stage, R2I2_PHYS_SEAL));
+  R2I2_CALL(r2i2_et_advance(s->et, stage, t0, t1, t_end));
+  memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)r2i2_et_nnodes(s->et) * sizeof(double));
+  const r2i2_stage *st = &c->stages[stage];
+  double stage_end = r2i2_scene_stage_start(scene) + st->duration;
+  if (*t_end < t1 || t1 >= stage_end - 1e-9 * st->duration) {
+    R2I2_CALL(write_fields(s, *t_end));
+    for (int h = 0; h < c->layout.nheaters; ++h)
+      if (st->drive[h].kind != R2I2_DRIVE_OFF)
+        R2I2_CALL(trace_profile(s, h, st->name));
+    if (s->et->event_fired)
+      r2i2_log_info(r2i2_scene_log(scene), "electrothermal: stage '%s' event at t = %.4f s (max T %.2f K)", st->name,
+                    *t_end, s->last_tmax);
+  }
+  return 0;
+}
+
+static int write_plot(et_scene *s)
+{
+  const r2i2_case *c = r2i2_scene_case(s->scene);
+  r2i2_series *ser = calloc((size_t)c->nstages, sizeof *ser);
+  R2I2_CHECK(ser, R2I2_MEMORY, "cannot allocate the plot series");
+  int ns = 0;
+  for (int st = 0; st < c->nstages; ++st) {
+    int first = -1, cnt = 0;
+    for (int i = 0; i < s->nhist; ++i)
+      if (s->hstage[i] == st) {
+        if (first < 0)
+          first = i;
+        ++cnt;
+      }
+    if (cnt < 1)
+      continue;
+    ser[ns++] = (r2i2_series){cnt, &s->ht[first], &s->htmax[first], c->stages[st].name, 0};
+  }
+  char path[1200];
+  r2i2_plot_opts o = {"electrothermal: hottest temperature per stage", "time [s]", "T_max [K]", 0, 0, 0, 0};
+  int rc = ns ? r2i2_plot_lines(r2i2_scene_path(s->scene, "temperature_max.png", path, sizeof path), &o, ns, ser) : 0;
+  free(ser);
+  return rc;
+}
+
+static int write(r2i2_scene *scene, void *content)
+{
+  et_scene *s = content;
+  const r2i2_case *c = r2i2_scene_case(scene);
+  r2i2_summary *sm = r2i2_scene_summary(scene);
+  char key[512];
+  for (int h = 0; h < c->layout.nheaters; ++h) {
+    const et_heater *H = &s->et->heaters[h];
+    snprintf(key, sizeof key, "electrothermal.heaters.%s.resistance", c->layout.heaters[h].name);
+    R2I2_CALL(r2i2_summary_number(sm, key, H->r_squares * H->rs0, "ohm"));
+    snprintf(key, sizeof key, "electrothermal.heaters.%s.squares", c->layout.heaters[h].name);
+    R2I2_CALL(r2i2_summary_number(sm, key, H->r_squares, "1"));
+    snprintf(key, sizeof key, "electrothermal.heaters.%s.resistance_final", c->layout.heaters[h].name);
+    R2I2_CALL(r2i2_summary_number(sm, key, H->r_unit, "ohm"));
+  }
+  for (int st = 0; st < c->nstages; ++st) {
+    if (!s->ran[st])
+      continue;
+    const char *n = c->stages[st].name;
+    snprintf(key, sizeof key, "stages.%s.electrothermal.peak_temperature", n);
+    R2I2_CALL(r2i2_summary_number(sm, key, s->peak[st], "K"));
+    snprintf(key, sizeof key, "stages.%s.electrothermal.heat_up_time", n);
+    R2I2_CALL(r2i2_summary_number(sm, key, s->heat_up[st], "s"));
+    snprintf(key, sizeof key, "stages.%s.electrothermal.cool_down_time", n);
+    R2I2_CALL(r2i2_summary_number(sm, key, s->cool_down[st], "s"));
+  }
+  r2i2_et_energy e;
+  r2i2_et_energy_get(s->et, &e);
+  double losses = e.convection + e.radiation + e.edge, err = e.input - e.stored - losses;
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.input", e.input, "J"));
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.stored", e.stored, "J"));
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.convection", e.convection, "J"));
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.radiation", e.radiation, "J"));
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.edge", e.edge, "J"));
+  R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.balance_error", e.input > 0 ? err / e.input : err,
+                                e.input > 0 ? "1" : "J"));
+  long steps, nf, nj;
+  et_cvode_stats(s->et->cv, &steps, &nf, &nj);
+  R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.steps", steps));
+  R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.rhs_evaluations", nf));
+  R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.jacobian_evaluations", nj));
+  R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.current_solves", s->et->resolves));
+  r2i2_log_info(r2i2_scene_log(scene),
+                "electrothermal: energy in %.4g J = stored %.4g + convection %.4g + radiation %.4g + edge %.4g J "
+                "(balance error %.2e); %ld steps, %ld current solves",
+                e.input, e.stored, e.convection, e.radiation, e.edge, e.input > 0 ? err / e.input : err, steps,
+                s->et->resolves);
+  R2I2_CALL(r2i2_csv_close(&s->csv));
+  R2I2_CALL(write_plot(s));
+  return 0;
+}
+
+static void destroy(void **content)
+{
+  if (!content || !*content)
+    return;
+  et_scene *s = *content;
+  r2i2_et_destroy(&s->et);
+  r2i2_csv_close(&s->csv);
+  free(s->row);
+  free(s->ht);
+  free(s->htmax);
+  free(s->hstage);
+  free(s->peak);
+  free(s->heat_up);
+  free(s->cool_down);
+  free(s->start_tmax);
+  free(s->ran);
+  free(s->cand);
+  free(s);
+  *content = NULL;
+}
+
+const r2i2_physics_ops r2i2_electrothermal_ops = {
+    .name = "electrothermal",
+    .summary = "Joule heating in the heater fabric and heat flow in the laminate",
+    .needs = 0,
+    .setup = setup,
+    .advance = advance,
+    .write = write,
+    .destroy = destroy,
+};

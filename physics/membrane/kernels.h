@@ -1,0 +1,169 @@
+/* r2i2 membrane — pointwise kernels: one linear membrane triangle (Green-Lagrange strain,
+ * St Venant-Kirchhoff plane stress, optional tension field), its follower pressure load,
+ * and one discrete hinge. Pure functions of their inputs: no allocation, no I/O.
+ * docs/membrane.md derives every formula. */
+#ifndef R2I2_PHYSICS_MEMBRANE_KERNELS_H
+#define R2I2_PHYSICS_MEMBRANE_KERNELS_H
+
+#include <math.h>
+
+typedef struct {
+  double nu;            /* Poisson's ratio */
+  int tension_field;    /* 1: compression-free stress (mixed wrinkling criterion) */
+} r2i2_mem_law;
+
+/* Second Piola-Kirchhoff stress divided by k = E/(1-nu^2), from the Green-Lagrange
+ * strain (e11, e22, e12 tensor shear). Returns the wrinkle state: 0 taut, 1 wrinkled
+ * (uniaxial tension field), 2 slack. */
+static inline int r2i2_mem_stress(const r2i2_mem_law *law, double e11, double e22, double e12,
+                                  double *s11, double *s22, double *s12)
+{
+  const double nu = law->nu;
+  *s11 = e11 + nu * e22;
+  *s22 = e22 + nu * e11;
+  *s12 = (1.0 - nu) * e12;
+  if (!law->tension_field)
+    return 0;
+  /* smallest principal stress; taut when it is not compressive */
+  double sm = 0.5 * (*s11 + *s22), sd = 0.5 * (*s11 - *s22);
+  double sr = sqrt(sd * sd + *s12 * *s12);
+  if (sm - sr >= 0.0)
+    return 0;
+  /* largest principal strain and its direction */
+  double em = 0.5 * (e11 + e22), ed = 0.5 * (e11 - e22);
+  double er = sqrt(ed * ed + e12 * e12);
+  double e1 = em + er;
+  if (e1 <= 0.0) {
+    *s11 = *s22 = *s12 = 0.0;
+    return 2;
+  }
+  /* uniaxial tension (1 - nu^2) E e1 along the direction n of e1: S = (1-nu^2) e1 n n */
+  double c2 = er > 0 ? ed / er : 1.0, s2 = er > 0 ? e12 / er : 0.0; /* cos 2phi, sin 2phi */
+  double a = (1.0 - nu * nu) * e1;
+  *s11 = a * 0.5 * (1.0 + c2);
+  *s22 = a * 0.5 * (1.0 - c2);
+  *s12 = a * 0.5 * s2;
+  return 1;
+}
+
+/* Membrane triangle: positions x[3][3], reference shape-function gradients b[3][2]
+ * (dN_a/dX), w = A0 h E/(1-nu^2). Adds the internal force (minus the energy gradient)
+ * to f[3][3]; returns the strain energy. strain/stress_out (may be NULL) get
+ * (e11, e22, e12) and (S11, S22, S12) in Pa. */
+static inline double r2i2_mem_triangle(const r2i2_mem_law *law, const double x[3][3], const double b[3][2],
+                                       double w, double k, double f[3][3], int *state, double *strain_out,
+                                       double *stress_out)
+{
+  double g1[3], g2[3];
+  for (int d = 0; d < 3; ++d) {
+    g1[d] = x[0][d] * b[0][0] + x[1][d] * b[1][0] + x[2][d] * b[2][0];
+    g2[d] = x[0][d] * b[0][1] + x[1][d] * b[1][1] + x[2][d] * b[2][1];
+  }
+  double e11 = 0.5 * (g1[0] * g1[0] + g1[1] * g1[1] + g1[2] * g1[2] - 1.0);
+  double e22 = 0.5 * (g2[0] * g2[0] + g2[1] * g2[1] + g2[2] * g2[2] - 1.0);
+  double e12 = 0.5 * (g1[0] * g2[0] + g1[1] * g2[1] + g1[2] * g2[2]);
+  double s11, s22, s12;
+  int st = r2i2_mem_stress(law, e11, e22, e12, &s11, &s22, &s12);
+  if (state)
+    *state = st;
+  if (strain_out) {
+    strain_out[0] = e11;
+    strain_out[1] = e22;
+    strain_out[2] = e12;
+  }
+  if (stress_out) {
+    stress_out[0] = k * s11;
+    stress_out[1] = k * s22;
+    stress_out[2] = k * s12;
+  }
+  for (int a = 0; a < 3; ++a) {
+    double p1 = s11 * b[a][0] + s12 * b[a][1];
+    double p2 = s12 * b[a][0] + s22 * b[a][1];
+    for (int d = 0; d < 3; ++d)
+      f[a][d] -= w * (g1[d] * p1 + g2[d] * p2);
+  }
+  return 0.5 * w * (s11 * e11 + s22 * e22 + 2.0 * s12 * e12);
+}
+
+/* Follower pressure on a triangle: f_a += p/3 A n = p/6 (x1-x0) x (x2-x0) for each node.
+ * Returns the triangle's contribution x0 . (x1 x x2) / 6 to the enclosed volume. */
+static inline double r2i2_mem_pressure(const double x[3][3], double p, double f[3][3])
+{
+  double u[3] = {x[1][0] - x[0][0], x[1][1] - x[0][1], x[1][2] - x[0][2]};
+  double v[3] = {x[2][0] - x[0][0], x[2][1] - x[0][1], x[2][2] - x[0][2]};
+  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  double c = p / 6.0;
+  for (int a = 0; a < 3; ++a)
+    for (int d = 0; d < 3; ++d)
+      f[a][d] += c * n[d];
+  double c12[3] = {x[1][1] * x[2][2] - x[1][2] * x[2][1], x[1][2] * x[2][0] - x[1][0] * x[2][2],
+                   x[1][0] * x[2][1] - x[1][1] * x[2][0]};
+  return (x[0][0] * c12[0] + x[0][1] * c12[1] + x[0][2] * c12[2]) / 6.0;
+}
+
+static inline void r2i2_mem_cross(const double a[3], const double b[3], double c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static inline double r2i2_mem_dot(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* atan2(y, x), with a series for the common case of a nearly flat hinge (x > 0,
+ * |y| <= 0.25 x: truncation below x^19/19 < 4e-13) and the library otherwise. */
+static inline double r2i2_mem_atan2(double y, double x)
+{
+  if (x > 0 && fabs(y) <= 0.25 * x) {
+    double t = y / x, t2 = t * t;
+    double s = 1.0 / 17 - t2 / 19;
+    s = 1.0 / 15 - t2 * s;
+    s = 1.0 / 13 - t2 * s;
+    s = 1.0 / 11 - t2 * s;
+    s = 1.0 / 9 - t2 * s;
+    s = 1.0 / 7 - t2 * s;
+    s = 1.0 / 5 - t2 * s;
+    s = 1.0 / 3 - t2 * s;
+    return t * (1.0 - t2 * s);
+  }
+  return atan2(y, x);
+}
+
+/* Discrete hinge: x[0], x[1] the wings, x[2] -> x[3] the shared edge, with triangles
+ * (x0, x2, x3) and (x1, x3, x2) consistently oriented. Returns the dihedral angle theta
+ * (0 when flat) and its gradient g[4][3]; returns NAN for a degenerate wing. */
+static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
+{
+  double e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3];
+  for (int d = 0; d < 3; ++d) {
+    e[d] = x[3][d] - x[2][d];
+    a1[d] = x[0][d] - x[2][d];
+    b1[d] = x[0][d] - x[3][d];
+    a2[d] = x[1][d] - x[3][d];
+    b2[d] = x[1][d] - x[2][d];
+  }
+  r2i2_mem_cross(a1, b1, n1);
+  r2i2_mem_cross(a2, b2, n2);
+  double l2 = r2i2_mem_dot(e, e), le = sqrt(l2);
+  double q1 = r2i2_mem_dot(n1, n1), q2 = r2i2_mem_dot(n2, n2);
+  if (!(q1 > 0) || !(q2 > 0) || !(le > 0))
+    return NAN;
+  double m[3], il = 1.0 / le;
+  r2i2_mem_cross(n1, n2, m);
+  double theta = r2i2_mem_atan2(r2i2_mem_dot(m, e) * il, r2i2_mem_dot(n1, n2));
+  double i1 = 1.0 / q1, i2 = 1.0 / q2;
+  double t1 = r2i2_mem_dot(a1, e) * il, t2 = r2i2_mem_dot(b2, e) * il;
+  double s1 = r2i2_mem_dot(b1, e) * il, s2 = r2i2_mem_dot(a2, e) * il;
+  for (int d = 0; d < 3; ++d) {
+    g[0][d] = -le * n1[d] * i1;
+    g[1][d] = -le * n2[d] * i2;
+    g[2][d] = -(s1 * n1[d] * i1 + s2 * n2[d] * i2);
+    g[3][d] = t1 * n1[d] * i1 + t2 * n2[d] * i2;
+  }
+  return theta;
+}
+
+#endif

@@ -1,0 +1,121 @@
+#include "physics/membrane/measures.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Largest eigenvector of a symmetric 3x3 matrix by power iteration from a fixed start. */
+static void power(const double A[3][3], const double start[3], double v[3])
+{
+  double x[3] = {start[0], start[1], start[2]};
+  for (int it = 0; it < 200; ++it) {
+    double y[3];
+    for (int i = 0; i < 3; ++i)
+      y[i] = A[i][0] * x[0] + A[i][1] * x[1] + A[i][2] * x[2];
+    double n = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+    if (!(n > 0))
+      break;
+    for (int i = 0; i < 3; ++i)
+      x[i] = y[i] / n;
+  }
+  memcpy(v, x, sizeof x);
+}
+
+void r2i2_mem_principal_axes(int n, const double *p, double c[3], double d1[3], double d2[3])
+{
+  c[0] = c[1] = c[2] = 0;
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+      c[d] += p[3 * i + d] / n;
+  double A[3][3] = {{0}};
+  for (int i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        A[a][b] += (p[3 * i + a] - c[a]) * (p[3 * i + b] - c[b]);
+  power(A, (const double[3]){1.0, 0.37, 0.21}, d1);
+  double l1 = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      l1 += d1[a] * A[a][b] * d1[b];
+  double B[3][3];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      B[a][b] = A[a][b] - l1 * d1[a] * d1[b];
+  power(B, (const double[3]){0.29, 1.0, 0.13}, d2);
+}
+
+static double angle_deg(const double a[3], const double b[3])
+{
+  double c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  double x[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  return atan2(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), c) * 180.0 / M_PI;
+}
+
+int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_bend_measure *b)
+{
+  memset(b, 0, sizeof *b);
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (int i = 0; i < nnodes; ++i) {
+    x0 = fmin(x0, xy[2 * i]);
+    x1 = fmax(x1, xy[2 * i]);
+    y0 = fmin(y0, xy[2 * i + 1]);
+    y1 = fmax(y1, xy[2 * i + 1]);
+  }
+  double L = x1 - x0, W = y1 - y0, yc = 0.5 * (y0 + y1), xm = 0.5 * (x0 + x1);
+  double *pts = malloc((size_t)nnodes * 3 * sizeof(double)), *all = malloc((size_t)nnodes * 3 * sizeof(double));
+  if (!pts || !all) {
+    free(pts);
+    free(all);
+    return -1;
+  }
+  double dir[2][3], trans[2][3];
+  int rc = 0;
+  for (int side = 0; side < 2; ++side) {
+    double lo = side == 0 ? x0 + 0.06 * L : x1 - 0.30 * L, hi = side == 0 ? x0 + 0.30 * L : x1 - 0.06 * L;
+    int n = 0, na = 0;
+    double inner[3] = {0}, outer[3] = {0};
+    int ni = 0, no = 0;
+    for (int i = 0; i < nnodes; ++i) {
+      double x = xy[2 * i];
+      if (x < lo || x > hi)
+        continue;
+      memcpy(&all[3 * na++], &mid[3 * i], 3 * sizeof(double));
+      if (fabs(xy[2 * i + 1] - yc) > 0.15 * W)
+        continue;
+      memcpy(&pts[3 * n++], &mid[3 * i], 3 * sizeof(double));
+      int out = fabs(x - xm) > 0.5 * (fabs(lo - xm) + fabs(hi - xm));
+      for (int d = 0; d < 3; ++d)
+        (out ? outer : inner)[d] += mid[3 * i + d];
+      out ? ++no : ++ni;
+    }
+    if (side == 0)
+      b->nleft = n;
+    else
+      b->nright = n;
+    if (n < 3 || ni == 0 || no == 0) {
+      rc = -1;
+      break;
+    }
+    double c[3], d1[3], d2[3];
+    r2i2_mem_principal_axes(n, pts, c, d1, d2);
+    double s = 0;
+    for (int d = 0; d < 3; ++d)
+      s += d1[d] * (outer[d] / no - inner[d] / ni);
+    for (int d = 0; d < 3; ++d)
+      dir[side][d] = s < 0 ? -d1[d] : d1[d];
+    /* transverse direction: the arm's principal axis closest to y, pointing to +y */
+    double ca[3], e1[3], e2[3];
+    r2i2_mem_principal_axes(na, all, ca, e1, e2);
+    const double *t = fabs(e1[1]) > fabs(e2[1]) ? e1 : e2;
+    for (int d = 0; d < 3; ++d)
+      trans[side][d] = t[1] < 0 ? -t[d] : t[d];
+  }
+  if (rc == 0) {
+    b->included = angle_deg(dir[0], dir[1]);
+    b->deflection = 180.0 - b->included;
+    b->twist = angle_deg(trans[0], trans[1]);
+  }
+  free(pts);
+  free(all);
+  return rc;
+}

@@ -1,0 +1,363 @@
+/* r2i2 membrane — the scene's "membrane" physics (ops table) on top of solver.c. */
+#include "physics/membrane/membrane.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/error.h"
+#include "io/csv.h"
+#include "io/fields.h"
+#include "io/summary.h"
+#include "physics/membrane/measures.h"
+#include "physics/membrane/solver.h"
+#include "scene/progress.h"
+#include "scene/scene.h"
+
+typedef struct {
+  r2i2_mem *m;
+  unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for */
+  double *top, *bot, *mid;        /* 3*nnodes positions */
+  double *cell;                   /* ntri scratch */
+  double *disp;                   /* the store's "displacement" */
+  long steps;                     /* total steps taken */
+  double wall;                    /* s spent relaxing */
+  double cpu;                     /* process CPU s spent relaxing (all threads) */
+  double t_last;                  /* case time of the last state, s */
+  int fields_at_last;             /* fields written at t_last */
+  int warned_vacuum;
+  r2i2_mem_status last;
+} membrane;
+
+/* Process CPU time, s (all threads): on a shared machine the honest measure of cost. */
+static double cpu_time(void)
+{
+  struct timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+    return 0.0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void membrane_destroy(void **content)
+{
+  if (!content || !*content)
+    return;
+  membrane *mb = *content;
+  r2i2_mem_destroy(&mb->m);
+  free(mb->sealed);
+  free(mb->want);
+  free(mb->top);
+  free(mb->bot);
+  free(mb->mid);
+  free(mb->cell);
+  free(mb);
+  *content = NULL;
+}
+
+static int membrane_setup(r2i2_scene *scene, void **content)
+{
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  membrane *mb = calloc(1, sizeof *mb);
+  R2I2_CHECK(mb, R2I2_MEMORY, "cannot allocate the membrane physics");
+  size_t nn = (size_t)mesh->nnodes, nt = (size_t)mesh->ntri;
+  mb->sealed = calloc(nt, 1);
+  mb->want = calloc(nt, 1);
+  mb->top = calloc(3 * nn, sizeof(double));
+  mb->bot = calloc(3 * nn, sizeof(double));
+  mb->mid = calloc(3 * nn, sizeof(double));
+  mb->cell = calloc(nt, sizeof(double));
+  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell) {
+    void *c = mb;
+    membrane_destroy(&c);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
+  }
+  int rc = r2i2_store_publish(r2i2_scene_store(scene), "displacement", R2I2_ON_NODES, 3, &mb->disp);
+  if (rc < 0) {
+    void *c = mb;
+    membrane_destroy(&c);
+    return r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
+  }
+  *content = mb;
+  return 0;
+}
+
+/* The seal pattern of stage st: perimeter and pre-patterned seals, the heaters the stage
+ * prescribes, and the cells the seal physics has marked set. */
+static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  const r2i2_stage *stage = &c->stages[st];
+  const double *set = r2i2_store_get(r2i2_scene_store(scene), "seal_set", R2I2_ON_CELLS, 1);
+  for (int t = 0; t < mesh->ntri; ++t) {
+    int s = (mesh->region[t] & (R2I2_REGION_PERIMETER | R2I2_REGION_SEAL)) != 0;
+    int ht = mesh->heater_top[t], hb = mesh->heater_bottom[t];
+    if (stage->prescribed && ((ht >= 0 && stage->prescribed[ht]) || (hb >= 0 && stage->prescribed[hb])))
+      s = 1;
+    if (set && set[t] > 0.5)
+      s = 1;
+    sealed[t] = (unsigned char)s;
+  }
+}
+
+static int build_solver(r2i2_scene *scene, membrane *mb)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  const r2i2_material *sheet = &c->materials[R2I2_CARD_SHEET];
+  r2i2_mem_problem p;
+  r2i2_mem_problem_default(&p);
+  p.nnodes = mesh->nnodes;
+  p.xy = mesh->xy;
+  p.ntri = mesh->ntri;
+  p.tri = mesh->tri;
+  p.sealed = mb->want;
+  p.E = r2i2_material_value(sheet, "youngs_modulus");
+  p.nu = r2i2_material_value(sheet, "poisson_ratio");
+  p.thickness = r2i2_material_value(sheet, "thickness");
+  p.density = r2i2_material_value(sheet, "density");
+  p.set = c->solver.membrane;
+  p.rayleigh_alpha = 0;
+  if (p.set.damping == R2I2_DAMPING_RAYLEIGH) {
+    /* mass-proportional damping near critical for the slowest membrane mode of the
+     * device: 2 omega_1, omega_1 ~ pi c_t / L with the tension wave speed at 15 kPa */
+    double xmin = INFINITY, xmax = -INFINITY;
+    for (int i = 0; i < mesh->nnodes; ++i) {
+      xmin = fmin(xmin, mesh->xy[2 * i]);
+      xmax = fmax(xmax, mesh->xy[2 * i]);
+    }
+    p.rayleigh_alpha = 2.0 * M_PI * 30.0 / (xmax - xmin);
+  }
+  r2i2_mem_destroy(&mb->m);
+  R2I2_CALL(r2i2_mem_create(&p, &mb->m));
+  memcpy(mb->sealed, mb->want, (size_t)mesh->ntri);
+  int nsealed = 0;
+  for (int t = 0; t < mesh->ntri; ++t)
+    nsealed += mb->sealed[t];
+  r2i2_log *log = r2i2_scene_log(scene);
+  r2i2_log_info(log, "membrane: %d elements (%d sealed laminate triangles), %d hinges; stable step %.3g s%s",
+                r2i2_mem_triangles(mb->m), nsealed, r2i2_mem_hinges(mb->m), r2i2_mem_stable_step(mb->m),
+                p.set.mass_scaling > r2i2_mem_stable_step(mb->m) ? ", mass scaled" : "");
+  if (p.set.mass_scaling > r2i2_mem_stable_step(mb->m))
+    r2i2_log_info(log, "membrane: mass scaling to a %.3g s step adds %.3g times the sheet mass", r2i2_mem_step(mb->m),
+                  r2i2_mem_added_mass(mb->m));
+  return 0;
+}
+
+static void update_positions(const r2i2_mesh *mesh, membrane *mb)
+{
+  r2i2_mem_positions(mb->m, 0, mb->top);
+  r2i2_mem_positions(mb->m, 1, mb->bot);
+  for (int i = 0; i < mesh->nnodes; ++i)
+    for (int d = 0; d < 3; ++d) {
+      mb->mid[3 * i + d] = 0.5 * (mb->top[3 * i + d] + mb->bot[3 * i + d]);
+      double ref = d < 2 ? mesh->xy[2 * i + d] : 0.0;
+      mb->disp[3 * i + d] = mb->mid[3 * i + d] - ref;
+    }
+}
+
+static int write_fields(r2i2_scene *scene, membrane *mb, double t)
+{
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_fields *f = r2i2_scene_fields(scene);
+  if (!f || !mb->m)
+    return 0;
+  R2I2_CALL(r2i2_scene_output_time(scene, t));
+  size_t nn = (size_t)mesh->nnodes;
+  double *d = malloc(3 * nn * sizeof(double));
+  R2I2_CHECK(d, R2I2_MEMORY, "cannot allocate %zu displacements", nn);
+  int rc = 0;
+  R2I2_CALL_GOTO(rc, done, r2i2_fields_node(f, "displacement", 3, mb->disp));
+  for (int s = 0; s < 2; ++s) {
+    const double *x = s ? mb->bot : mb->top;
+    for (size_t i = 0; i < nn; ++i)
+      for (int k = 0; k < 3; ++k)
+        d[3 * i + k] = x[3 * i + k] - (k < 2 ? mesh->xy[2 * i + k] : 0.0);
+    R2I2_CALL_GOTO(rc, done, r2i2_fields_node(f, s ? "displacement_bottom" : "displacement_top", 3, d));
+    static const char *const names[2][3] = {{"stress_max_top", "stress_min_top", "wrinkle_top"},
+                                            {"stress_max_bottom", "stress_min_bottom", "wrinkle_bottom"}};
+    for (int q = 0; q < 3; ++q) {
+      r2i2_mem_stresses(mb->m, s, q == 0 ? mb->cell : NULL, q == 1 ? mb->cell : NULL, q == 2 ? mb->cell : NULL);
+      R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, names[s][q], 1, mb->cell));
+    }
+  }
+  for (int t2 = 0; t2 < mesh->ntri; ++t2)
+    mb->cell[t2] = mb->sealed[t2];
+  R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, "membrane_sealed", 1, mb->cell));
+done:
+  free(d);
+  return rc;
+}
+
+static const char *stage_key(char *key, size_t n, const char *stage, const char *name)
+{
+  snprintf(key, n, "stages.%s.membrane.%s", stage, name);
+  return key;
+}
+
+static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, double wall)
+{
+  r2i2_summary *s = r2i2_scene_summary(scene);
+  char k[256];
+  const r2i2_mem_status *st = &mb->last;
+  R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "converged"), st->converged));
+  R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "steps"), st->steps));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_ratio"), st->energy_ratio, "1"));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "wall_time"), wall, "s"));
+  return 0;
+}
+
+static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0, double t1, double *t_end)
+{
+  membrane *mb = content;
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  const r2i2_stage *stage = &c->stages[st];
+  r2i2_log *log = r2i2_scene_log(scene);
+  stage_seals(scene, st, mb->want);
+  if (!mb->m || memcmp(mb->want, mb->sealed, (size_t)mesh->ntri) != 0) {
+    if (mb->m)
+      r2i2_log_warn(log, "membrane: the seal pattern changed in stage '%s'; the sheets restart from flat",
+                    stage->name);
+    R2I2_CALL(build_solver(scene, mb));
+  }
+  double p = stage->pressure;
+  if (p < 0 && !mb->warned_vacuum) {
+    r2i2_log_info(log, "membrane: stage '%s' is under vacuum: the sheets are kept apart by paired-node penalty "
+                       "contact (valid while they lie nearly flat on each other)",
+                  stage->name);
+    mb->warned_vacuum = 1;
+  }
+  long budget = c->solver.membrane.max_steps - mb->steps;
+  R2I2_CHECK(budget > 0, R2I2_NUMERIC, "membrane: the step budget solver.membrane.max_steps = %ld is spent",
+             c->solver.membrane.max_steps);
+  double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
+  r2i2_mem_status s;
+  R2I2_CALL(r2i2_mem_relax(mb->m, p, t1 - t0, budget, &s));
+  double wall = r2i2_wall_time() - w0;
+  mb->wall += wall;
+  mb->cpu += cpu_time() - c0;
+  mb->steps += s.steps;
+  mb->last = s;
+  double used = s.time - tau0;
+  *t_end = t1;
+  if (s.converged && stage->until == R2I2_UNTIL_CONVERGED)
+    *t_end = fmin(t1, t0 + used);
+  r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa: %s after %ld steps (pseudo-time %.4g s, %.2f s wall), "
+                     "residual %.2e, kinetic/internal %.2e",
+                stage->name, p, s.converged ? "converged" : "not converged", s.steps, used, wall, s.residual,
+                s.energy_ratio);
+  if (!s.converged && (stage->until == R2I2_UNTIL_CONVERGED) && *t_end >= t1)
+    r2i2_log_warn(log, "membrane: stage '%s' ended before the membrane came to rest (residual %.2e for tolerance "
+                       "%.2e, kinetic/internal %.2e for %.2e, pseudo-time %.3g s with a ramp of %.3g s); raise the "
+                       "stage duration or solver.membrane.max_steps",
+                  stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
+                  c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
+  update_positions(mesh, mb);
+  mb->t_last = *t_end;
+  if (*t_end >= t1 || s.converged) {
+    R2I2_CALL(write_fields(scene, mb, *t_end));
+    R2I2_CALL(stage_summary(scene, mb, stage->name, wall));
+  }
+  return 0;
+}
+
+static int membrane_write(r2i2_scene *scene, void *content)
+{
+  membrane *mb = content;
+  if (!mb->m)
+    return 0;
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_summary *s = r2i2_scene_summary(scene);
+  r2i2_mem_energy e;
+  r2i2_mem_energy_get(mb->m, &e);
+  R2I2_CALL(r2i2_summary_number(s, "membrane.volume", e.volume, "m^3"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.pressure_work", e.pressure_work, "J"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.strain", e.strain_energy, "J"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.bending", e.bending_energy, "J"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.contact", e.contact_energy, "J"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.kinetic", e.kinetic_energy, "J"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.dissipated", e.dissipated, "J"));
+  double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
+                                               e.dissipated) /
+                                              e.pressure_work - 1.0
+                                    : 0.0;
+  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.balance_error", bal, "1"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.stable_step", r2i2_mem_stable_step(mb->m), "s"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.step", r2i2_mem_step(mb->m), "s"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.added_mass", r2i2_mem_added_mass(mb->m), "1"));
+  R2I2_CALL(r2i2_summary_int(s, "membrane.elements", r2i2_mem_triangles(mb->m)));
+  R2I2_CALL(r2i2_summary_int(s, "membrane.hinges", r2i2_mem_hinges(mb->m)));
+  R2I2_CALL(r2i2_summary_int(s, "membrane.steps", mb->steps));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.wall_time", mb->wall, "s"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.cpu_time", mb->cpu, "s"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.triangle_steps_per_second",
+                                mb->wall > 0 ? (double)mb->steps * r2i2_mem_triangles(mb->m) / mb->wall : 0.0,
+                                "1/s"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.triangle_steps_per_cpu_second",
+                                mb->cpu > 0 ? (double)mb->steps * r2i2_mem_triangles(mb->m) / mb->cpu : 0.0,
+                                "1/s"));
+  R2I2_CALL(r2i2_summary_bool(s, "membrane.converged", mb->last.converged));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.displacement_field",
+                                "fields.h5 'displacement' is the mid-surface (mean of the two sheets); "
+                                "'displacement_top' and 'displacement_bottom' are the sheets"));
+  r2i2_bend_measure bm;
+  if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0) {
+    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.included", bm.included, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.deflection", bm.deflection, "deg"));
+    R2I2_CALL(r2i2_summary_string(s, "membrane.bend_angle.meaning",
+                                  "included: angle between the two end arms (180 straight); deflection = 180 - "
+                                  "included (0 straight)"));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.twist_angle", bm.twist, "deg"));
+    r2i2_log_info(r2i2_scene_log(scene), "membrane: bend angle %.2f deg included (%.2f deg deflection), twist %.2f deg",
+                  bm.included, bm.deflection, bm.twist);
+  }
+  double *s1 = mb->cell;
+  double smax = -INFINITY, smin = INFINITY;
+  r2i2_mem_stresses(mb->m, 0, s1, NULL, NULL);
+  for (int t = 0; t < mesh->ntri; ++t)
+    smax = fmax(smax, s1[t]);
+  r2i2_mem_stresses(mb->m, 0, NULL, s1, NULL);
+  for (int t = 0; t < mesh->ntri; ++t)
+    smin = fmin(smin, s1[t]);
+  R2I2_CALL(r2i2_summary_number(s, "membrane.stress.max_principal", smax, "Pa"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.stress.min_principal", smin, "Pa"));
+  r2i2_mem_stresses(mb->m, 0, NULL, NULL, s1);
+  double wa = 0, at = 0;
+  for (int t = 0; t < mesh->ntri; ++t) {
+    const int *n = &mesh->tri[3 * t];
+    double ar = 0.5 * fabs((mesh->xy[2 * n[1]] - mesh->xy[2 * n[0]]) * (mesh->xy[2 * n[2] + 1] - mesh->xy[2 * n[0] + 1]) -
+                           (mesh->xy[2 * n[2]] - mesh->xy[2 * n[0]]) * (mesh->xy[2 * n[1] + 1] - mesh->xy[2 * n[0] + 1]));
+    at += ar;
+    wa += s1[t] > 0 ? ar : 0.0;
+  }
+  R2I2_CALL(r2i2_summary_number(s, "membrane.wrinkled_area_fraction", at > 0 ? wa / at : 0.0, "1"));
+  /* history */
+  char path[1200];
+  const double *rows;
+  int nrow = r2i2_mem_history(mb->m, &rows);
+  static const char *const names[] = {"step", "time", "pressure", "residual", "energy_ratio"};
+  static const char *const units[] = {"1", "s", "Pa", "1", "1"};
+  r2i2_csv *csv = NULL;
+  R2I2_CALL(r2i2_csv_open(r2i2_scene_path(scene, "membrane_history.csv", path, sizeof path), 5, names, units, &csv));
+  int rc = 0;
+  for (int i = 0; i < nrow && rc == 0; ++i)
+    rc = r2i2_csv_row(csv, &rows[5 * i]);
+  int rc2 = r2i2_csv_close(&csv);
+  R2I2_CALL(rc);
+  R2I2_CALL(rc2);
+  return 0;
+}
+
+const r2i2_physics_ops r2i2_membrane_ops = {
+    .name = "membrane",
+    .summary = "explicit membrane inflation of the two sheets",
+    .needs = 1u << R2I2_PHYS_SEAL,
+    .setup = membrane_setup,
+    .advance = membrane_advance,
+    .write = membrane_write,
+    .destroy = membrane_destroy,
+};

@@ -1,0 +1,759 @@
+/* r2i2 membrane — the explicit two-sheet solver (see solver.h and docs/membrane.md).
+ *
+ * Data are structures of arrays allocated once in create. A step is three loops with
+ * no allocation: elements and hinges write their nodal forces into private slots, then
+ * each node gathers its slots in a fixed order (so the result does not depend on the
+ * number of OpenMP threads) and is advanced by central differences. */
+#include "physics/membrane/solver.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "physics/membrane/kernels.h"
+
+enum { HIST_COLS = 5, HIST_CAP = 4096 };
+static const double STEP_SAFETY = 0.8;
+
+struct r2i2_mem {
+  r2i2_mem_problem p;
+  r2i2_mem_law law;
+  int nn, ndof, single;
+  int *top, *bot;                  /* planar node -> dof */
+  double *x, *y, *z, *vx, *vy, *vz, *mass, *minv;
+  /* membrane elements: top sheet 0..ntri-1 (laminate where sealed), then the bottom
+   * sheet's unsealed triangles */
+  int ne;
+  int *en;                         /* 3*ne dofs */
+  double *eb;                      /* 6*ne reference gradients */
+  double *ew;                      /* A0 h E/(1-nu^2) */
+  unsigned char *ep;               /* 1: carries pressure */
+  int *ebot;                       /* planar triangle -> bottom element (-1: laminate) */
+  double *eu, *evol;               /* per element: strain energy, volume contribution */
+  /* hinges */
+  int nh;
+  int *hn;                         /* 4*nh dofs: wing, wing, edge start, edge end */
+  double *hk;                      /* stiffness, N m / rad^2 */
+  double *hu;
+  /* contact: planar nodes with two solver nodes, penalty on z_top - z_bot < 0 */
+  int nc;
+  int *ct, *cb;
+  double *ck, *cu;
+  int contact;                     /* active in the current relaxation (vacuum) */
+  /* nodal forces; elements and hinges are visited colour by colour (no two items of a
+   * colour share a node), so the scatter needs no atomics and each node sums its
+   * contributions in the same order whatever the number of threads */
+  double *fx, *fy, *fz;
+  int ne_col, nh_col;
+  int *eorder, *ecol;              /* elements by colour; ne_col+1 colour pointers */
+  int *horder, *hcol;
+  double k;                        /* E/(1-nu^2) */
+  double area_p;                   /* reference area under pressure */
+  double dt, dt_stable, added_mass, dt_contact;
+  /* state */
+  double t, pres, ke, u_m, u_b, u_c, vol, work, diss;
+  double hist[HIST_COLS * HIST_CAP];
+  int nhist, hist_every;
+  long step_count;
+};
+
+void r2i2_mem_problem_default(r2i2_mem_problem *p)
+{
+  memset(p, 0, sizeof *p);
+  p->nu = 0.3;
+  p->bending = 1;
+  p->bending_scale = 1.0;
+  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+}
+
+void r2i2_mem_destroy(r2i2_mem **mp)
+{
+  if (!mp || !*mp)
+    return;
+  r2i2_mem *m = *mp;
+  void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
+                    m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->eorder, m->ecol, m->horder, m->hcol,
+                    m->ct, m->cb, m->ck, m->cu};
+  for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
+    free(arrays[i]);
+  free(m);
+  *mp = NULL;
+}
+
+/* Reference shape-function gradients of triangle (a, b, c) into b6; returns the signed area. */
+static double ref_gradients(const double *xy, int a, int b, int c, double *b6)
+{
+  double x0 = xy[2 * a], y0 = xy[2 * a + 1], x1 = xy[2 * b], y1 = xy[2 * b + 1], x2 = xy[2 * c], y2 = xy[2 * c + 1];
+  double a2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+  b6[0] = (y1 - y2) / a2;
+  b6[1] = (x2 - x1) / a2;
+  b6[2] = (y2 - y0) / a2;
+  b6[3] = (x0 - x2) / a2;
+  b6[4] = (y0 - y1) / a2;
+  b6[5] = (x1 - x0) / a2;
+  return 0.5 * a2;
+}
+
+typedef struct {
+  int lo, hi, tri, a, b; /* undirected key, triangle, directed edge a -> b */
+} half_edge;
+
+static int half_edge_cmp(const void *pa, const void *pb)
+{
+  const half_edge *a = pa, *b = pb;
+  if (a->lo != b->lo)
+    return a->lo < b->lo ? -1 : 1;
+  if (a->hi != b->hi)
+    return a->hi < b->hi ? -1 : 1;
+  return a->tri < b->tri ? -1 : (a->tri > b->tri);
+}
+
+static int third_node(const int *t, int a, int b)
+{
+  for (int i = 0; i < 3; ++i)
+    if (t[i] != a && t[i] != b)
+      return t[i];
+  return -1;
+}
+
+/* Interior edges with consistently oriented neighbours: fills hinge node lists (planar
+ * numbering) and returns their count, or a negative code. */
+static int find_hinges(const r2i2_mem_problem *p, int **quad, int **tris)
+{
+  int nhe = 3 * p->ntri;
+  half_edge *he = malloc((size_t)nhe * sizeof *he);
+  int *q = malloc((size_t)(2 * nhe + 4) * sizeof *q);
+  int *tt = malloc((size_t)(nhe + 2) * sizeof *tt);
+  if (!he || !q || !tt) {
+    free(he);
+    free(q);
+    free(tt);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the edge list of %d triangles", p->ntri);
+  }
+  for (int t = 0; t < p->ntri; ++t)
+    for (int i = 0; i < 3; ++i) {
+      int a = p->tri[3 * t + i], b = p->tri[3 * t + (i + 1) % 3];
+      he[3 * t + i] = (half_edge){a < b ? a : b, a < b ? b : a, t, a, b};
+    }
+  qsort(he, (size_t)nhe, sizeof *he, half_edge_cmp);
+  int n = 0;
+  for (int i = 0; i + 1 < nhe; ++i) {
+    if (he[i].lo != he[i + 1].lo || he[i].hi != he[i + 1].hi)
+      continue;
+    const half_edge *e1 = &he[i], *e2 = &he[i + 1];
+    if (!(e1->a == e2->b && e1->b == e2->a))
+      continue; /* inconsistent orientation: no hinge */
+    int c = third_node(&p->tri[3 * e1->tri], e1->a, e1->b), d = third_node(&p->tri[3 * e2->tri], e1->a, e1->b);
+    q[4 * n] = c;
+    q[4 * n + 1] = d;
+    q[4 * n + 2] = e1->a;
+    q[4 * n + 3] = e1->b;
+    tt[2 * n] = e1->tri;
+    tt[2 * n + 1] = e2->tri;
+    ++n;
+    ++i;
+  }
+  free(he);
+  *quad = q;
+  *tris = tt;
+  return n;
+}
+
+static int alloc_all(r2i2_mem *m, int nh_max)
+{
+  size_t nd = (size_t)m->ndof, ne = (size_t)m->ne, nh = (size_t)nh_max;
+  m->x = calloc(nd, sizeof(double));
+  m->y = calloc(nd, sizeof(double));
+  m->z = calloc(nd, sizeof(double));
+  m->vx = calloc(nd, sizeof(double));
+  m->vy = calloc(nd, sizeof(double));
+  m->vz = calloc(nd, sizeof(double));
+  m->mass = calloc(nd, sizeof(double));
+  m->minv = calloc(nd, sizeof(double));
+  m->en = calloc(3 * ne, sizeof(int));
+  m->eb = calloc(6 * ne, sizeof(double));
+  m->ew = calloc(ne, sizeof(double));
+  m->ep = calloc(ne, 1);
+  m->ebot = calloc((size_t)m->p.ntri, sizeof(int));
+  m->eu = calloc(ne, sizeof(double));
+  m->evol = calloc(ne, sizeof(double));
+  m->hn = calloc(4 * nh + 4, sizeof(int));
+  m->hk = calloc(nh + 1, sizeof(double));
+  m->hu = calloc(nh + 1, sizeof(double));
+  m->fx = calloc(nd, sizeof(double));
+  m->fy = calloc(nd, sizeof(double));
+  m->fz = calloc(nd, sizeof(double));
+  m->eorder = calloc(ne + 1, sizeof(int));
+  m->horder = calloc(nh + 1, sizeof(int));
+  m->ct = calloc((size_t)m->nn + 1, sizeof(int));
+  m->cb = calloc((size_t)m->nn + 1, sizeof(int));
+  m->ck = calloc((size_t)m->nn + 1, sizeof(double));
+  m->cu = calloc((size_t)m->nn + 1, sizeof(double));
+  R2I2_CHECK(m->x && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
+                 m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
+                 m->eorder && m->horder && m->ct && m->cb && m->ck && m->cu,
+             R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
+  return 0;
+}
+
+static void gather_x(const r2i2_mem *m, const int *n, int cnt, double x[][3])
+{
+  for (int a = 0; a < cnt; ++a) {
+    x[a][0] = m->x[n[a]];
+    x[a][1] = m->y[n[a]];
+    x[a][2] = m->z[n[a]];
+  }
+}
+
+/* Element and hinge forces into fx, fy, fz at pressure p; per-element energies/volumes. */
+static void element_forces(r2i2_mem *m, double p)
+{
+  const r2i2_mem_law law = m->law;
+  const int nd = m->ndof;
+  double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
+#pragma omp parallel num_threads(m->p.set.threads)
+  {
+#pragma omp for schedule(static)
+    for (int d = 0; d < nd; ++d)
+      fx[d] = fy[d] = fz[d] = 0.0;
+    for (int c = 0; c < m->ne_col; ++c) {
+#pragma omp for schedule(static)
+      for (int k = m->ecol[c]; k < m->ecol[c + 1]; ++k) {
+        const int e = m->eorder[k];
+        const int *n = &m->en[3 * e];
+        double x[3][3], f[3][3] = {{0}}, b[3][2];
+        gather_x(m, n, 3, x);
+        for (int a = 0; a < 3; ++a) {
+          b[a][0] = m->eb[6 * e + 2 * a];
+          b[a][1] = m->eb[6 * e + 2 * a + 1];
+        }
+        m->eu[e] = r2i2_mem_triangle(&law, x, b, m->ew[e], m->k, f, NULL, NULL, NULL);
+        m->evol[e] = m->ep[e] ? r2i2_mem_pressure(x, p, f) : 0.0;
+        for (int a = 0; a < 3; ++a) {
+          fx[n[a]] += f[a][0];
+          fy[n[a]] += f[a][1];
+          fz[n[a]] += f[a][2];
+        }
+      }
+    }
+    if (m->contact) {
+#pragma omp for schedule(static)
+      for (int q = 0; q < m->nc; ++q) {
+        double g = m->z[m->ct[q]] - m->z[m->cb[q]];
+        double fc = g < 0 ? -m->ck[q] * g : 0.0;
+        m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
+        fz[m->ct[q]] += fc;
+        fz[m->cb[q]] -= fc;
+      }
+    }
+    for (int c = 0; c < m->nh_col; ++c) {
+#pragma omp for schedule(static)
+      for (int k = m->hcol[c]; k < m->hcol[c + 1]; ++k) {
+        const int h = m->horder[k];
+        const int *n = &m->hn[4 * h];
+        double x[4][3], g[4][3];
+        gather_x(m, n, 4, x);
+        double th = r2i2_mem_hinge_angle(x, g);
+        double cf = -m->hk[h] * th;
+        m->hu[h] = 0.5 * m->hk[h] * th * th;
+        for (int a = 0; a < 4; ++a) {
+          fx[n[a]] += cf * g[a][0];
+          fy[n[a]] += cf * g[a][1];
+          fz[n[a]] += cf * g[a][2];
+        }
+      }
+    }
+  }
+  double um = 0, ub = 0, v = 0;
+  for (int e = 0; e < m->ne; ++e) {
+    um += m->eu[e];
+    v += m->evol[e];
+  }
+  for (int h = 0; h < m->nh; ++h)
+    ub += m->hu[h];
+  m->u_m = um;
+  m->u_b = ub;
+  double uc = 0;
+  if (m->contact)
+    for (int q = 0; q < m->nc; ++q)
+      uc += m->cu[q];
+  m->u_c = uc;
+  m->vol = v;
+}
+
+/* Greedy colouring of items (cnt nodes each) so that no two items of a colour share a
+ * node; order gets the items colour by colour (ascending within a colour), *ptr the
+ * colour pointers. Returns the number of colours or a negative code. */
+static int colour(int nitems, int cnt, const int *nodes, int ndof, int *order, int **ptr)
+{
+  enum { WORDS = 4 };
+  unsigned long long *used = calloc((size_t)ndof * WORDS, sizeof *used);
+  int *col = malloc((size_t)(nitems + 1) * sizeof *col);
+  int ncol = 0;
+  if (!used || !col) {
+    free(used);
+    free(col);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the colouring of %d items", nitems);
+  }
+  for (int i = 0; i < nitems; ++i) {
+    unsigned long long busy[WORDS] = {0};
+    for (int a = 0; a < cnt; ++a)
+      for (int w = 0; w < WORDS; ++w)
+        busy[w] |= used[(size_t)nodes[cnt * i + a] * WORDS + w];
+    int c = 0;
+    while (c < 64 * WORDS && (busy[c / 64] >> (c % 64) & 1ull))
+      ++c;
+    if (c == 64 * WORDS) {
+      free(used);
+      free(col);
+      R2I2_FAIL(R2I2_GEOMETRY, "membrane: a node is shared by more than %d elements; the mesh is too irregular",
+                64 * WORDS);
+    }
+    col[i] = c;
+    for (int a = 0; a < cnt; ++a)
+      used[(size_t)nodes[cnt * i + a] * WORDS + c / 64] |= 1ull << (c % 64);
+    if (c + 1 > ncol)
+      ncol = c + 1;
+  }
+  free(used);
+  int *pc = calloc((size_t)ncol + 2, sizeof *pc);
+  if (!pc) {
+    free(col);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d colour pointers", ncol);
+  }
+  for (int i = 0; i < nitems; ++i)
+    pc[col[i] + 1]++;
+  for (int c = 0; c < ncol; ++c)
+    pc[c + 1] += pc[c];
+  int *fill = calloc((size_t)ncol + 1, sizeof *fill);
+  if (!fill) {
+    free(col);
+    free(pc);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d colour counters", ncol);
+  }
+  for (int i = 0; i < nitems; ++i)
+    order[pc[col[i]] + fill[col[i]]++] = i;
+  free(fill);
+  free(col);
+  *ptr = pc;
+  return ncol;
+}
+
+static int build(r2i2_mem *m)
+{
+  const r2i2_mem_problem *p = &m->p;
+  int nn = p->nnodes, nt = p->ntri;
+  m->nn = nn;
+  m->single = p->single_sheet;
+  m->law = (r2i2_mem_law){p->nu, p->set.wrinkles == R2I2_WRINKLE_TENSION_FIELD};
+  m->k = p->E / (1.0 - p->nu * p->nu);
+  m->top = malloc((size_t)nn * sizeof(int));
+  m->bot = malloc((size_t)nn * sizeof(int));
+  unsigned char *fz = calloc((size_t)nn, 1);
+  R2I2_CHECK(m->top && m->bot && fz, R2I2_MEMORY, "cannot allocate %d node maps", nn);
+  for (int i = 0; i < nn; ++i)
+    fz[i] = (p->fused && p->fused[i]) || (p->clamped && p->clamped[i]);
+  int nsealed = 0;
+  for (int t = 0; t < nt; ++t)
+    if (p->sealed && p->sealed[t]) {
+      ++nsealed;
+      for (int a = 0; a < 3; ++a)
+        fz[p->tri[3 * t + a]] = 1;
+    }
+  int nd = 0;
+  for (int i = 0; i < nn; ++i)
+    m->top[i] = nd++;
+  for (int i = 0; i < nn; ++i)
+    m->bot[i] = (m->single || fz[i]) ? m->top[i] : nd++;
+  free(fz);
+  m->ndof = nd;
+  m->ne = m->single ? nt : 2 * nt - nsealed;
+  int *quad = NULL, *qtri = NULL;
+  int nq = 0;
+  if (p->bending) {
+    nq = find_hinges(p, &quad, &qtri);
+    R2I2_CALL(nq);
+  }
+  int rc = alloc_all(m, 2 * nq);
+  if (rc < 0) {
+    free(quad);
+    free(qtri);
+    return rc;
+  }
+  /* elements */
+  double h = p->thickness, rho = p->density;
+  int e = 0;
+  m->area_p = 0;
+  for (int t = 0; t < nt; ++t) {
+    const int *tn = &p->tri[3 * t];
+    int sealed = p->sealed && p->sealed[t];
+    double area = fabs(ref_gradients(p->xy, tn[0], tn[1], tn[2], &m->eb[6 * e]));
+    if (!(area > 0) || !isfinite(area)) {
+      free(quad);
+      free(qtri);
+      R2I2_FAIL(R2I2_GEOMETRY, "membrane: triangle %d (nodes %d, %d, %d) has zero area; remesh", t, tn[0], tn[1],
+                tn[2]);
+    }
+    double he = sealed && !m->single ? 2 * h : h;
+    for (int a = 0; a < 3; ++a)
+      m->en[3 * e + a] = m->top[tn[a]];
+    m->ew[e] = area * he * m->k;
+    m->ep[e] = !sealed;
+    if (!sealed)
+      m->area_p += area;
+    for (int a = 0; a < 3; ++a)
+      m->mass[m->en[3 * e + a]] += rho * he * area / 3.0;
+    m->ebot[t] = -1;
+    ++e;
+  }
+  if (!m->single)
+    for (int t = 0; t < nt; ++t) {
+      if (p->sealed && p->sealed[t])
+        continue;
+      const int *tn = &p->tri[3 * t];
+      int rev[3] = {tn[0], tn[2], tn[1]};
+      double area = fabs(ref_gradients(p->xy, rev[0], rev[1], rev[2], &m->eb[6 * e]));
+      for (int a = 0; a < 3; ++a)
+        m->en[3 * e + a] = m->bot[rev[a]];
+      m->ew[e] = area * h * m->k;
+      m->ep[e] = 1;
+      m->area_p += area;
+      for (int a = 0; a < 3; ++a)
+        m->mass[m->en[3 * e + a]] += rho * h * area / 3.0;
+      m->ebot[t] = e;
+      ++e;
+    }
+  /* hinges: per sheet, laminate-laminate hinges once */
+  double d1 = p->bending_scale * p->E * h * h * h / (12.0 * (1.0 - p->nu * p->nu));
+  int nh = 0;
+  for (int q = 0; q < nq; ++q) {
+    const int *c = &quad[4 * q];
+    int s1 = p->sealed && p->sealed[qtri[2 * q]], s2 = p->sealed && p->sealed[qtri[2 * q + 1]];
+    double dx = p->xy[2 * c[3]] - p->xy[2 * c[2]], dy = p->xy[2 * c[3] + 1] - p->xy[2 * c[2] + 1];
+    double b6[6];
+    double a1 = fabs(ref_gradients(p->xy, c[0], c[2], c[3], b6)), a2 = fabs(ref_gradients(p->xy, c[1], c[3], c[2], b6));
+    double kq = 2.0 * (dx * dx + dy * dy) / (a1 + a2);
+    int both = s1 && s2 && !m->single;
+    int nsheets = (m->single || both) ? 1 : 2;
+    for (int s = 0; s < nsheets; ++s) {
+      const int *map = s == 0 ? m->top : m->bot;
+      int *hq = &m->hn[4 * nh];
+      hq[0] = map[c[0]];
+      hq[1] = map[c[1]];
+      hq[2] = map[s == 0 ? c[2] : c[3]];
+      hq[3] = map[s == 0 ? c[3] : c[2]];
+      m->hk[nh] = kq * (both ? 8.0 * d1 : d1);
+      ++nh;
+    }
+  }
+  m->nh = nh;
+  free(quad);
+  free(qtri);
+  /* positions at rest plus the seeded imperfection (both sheets alike) */
+  double xmin = INFINITY, xmax = -INFINITY;
+  for (int i = 0; i < nn; ++i) {
+    xmin = fmin(xmin, p->xy[2 * i]);
+    xmax = fmax(xmax, p->xy[2 * i]);
+  }
+  for (int i = 0; i < nn; ++i) {
+    double zi = 0;
+    if (p->set.imperfection > 0 && xmax > xmin && !(p->clamped && p->clamped[i]))
+      zi = p->set.imperfection * cos(M_PI * (p->xy[2 * i] - 0.5 * (xmin + xmax)) / (xmax - xmin));
+    int ids[2] = {m->top[i], m->bot[i]};
+    for (int s = 0; s < 2; ++s) {
+      m->x[ids[s]] = p->xy[2 * i];
+      m->y[ids[s]] = p->xy[2 * i + 1];
+      m->z[ids[s]] = zi;
+    }
+  }
+  int nc = colour(m->ne, 3, m->en, nd, m->eorder, &m->ecol);
+  R2I2_CALL(nc);
+  m->ne_col = nc;
+  nc = colour(m->nh, 4, m->hn, nd, m->horder, &m->hcol);
+  R2I2_CALL(nc);
+  m->nh_col = nc;
+  /* stable step: omega^2 <= max_i sum_{e ni i} lambda_e / m_i (element bound) */
+  double *stiff = calloc((size_t)nd, sizeof(double));
+  R2I2_CHECK(stiff, R2I2_MEMORY, "cannot allocate %d stiffness bounds", nd);
+  for (int el = 0; el < m->ne; ++el) {
+    double sb = 0;
+    for (int j = 0; j < 6; ++j)
+      sb += m->eb[6 * el + j] * m->eb[6 * el + j];
+    double lam = m->ew[el] * (1.0 + 0.5 * (1.0 - p->nu)) * sb;
+    for (int a = 0; a < 3; ++a)
+      stiff[m->en[3 * el + a]] += lam;
+  }
+  for (int hh = 0; hh < m->nh; ++hh) {
+    double x[4][3], g[4][3];
+    const int *hq = &m->hn[4 * hh];
+    for (int a = 0; a < 4; ++a) {
+      x[a][0] = m->x[hq[a]];
+      x[a][1] = m->y[hq[a]];
+      x[a][2] = 0;
+    }
+    r2i2_mem_hinge_angle(x, g);
+    double g2 = 0;
+    for (int a = 0; a < 4; ++a)
+      g2 += r2i2_mem_dot(g[a], g[a]);
+    for (int a = 0; a < 4; ++a)
+      stiff[hq[a]] += m->hk[hh] * g2;
+  }
+  double dts = INFINITY, target = p->set.mass_scaling, m0 = 0, m1 = 0;
+  for (int d = 0; d < nd; ++d)
+    if (stiff[d] > 0 && m->mass[d] > 0)
+      dts = fmin(dts, STEP_SAFETY * 2.0 * sqrt(m->mass[d] / stiff[d]));
+  m->dt_stable = dts;
+  m->nc = 0;
+  for (int i = 0; i < nn; ++i)
+    if (m->top[i] != m->bot[i]) {
+      m->ct[m->nc] = m->top[i];
+      m->cb[m->nc] = m->bot[i];
+      m->ck[m->nc] = 0.25 * fmax(stiff[m->top[i]], stiff[m->bot[i]]);
+      m->nc++;
+    }
+  m->dt = dts;
+  if (target > dts) {
+    for (int d = 0; d < nd; ++d) {
+      m0 += m->mass[d];
+      double need = stiff[d] * (target / (2.0 * STEP_SAFETY)) * (target / (2.0 * STEP_SAFETY));
+      if (need > m->mass[d])
+        m->mass[d] = need;
+      m1 += m->mass[d];
+    }
+    m->dt = target;
+    m->added_mass = m1 / m0 - 1.0;
+  }
+  /* with contact active each pair adds 2 k_c to both of its nodes */
+  m->dt_contact = m->dt;
+  for (int q = 0; q < m->nc; ++q)
+    for (int s2 = 0; s2 < 2; ++s2) {
+      int d = s2 ? m->cb[q] : m->ct[q];
+      if (m->mass[d] > 0)
+        m->dt_contact = fmin(m->dt_contact, STEP_SAFETY * 2.0 * sqrt(m->mass[d] / (stiff[d] + 2.0 * m->ck[q])));
+    }
+  free(stiff);
+  for (int d = 0; d < nd; ++d)
+    m->minv[d] = m->mass[d] > 0 ? 1.0 / m->mass[d] : 0.0;
+  if (p->clamped)
+    for (int i = 0; i < nn; ++i)
+      if (p->clamped[i])
+        m->minv[m->top[i]] = m->minv[m->bot[i]] = 0.0;
+  R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
+  m->hist_every = 10;
+  element_forces(m, 0.0);
+  return 0;
+}
+
+int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
+{
+  *out = NULL;
+  R2I2_CHECK(p->nnodes > 2 && p->ntri > 0 && p->xy && p->tri, R2I2_INTERNAL, "membrane: empty mesh");
+  R2I2_CHECK(p->E > 0 && p->thickness > 0 && p->density > 0 && p->nu >= 0 && p->nu < 0.5, R2I2_CASE,
+             "membrane: sheet needs E > 0, thickness > 0, density > 0 and 0 <= nu < 0.5 (got E = %g Pa, h = %g m, "
+             "rho = %g kg/m^3, nu = %g)",
+             p->E, p->thickness, p->density, p->nu);
+  r2i2_mem *m = calloc(1, sizeof *m);
+  R2I2_CHECK(m, R2I2_MEMORY, "cannot allocate the membrane solver");
+  m->p = *p;
+  if (m->p.set.threads < 1)
+    m->p.set.threads = 1;
+  int rc = build(m);
+  if (rc < 0) {
+    r2i2_mem_destroy(&m);
+    return rc;
+  }
+  *out = m;
+  return 0;
+}
+
+static void record(r2i2_mem *m, double res, double ratio)
+{
+  if (m->nhist == HIST_CAP) {
+    for (int i = 0; i < HIST_CAP / 2; ++i)
+      memcpy(&m->hist[HIST_COLS * i], &m->hist[HIST_COLS * 2 * i], HIST_COLS * sizeof(double));
+    m->nhist = HIST_CAP / 2;
+    m->hist_every *= 2;
+  }
+  double *r = &m->hist[HIST_COLS * m->nhist++];
+  r[0] = (double)m->step_count;
+  r[1] = m->t;
+  r[2] = m->pres;
+  r[3] = res;
+  r[4] = ratio;
+}
+
+static double ramp(double p0, double p1, double tau, double T)
+{
+  if (T <= 0 || tau >= T)
+    return p1;
+  return p0 + (p1 - p0) * 0.5 * (1.0 - cos(M_PI * tau / T));
+}
+
+/* The element with the largest strain energy density (for the divergence message). */
+static int worst_element(const r2i2_mem *m, double *dens)
+{
+  int w = -1;
+  double best = -1;
+  for (int e = 0; e < m->ne; ++e) {
+    double d = m->eu[e] / m->ew[e];
+    if (!isfinite(d) || d > best) {
+      best = d;
+      w = e;
+      if (!isfinite(d))
+        break;
+    }
+  }
+  *dens = best;
+  return w;
+}
+
+int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st)
+{
+  memset(st, 0, sizeof *st);
+  const r2i2_membrane_settings *set = &m->p.set;
+  const double p0 = m->pres, T = set->ramp_time;
+  m->contact = (p < 0 || p0 < 0) && m->nc > 0;
+  const double dt = m->contact ? m->dt_contact : m->dt;
+  const int rayleigh = set->damping == R2I2_DAMPING_RAYLEIGH, nd = m->ndof;
+  const double cr = rayleigh ? 0.5 * m->p.rayleigh_alpha * dt : 0.0;
+  double pscale = fmax(fabs(p), fabs(p0)) * m->area_p;
+  double tau = 0, pn = ramp(p0, p, 0, T);
+  element_forces(m, pn);
+  double ke_prev = m->ke, res = INFINITY, ratio = INFINITY;
+  long n = 0;
+  for (;;) {
+    /* gather, residual, velocity update */
+    double r2 = 0, ke = 0, dis = 0;
+    const double *restrict fxa = m->fx, *restrict fya = m->fy, *restrict fza = m->fz;
+#pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke, dis)
+    for (int d = 0; d < nd; ++d) {
+      double fx = fxa[d], fy = fya[d], fz = fza[d];
+      double mi = m->minv[d];
+      if (mi == 0)
+        continue;
+      r2 += fx * fx + fy * fy + fz * fz;
+      double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
+      double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
+      double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
+      double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
+      m->vx[d] = wx;
+      m->vy[d] = wy;
+      m->vz[d] = wz;
+      double ms = m->mass[d];
+      ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
+      double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
+      dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+    }
+    m->diss += dis;
+    double u = m->u_m + m->u_b + m->u_c;
+    res = pscale > 0 ? sqrt(r2) / pscale : 0.0;
+    ratio = u > 0 ? ke / u : (ke > 0 ? INFINITY : 0.0);
+    if (!isfinite(u) || !isfinite(ke) || !isfinite(r2)) {
+      double dens;
+      int w = worst_element(m, &dens);
+      R2I2_FAIL(R2I2_NUMERIC,
+                "membrane diverged at step %ld (pseudo-time %.6g s, dt %.3g s): kinetic/internal energy %.3g, "
+                "element %d (strain energy density %.3g); lower solver.membrane.mass_scaling or add a ramp_time",
+                m->step_count, m->t, dt, ratio, w, dens);
+    }
+    if (m->step_count % m->hist_every == 0)
+      record(m, res, ratio);
+    if (tau >= T && res < set->residual_tol && ratio < set->energy_tol) {
+      st->converged = 1;
+      break;
+    }
+    if (n >= max_steps || (max_time > 0 && tau >= max_time)) {
+      st->stopped = 1;
+      break;
+    }
+    /* kinetic damping: a kinetic energy peak has passed, stop every node */
+    if (!rayleigh && ke < ke_prev) {
+      m->diss += ke;
+      memset(m->vx, 0, (size_t)nd * sizeof(double));
+      memset(m->vy, 0, (size_t)nd * sizeof(double));
+      memset(m->vz, 0, (size_t)nd * sizeof(double));
+      ke = 0;
+    }
+    ke_prev = ke;
+    m->ke = ke;
+    for (int d = 0; d < nd; ++d) {
+      m->x[d] += dt * m->vx[d];
+      m->y[d] += dt * m->vy[d];
+      m->z[d] += dt * m->vz[d];
+    }
+    tau += dt;
+    m->t += dt;
+    ++n;
+    ++m->step_count;
+    double pn1 = ramp(p0, p, tau, T), v0 = m->vol;
+    element_forces(m, pn1);
+    m->work += 0.5 * (pn + pn1) * (m->vol - v0);
+    pn = pn1;
+    m->pres = pn;
+  }
+  m->pres = pn;
+  record(m, res, ratio);
+  st->steps = n;
+  st->time = m->t;
+  st->residual = res;
+  st->energy_ratio = ratio;
+  return 0;
+}
+
+double r2i2_mem_stable_step(const r2i2_mem *m) { return m->dt_stable; }
+double r2i2_mem_step(const r2i2_mem *m) { return m->dt; }
+double r2i2_mem_added_mass(const r2i2_mem *m) { return m->added_mass; }
+double r2i2_mem_pressure_area(const r2i2_mem *m) { return m->area_p; }
+int r2i2_mem_triangles(const r2i2_mem *m) { return m->ne; }
+int r2i2_mem_hinges(const r2i2_mem *m) { return m->nh; }
+
+void r2i2_mem_energy_get(const r2i2_mem *m, r2i2_mem_energy *e)
+{
+  e->pressure_work = m->work;
+  e->strain_energy = m->u_m;
+  e->bending_energy = m->u_b;
+  e->contact_energy = m->u_c;
+  e->kinetic_energy = m->ke;
+  e->dissipated = m->diss;
+  e->volume = m->vol;
+}
+
+void r2i2_mem_positions(const r2i2_mem *m, int sheet, double *xyz)
+{
+  const int *map = sheet == 0 ? m->top : m->bot;
+  for (int i = 0; i < m->nn; ++i) {
+    xyz[3 * i] = m->x[map[i]];
+    xyz[3 * i + 1] = m->y[map[i]];
+    xyz[3 * i + 2] = m->z[map[i]];
+  }
+}
+
+void r2i2_mem_stresses(const r2i2_mem *m, int sheet, double *s1, double *s2, double *wrinkle)
+{
+  for (int t = 0; t < m->p.ntri; ++t) {
+    int e = (sheet == 0 || m->single || m->ebot[t] < 0) ? t : m->ebot[t];
+    double x[3][3], f[3][3] = {{0}}, b[3][2], sig[3];
+    gather_x(m, &m->en[3 * e], 3, x);
+    for (int a = 0; a < 3; ++a) {
+      b[a][0] = m->eb[6 * e + 2 * a];
+      b[a][1] = m->eb[6 * e + 2 * a + 1];
+    }
+    int state = 0;
+    r2i2_mem_triangle(&m->law, x, b, m->ew[e], m->k, f, &state, NULL, sig);
+    double sm = 0.5 * (sig[0] + sig[1]), sd = 0.5 * (sig[0] - sig[1]);
+    double sr = sqrt(sd * sd + sig[2] * sig[2]);
+    if (s1)
+      s1[t] = sm + sr;
+    if (s2)
+      s2[t] = sm - sr;
+    if (wrinkle)
+      wrinkle[t] = m->law.tension_field ? state : (sm - sr < 0 ? 1.0 : 0.0);
+  }
+}
+
+int r2i2_mem_history(const r2i2_mem *m, const double **rows)
+{
+  *rows = m->hist;
+  return m->nhist;
+}

@@ -1,0 +1,83 @@
+/* r2i2 membrane — the explicit two-sheet solver behind the "membrane" physics, usable on
+ * its own (tests drive it with meshes they build).
+ *
+ * Two sheets are copies of one planar mesh, z = 0 at rest. Node i of the top sheet and
+ * node i of the bottom sheet are one node (fused) when i touches a sealed triangle or is
+ * flagged fused; a sealed triangle is one laminate element of double thickness with no
+ * pressure. Central differences with lumped mass, dynamic relaxation to rest.
+ * docs/membrane.md has the theory, the parameters and the verification. */
+#ifndef R2I2_PHYSICS_MEMBRANE_SOLVER_H
+#define R2I2_PHYSICS_MEMBRANE_SOLVER_H
+
+#include "case/case.h"
+
+typedef struct {
+  int nnodes;
+  const double *xy;              /* 2*nnodes, m */
+  int ntri;
+  const int *tri;                /* 3*ntri, counter-clockwise */
+  const unsigned char *sealed;   /* ntri (or NULL): 1 = laminate, no pressure */
+  const unsigned char *fused;    /* nnodes (or NULL): 1 = top and bottom share the node */
+  const unsigned char *clamped;  /* nnodes (or NULL): 1 = node held at rest */
+  int single_sheet;              /* 1: the top sheet only (clamped membrane problems) */
+  double E, nu, thickness, density;  /* Pa, -, m, kg/m^3 */
+  int bending;                   /* 1: discrete-hinge bending */
+  double bending_scale;          /* multiplies D (1 = physical) */
+  r2i2_membrane_settings set;    /* damping, wrinkles, mass scaling, ramp, tolerances */
+  double rayleigh_alpha;         /* mass-proportional damping, 1/s (rayleigh damping) */
+} r2i2_mem_problem;
+
+/* Defaults: settings as case.c's defaults, bending on with scale 1, no clamps. */
+void r2i2_mem_problem_default(r2i2_mem_problem *p);
+
+typedef struct {
+  int converged;
+  int stopped;            /* 1: the step budget or the pseudo-time ended the relaxation */
+  long steps;             /* steps taken in this call */
+  double time;            /* solver pseudo-time at the end, s */
+  double residual;        /* |f|_2 / (p A) */
+  double energy_ratio;    /* kinetic / internal */
+} r2i2_mem_status;
+
+typedef struct {
+  double pressure_work;   /* integral of p dV, J */
+  double strain_energy;   /* membrane strain energy, J */
+  double bending_energy;  /* hinge energy, J */
+  double contact_energy;  /* penalty energy of the sheets pressed together, J */
+  double kinetic_energy;  /* J */
+  double dissipated;      /* kinetic damping resets + Rayleigh work, J */
+  double volume;          /* enclosed volume, m^3 */
+} r2i2_mem_energy;
+
+typedef struct r2i2_mem r2i2_mem;
+
+int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **m);
+void r2i2_mem_destroy(r2i2_mem **m);
+
+/* Ramp the pressure from its current value to p over set.ramp_time and relax until
+ * converged, until the pseudo-time advanced by max_time (<= 0: no limit) or until
+ * max_steps steps. A non-finite energy stops with R2I2_NUMERIC naming the step, the
+ * element and the energy ratio. While p or the starting pressure is negative (vacuum)
+ * the sheets are kept apart by a penalty on z_top - z_bot < 0 at each unfused node
+ * (paired-node contact, valid while the sheets lie nearly flat on each other). */
+int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st);
+
+double r2i2_mem_stable_step(const r2i2_mem *m);      /* without mass scaling, s */
+double r2i2_mem_step(const r2i2_mem *m);             /* the step used, s */
+double r2i2_mem_added_mass(const r2i2_mem *m);       /* mass scaling: added / physical */
+double r2i2_mem_pressure_area(const r2i2_mem *m);    /* reference area under pressure, m^2 */
+int r2i2_mem_triangles(const r2i2_mem *m);           /* membrane elements (both sheets) */
+int r2i2_mem_hinges(const r2i2_mem *m);
+void r2i2_mem_energy_get(const r2i2_mem *m, r2i2_mem_energy *e);
+
+/* Node positions of one sheet (0 top, 1 bottom), planar node order, into xyz[3*nnodes]. */
+void r2i2_mem_positions(const r2i2_mem *m, int sheet, double *xyz);
+/* Per planar triangle of one sheet: principal stresses s1 >= s2 (Pa, second
+ * Piola-Kirchhoff) and the wrinkle state (0 taut, 1 wrinkled, 2 slack; in resolved mode
+ * 1 when s2 < 0). Any output may be NULL. */
+void r2i2_mem_stresses(const r2i2_mem *m, int sheet, double *s1, double *s2, double *wrinkle);
+
+/* History: samples of (step, time, pressure, residual, kinetic/internal energy). */
+int r2i2_mem_history(const r2i2_mem *m, const double **rows);   /* returns the count, 5 per row */
+
+#endif

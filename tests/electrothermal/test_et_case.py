@@ -1,0 +1,82 @@
+"""`r2i2 run` on a copy of cases/heat-strip-30x4 (coarser mesh, so it takes a second):
+the electrothermal physics runs both stages and writes what docs/electrothermal.md
+promises. Asserted numbers: the strip's resistance is R_s L / w = 0.05 * 30 / 4 ohm
+(linear potential, exact on any mesh), the energy input is P t = 1.5 W * 30 s, the energy
+balance closes within 0.5 %, fields.h5 holds temperature and joule_heat at the stage ends,
+and the Joule heat integrates to the power (sum q A = P within 1e-9)."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+SRC = os.environ["R2I2_SOURCE_DIR"]
+R2I2 = os.environ["R2I2_BINARY"]
+tmp = tempfile.mkdtemp(prefix="r2i2-et-case-")
+failures = 0
+
+
+def check(cond, what):
+    global failures
+    if not cond:
+        print("FAILED:", what)
+        failures += 1
+
+
+try:
+    case = os.path.join(tmp, "strip")
+    os.makedirs(case)
+    shutil.copy(os.path.join(SRC, "cases", "heat-strip-30x4", "case.yaml"), case)
+    r = subprocess.run([R2I2, "-q", "run", case, "--set", "mesh.size_min=0.6 mm"], capture_output=True, text=True)
+    check(r.returncode == 0, "r2i2 run exit status %d: %s" % (r.returncode, r.stderr))
+    res = os.path.join(case, "results")
+    d = json.load(open(os.path.join(res, "summary.json")))
+    et = d["electrothermal"]
+    R = et["heaters"]["strip"]["resistance"]["value"]
+    print("R = %.12g ohm (want 0.375)" % R)
+    check(abs(R - 0.375) < 1e-9, "resistance")
+    e = et["energy"]
+    print("energy in %.9g J, balance error %.3g" % (e["input"]["value"], e["balance_error"]["value"]))
+    check(abs(e["input"]["value"] - 45.0) < 1e-6, "energy input")
+    check(abs(e["balance_error"]["value"]) < 5e-3, "energy balance")
+    st = d["stages"]
+    check(st["heat"]["status"] == "simulated" and st["cool"]["status"] == "simulated", "both stages simulated")
+    heat = st["heat"]["electrothermal"]
+    for key in ("trace_centre_temperature", "trace_edge_temperature", "width_above_flow_onset"):
+        check(heat["strip"][key]["value"] is not None, key)
+    check(heat["strip"]["trace_centre_temperature"]["value"] > heat["strip"]["trace_edge_temperature"]["value"],
+          "the trace centre is hotter than its edge")
+    check(heat["heat_up_time"]["value"] > 0 and st["cool"]["electrothermal"]["cool_down_time"]["value"] > 0,
+          "heat-up and cool-down times")
+    for f in ("electrothermal.csv", "temperature_max.png", "fields.h5"):
+        check(os.path.exists(os.path.join(res, f)), f)
+    csv = np.genfromtxt(os.path.join(res, "electrothermal.csv"), delimiter=",", skip_header=1)
+    check(csv.shape[0] > 100 and np.all(np.diff(csv[:, 0]) > 0), "CSV rows in time order")
+    with h5py.File(os.path.join(res, "fields.h5"), "r") as h:
+        names = []
+        h.visit(names.append)
+        temps = [n for n in names if n.endswith("/temperature")]
+        joules = sorted(n for n in names if n.endswith("/joule_heat"))
+        check(len(temps) >= 2 and len(joules) >= 2, "temperature and joule_heat at the stage ends: %s" % temps)
+        # the Joule heat of the first output after heating began integrates to P
+        xy = None
+        for n in names:
+            if n.endswith("geometry") or n.endswith("coordinates") or n.endswith("points"):
+                xy = np.array(h[n])
+            if n.endswith("topology") or n.endswith("triangles") or n.endswith("cells"):
+                tri = np.array(h[n])
+        if xy is not None:
+            p = xy[tri]
+            area = 0.5 * np.abs((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                                - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1]))
+            powers = [float(np.sum(np.array(h[n]).ravel() * area)) for n in joules]
+            print("integral of joule_heat per output:", ["%.9g" % v for v in powers])
+            check(any(abs(v - 1.5) < 1.5e-9 for v in powers), "sum q A = P at the end of heating")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+print("test_et_case:", "all checks passed" if failures == 0 else "%d check(s) failed" % failures)
+sys.exit(1 if failures else 0)

@@ -1,0 +1,82 @@
+/* Energy balance of the sheet model over heat-and-cool (radiation, edge convection and
+ * sigma(T) all on): integral of P dt = stored + convected + radiated + edge losses within
+ * 0.5 % of the input, and the input equals P times the heating time (power drive).
+ * Then the events: `until: hot` must stop where the hottest node reaches
+ * until_temperature, and `until: cooled` where it falls below (within 0.05 K). Last, an
+ * inflated stage (one sheet outside the seals): the balance must still close; then
+ * `until: set` must stop where the hottest node falls below the bond's flow_onset. */
+#include "check.h"
+#include "et_fixture.h"
+
+static const char *const yaml =
+    "schema: 1\nname: energy\ngeometry:\n  units: mm\n"
+    "  outline: {shape: rectangle, size: [40, 30], seal_width: 3 mm}\n"
+    "  heaters:\n"
+    "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n      width: 3 mm\n"
+    "      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"
+    "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"
+    "mesh: {size_max: 2 mm, size_min: 0.4 mm}\n"
+    "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {strip: 1.3 W}, duration: 20 s}\n"
+    "  - {name: cool, pressure: -80 kPa, duration: 25 s}\n"
+    "  - {name: hot, pressure: -80 kPa, heaters: {strip: 1.3 W}, until: hot, until_temperature: 120 degC, duration: 30 s}\n"
+    "  - {name: cooled, pressure: -80 kPa, until: cooled, until_temperature: 60 degC, duration: 60 s}\n"
+    "  - {name: inflated, pressure: 10 kPa, heaters: {strip: 1.3 W}, duration: 10 s}\n"
+    "  - {name: set, pressure: -80 kPa, until: set, duration: 60 s}\n"
+    "outputs: [temperature]\n";
+
+static double tmax_of(const et_fix *f)
+{
+  double t = -INFINITY;
+  for (int i = 0; i < f->m->nnodes; ++i)
+    t = fmax(t, r2i2_et_temperature(f->et)[i]);
+  return t;
+}
+
+int main(void)
+{
+  et_fix f;
+  CHECK_OK(et_fix_open(&f, yaml, 0, NULL));
+  if (f.et) {
+    double t_end, t = 0;
+    CHECK_OK(r2i2_et_advance(f.et, 0, 0, 20, &t_end));
+    double peak = tmax_of(&f);
+    CHECK_OK(r2i2_et_advance(f.et, 1, 20, 45, &t_end));
+    r2i2_et_energy e;
+    r2i2_et_energy_get(f.et, &e);
+    double losses = e.convection + e.radiation + e.edge, err = (e.input - e.stored - losses) / e.input;
+    printf("peak %.2f K; in %.6g J, stored %.6g, convection %.6g, radiation %.6g, edge %.6g J; balance error %.2e\n",
+           peak, e.input, e.stored, e.convection, e.radiation, e.edge, err);
+    CHECK_REL(e.input, 1.3 * 20, 1e-9);
+    CHECK(fabs(err) < 5e-3);
+    CHECK(e.radiation > 0 && e.edge > 0 && e.convection > 0);
+    t = t_end;
+    CHECK_OK(r2i2_et_advance(f.et, 2, t, t + 30, &t_end));
+    printf("until hot: stopped after %.4f s at T_max %.4f K (want 393.15)\n", t_end - t, tmax_of(&f));
+    CHECK(t_end < t + 30);
+    CHECK_ABS(tmax_of(&f), 393.15, 0.05);
+    t = t_end;
+    CHECK_OK(r2i2_et_advance(f.et, 3, t, t + 60, &t_end));
+    printf("until cooled: stopped after %.4f s at T_max %.4f K (want 333.15)\n", t_end - t, tmax_of(&f));
+    CHECK(t_end < t + 60);
+    CHECK_ABS(tmax_of(&f), 333.15, 0.05);
+    t = t_end;
+    r2i2_et_energy e0;
+    r2i2_et_energy_get(f.et, &e0);
+    CHECK_OK(r2i2_et_advance(f.et, 4, t, t + 10, &t_end));
+    r2i2_et_energy_get(f.et, &e);
+    double din = e.input - e0.input;
+    double dbal = din - (e.stored - e0.stored) - (e.convection - e0.convection) - (e.radiation - e0.radiation) -
+                  (e.edge - e0.edge);
+    printf("inflated: in %.6g J, balance error %.2e, T_max %.2f K\n", din, dbal / din, tmax_of(&f));
+    CHECK_REL(din, 13.0, 1e-9);
+    CHECK(fabs(dbal) < 5e-3 * din);
+    t = t_end;
+    double onset = r2i2_material_value(&f.c->materials[R2I2_CARD_BOND], "flow_onset");
+    CHECK_OK(r2i2_et_advance(f.et, 5, t, t + 60, &t_end));
+    printf("until set: stopped after %.4f s at T_max %.4f K (flow onset %.2f K)\n", t_end - t, tmax_of(&f), onset);
+    CHECK(t_end < t + 60);
+    CHECK_ABS(tmax_of(&f), onset, 0.05);
+  }
+  et_fix_close(&f);
+  return check_result("test_et_energy");
+}

@@ -1,0 +1,77 @@
+/* A heated strip in a sheet against the fin solution of DESIGN.md section 6:
+ * G theta'' - H theta + q 1{|x| < w/2} = 0 with G = 2 k h (heater sheet conductance 0),
+ * H = h_top + h_bottom (emissivities 0), q = P / (L w) (tcr 0: uniform current). The
+ * heater spans the whole 4 mm height of a 20 mm wide sheet with insulated edges
+ * (convection_edge 0), so the exact solution is 1D; on the finite width 2X it is
+ *   inside  theta = q/H + A cosh(m x),  outside theta = B cosh(m (X - |x|)),
+ * which agrees with the infinite fin of section 6 to 1e-4 here. The steady sheet model
+ * (Newton + CHOLMOD) must match within 1 % and converge at second order: the maximum
+ * nodal error falls by about 4 per halving of the element size. */
+#include "check.h"
+#include "et_fixture.h"
+
+static const char *const yaml =
+    "schema: 1\nname: fin\ngeometry:\n  units: mm\n"
+    "  outline: {shape: rectangle, size: [20, 4], seal_width: 0.5 mm}\n"
+    "  heaters:\n"
+    "    - name: strip\n      side: top\n      shape: strip\n      from: [0, -2]\n      to: [0, 2]\n      width: 2 mm\n"
+    "      electrodes:\n        - {name: s, segment: [[-1, -2], [1, -2]]}\n"
+    "        - {name: n, segment: [[-1, 2], [1, 2]]}\n"
+    "materials:\n  overrides:\n"
+    "    heater: {tcr: 0 1/K, sheet_conductance: 0 W/K, emissivity: 0}\n"
+    "    sheet: {emissivity: 0}\n"
+    "    environment: {convection_edge: 0 W/m^2/K}\n"
+    "stages:\n  - {name: heat, heaters: {strip: 0.0137 W}, duration: 1 s}\n"
+    "outputs: [temperature]\n";
+
+/* Maximum nodal error relative to the peak rise, for element size h_mm. */
+static double fin_error(double h_mm, double *peak)
+{
+  char s1[64], s2[64];
+  snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
+  snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
+  const char *sets[] = {s1, s2};
+  et_fix f;
+  double err = NAN;
+  CHECK_OK(et_fix_open(&f, yaml, 2, sets));
+  if (f.et) {
+    const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
+    double G = 2 * r2i2_material_value(sh, "thermal_conductivity") * r2i2_material_value(sh, "thickness");
+    double H = r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom");
+    double ta = r2i2_material_value(env, "ambient_temperature");
+    double w = 2e-3, X = 10e-3, q = 0.0137 / (4e-3 * w), m = sqrt(H / G), a = w / 2;
+    double A = -(q / H) / (cosh(m * a) + sinh(m * a) / tanh(m * (X - a)));
+    double B = -A * sinh(m * a) / sinh(m * (X - a));
+    double inf0 = q / H * (1 - exp(-m * a)), fin0 = q / H + A;
+    CHECK_REL(fin0, inf0, 1e-4); /* the finite sheet is wide enough to be the fin of section 6 */
+    CHECK_OK(r2i2_et_steady(f.et, 0));
+    const double *T = r2i2_et_temperature(f.et);
+    err = 0;
+    for (int i = 0; i < f.m->nnodes; ++i) {
+      double x = fabs(f.m->xy[2 * i]);
+      double want = x < a ? q / H + A * cosh(m * x) : B * cosh(m * (X - x));
+      err = fmax(err, fabs(T[i] - ta - want));
+    }
+    *peak = fin0;
+    err /= fin0;
+    printf("h = %.3g mm: %d nodes, peak rise %.6g K (section 6: %.6g K), max error %.3e of the peak\n", h_mm,
+           f.m->nnodes, fin0, inf0, err);
+  }
+  et_fix_close(&f);
+  return err;
+}
+
+int main(void)
+{
+  double peak, e[3];
+  const double h[3] = {0.4, 0.2, 0.1};
+  for (int k = 0; k < 3; ++k)
+    e[k] = fin_error(h[k], &peak);
+  CHECK(e[2] < 0.01);
+  for (int k = 0; k < 2; ++k) {
+    double ratio = e[k] / e[k + 1];
+    printf("error ratio %.3g -> %.3g mm: %.3f\n", h[k], h[k + 1], ratio);
+    CHECK(ratio > 3.0 && ratio < 5.5);
+  }
+  return check_result("test_et_fin");
+}

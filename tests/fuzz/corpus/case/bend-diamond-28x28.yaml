@@ -1,0 +1,51 @@
+schema: 1
+name: bend-diamond-28x28
+description: >
+  The paper's bending actuator, design 2: a 120 x 60 mm inflatable with a diamond
+  heater of spans a x b = 28 x 28 mm and trace width 3 mm at its centre. The diamond
+  is sealed under vacuum, left to cool until the seal sets, then the actuator is
+  inflated to 15 kPa and bends.
+geometry:
+  units: mm                   # bare numbers in coordinate lists below are millimetres
+  outline:
+    shape: rectangle
+    center: [0, 0]
+    size: [120, 60]
+    seal_width: 5 mm          # the heat-pressed perimeter band
+  inlet:
+    at: [-57.5, 0]            # in the perimeter band at the left end
+  heaters:
+    - name: diamond
+      side: top
+      shape: diamond
+      center: [0, 0]
+      span: [28 mm, 28 mm]
+      width: 3 mm
+      electrodes:             # a lead at each junction, as the paper's diamond heaters
+        - {name: east,  segment: [[14, 0], [11.5, 0]]}
+        - {name: north, segment: [[0, 14], [0, 11.5]]}
+        - {name: west,  segment: [[-14, 0], [-11.5, 0]]}
+        - {name: south, segment: [[0, -14], [0, -11.5]]}
+materials:
+  sheet: nylon-200d-tpu
+  heater: copper-taffeta
+  bond: tpu-bond
+  environment: still-air
+mesh:
+  size_max: 3 mm
+  size_min: 0.75 mm
+  grading: 6 mm
+stages:
+  - name: seal
+    pressure: -80 kPa         # vacuum presses the sheets together
+    heaters: {diamond: 3 W}
+    duration: 30 s
+  - name: cool
+    pressure: -80 kPa
+    until: set
+    duration: 60 s
+  - name: inflate
+    pressure: 15 kPa
+    until: converged
+    duration: 5 s
+outputs: [seal_map, seal_width, transition_times, bend_angle]

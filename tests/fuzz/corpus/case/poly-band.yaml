@@ -1,0 +1,39 @@
+schema: 1
+name: fuzz
+geometry:
+  units: mm
+  tolerance: 0.05 mm
+  outline:
+    shape: polygon
+    points: [[-50, -30], [50, -30], [50, 30], [0, 40], [-50, 30]]
+    seal_width: 0.4 cm
+  heaters:
+    - name: h
+      side: top
+      shape: band
+      vertices: [[-20, -10], [20, -10], [20, 10], [-20, 10]]
+      width: 3 mm
+      electrodes:
+        - {name: a, segment: [[-20, 0], [-17, 0]]}
+        - {name: b, segment: [[20, 0], [17, 0]]}
+mesh:
+  size_max: 4 mm
+  size_min: 1 mm
+  grading: 5 mm
+  min_angle_warn: 25 deg
+  optimize: false
+stages:
+  - name: heat
+    pressure: -80 kPa
+    heaters: {h: 4 W}
+    duration: 10 s
+  - name: cool
+    until: cooled
+    until_temperature: 40 degC
+    duration: 60 s
+  - name: inflate
+    pressure: 15 kPa
+    sealed: [h]
+    until: converged
+    duration: 5 s
+outputs: [temperature, current, heater_report, seal_map, shape, volume, stress]

@@ -1,0 +1,12 @@
+# Membrane solver tests: seconds each in a release build; the heavier ones get a longer
+# timeout for sanitizer builds (-O0 with ASan is about 10 times slower).
+r2i2_test(test_membrane_kernels LABEL unit SOURCES test_kernels.c)
+r2i2_test(test_membrane_measures LABEL unit SOURCES test_measures.c)
+r2i2_test(test_membrane_threads LABEL unit SOURCES test_threads.c)
+r2i2_test(test_membrane_hencky LABEL verification SOURCES test_hencky.c TIMEOUT 300)
+r2i2_test(test_membrane_balloon LABEL verification SOURCES test_balloon.c TIMEOUT 300)
+r2i2_test(test_membrane_tube LABEL verification SOURCES test_tube.c TIMEOUT 300)
+r2i2_test(test_membrane_energy LABEL verification SOURCES test_energy.c TIMEOUT 300)
+r2i2_test(test_membrane_stability LABEL stability SOURCES test_stability.c TIMEOUT 300)
+r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
