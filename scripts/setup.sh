@@ -25,7 +25,7 @@ packages=(gcc make cmake pkg-config
           python3 python3-meshio python3-h5py)
 # test mode also fuzzes (clang's libFuzzer) and runs valgrind memcheck
 if [ "$mode" = test ]; then
-  packages+=(clang libclang-rt-14-dev valgrind)
+  packages+=(clang libclang-rt-14-dev libomp-dev valgrind)   # libomp-dev: OpenMP for clang
 fi
 
 missing=()

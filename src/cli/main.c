@@ -12,6 +12,7 @@
 #include "core/log.h"
 #include "scene/plan.h"
 #include "scene/scene.h"
+#include "study/cooldown.h"
 #include "study/sweep.h"
 
 static const char usage_text[] =
@@ -28,6 +29,9 @@ static const char usage_text[] =
     "  sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--jobs N] [--report KEY]\n"
     "                   run the case at every point of the grid of values, each in\n"
     "                   CASE_DIR/sweep/NNN/; table in CASE_DIR/sweep/sweep.csv\n"
+    "  study cooldown CASE_DIR --power P1,P2,... [--jobs N]\n"
+    "                   heat-up, cool-down and total transition time against the\n"
+    "                   power of the case's heater (CASE_DIR/sweep/cooldown.csv, .png)\n"
     "\n"
     "options:\n"
     "  --set KEY=VALUE  override a case value, e.g. --set mesh.size_min=\"0.25 mm\"\n"
@@ -44,6 +48,7 @@ static const char usage_text[] =
     "  r2i2 run cases/bend-diamond-28x28\n"
     "  r2i2 sweep cases/svg-diamond --param mesh.size_min=\"1.5 mm\",\"1 mm\",\"0.75 mm\" \\\n"
     "       --report mesh.triangles --report wall_time\n"
+    "  r2i2 study cooldown cases/seal-strip-30x4 --power '1,1.5,2,3 W'\n"
     "\n"
     "exit status: 0 success, 64 usage error, 65 bad case (syntax, unit, value,\n"
     "geometry), 66 missing input file, 70 internal or library error, 1 numerical\n"
@@ -86,6 +91,8 @@ static void install_stop_handlers(void)
 
 typedef struct {
   const char *command;
+  const char *study;
+  const char *power;
   const char *case_dir;
   const char *sets[MAX_SETS];
   int nsets;
@@ -138,6 +145,10 @@ static int parse_args(int argc, char **argv, cli_args *a)
       if (a->nsets == MAX_SETS)
         return usage_error("too many --set options (at most %d)", MAX_SETS);
       a->sets[a->nsets++] = v;
+    } else if (!strcmp(s, "--power")) {
+      if (i + 1 >= argc)
+        return usage_error("%s needs a value", s);
+      a->power = argv[++i];
     } else if (!strcmp(s, "--param") || !strcmp(s, "--report") || !strcmp(s, "--jobs")) {
       if (i + 1 >= argc)
         return usage_error("%s needs a value", s);
@@ -161,6 +172,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
       return usage_error("unknown option '%s'", s);
     } else if (!a->command) {
       a->command = s;
+    } else if (!strcmp(a->command, "study") && !a->study) {
+      a->study = s;
     } else if (!a->case_dir) {
       a->case_dir = s;
     } else {
@@ -170,12 +183,20 @@ static int parse_args(int argc, char **argv, cli_args *a)
   if (!a->command)
     return usage_error("%s", "no command given (run, check or mesh)");
   if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
-      strcmp(a->command, "sweep"))
-    return usage_error("unknown command '%s' (expected run, check, mesh or sweep)", a->command);
+      strcmp(a->command, "sweep") && strcmp(a->command, "study"))
+    return usage_error("unknown command '%s' (expected run, check, mesh, sweep or study)", a->command);
+  if (!strcmp(a->command, "study") && (!a->study || strcmp(a->study, "cooldown")))
+    return usage_error("study '%s': the studies built are: cooldown", a->study ? a->study : "");
+  if (!strcmp(a->command, "study") && !a->power)
+    return usage_error("%s", "study cooldown needs --power P1,P2,... (e.g. --power 1,3,5 W)");
+  if (strcmp(a->command, "study") && a->power)
+    return usage_error("--power belongs to '%s'", "study cooldown");
   if (!strcmp(a->command, "sweep") && a->nparams == 0)
     return usage_error("%s", "sweep needs at least one --param KEY=V1,V2,...");
-  if (strcmp(a->command, "sweep") && (a->nparams || a->nreport || a->jobs))
-    return usage_error("--param, --report and --jobs belong to '%s'", "sweep");
+  if (strcmp(a->command, "sweep") && (a->nparams || a->nreport))
+    return usage_error("--param and --report belong to '%s'", "sweep");
+  if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && a->jobs)
+    return usage_error("--jobs belongs to '%s' and 'study'", "sweep");
   if (!a->case_dir)
     return usage_error("'%s' needs a case directory", a->command);
   return -1;
@@ -217,6 +238,14 @@ int main(int argc, char **argv)
   int rc = r2i2_case_load(a.case_dir, a.nsets, a.sets, log, &c);
   if (rc == 0 && !strcmp(a.command, "check")) {
     rc = cmd_check(c);
+  } else if (rc == 0 && !strcmp(a.command, "study")) {
+    install_stop_handlers();
+    r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, 0, {0}, &stop_requested};
+    r2i2_sweep_report sr;
+    rc = r2i2_study_cooldown(a.case_dir, a.power, &so, log, &sr);
+    if (rc == 0)
+      printf("%d power(s): %d run, %d done earlier, %d failed; table in %s/sweep/cooldown.csv, plot cooldown.png\n",
+             sr.npoints, sr.nrun, sr.nreused, sr.nfailed, a.case_dir);
   } else if (rc == 0 && !strcmp(a.command, "sweep")) {
     install_stop_handlers();
     r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, a.nreport, {0}, &stop_requested};

@@ -1,0 +1,45 @@
+#!/usr/bin/python3
+"""`r2i2 study cooldown` on cases/seal-strip-30x4 at 1.5, 2 and 3 W (heating stage
+shortened to 12 s): a row per power in cooldown.csv and a plot; the heat-up time to the
+flow onset falls as the power rises (the heater's temperature rise grows with the power
+at every instant, so the onset is reached sooner: strictly decreasing); the seal sets
+after power off in every point; a bad power list is refused."""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+R2I2 = os.environ["R2I2_BINARY"]
+SRC = os.environ["R2I2_SOURCE_DIR"]
+failures = 0
+
+
+def check(cond, what):
+    global failures
+    print("ok  " if cond else "FAIL", what)
+    failures += 0 if cond else 1
+
+
+tmp = tempfile.mkdtemp(prefix="r2i2-cool-")
+case = os.path.join(tmp, "seal")
+shutil.copytree(os.path.join(SRC, "cases", "seal-strip-30x4"), case)
+p = subprocess.run([R2I2, "study", "cooldown", case, "--power", "1.5,2,3 W", "--set", "stages[0].duration=12 s",
+                    "--set", "mesh.size_min=0.5 mm"], capture_output=True, text=True, timeout=250)
+check(p.returncode == 0, f"study exits 0 ({p.stderr.strip()[-300:]})")
+rows = list(csv.DictReader(open(os.path.join(case, "sweep", "cooldown.csv"))))
+check(len(rows) == 3, "a row per power")
+heat = [float(r["heat_up [s]"]) for r in rows]
+check(heat[0] > heat[1] > heat[2] > 0, f"heat-up falls with power ({heat})")
+setaf = [r["set_after_power_off [s]"] for r in rows]
+check(all(v != "" and float(v) > 0 for v in setaf), f"the seal sets after power off at every power ({setaf})")
+check(os.path.isfile(os.path.join(case, "sweep", "cooldown.png")), "the figure")
+check("heat-up [s]" in p.stdout, "the table on stdout")
+q = subprocess.run([R2I2, "study", "cooldown", case, "--power", "1,2,3"], capture_output=True, text=True, timeout=60)
+check(q.returncode == 65 and "no unit" in q.stderr, f"powers without a unit are refused ({q.returncode})")
+q = subprocess.run([R2I2, "study", "warmup", case, "--power", "1 W"], capture_output=True, text=True, timeout=60)
+check(q.returncode == 64, "an unknown study is a usage error")
+shutil.rmtree(tmp, ignore_errors=True)
+print(f"{failures} failed")
+sys.exit(1 if failures else 0)
