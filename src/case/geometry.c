@@ -280,7 +280,7 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
     break;
   }
   case S_SVG:
-    rc = read_svg_region(rd, g, spec, path, out);
+    R2I2_CALL(read_svg_region(rd, g, spec, path, out)); /* its errors already say where */
     break;
   default:
     break;
