@@ -41,7 +41,9 @@ code, out, err = run(["--version"])
 check(code == 0 and all(k in out for k in ["SUNDIALS", "KLU", "CHOLMOD", "GSL", "HDF5", "gmsh", "GEOS",
                                            "libyaml", "cJSON", "cairo"]), "--version names every library")
 
-code, out, err = run(["run", case, "--no-progress"])
+# the inflation is cut to 0.5 ms of pseudo-time (a few hundred explicit steps): this test
+# is about the run and its files, not the membrane's converged shape (tests/membrane)
+code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration=0.0005 s"])
 check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
 res = os.path.join(case, "results")
 for f in ["run.log", "resolved.yaml", "summary.json", "fields.h5", "fields.xdmf", "mesh.png"]:
