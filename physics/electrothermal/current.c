@@ -47,14 +47,6 @@ static int in_heater(const r2i2_mesh *m, int t, int h)
   return m->heater_top[t] == h || m->heater_bottom[t] == h;
 }
 
-static int cmp_pair(const void *a, const void *b)
-{
-  const int *p = a, *q = b;
-  if (p[1] != q[1])
-    return p[1] < q[1] ? -1 : 1;
-  return (p[0] > q[0]) - (p[0] < q[0]);
-}
-
 /* Upper-triangle CSC pattern of the free unknowns and the element map into it. */
 static int heater_pattern(et_heater *H, const r2i2_mesh *m)
 {
@@ -74,14 +66,7 @@ static int heater_pattern(et_heater *H, const r2i2_mesh *m)
         }
       }
   }
-  qsort(pairs, (size_t)np, 2 * sizeof *pairs, cmp_pair);
-  int nu = 0;
-  for (int k = 0; k < np; ++k)
-    if (nu == 0 || pairs[2 * k] != pairs[2 * (nu - 1)] || pairs[2 * k + 1] != pairs[2 * (nu - 1) + 1]) {
-      pairs[2 * nu] = pairs[2 * k];
-      pairs[2 * nu + 1] = pairs[2 * k + 1];
-      ++nu;
-    }
+  int nu = et_sort_unique_pairs(pairs, np, 1);
   int *rowind = malloc((size_t)nu * sizeof *rowind);
   R2I2_CHECK_GOTO(rc, done, rowind, R2I2_MEMORY, "cannot allocate the current matrix pattern");
   for (int k = 0; k < nu; ++k) {

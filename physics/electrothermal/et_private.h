@@ -166,4 +166,8 @@ int et_cvode_state_at(et_cvode *cv, double t, double *y);
 const double *et_cvode_state(const et_cvode *cv);
 void et_cvode_stats(const et_cvode *cv, long *steps, long *rhs_evals, long *jac_evals);
 
+/* Sort (i, j) pairs (row-major, or column-major for CSC) and drop repeats in place;
+ * returns the number left. */
+int et_sort_unique_pairs(int *pairs, int np, int column_major);
+
 #endif

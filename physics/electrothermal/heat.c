@@ -32,7 +32,7 @@ static int outline_edges(r2i2_et *et, int *pairs)
       pairs[2 * (3 * t + k)] = a < b ? a : b;
       pairs[2 * (3 * t + k) + 1] = a < b ? b : a;
     }
-  qsort(pairs, (size_t)ne, 2 * sizeof *pairs, cmp_pair);
+  qsort(pairs, (size_t)ne, 2 * sizeof *pairs, cmp_pair); /* repeats kept: they are interior edges */
   for (int k = 0; k < ne;) {
     int r = k + 1;
     while (r < ne && pairs[2 * r] == pairs[2 * k] && pairs[2 * r + 1] == pairs[2 * k + 1])
@@ -69,14 +69,7 @@ int et_sheet_build(r2i2_et *et)
         pairs[2 * np + 1] = m->tri[3 * t + j];
         ++np;
       }
-  qsort(pairs, (size_t)np, 2 * sizeof *pairs, cmp_pair);
-  int nu = 0;
-  for (int k = 0; k < np; ++k)
-    if (nu == 0 || pairs[2 * k] != pairs[2 * (nu - 1)] || pairs[2 * k + 1] != pairs[2 * (nu - 1) + 1]) {
-      pairs[2 * nu] = pairs[2 * k];
-      pairs[2 * nu + 1] = pairs[2 * k + 1];
-      ++nu;
-    }
+  int nu = et_sort_unique_pairs(pairs, np, 0);
   et->colind = malloc((size_t)nu * sizeof *et->colind);
   et->kval = calloc((size_t)nu * (size_t)et->levels, sizeof *et->kval);
   R2I2_CHECK_GOTO(rc, done, et->colind && et->kval, R2I2_MEMORY, "cannot allocate the conductance matrix (%d)", nu);
