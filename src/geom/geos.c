@@ -317,10 +317,21 @@ static GEOSGeometry *mitre_buffer(geos_ctx *c, const GEOSGeometry *g, double d)
                                mitre_limit);
 }
 
+/* Mitred buffer of g by d, converted to a region (what names the operation in errors). */
+static int buffer_to_region(geos_ctx *c, const GEOSGeometry *g, double d, const char *what, r2i2_region *out)
+{
+  GEOSGeometry *gr = mitre_buffer(c, g, d);
+  if (!gr)
+    return ctx_fail(c, what);
+  int rc = region_from_geos(c, gr, out);
+  GEOSGeom_destroy_r(c->h, gr);
+  return rc;
+}
+
 int r2i2_region_offset(const r2i2_region *a, double d, r2i2_region *out)
 {
   geos_ctx c;
-  GEOSGeometry *g = NULL, *gr = NULL;
+  GEOSGeometry *g = NULL;
   int rc = 0;
   out->n = 0;
   out->polys = NULL;
@@ -331,15 +342,8 @@ int r2i2_region_offset(const r2i2_region *a, double d, r2i2_region *out)
     rc = ctx_fail(&c, "conversion of a region");
     goto done;
   }
-  gr = mitre_buffer(&c, g, d);
-  if (!gr) {
-    rc = ctx_fail(&c, "offset");
-    goto done;
-  }
-  R2I2_CALL_GOTO(rc, done, region_from_geos(&c, gr, out));
+  rc = buffer_to_region(&c, g, d, "offset", out);
 done:
-  if (gr)
-    GEOSGeom_destroy_r(c.h, gr);
   if (g)
     GEOSGeom_destroy_r(c.h, g);
   ctx_close(&c);
@@ -349,7 +353,7 @@ done:
 int r2i2_geos_polyline_buffer(const r2i2_polyline *l, double half_width, r2i2_region *out)
 {
   geos_ctx c;
-  GEOSGeometry *g = NULL, *gr = NULL;
+  GEOSGeometry *g = NULL;
   int rc = 0;
   out->n = 0;
   out->polys = NULL;
@@ -364,15 +368,8 @@ int r2i2_geos_polyline_buffer(const r2i2_polyline *l, double half_width, r2i2_re
     rc = ctx_fail(&c, "conversion of a polyline");
     goto done;
   }
-  gr = mitre_buffer(&c, g, half_width);
-  if (!gr) {
-    rc = ctx_fail(&c, "buffer of a polyline");
-    goto done;
-  }
-  R2I2_CALL_GOTO(rc, done, region_from_geos(&c, gr, out));
+  rc = buffer_to_region(&c, g, half_width, "buffer of a polyline", out);
 done:
-  if (gr)
-    GEOSGeom_destroy_r(c.h, gr);
   if (g)
     GEOSGeom_destroy_r(c.h, g);
   ctx_close(&c);
