@@ -58,6 +58,7 @@ typedef struct {
   double *T_prev;              /* temperature at the last step */
   double *degree, *strength, *set_node; /* published node fields */
   double *seal_set;            /* published cell field */
+  double *tri_area;            /* triangle areas, m^2 (computed once) */
   int have_T;
   double t_form_on;            /* power on under vacuum (forming), s (NAN: never) */
   double t_power_off;          /* power off after forming */
@@ -80,7 +81,13 @@ static int seal_setup(r2i2_scene *scene, void **content)
   S->n = m->nnodes;
   S->pt = calloc((size_t)m->nnodes, sizeof *S->pt);
   S->T_prev = malloc((size_t)m->nnodes * sizeof *S->T_prev);
-  R2I2_CHECK(S->pt && S->T_prev, R2I2_MEMORY, "cannot allocate seal states for %d nodes", m->nnodes);
+  S->tri_area = malloc((size_t)m->ntri * sizeof *S->tri_area);
+  R2I2_CHECK(S->pt && S->T_prev && S->tri_area, R2I2_MEMORY, "cannot allocate seal states for %d nodes", m->nnodes);
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    const double *p = &m->xy[2 * v[0]], *q = &m->xy[2 * v[1]], *r = &m->xy[2 * v[2]];
+    S->tri_area[t] = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1]));
+  }
   r2i2_store *st = r2i2_scene_store(scene);
   R2I2_CALL(r2i2_store_publish(st, "bond_degree", R2I2_ON_NODES, 1, &S->degree));
   R2I2_CALL(r2i2_store_publish(st, "seal_strength", R2I2_ON_NODES, 1, &S->strength));
@@ -107,14 +114,12 @@ static int any_drive(const r2i2_case *c, int stage)
 }
 
 /* Area of the parts of triangles whose nodes have f >= threshold (each node a third). */
-static double area_where(const r2i2_mesh *m, const double *f, double threshold)
+static double area_where(const r2i2_mesh *m, const double *tri_area, const double *f, double threshold)
 {
   double a = 0;
   for (int t = 0; t < m->ntri; ++t) {
     const int *v = &m->tri[3 * t];
-    const double *p = &m->xy[2 * v[0]], *q = &m->xy[2 * v[1]], *r = &m->xy[2 * v[2]];
-    double at = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1]));
-    a += at * ((f[v[0]] >= threshold) + (f[v[1]] >= threshold) + (f[v[2]] >= threshold)) / 3.0;
+    a += tri_area[t] * ((f[v[0]] >= threshold) + (f[v[1]] >= threshold) + (f[v[2]] >= threshold)) / 3.0;
   }
   return a;
 }
@@ -186,7 +191,7 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   double max_degree = 0;
   for (int i = 0; i < S->n; ++i)
     max_degree = fmax(max_degree, S->degree[i]);
-  double row[5] = {t1, area_where(m, S->degree, 0.5), area_where(m, S->set_node, 0.5), max_degree,
+  double row[5] = {t1, area_where(m, S->tri_area, S->degree, 0.5), area_where(m, S->tri_area, S->set_node, 0.5), max_degree,
                    isinf(min_set_T) ? NAN : min_set_T};
   R2I2_CALL(r2i2_csv_row(S->csv, row));
 
@@ -237,6 +242,7 @@ static void seal_destroy(void **content)
     return;
   free(S->pt);
   free(S->T_prev);
+  free(S->tri_area);
   r2i2_seal_width_destroy(&S->width);
   r2i2_csv_close(&S->csv);
   free(S);

@@ -74,6 +74,27 @@ static int read_svg_region(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const c
   return 0;
 }
 
+/* Exactly two positive lengths [a, b] (size, span), into a fixed array. */
+static int read_lengths2(r2i2_reader *rd, r2i2_node *spec, const char *key, const char *path, const char *what,
+                         double out[2])
+{
+  r2i2_node *node = r2i2_node_get(spec, key);
+  if (!node) {
+    char where[1024];
+    r2i2_reader_where(spec, where, sizeof where);
+    R2I2_FAIL(R2I2_CASE, "%smissing required key '%s'", where, path);
+  }
+  node->used = 1;
+  if (node->kind != R2I2_NODE_SEQ || node->n != 2)
+    R2I2_CALL(r2i2_reader_fail(node, path, "expected %s", what));
+  for (int i = 0; i < 2; ++i) {
+    char sub[700];
+    snprintf(sub, sizeof sub, "%s[%d]", path, i);
+    R2I2_CALL(r2i2_read_quantity_node(rd, node->items[i], sub, R2I2_Q_LENGTH, R2I2_POSITIVE, &out[i]));
+  }
+  return 0;
+}
+
 /* The centreline of a trace-like shape, for heaters (seal width is measured across it). */
 typedef struct {
   r2i2_polyline line;
@@ -135,17 +156,11 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
   double *widths = NULL;
   switch (type) {
   case S_RECT: {
-    double *size = NULL;
-    int ns = 0;
+    double size[2];
     R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, spec, "angle", SUB("angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL, &angle, NULL));
-    R2I2_CALL(r2i2_read_quantities(rd, spec, "size", SUB("size"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &ns, &size));
-    if (ns != 2) {
-      free(size);
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "size"), SUB("size"), "expected [width, height]"));
-    }
+    R2I2_CALL(read_lengths2(rd, spec, "size", SUB("size"), "[width, height]", size));
     rc = r2i2_shape_rectangle(c, size[0], size[1], angle, out);
-    free(size);
     break;
   }
   case S_POLY:
@@ -171,19 +186,12 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
     break;
   }
   case S_DIAMOND: {
-    double *span = NULL;
-    int ns = 0;
+    double span[2];
     R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    /* width before span: span is allocated, and nothing may fail while it is held */
     R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
-    R2I2_CALL(r2i2_read_quantities(rd, spec, "span", SUB("span"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &ns, &span));
-    if (ns != 2) {
-      free(span);
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "span"), SUB("span"), "expected [a, b]: the spans along x and y"));
-    }
+    R2I2_CALL(read_lengths2(rd, spec, "span", SUB("span"), "[a, b]: the spans along x and y", span));
     r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
                        {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
-    free(span);
     rc = r2i2_shape_band(4, v, width, out);
     if (rc == 0)
       rc = keep_band_centre(cl, 4, v, width);
