@@ -6,26 +6,14 @@ replacing the first. `--version` names every library."""
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
 import meshio
 import numpy as np
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
-failures = 0
-
-
-def check(cond, what):
-    global failures
-    if not cond:
-        failures += 1
-        print("FAIL", what)
-    else:
-        print("ok  ", what)
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 
 
 def run(args):
@@ -33,9 +21,7 @@ def run(args):
     return p.returncode, p.stdout, p.stderr
 
 
-tmp = tempfile.mkdtemp(prefix="r2i2-run-")
-case = os.path.join(tmp, "bend")
-shutil.copytree(os.path.join(SRC, "cases", "bend-diamond-28x28"), case)
+tmp, case = copy_case("bend-diamond-28x28", "r2i2-run-")
 
 code, out, err = run(["--version"])
 check(code == 0 and all(k in out for k in ["SUNDIALS", "KLU", "CHOLMOD", "GSL", "HDF5", "gmsh", "GEOS",
@@ -98,6 +84,4 @@ check("size_min: \"0.0015 m\"" in open(os.path.join(res, "resolved.yaml")).read(
       or "size_min: 0.0015 m" in open(os.path.join(res, "resolved.yaml")).read(), "resolved.yaml echoes the override in SI")
 check(not os.path.exists(os.path.join(case, "results.previous")), "previous results removed after commit")
 
-shutil.rmtree(tmp, ignore_errors=True)
-print(f"{failures} failed")
-sys.exit(1 if failures else 0)
+finish(tmp)

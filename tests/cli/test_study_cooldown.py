@@ -6,25 +6,14 @@ at every instant, so the onset is reached sooner: strictly decreasing); the seal
 after power off in every point; a bad power list is refused."""
 import csv
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
-failures = 0
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 
 
-def check(cond, what):
-    global failures
-    print("ok  " if cond else "FAIL", what)
-    failures += 0 if cond else 1
-
-
-tmp = tempfile.mkdtemp(prefix="r2i2-cool-")
-case = os.path.join(tmp, "seal")
-shutil.copytree(os.path.join(SRC, "cases", "seal-strip-30x4"), case)
+tmp, case = copy_case("seal-strip-30x4", "r2i2-cool-")
 p = subprocess.run([R2I2, "study", "cooldown", case, "--power", "1.5,2,3 W", "--set", "stages[0].duration=12 s",
                     "--set", "mesh.size_min=0.5 mm"], capture_output=True, text=True, timeout=250)
 check(p.returncode == 0, f"study exits 0 ({p.stderr.strip()[-300:]})")
@@ -40,6 +29,4 @@ q = subprocess.run([R2I2, "study", "cooldown", case, "--power", "1,2,3"], captur
 check(q.returncode == 65 and "no unit" in q.stderr, f"powers without a unit are refused ({q.returncode})")
 q = subprocess.run([R2I2, "study", "warmup", case, "--power", "1 W"], capture_output=True, text=True, timeout=60)
 check(q.returncode == 64, "an unknown study is a usage error")
-shutil.rmtree(tmp, ignore_errors=True)
-print(f"{failures} failed")
-sys.exit(1 if failures else 0)
+finish(tmp)

@@ -3,29 +3,17 @@
 areas equal the drawn ones (the triangulation tiles straight-edged regions exactly, so
 the tolerance is round-off: 1e-9 relative), and the log prints the drawing's bounding
 box in mm."""
-import math
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
 import meshio
 import numpy as np
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
-tmp = tempfile.mkdtemp(prefix="r2i2-svg-")
-case = os.path.join(tmp, "svg")
-shutil.copytree(os.path.join(SRC, "cases", "svg-diamond"), case)
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
+tmp, case = copy_case("svg-diamond", "r2i2-svg-")
 p = subprocess.run([R2I2, "mesh", case], capture_output=True, text=True, timeout=120)
-failures = 0
-
-
-def check(cond, what):
-    global failures
-    print("ok  " if cond else "FAIL", what)
-    failures += 0 if cond else 1
 
 
 check(p.returncode == 0, f"mesh exits 0 ({p.stderr.strip()[-200:]})")
@@ -49,6 +37,4 @@ check(abs(got_perim - want_perim) < 1e-9 * want_perim, f"perimeter area {got_per
 hx = xy[np.unique(tri[(region & 4) != 0])]
 check(abs(hx[:, 0].mean() - 0.060) < 2e-3 and abs(hx[:, 1].mean() + 0.030) < 2e-3,
       f"heater centred at (60, -30) mm (mean node {1e3 * hx[:, 0].mean():.2f}, {1e3 * hx[:, 1].mean():.2f})")
-shutil.rmtree(tmp, ignore_errors=True)
-print(f"{failures} failed")
-sys.exit(1 if failures else 0)
+finish(tmp)

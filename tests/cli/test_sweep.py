@@ -5,20 +5,11 @@ redo finished points and runs only the new ones; a bad value is refused (exit 65
 anything runs; a 2 x 2 grid gives 4 points."""
 import csv
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
-failures = 0
-
-
-def check(cond, what):
-    global failures
-    print("ok  " if cond else "FAIL", what)
-    failures += 0 if cond else 1
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 
 
 def sweep(case, *args):
@@ -27,9 +18,7 @@ def sweep(case, *args):
     return p.returncode, p.stdout, p.stderr
 
 
-tmp = tempfile.mkdtemp(prefix="r2i2-sweep-")
-case = os.path.join(tmp, "svg")
-shutil.copytree(os.path.join(SRC, "cases", "svg-diamond"), case)
+tmp, case = copy_case("svg-diamond", "r2i2-sweep-")
 
 code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,1 mm", "--report", "mesh.triangles")
 check(code == 0, f"sweep exits 0 ({err.strip()[-300:]})")
@@ -53,6 +42,4 @@ check(code == 0 and "4 point(s)" in out, "a 2 x 2 grid has 4 points")
 
 code, out, err = sweep(case)
 check(code == 64 and "--param" in err, "sweep without --param is a usage error")
-shutil.rmtree(tmp, ignore_errors=True)
-print(f"{failures} failed")
-sys.exit(1 if failures else 0)
+finish(tmp)

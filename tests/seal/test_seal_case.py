@@ -8,25 +8,14 @@ times match the reference of this model version within one coupling step (0.1 s)
 set 2.8 s after power off, released 1.7 s after the reheat starts (regression)."""
 import json
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
-failures = 0
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 
 
-def check(cond, what):
-    global failures
-    print("ok  " if cond else "FAIL", what)
-    failures += 0 if cond else 1
-
-
-tmp = tempfile.mkdtemp(prefix="r2i2-seal-")
-case = os.path.join(tmp, "seal")
-shutil.copytree(os.path.join(SRC, "cases", "seal-strip-30x4"), case)
+tmp, case = copy_case("seal-strip-30x4", "r2i2-seal-")
 p = subprocess.run([R2I2, "run", case], capture_output=True, text=True, timeout=250)
 check(p.returncode == 0, f"run exits 0 ({p.stderr.strip()[-300:]})")
 s = json.load(open(os.path.join(case, "results", "summary.json")))
@@ -49,6 +38,4 @@ check(v(w["release"]["bonded"]["max"]) == 0.0, "nothing is left bonded after the
 check(abs(v(s["electrothermal"]["energy"]["balance_error"])) < 5e-3, "electrothermal energy balance within 0.5 %")
 for f in ["seal.csv", "seal_width_strip.csv", "seal_width_strip.png", "electrothermal.csv"]:
     check(os.path.isfile(os.path.join(case, "results", f)), f"results/{f}")
-shutil.rmtree(tmp, ignore_errors=True)
-print(f"{failures} failed")
-sys.exit(1 if failures else 0)
+finish(tmp)
