@@ -68,7 +68,15 @@ void r2i2_et_energy_get(const r2i2_et *et, r2i2_et_energy *e);
 /* Integrator steps, Jacobian evaluations and current re-solves so far. */
 void r2i2_et_stats(const r2i2_et *et, long *steps, long *jac_evals, long *current_solves);
 /* Lumped model constants of heater h: C (J/K), H (W/K), R0 at ambient (ohm) and the
- * TCR referred to ambient alpha' (1/K): R(theta) = R0 (1 + alpha' theta). */
+ * TCR referred to ambient alpha' (1/K): R(theta) = R0 (1 + alpha' theta). H holds the
+ * linearised radiation and the faces with constant convection only (a natural face's
+ * coefficient depends on theta: r2i2_et_face_h). */
 int r2i2_et_lumped_constants(const r2i2_et *et, int h, double *C, double *H, double *R0, double *alpha);
+
+/* Face convection coefficient of face 0 (top) / 1 (bottom) at surface temperature T, K:
+ * *h in W/m^2/K and *dh = dh/dT (may be NULL); constant faces give the card value. */
+int r2i2_et_face_h(const r2i2_et *et, int face, double T, double *h, double *dh);
+/* Characteristic length L = A / P of the outline used by natural convection, m. */
+double r2i2_et_convection_length(const r2i2_et *et);
 
 #endif

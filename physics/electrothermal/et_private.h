@@ -9,7 +9,12 @@
 
 #define ET_STEFAN_BOLTZMANN 5.670374419e-8 /* W/m^2/K^4, CODATA 2018 (exact) */
 #define ET_RUNAWAY_TEMPERATURE 1000.0      /* K: a temperature the laminate never survives */
-#define ET_SIGMA_LAG_TOL 1e-3              /* re-solve the current when sigma moved this much */
+#define ET_GRAVITY 9.80665                  /* m/s^2, standard gravity */
+#define ET_NATURAL_C_UP 0.54               /* Nu = C Ra^(1/4), heated plate facing up (Incropera eq. 9.30) */
+#define ET_NATURAL_C_DOWN 0.27             /* heated plate facing down (Incropera eq. 9.32) */
+#define ET_NATURAL_RA_MIN 1e4              /* laminar range of both correlations */
+#define ET_NATURAL_RA_MAX 1e7
+#define ET_NATURAL_DT0 0.1                 /* K: |dT|^(1/4) regularised below this (convection.c) */
 #define ET_CONTACT_CONDUCTANCE 1e6         /* W/m^2/K, pressed sheets (assumed; 1/600 of h/k of a sheet) */
 enum { ET_NENERGY = 4 };                   /* input, convection, radiation, edge (J) */
 
@@ -46,11 +51,25 @@ typedef struct {
 typedef struct {
   double *cap;        /* J/m^2/K */
   double *cond;       /* W/K (in-plane sheet conductance) */
-  double *hconv;      /* W/m^2/K, both faces */
+  double *expose;     /* 2 ntri: 1 when the top (2t) / bottom (2t + 1) face is exposed to air */
   double *emis;       /* sum of the emissivities of the exposed faces */
 } et_coeffs;
 
 typedef struct et_cvode et_cvode;
+
+typedef struct {
+  int n;
+  double x[R2I2_TABLE_MAX], y[R2I2_TABLE_MAX];
+} et_table;
+
+/* Face convection: constant h per face, or natural (convection.c). */
+typedef struct {
+  int natural[2];             /* top, bottom */
+  double h[2];                /* constant coefficients, W/m^2/K */
+  double area, perimeter;     /* of the outline (all mesh triangles, outline edges), m^2, m */
+  double length;              /* characteristic length A / P, m */
+  et_table air[4];            /* k, mu, rho, Pr against temperature */
+} et_convection;
 
 struct r2i2_et {
   const r2i2_case *c;
@@ -75,11 +94,15 @@ struct r2i2_et {
   int *kmap;                  /* 9 ntri: CSR index of (i, j) */
   double *kval;               /* levels x nnz, W/K */
   /* per node and level (node-major, node * levels + level): J/K, W/K, W/K^4, W/K, W */
-  double *cap, *gconv, *grad, *gedge, *src;
+  double *cap, *grad, *gedge, *src;
+  double *aface;              /* 2 per node and level: exposed top / bottom face area, m^2 */
+  et_convection conv;
+  double sigma_tol;           /* re-solve the current when an element's sigma moved this much */
   et_coeffs coef;
   double *tel;                /* ntri: element mean temperatures for sigma */
   /* the lumped model */
-  double *lc, *lh_conv, *lh_rad;/* nh: C (J/K), convective and linearised radiative H (W/K) */
+  double *lc, *lh_rad;        /* nh: C (J/K), linearised radiative H (W/K) */
+  double *la;                 /* 2 nh: exposed top / bottom face area of each heater, m^2 */
   /* state */
   int neq;                    /* unknowns of the integrator (temperatures + energies) */
   double *y;                  /* neq: temperatures (node or heater) then energies */
@@ -141,6 +164,16 @@ double et_max_temperature(const r2i2_et *et, const double *y, int *where);
 double et_stored(const r2i2_et *et, const double *y);
 /* Node temperatures from the state. */
 void et_temperature_from_state(r2i2_et *et, const double *y);
+
+/* face convection (convection.c) */
+int et_convection_setup(r2i2_et *et);
+/* h of face 0 (top) / 1 (bottom) at surface temperature T with air at ta, W/m^2/K, and
+ * dh/dT; *ra (may be NULL) the Rayleigh number (0 for a constant face). */
+double et_face_h(const et_convection *cv, int face, double T, double ta, double *dh, double *ra);
+/* Face convection loss of dof d at temperature T, W, and its derivative dq/dT, W/K. */
+double et_conv_loss(const r2i2_et *et, int d, double T, double *dq);
+/* The same for lumped heater h. */
+double et_lumped_conv(const r2i2_et *et, int h, double T, double *dq);
 
 /* the integrator (cvode.c): CVODE BDF with KLU on the analytic sparse Jacobian */
 typedef int (*et_rhs_fn)(double t, const double *y, double *ydot, void *user);

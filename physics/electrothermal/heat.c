@@ -2,9 +2,10 @@
  *
  * `sheet`: P1 on every mesh node, lumped (row-sum) heat capacity,
  *   C_i T_i' = S_i - sum_j K_ij T_j - (Gc_i + Ge_i)(T_i - Ta) - Gr_i (T_i^4 - Ta^4),
- * with K the in-plane conductance matrix, S the Joule load, Gc face convection, Ge edge
- * convection and Gr radiation (sigma_SB eps A). `lumped`: one temperature per heater,
- * C T' = P(T) - (Hc + Hr)(T - Ta). Four more unknowns integrate the Joule input and the
+ * with K the in-plane conductance matrix, S the Joule load, Gc face convection (sum over
+ * the exposed faces of A_f h_f, h_f constant or natural: convection.c), Ge edge convection
+ * and Gr radiation (sigma_SB eps A). `lumped`: one temperature per heater,
+ * C T' = P(T) - Qc(T) - Hr (T - Ta). Four more unknowns integrate the Joule input and the
  * three losses so that the energy balance is checked with the integrator's accuracy. */
 #include <math.h>
 #include <stdlib.h>
@@ -115,16 +116,15 @@ void et_sheet_free(r2i2_et *et)
 typedef struct {
   double sheet_cap, sheet_cond, sheet_eps;     /* one sheet: rho c h, k h, eps */
   double heater_cap, heater_cond, heater_eps;  /* the heater fabric */
-  double h_top, h_bottom;
 } et_laminate;
 
 static inline void laminate_kernel(const et_laminate *L, int top, int bottom, int separated, int side_top,
-                                   double *cap, double *cond, double *hconv, double *emis)
+                                   double *cap, double *cond, double *expose, double *emis)
 {
   if (!separated) {
     *cap = 2 * L->sheet_cap + (top + bottom) * L->heater_cap;
     *cond = 2 * L->sheet_cond + (top + bottom) * L->heater_cond;
-    *hconv = L->h_top + L->h_bottom;
+    expose[0] = expose[1] = 1;
     *emis = (top ? L->heater_eps : L->sheet_eps) + (bottom ? L->heater_eps : L->sheet_eps);
     return;
   }
@@ -132,7 +132,8 @@ static inline void laminate_kernel(const et_laminate *L, int top, int bottom, in
   int heated = side_top ? top : bottom;
   *cap = L->sheet_cap + heated * L->heater_cap;
   *cond = L->sheet_cond + heated * L->heater_cond;
-  *hconv = side_top ? L->h_top : L->h_bottom;
+  expose[0] = side_top;
+  expose[1] = !side_top;
   *emis = heated ? L->heater_eps : L->sheet_eps;
 }
 
@@ -154,22 +155,24 @@ static void layered_coefficients(r2i2_et *et, const r2i2_stage *st, const et_lam
     for (int l = 0; l < nl; ++l) {
       int inner = l % (N + 1);                     /* 0 .. N within its sheet */
       double w = (inner == 0 || inner == N) ? 0.5 * dz : dz;
-      double cap = rho_c * w, cond = k_s * w, hc = 0, em = 0;
+      double cap = rho_c * w, cond = k_s * w, em = 0;
+      int face = -1;
       if (l == 0) {
         cap += top * L->heater_cap;
         cond += top * L->heater_cond;
-        hc = L->h_top;
+        face = 0;
         em = top ? L->heater_eps : L->sheet_eps;
       } else if (l == nl - 1) {
         cap += bottom * L->heater_cap;
         cond += bottom * L->heater_cond;
-        hc = L->h_bottom;
+        face = 1;
         em = bottom ? L->heater_eps : L->sheet_eps;
       }
       for (int i = 0; i < 3; ++i) {
         int v = m->tri[3 * t + i], d = v * nl + l;
         et->cap[d] += cap * a3;
-        et->gconv[d] += hc * a3;
+        if (face >= 0)
+          et->aface[2 * d + face] += a3;
         et->grad[d] += ET_STEFAN_BOLTZMANN * em * a3;
         if (l < nl - 1)
           et->gv[v * (nl - 1) + l] += (l == N ? contact : k_s / dz) * a3;
@@ -177,7 +180,7 @@ static void layered_coefficients(r2i2_et *et, const r2i2_stage *st, const et_lam
           et->kval[(size_t)l * nnz + et->kmap[9 * t + 3 * i + j]] += cond * a * (bx[i] * bx[j] + by[i] * by[j]);
       }
     }
-    laminate_kernel(L, top, bottom, 0, 1, &et->coef.cap[t], &et->coef.cond[t], &et->coef.hconv[t], &et->coef.emis[t]);
+    laminate_kernel(L, top, bottom, 0, 1, &et->coef.cap[t], &et->coef.cond[t], &et->coef.expose[2 * t], &et->coef.emis[t]);
   }
   /* edge convection on each level's share of the thickness */
   for (int v = 0; v < m->nnodes; ++v)
@@ -193,8 +196,7 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
   const r2i2_case *c = et->c;
   const r2i2_mesh *m = et->m;
   const r2i2_stage *st = &c->stages[stage];
-  const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET], *ht = &c->materials[R2I2_CARD_HEATER],
-                      *env = &c->materials[R2I2_CARD_ENVIRONMENT];
+  const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET], *ht = &c->materials[R2I2_CARD_HEATER];
   double h_s = r2i2_material_value(sh, "thickness");
   et_laminate L = {
       .sheet_cap = r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") * h_s,
@@ -203,8 +205,6 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
       .heater_cap = r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"),
       .heater_cond = r2i2_material_value(ht, "sheet_conductance"),
       .heater_eps = r2i2_material_value(ht, "emissivity"),
-      .h_top = r2i2_material_value(env, "convection_top"),
-      .h_bottom = r2i2_material_value(env, "convection_bottom"),
   };
   int inflated = st->pressure > 0, side_top = 1;
   for (int h = 0; h < et->nh; ++h)
@@ -214,7 +214,7 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
     }
   size_t n = (size_t)m->nnodes, nd = n * (size_t)et->levels;
   memset(et->cap, 0, nd * sizeof *et->cap);
-  memset(et->gconv, 0, nd * sizeof *et->gconv);
+  memset(et->aface, 0, 2 * nd * sizeof *et->aface);
   memset(et->grad, 0, nd * sizeof *et->grad);
   memset(et->gedge, 0, nd * sizeof *et->gedge);
   memset(et->gv, 0, nd * sizeof *et->gv);
@@ -227,14 +227,15 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
     int top = m->heater_top[t] >= 0, bottom = m->heater_bottom[t] >= 0;
     int sealed = (m->region[t] & (R2I2_REGION_SEAL | R2I2_REGION_PERIMETER)) != 0 ||
                  (top && st->prescribed[m->heater_top[t]]) || (bottom && st->prescribed[m->heater_bottom[t]]);
-    double *cap = &et->coef.cap[t], *cond = &et->coef.cond[t], *hc = &et->coef.hconv[t], *em = &et->coef.emis[t];
-    laminate_kernel(&L, top, bottom, inflated && !sealed, side_top, cap, cond, hc, em);
+    double *cap = &et->coef.cap[t], *cond = &et->coef.cond[t], *ex = &et->coef.expose[2 * t], *em = &et->coef.emis[t];
+    laminate_kernel(&L, top, bottom, inflated && !sealed, side_top, cap, cond, ex, em);
     double a3 = et->g.area[t] / 3.0;
     const double *bx = &et->g.gx[3 * t], *by = &et->g.gy[3 * t];
     for (int i = 0; i < 3; ++i) {
       int v = m->tri[3 * t + i];
       et->cap[v] += *cap * a3;
-      et->gconv[v] += *hc * a3;
+      et->aface[2 * v] += ex[0] * a3;
+      et->aface[2 * v + 1] += ex[1] * a3;
       et->grad[v] += ET_STEFAN_BOLTZMANN * *em * a3;
       for (int j = 0; j < 3; ++j)
         et->kval[et->kmap[9 * t + 3 * i + j]] += *cond * et->g.area[t] * (bx[i] * bx[j] + by[i] * by[j]);
@@ -281,12 +282,13 @@ void et_lumped_constants(r2i2_et *et)
   double ta3 = et->t_amb * et->t_amb * et->t_amb;
   for (int h = 0; h < et->nh; ++h) {
     const et_heater *H = &et->heaters[h];
-    et->lc[h] = et->lh_conv[h] = et->lh_rad[h] = 0;
+    et->lc[h] = et->la[2 * h] = et->la[2 * h + 1] = et->lh_rad[h] = 0;
     for (int e = 0; e < H->ne; ++e) {
       int t = H->elem[e];
       double a = et->g.area[t];
       et->lc[h] += et->coef.cap[t] * a;
-      et->lh_conv[h] += et->coef.hconv[t] * a;
+      et->la[2 * h] += et->coef.expose[2 * t] * a;
+      et->la[2 * h + 1] += et->coef.expose[2 * t + 1] * a;
       et->lh_rad[h] += 4.0 * ET_STEFAN_BOLTZMANN * et->coef.emis[t] * ta3 * a;
     }
   }
@@ -319,7 +321,10 @@ int r2i2_et_lumped_constants(const r2i2_et *et, int h, double *C, double *H, dou
   const et_heater *hh = &et->heaters[h];
   double f = 1.0 + hh->tcr * (et->t_amb - hh->t_ref);
   *C = et->lc[h];
-  *H = et->lh_conv[h] + et->lh_rad[h];
+  *H = et->lh_rad[h];
+  for (int s = 0; s < 2; ++s)
+    if (!et->conv.natural[s])
+      *H += et->conv.h[s] * et->la[2 * h + s];
   *R0 = hh->r_squares * hh->rs0 * f;
   *alpha = hh->tcr / f;
   return 0;
@@ -335,11 +340,12 @@ int et_rhs(double t, const double *y, double *ydot, void *user)
     for (int h = 0; h < et->nh; ++h) {
       double C, H, R0, al;
       r2i2_et_lumped_constants(et, h, &C, &H, &R0, &al);
-      double th = y[h] - ta, P = lumped_power(&st->drive[h], R0 * (1 + al * th));
-      ydot[h] = (P - H * th) / C;
+      double th = y[h] - ta, P = lumped_power(&st->drive[h], R0 * (1 + al * th)), dq;
+      double conv = et_lumped_conv(et, h, y[h], &dq), rad = et->lh_rad[h] * th;
+      ydot[h] = (P - conv - rad) / C;
       rate[0] += P;
-      rate[1] += et->lh_conv[h] * th;
-      rate[2] += et->lh_rad[h] * th;
+      rate[1] += conv;
+      rate[2] += rad;
     }
   } else {
     int nl = et->levels, nnz = et->rowptr[et->nnodes];
@@ -354,7 +360,7 @@ int et_rhs(double t, const double *y, double *ydot, void *user)
           ku += et->gv[i * (nl - 1) + l - 1] * (T - y[d - 1]);
         if (l < nl - 1)
           ku += et->gv[i * (nl - 1) + l] * (T - y[d + 1]);
-        double conv = et->gconv[d] * (T - ta), rad = et->grad[d] * (T * T * T * T - ta4),
+        double dq, conv = et_conv_loss(et, d, T, &dq), rad = et->grad[d] * (T * T * T * T - ta4),
                edge = et->gedge[d] * (T - ta);
         ydot[d] = (et->src[d] - ku - conv - rad - edge) / et->cap[d];
         rate[0] += et->src[d];
@@ -387,10 +393,11 @@ int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *
     for (int h = 0; h < et->nh; ++h) {
       double C, H, R0, al;
       r2i2_et_lumped_constants(et, h, &C, &H, &R0, &al);
-      double R = R0 * (1 + al * (y[h] - et->t_amb));
+      double R = R0 * (1 + al * (y[h] - et->t_amb)), dq;
+      et_lumped_conv(et, h, y[h], &dq);
       rowptr[h] = k;
       colind[k] = h;
-      val[k++] = (lumped_dpower(&st->drive[h], R, R0 * al) - H) / C;
+      val[k++] = (lumped_dpower(&st->drive[h], R, R0 * al) - dq - et->lh_rad[h]) / C;
     }
   } else {
     /* rows node-major; in row (i, l) the columns (j, l) in node order with (i, l -+ 1)
@@ -399,9 +406,10 @@ int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *
     for (int i = 0; i < et->nnodes; ++i)
       for (int l = 0; l < nl; ++l) {
         int d = i * nl + l;
-        double inv = 1.0 / et->cap[d], T = y[d];
+        double inv = 1.0 / et->cap[d], T = y[d], dq;
         double dn = l > 0 ? et->gv[i * (nl - 1) + l - 1] : 0, up = l < nl - 1 ? et->gv[i * (nl - 1) + l] : 0;
         const double *kv = &et->kval[(size_t)l * nnz];
+        et_conv_loss(et, d, T, &dq);
         rowptr[d] = k;
         for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
           int j = et->colind[p];
@@ -412,7 +420,7 @@ int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *
           colind[k] = j * nl + l;
           val[k] = -kv[p] * inv;
           if (j == i)
-            val[k] -= (et->gconv[d] + 4.0 * et->grad[d] * T * T * T + et->gedge[d] + dn + up) * inv;
+            val[k] -= (dq + 4.0 * et->grad[d] * T * T * T + et->gedge[d] + dn + up) * inv;
           ++k;
           if (j == i && l < nl - 1) {
             colind[k] = d + 1;
@@ -490,9 +498,10 @@ int et_psetup(double t, const double *y, double gamma, void *user)
   for (int i = 0; i < et->nnodes; ++i)
     for (int l = 0; l < nl; ++l) {
       int d = i * nl + l;
-      double inv = 1.0 / et->cap[d], T = y[d];
+      double inv = 1.0 / et->cap[d], T = y[d], dq;
       double dn = l > 0 ? et->gv[i * (nl - 1) + l - 1] : 0, up = l < nl - 1 ? et->gv[i * (nl - 1) + l] : 0;
-      double jd = -(et->kval[(size_t)l * nnz + et->diag[i]] + et->gconv[d] + 4.0 * et->grad[d] * T * T * T +
+      et_conv_loss(et, d, T, &dq);
+      double jd = -(et->kval[(size_t)l * nnz + et->diag[i]] + dq + 4.0 * et->grad[d] * T * T * T +
                     et->gedge[d] + dn + up) * inv;
       double a = -gamma * dn * inv, b = 1.0 - gamma * jd, c = -gamma * up * inv;
       double piv = l > 0 ? b - a * et->pc[d - 1] : b;

@@ -1,8 +1,10 @@
 /* r2i2 electrothermal — the model: build once, then advance stage by stage.
  *
- * sigma(T) is coupled lagged: the current is re-solved after any integrator step in
- * which some element's conductance moved by more than ET_SIGMA_LAG_TOL (0.1 %) from the
- * one the Joule source was computed with, and at every stage start. */
+ * sigma(T) is coupled by re-solving to a tolerance: after every integrator step the
+ * element conductances at the new temperatures are compared with the ones the Joule
+ * source was computed with, and the current is re-solved when any moved by more than
+ * solver.electrothermal.sigma_tolerance (default 1e-3, relative); also at every stage
+ * start. Between re-solves the source is frozen (it is not in the Jacobian). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,7 +22,7 @@ static int alloc_arrays(r2i2_et *et)
   size_t n = (size_t)et->nnodes, nt = (size_t)et->ntri, nh = (size_t)et->nh, neq = (size_t)et->neq;
   size_t nd = n * (size_t)et->levels;
   et->cap = calloc(nd, sizeof(double));
-  et->gconv = calloc(nd, sizeof(double));
+  et->aface = calloc(2 * nd, sizeof(double));
   et->grad = calloc(nd, sizeof(double));
   et->gedge = calloc(nd, sizeof(double));
   et->src = calloc(nd, sizeof(double));
@@ -31,17 +33,17 @@ static int alloc_arrays(r2i2_et *et)
   et->temperature = calloc(n, sizeof(double));
   et->coef.cap = calloc(nt, sizeof(double));
   et->coef.cond = calloc(nt, sizeof(double));
-  et->coef.hconv = calloc(nt, sizeof(double));
+  et->coef.expose = calloc(2 * nt, sizeof(double));
   et->coef.emis = calloc(nt, sizeof(double));
   et->tel = calloc(nt, sizeof(double));
   et->joule = calloc(nt, sizeof(double));
   et->lc = calloc(nh + 1, sizeof(double));
-  et->lh_conv = calloc(nh + 1, sizeof(double));
+  et->la = calloc(2 * nh + 2, sizeof(double));
   et->lh_rad = calloc(nh + 1, sizeof(double));
   et->y = calloc(neq, sizeof(double));
   et->ys = calloc(neq, sizeof(double));
-  R2I2_CHECK(et->pa && et->pm && et->pc && et->gv && et->cap && et->gconv && et->grad && et->gedge && et->src && et->temperature && et->coef.cap &&
-                 et->coef.cond && et->coef.hconv && et->coef.emis && et->tel && et->joule && et->lc && et->lh_conv &&
+  R2I2_CHECK(et->pa && et->pm && et->pc && et->gv && et->cap && et->aface && et->grad && et->gedge && et->src && et->temperature && et->coef.cap &&
+                 et->coef.cond && et->coef.expose && et->coef.emis && et->tel && et->joule && et->lc && et->la &&
                  et->lh_rad && et->y && et->ys,
              R2I2_MEMORY, "cannot allocate the electrothermal model (%d nodes)", et->nnodes);
   return 0;
@@ -51,9 +53,6 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
 {
   *out = NULL;
   const r2i2_thermal_settings *ts = &c->solver.thermal;
-  R2I2_CHECK(ts->convection == R2I2_CONVECTION_CONSTANT, R2I2_NOTBUILT,
-             "solver.electrothermal.convection 'natural' is not built in this version; use 'constant' (the card's "
-             "convection_top/bottom/edge)");
   R2I2_CHECK(c->layout.nheaters > 0, R2I2_CASE, "the electrothermal physics needs at least one heater");
   r2i2_et *et = calloc(1, sizeof *et);
   R2I2_CHECK(et, R2I2_MEMORY, "cannot allocate the electrothermal model");
@@ -74,6 +73,7 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   et->ncell = et->fidelity == R2I2_FIDELITY_LAYERED ? ts->layers : 0;
   et->levels = et->fidelity == R2I2_FIDELITY_LAYERED ? 2 * ts->layers + 2 : 1;
   et->h_contact = ET_CONTACT_CONDUCTANCE;
+  et->sigma_tol = ts->sigma_tol;
   et->neq = (et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nnodes * et->levels) + ET_NENERGY;
   int rc = 0;
   et->heaters = calloc((size_t)et->nh, sizeof *et->heaters);
@@ -83,6 +83,7 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   for (int h = 0; h < et->nh; ++h)
     R2I2_CALL_GOTO(rc, fail, et_heater_build(et, h));
   R2I2_CALL_GOTO(rc, fail, et_sheet_build(et));
+  R2I2_CALL_GOTO(rc, fail, et_convection_setup(et));
   for (int i = 0; i < et->neq - ET_NENERGY; ++i)
     et->y[i] = et->t_amb;
   et_temperature_from_state(et, et->y);
@@ -117,8 +118,8 @@ void r2i2_et_destroy(r2i2_et **pet)
   free(et->heaters);
   et_geometry_free(&et->g);
   et_sheet_free(et);
-  double *arrays[] = {et->cap, et->gconv, et->grad, et->gedge, et->src, et->temperature, et->coef.cap, et->coef.cond,
-                      et->coef.hconv, et->coef.emis, et->tel, et->joule, et->lc, et->lh_conv, et->lh_rad, et->y, et->ys,
+  double *arrays[] = {et->cap, et->aface, et->grad, et->gedge, et->src, et->temperature, et->coef.cap, et->coef.cond,
+                      et->coef.expose, et->coef.emis, et->tel, et->joule, et->lc, et->la, et->lh_rad, et->y, et->ys,
                       et->gv, et->pa, et->pm, et->pc};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k)
     free(arrays[k]);
@@ -150,7 +151,7 @@ static int update_current(r2i2_et *et, const double *y, int force)
     double change = 0;
     if (!force && H->tcr != 0)
       et_heater_sigma(H, et->tel, &change);
-    if (force || change > ET_SIGMA_LAG_TOL) {
+    if (force || change > et->sigma_tol) {
       et_heater_sigma(H, et->tel, NULL);
       R2I2_CALL(et_heater_solve(et, h));
       et->resolves++;
@@ -173,6 +174,8 @@ static int root_fn(double t, const double *y, double *g, void *user)
 static int check_runaway_lumped(r2i2_et *et)
 {
   const r2i2_stage *st = &et->c->stages[et->stage];
+  if (et->conv.natural[0] || et->conv.natural[1])
+    return 0; /* losses grow as theta^(5/4): a steady state exists at every current */
   for (int h = 0; h < et->nh; ++h) {
     if (st->drive[h].kind != R2I2_DRIVE_CURRENT)
       continue;
@@ -342,15 +345,18 @@ int r2i2_et_steady(r2i2_et *et, int stage)
         double T = et->y[k], ku = 0;
         for (int p = et->rowptr[k]; p < et->rowptr[k + 1]; ++p)
           ku += et->kval[p] * et->y[et->colind[p]];
-        r[k] = et->src[k] - ku - (et->gconv[k] + et->gedge[k]) * (T - ta) - et->grad[k] * (T * T * T * T - ta4);
+        double dq;
+        r[k] = et->src[k] - ku - et_conv_loss(et, k, T, &dq) - et->gedge[k] * (T - ta) -
+               et->grad[k] * (T * T * T * T - ta4);
       }
       for (int p = 0, col = 0; p < nnz && col < n; ++col)
         for (; p < nnz && et->steady_map[p] < et->rowptr[col + 1]; ++p) {
           int k = et->steady_map[p];
           val[p] = et->kval[k];
           if (k == et->diag[col]) {
-            double T = et->y[col];
-            val[p] += et->gconv[col] + et->gedge[col] + 4.0 * et->grad[col] * T * T * T;
+            double T = et->y[col], dq;
+            et_conv_loss(et, col, T, &dq);
+            val[p] += dq + et->gedge[col] + 4.0 * et->grad[col] * T * T * T;
           }
         }
       R2I2_CALL_GOTO(rc, done, r2i2_spd_factor(et->steady_spd, "the steady heat equations"));

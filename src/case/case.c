@@ -326,9 +326,34 @@ static void solver_defaults(r2i2_solver_settings *s)
 {
   s->output_interval = 0;
   s->coupling_step = 0.1;
-  s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
+  s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, {R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_CONSTANT},
+                                       1e-3, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+}
+
+/* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map
+ * {top: constant|natural, bottom: constant|natural} (an absent face stays constant). */
+static int read_convection(r2i2_node *t, r2i2_thermal_settings *ts)
+{
+  const char *const kinds[] = {"constant", "natural", NULL};
+  r2i2_node *n = r2i2_node_get(t, "convection");
+  if (n && n->kind == R2I2_NODE_MAP) {
+    n->used = 1;
+    const char *const faces[] = {"top", "bottom"};
+    for (int f = 0; f < 2; ++f) {
+      char path[96];
+      snprintf(path, sizeof path, "solver.electrothermal.convection.%s", faces[f]);
+      int v = (int)ts->convection[f];
+      R2I2_CALL(r2i2_read_enum(n, faces[f], path, R2I2_OPTIONAL, kinds, &v, NULL));
+      ts->convection[f] = (r2i2_convection)v;
+    }
+    return r2i2_reader_close_map(n, "solver.electrothermal.convection", (const char *const[]){"top", "bottom", NULL});
+  }
+  int v = (int)ts->convection[0];
+  R2I2_CALL(r2i2_read_enum(t, "convection", "solver.electrothermal.convection", R2I2_OPTIONAL, kinds, &v, NULL));
+  ts->convection[0] = ts->convection[1] = (r2i2_convection)v;
+  return 0;
 }
 
 static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
@@ -351,10 +376,10 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_enum(t, "fidelity", "solver.electrothermal.fidelity", R2I2_OPTIONAL,
                              (const char *const[]){"lumped", "sheet", "layered", NULL}, &v, NULL));
     s->thermal.fidelity = (r2i2_fidelity)v;
-    v = (int)s->thermal.convection;
-    R2I2_CALL(r2i2_read_enum(t, "convection", "solver.electrothermal.convection", R2I2_OPTIONAL,
-                             (const char *const[]){"constant", "natural", NULL}, &v, NULL));
-    s->thermal.convection = (r2i2_convection)v;
+    R2I2_CALL(read_convection(t, &s->thermal));
+    R2I2_CALL(r2i2_read_quantity(rd, t, "sigma_tolerance", "solver.electrothermal.sigma_tolerance",
+                                 R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-12, 0.1, 0, 0}, R2I2_OPTIONAL,
+                                 &s->thermal.sigma_tol, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, t, "rtol", "solver.electrothermal.rtol", R2I2_Q_DIMENSIONLESS,
                                  (r2i2_range){1e-12, 1e-1, 0, 0}, R2I2_OPTIONAL, &s->thermal.rtol, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, t, "atol", "solver.electrothermal.atol", R2I2_Q_TEMPERATURE_DIFF,
@@ -364,7 +389,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_int(t, "layers", "solver.electrothermal.layers", R2I2_OPTIONAL, 1, 64, &layers, NULL));
     s->thermal.layers = (int)layers;
     R2I2_CALL(r2i2_reader_close_map(t, "solver.electrothermal",
-                                    (const char *const[]){"fidelity", "convection", "rtol", "atol", "max_step", "layers", NULL}));
+                                    (const char *const[]){"fidelity", "convection", "sigma_tolerance", "rtol", "atol", "max_step", "layers", NULL}));
   }
   r2i2_node *se = r2i2_node_get(sv, "seal");
   if (se) {

@@ -76,7 +76,8 @@ typedef enum { R2I2_WRINKLE_RESOLVED, R2I2_WRINKLE_TENSION_FIELD } r2i2_wrinkle_
 
 typedef struct {
   r2i2_fidelity fidelity;
-  r2i2_convection convection;
+  r2i2_convection convection[2]; /* top, bottom face; the edges always use convection_edge */
+  double sigma_tol;         /* re-solve the current when an element's sigma moved this much */
   double rtol;              /* relative tolerance of the time integrator */
   double atol;              /* absolute temperature tolerance, K */
   double max_step;          /* s */

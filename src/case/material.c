@@ -48,6 +48,10 @@ static const r2i2_prop_def environment_props[] = {
     {"convection_top", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient, top face"},
     {"convection_bottom", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient, bottom face"},
     {"convection_edge", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient at free edges"},
+    {"air_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_Q_TEMPERATURE, 1e-3, 1.0, 0, "air k(T) for convection: natural"},
+    {"air_viscosity", R2I2_Q_VISCOSITY, R2I2_Q_TEMPERATURE, 1e-7, 1e-3, 0, "air dynamic viscosity mu(T)"},
+    {"air_density", R2I2_Q_DENSITY, R2I2_Q_TEMPERATURE, 1e-3, 100.0, 0, "air density rho(T)"},
+    {"air_prandtl", R2I2_Q_DIMENSIONLESS, R2I2_Q_TEMPERATURE, 0.1, 10.0, 0, "air Prandtl number Pr(T)"},
     {NULL, 0, 0, 0, 0, 0, NULL}};
 
 static const char *const kind_names[R2I2_CARD_KIND_COUNT] = {"sheet", "heater", "bond", "environment"};
