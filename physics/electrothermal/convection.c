@@ -147,11 +147,12 @@ int et_convection_setup(r2i2_et *et)
                   face_names[f], f == 0 ? ET_NATURAL_C_UP : ET_NATURAL_C_DOWN,
                   f == 0 ? ET_NATURAL_C_DOWN : ET_NATURAL_C_UP, 1e3 * cv->length, 1e6 * cv->area, 1e3 * cv->perimeter,
                   ra10, h10, ra100, h100);
-    if (ra100 < ET_NATURAL_RA_MIN || ra10 > ET_NATURAL_RA_MAX)
-      r2i2_log_warn(et->log,
-                    "electrothermal: %s face: Ra = %.3g to %.3g for 10-100 K above ambient is outside the laminar "
-                    "range %.0e < Ra < %.0e of the correlation; it is applied unchanged (extrapolated)",
-                    face_names[f], ra10, ra100, ET_NATURAL_RA_MIN, ET_NATURAL_RA_MAX);
+    /* the temperature rises where Ra crosses the laminar range, with Ra/dT taken at 100 K */
+    double lo = ET_NATURAL_RA_MIN / (ra100 / 100), hi = ET_NATURAL_RA_MAX / (ra100 / 100);
+    r2i2_log_msg(et->log, lo > 100 || hi < 10 ? R2I2_LOG_WARN : R2I2_LOG_INFO,
+                 "electrothermal: %s face: the correlation's laminar range %.0e < Ra < %.0e is about %.3g K < "
+                 "T - Ta < %.3g K here; outside it the same power law is applied (extrapolated)",
+                 face_names[f], ET_NATURAL_RA_MIN, ET_NATURAL_RA_MAX, lo, hi);
   }
   return 0;
 }
