@@ -3,7 +3,8 @@ the electrothermal physics runs both stages and writes what docs/electrothermal.
 promises. Asserted numbers: the strip's resistance is R_s L / w = 0.05 * 30 / 4 ohm
 (linear potential, exact on any mesh), the energy input is P t = 1.5 W * 30 s, the energy
 balance closes within 0.5 %, fields.h5 holds temperature and joule_heat at the stage ends,
-and the Joule heat integrates to the power (sum q A = P within 1e-9)."""
+and the Joule heat integrates to the power (sum q A = P within 1e-9). Then with
+`convection: natural`: the echo in run.log and resolved.yaml, and the balance."""
 import json
 import os
 import shutil
@@ -76,6 +77,22 @@ try:
             powers = [float(np.sum(np.array(h[n]).ravel() * area)) for n in joules]
             print("integral of joule_heat per output:", ["%.9g" % v for v in powers])
             check(any(abs(v - 1.5) < 1.5e-9 for v in powers), "sum q A = P at the end of heating")
+
+    # natural convection on both faces: the resolved correlation is echoed in run.log
+    # (L = A/P = 3600 mm^2 / 240 mm = 15 mm), the air tables in resolved.yaml, and the
+    # energy balance still closes
+    r = subprocess.run([R2I2, "-q", "run", case, "--set", "mesh.size_min=0.6 mm", "--set",
+                        "solver.electrothermal.convection=natural"], capture_output=True, text=True)
+    check(r.returncode == 0, "natural: r2i2 run exit status %d: %s" % (r.returncode, r.stderr))
+    d = json.load(open(os.path.join(res, "summary.json")))
+    bal = d["electrothermal"]["energy"]["balance_error"]["value"]
+    print("natural convection: balance error %.3g" % bal)
+    check(abs(bal) < 5e-3, "natural: energy balance")
+    log = open(os.path.join(res, "run.log")).read()
+    for face, c in (("top", "0.54"), ("bottom", "0.27")):
+        check("%s face: natural convection, Nu = %s Ra^(1/4)" % (face, c) in log, "natural: %s face echoed" % face)
+    check("L = A/P = 15 mm" in log, "natural: characteristic length echoed")
+    check("air_conductivity" in open(os.path.join(res, "resolved.yaml")).read(), "natural: air tables resolved")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 print("test_et_case:", "all checks passed" if failures == 0 else "%d check(s) failed" % failures)
