@@ -15,7 +15,8 @@
  * 3. Lumped transient against GSL odeiv2 (rk8pd, rtol 1e-12) of C theta' = P - Q(theta)
  *    at 10, 40, 120 s, within 0.5 %.
  * 4. The `sheet` model of the same square (no radiation, no edge loss: spatially uniform)
- *    against the `lumped` model at 40 s and 150 s, every node within 0.5 %.
+ *    against the `lumped` model at 40 s and 150 s, every node within 0.5 %; its steady
+ *    Newton solve against the lumped model at 3000 s within 1e-6.
  * 5. Input errors: an unknown face key, an unknown convection kind, and an environment
  *    card without the air tables. */
 #include <gsl/gsl_errno.h>
@@ -193,6 +194,14 @@ static void sheet_vs_lumped(void)
              worst, r2i2_et_nnodes(fs.et));
       CHECK(worst < 5e-3);
     }
+    /* the steady Newton solve of the sheet model (dh/dT in its matrix) against the
+     * lumped model integrated to steady state (3000 s = 20 time constants) */
+    double thl = run_to(&fl, &tl, 3000) - 300, worst = 0;
+    CHECK_OK(r2i2_et_steady(fs.et, 0));
+    for (int i = 0; i < r2i2_et_nnodes(fs.et); ++i)
+      worst = fmax(worst, fabs(r2i2_et_temperature(fs.et)[i] - 300 - thl) / thl);
+    printf("steady: lumped theta %.8g K; sheet steady solve, worst node rel. difference %.2e\n", thl, worst);
+    CHECK(worst < 1e-6);
   }
   et_fix_close(&fl);
   et_fix_close(&fs);
