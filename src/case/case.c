@@ -430,8 +430,10 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(read_stages(&rd, root, c));
   R2I2_CALL(read_outputs(root, c));
   R2I2_CALL(read_solver(&rd, root, c));
+  (void)r2i2_node_get(root, "inverse"); /* read and checked by src/opt (`r2i2 inverse`) */
   R2I2_CALL(r2i2_reader_close_map(root, "", (const char *const[]){"schema", "name", "description", "geometry", "materials",
-                                                                   "mesh", "limits", "stages", "outputs", "solver", NULL}));
+                                                                   "mesh", "limits", "stages", "outputs", "solver",
+                                                                   "inverse", NULL}));
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include "scene/scene.h"
 #include "study/cooldown.h"
 #include "study/sweep.h"
+#include "opt/inverse.h"
 
 static const char usage_text[] =
     "usage: r2i2 [options] COMMAND CASE_DIR\n"
@@ -29,6 +30,9 @@ static const char usage_text[] =
     "  sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--jobs N] [--report KEY]\n"
     "                   run the case at every point of the grid of values, each in\n"
     "                   CASE_DIR/sweep/NNN/; table in CASE_DIR/sweep/sweep.csv\n"
+    "  inverse CASE_DIR [--jobs N]\n"
+    "                   design the heater geometry for the case's inverse: targets by\n"
+    "                   basin-hopping; results in CASE_DIR/inverse/ (docs/inverse.md)\n"
     "  study cooldown CASE_DIR --power P1,P2,... [--jobs N]\n"
     "                   heat-up, cool-down and total transition time against the\n"
     "                   power of the case's heater (CASE_DIR/sweep/cooldown.csv, .png)\n"
@@ -183,8 +187,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
   if (!a->command)
     return usage_error("%s", "no command given (run, check or mesh)");
   if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
-      strcmp(a->command, "sweep") && strcmp(a->command, "study"))
-    return usage_error("unknown command '%s' (expected run, check, mesh, sweep or study)", a->command);
+      strcmp(a->command, "sweep") && strcmp(a->command, "study") && strcmp(a->command, "inverse"))
+    return usage_error("unknown command '%s' (expected run, check, mesh, sweep, study or inverse)", a->command);
   if (!strcmp(a->command, "study") && (!a->study || strcmp(a->study, "cooldown")))
     return usage_error("study '%s': the studies built are: cooldown", a->study ? a->study : "");
   if (!strcmp(a->command, "study") && !a->power)
@@ -195,8 +199,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
     return usage_error("%s", "sweep needs at least one --param KEY=V1,V2,...");
   if (strcmp(a->command, "sweep") && (a->nparams || a->nreport))
     return usage_error("--param and --report belong to '%s'", "sweep");
-  if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && a->jobs)
-    return usage_error("--jobs belongs to '%s' and 'study'", "sweep");
+  if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && strcmp(a->command, "inverse") && a->jobs)
+    return usage_error("--jobs belongs to '%s', 'study' and 'inverse'", "sweep");
   if (!a->case_dir)
     return usage_error("'%s' needs a case directory", a->command);
   return -1;
@@ -246,6 +250,10 @@ int main(int argc, char **argv)
     if (rc == 0)
       printf("%d power(s): %d run, %d done earlier, %d failed; table in %s/sweep/cooldown.csv, plot cooldown.png\n",
              sr.npoints, sr.nrun, sr.nreused, sr.nfailed, a.case_dir);
+  } else if (rc == 0 && !strcmp(a.command, "inverse")) {
+    install_stop_handlers();
+    r2i2_inverse_opts io = {a.nsets, a.sets, a.jobs, &stop_requested};
+    rc = r2i2_inverse_run(a.case_dir, &io, log);
   } else if (rc == 0 && !strcmp(a.command, "sweep")) {
     install_stop_handlers();
     r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, a.nreport, {0}, &stop_requested};

@@ -1,0 +1,79 @@
+schema: 1
+name: inverse-tri-diamond
+description: >
+  Inverse design of the paper's tri-diamond (Fig. 5C-D): three diamond heaters of
+  height b = 28 mm and trace width t = 3 mm on a 120 x 60 mm inflatable, whose spans a
+  are chosen so that sealing each diamond alone and inflating to 15 kPa bends the
+  actuator to 90, 110 and 130 degrees. Each evaluation is the membrane only: the
+  diamond is taken as an already set seal (sealed: [diamond]), as in
+  cases/bend-diamond-14x28. `r2i2 inverse cases/inverse-tri-diamond`.
+geometry:
+  units: mm
+  outline:
+    shape: rectangle
+    center: [0, 0]
+    size: [120, 60]
+    seal_width: 5 mm
+  inlet:
+    at: [-57.5, 0]
+  heaters:
+    - name: diamond
+      side: top
+      shape: diamond
+      center: [0, 0]
+      span: [28 mm, 28 mm]
+      width: 3 mm
+      electrodes:             # the east and west leads move with the span (ties below)
+        - {name: east,  segment: [[14, 0], [11.5, 0]]}
+        - {name: north, segment: [[0, 14], [0, 11.5]]}
+        - {name: west,  segment: [[-14, 0], [-11.5, 0]]}
+        - {name: south, segment: [[0, -14], [0, -11.5]]}
+materials:
+  sheet: nylon-200d-tpu
+  heater: copper-taffeta
+  bond: tpu-bond
+  environment: still-air
+mesh:
+  size_max: 3 mm
+  size_min: 1 mm
+  grading: 6 mm
+solver:
+  membrane:
+    ramp_time: 2 ms
+    mass_scaling: 1 us
+    imperfection: 0.2 mm
+    residual_tol: 1e-4
+    energy_tol: 1e-6
+    max_steps: 200000
+stages:
+  - name: inflate
+    pressure: 15 kPa
+    sealed: [diamond]
+    until: converged
+    duration: 1 s
+outputs: [bend_angle]
+inverse:
+  variables:
+    - name: a                 # the diamond's span along the actuator
+      key: geometry.heaters[0].span[0]
+      lower: 14 mm
+      upper: 84 mm
+      start: 42 mm
+      resolution: 0.1 mm      # designs closer than this are one design (cache key)
+    - {name: east_outer, key: "geometry.heaters[0].electrodes[0].segment[0][0]", equals: a, scale: 0.5}
+    - {name: east_inner, key: "geometry.heaters[0].electrodes[0].segment[1][0]", equals: a, scale: 0.5, offset: -2.5 mm}
+    - {name: west_outer, key: "geometry.heaters[0].electrodes[2].segment[0][0]", equals: a, scale: -0.5}
+    - {name: west_inner, key: "geometry.heaters[0].electrodes[2].segment[1][0]", equals: a, scale: -0.5, offset: 2.5 mm}
+  targets:
+    - {name: theta90,  angle: 90 deg}
+    - {name: theta110, angle: 110 deg}
+    - {name: theta130, angle: 130 deg}
+  measure: membrane.bend_angle.included
+  optimizer:
+    seed: 7
+    hops: 3
+    step: 14 mm
+    temperature: 25           # deg^2, the objective's unit
+    budget: 8                 # membrane runs per target
+    tolerance: 1 deg
+    jobs: 2
