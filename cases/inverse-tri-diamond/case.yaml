@@ -56,7 +56,7 @@ inverse:
   variables:
     - name: a                 # the diamond's span along the actuator
       key: geometry.heaters[0].span[0]
-      lower: 14 mm
+      lower: 10 mm
       upper: 84 mm
       start: 42 mm
       resolution: 0.1 mm      # designs closer than this are one design (cache key)
@@ -72,8 +72,8 @@ inverse:
   optimizer:
     seed: 7
     hops: 3
-    step: 14 mm
+    step: 0.2                 # of the range (upper - lower)
     temperature: 25           # deg^2, the objective's unit
-    budget: 8                 # membrane runs per target
+    budget: 7                 # distinct designs per target
     tolerance: 1 deg
     jobs: 2

@@ -632,7 +632,10 @@ static int write_target(const inv_ctx *ic, int t, const r2i2_opt_result *res)
     fprintf(f, "%d,%d,%d", rec->hop, rec->evaluation, rec->cached);
     for (int k = 0; k < sp->nfree; ++k)
       fprintf(f, ",%.17g", rec->x[k]);
-    fprintf(f, isfinite(rec->response) ? ",%.17g,%.17g\n" : ",nan,%.17g\n", rec->response, rec->f);
+    if (isfinite(rec->response))
+      fprintf(f, ",%.17g,%.17g\n", rec->response, rec->f);
+    else
+      fprintf(f, ",nan,%.17g\n", rec->f);
   }
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
   return 0;
@@ -754,7 +757,7 @@ done:
 static void ring_path(FILE *f, const r2i2_ring *r)
 {
   for (int i = 0; i < r->n; ++i)
-    fprintf(f, "%s%.4f %.4f", i ? " L " : "M ", r->pts[i].x * 1e3, -r->pts[i].y * 1e3);
+    fprintf(f, "%s%.4f %.4f", i ? " L " : "M ", r->pts[i].x * 1e3 + 0.0, -r->pts[i].y * 1e3 + 0.0);
   fprintf(f, " Z");
 }
 
