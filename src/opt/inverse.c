@@ -1015,7 +1015,15 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
                           "%s: key 'outputs': the design is measured by its bend angle; add bend_angle", c->file);
     r2i2_case_destroy(&c);
     if (rc < 0) {
-      r2i2_error_prefix(rc, "inverse: the design at the %s (", corner ? "bounds' corner" : "start");
+      char at[400] = "";
+      size_t len = 0;
+      for (int k = 0; k < sp->nfree && len < sizeof at; ++k) {
+        const inv_var *v = &sp->vars[sp->free_var[k]];
+        len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %.6g %s", k ? ", " : "", v->name,
+                                (xf[k] - v->unit_offset) / v->unit_scale, v->unit);
+      }
+      r2i2_error_prefix(rc, "inverse: the design at the %s (%s) is not a valid case: ",
+                        corner ? "corner of the bounds" : "start", at);
       goto done;
     }
   }

@@ -2,7 +2,7 @@ schema: 1
 name: inverse-tiny
 description: >
   A cheap inverse design for the cli test: a 40 x 16 mm inflatable with a prescribed
-  diamond seal of height 10 mm on a 4 mm mesh, one target angle, a budget of 3 designs.
+  diamond seal of height 10 mm on a 2 mm mesh, one target angle, a budget of 4 designs.
 geometry:
   units: mm
   outline:
@@ -28,8 +28,8 @@ materials:
   bond: tpu-bond
   environment: still-air
 mesh:
-  size_max: 4 mm
-  size_min: 2 mm
+  size_max: 2 mm
+  size_min: 1.5 mm
   grading: 4 mm
 solver:
   membrane:
@@ -55,4 +55,4 @@ inverse:
     - {name: west_inner, key: "geometry.heaters[0].electrodes[1].segment[1][0]", equals: a, scale: -0.5, offset: 1.5 mm}
   targets:
     - {name: bent, angle: 170 deg}
-  optimizer: {seed: 3, hops: 1, step: 0.3, temperature: 4, budget: 3, tolerance: 0.01 deg, jobs: 2}
+  optimizer: {seed: 3, hops: 1, step: 0.3, temperature: 4, budget: 4, tolerance: 0.01 deg, jobs: 2}
