@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <ftw.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -365,6 +366,7 @@ typedef struct {
   const inv_ctx *ic;
   const char *label;        /* target name or "start" */
   int count;
+  r2i2_opt_cache *cache;    /* the target's cache, to wait for another target's run */
 } inv_eval_ctx;
 
 static pid_t start_run(const inv_ctx *ic, const double *xf, const char *run_dir)
@@ -436,16 +438,70 @@ static int wait_status(pid_t pid, int *status)
   return 0;
 }
 
+/* A design two targets ask for at once is run by one of them: the first creates
+ * runs/claim-KEY with its process id, the other waits for the result to appear in its
+ * cache (it rereads the claimant's file). A claim whose process has ended without a result
+ * is taken over; claims left by an interrupted run are removed when the next one starts. */
+static int wait_for_claim(inv_eval_ctx *e, int n, const double *xf, double *response, int *claimed, char *claim,
+                          size_t nclaim)
+{
+  const inv_spec *sp = e->ic->spec;
+  long key[R2I2_OPT_MAX_VARS];
+  size_t len = (size_t)snprintf(claim, nclaim, "%s/runs/claim", e->ic->out);
+  for (int k = 0; k < n; ++k) {
+    const inv_var *v = &sp->vars[sp->free_var[k]];
+    key[k] = lround((xf[k] - v->lower) / v->resolution);
+    len += (size_t)snprintf(claim + len, len < nclaim ? nclaim - len : 0, "-%ld", key[k]);
+  }
+  *claimed = 0;
+  for (int waited = 0;; ++waited) {
+    FILE *f = fopen(claim, "wx");
+    if (f) {
+      fprintf(f, "%d\n", (int)getpid());
+      fclose(f);
+      *claimed = 1;
+      return 0;
+    }
+    if (waited == 0)
+      fprintf(stderr, "r2i2: inverse: %s waits for another target's run of the same design\n", e->label);
+    int hit = r2i2_opt_cache_lookup(e->cache, key, response);
+    R2I2_CALL(hit);
+    if (hit)
+      return 1;
+    R2I2_CHECK(!(e->ic->o->stop && *e->ic->o->stop), R2I2_INTERRUPT, "inverse design interrupted");
+    /* the claimant ended without a result: take the claim over */
+    FILE *c = fopen(claim, "r");
+    int owner = 0;
+    if (c) {
+      if (fscanf(c, "%d", &owner) != 1)
+        owner = 0;
+      fclose(c);
+    }
+    if (owner > 0 && kill((pid_t)owner, 0) != 0 && errno == ESRCH)
+      remove(claim);
+    sleep(1);
+  }
+}
+
 static int eval_case(void *p, int n, const double *xf, double *response)
 {
-  (void)n;
   inv_eval_ctx *e = p;
+  char claim[1500];
+  int claimed = 0;
+  if (e->cache) {
+    int got = wait_for_claim(e, n, xf, response, &claimed, claim, sizeof claim);
+    R2I2_CALL(got);
+    if (got == 1)
+      return 0;
+  }
   char run_dir[1400];
   snprintf(run_dir, sizeof run_dir, "%s/runs/%s-%03d-%d", e->ic->out, e->label, ++e->count, (int)getpid());
   pid_t pid = start_run(e->ic, xf, run_dir);
   R2I2_CHECK(pid > 0, R2I2_INTERNAL, "cannot start a process for an evaluation: %s", strerror(errno));
   int status = 0;
   R2I2_CALL(wait_status(pid, &status));
+  /* the claim stays: the result reaches the cache file right after this returns */
+  (void)claimed;
   return finish_run(e->ic, run_dir, status, response);
 }
 
@@ -613,6 +669,23 @@ done:
   return rc;
 }
 
+/* No target runs yet: every claim is an interrupted run's. */
+static void remove_claims(const inv_ctx *ic)
+{
+  char dir[1300], path[1600];
+  snprintf(dir, sizeof dir, "%s/runs", ic->out);
+  DIR *d = opendir(dir);
+  if (!d)
+    return;
+  struct dirent *de;
+  while ((de = readdir(d)))
+    if (!strncmp(de->d_name, "claim-", 6)) {
+      snprintf(path, sizeof path, "%s/%.255s", dir, de->d_name);
+      remove(path);
+    }
+  closedir(d);
+}
+
 /* ---- one target, in its own process ---- */
 static int write_target(const inv_ctx *ic, int t, const r2i2_opt_result *res)
 {
@@ -651,7 +724,7 @@ static void run_target(const inv_ctx *ic, int t)
   set.name = sp->targets[t].name;
   set.seed = sp->opt.seed + (unsigned long)t;
   r2i2_opt_objective obj = {sp->targets[t].angle, 1};
-  inv_eval_ctx e = {ic, sp->targets[t].name, 0};
+  inv_eval_ctx e = {ic, sp->targets[t].name, 0, NULL};
   char file[1500];
   snprintf(file, sizeof file, "%s/cache/%s.csv", ic->out, sp->targets[t].name);
   r2i2_opt_cache *cache = NULL;
@@ -666,6 +739,7 @@ static void run_target(const inv_ctx *ic, int t)
       snprintf(file, sizeof file, "%s/cache/%s.csv", ic->out, sp->targets[k].name);
       rc = r2i2_opt_cache_attach(cache, file);
     }
+  e.cache = cache;
   if (rc == 0)
     rc = r2i2_opt_basinhop(&s, &set, &obj, eval_case, &e, cache, &res);
   if (rc == 0)
@@ -1034,6 +1108,7 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   snprintf(path, sizeof path, "%s/targets", ic.out);
   R2I2_CALL_GOTO(rc, done, mkdir_p(path));
   R2I2_CALL_GOTO(rc, done, merge_cache(&ic, sp->nfree));
+  remove_claims(&ic);
   r2i2_log_info(log, "inverse: %d target(s), %d free variable(s), budget %d design(s) per target", sp->ntargets,
                 sp->nfree, sp->opt.budget);
   R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
