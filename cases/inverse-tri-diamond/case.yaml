@@ -71,9 +71,10 @@ inverse:
   measure: membrane.bend_angle.included
   optimizer:
     seed: 7
-    hops: 3
+    hops: 4
     step: 0.2                 # of the range (upper - lower)
     temperature: 25           # deg^2, the objective's unit
-    budget: 7                 # distinct designs per target
+    budget: 12                # distinct designs per target
+    local_iterations: 3       # short local searches: the angle is noisy in a, hops matter more
     tolerance: 1 deg
     jobs: 2

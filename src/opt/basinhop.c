@@ -49,13 +49,56 @@ struct r2i2_opt_cache {
   int size, cap;
   long *keys;       /* n per entry */
   double *values;
+  int hcap;         /* open-addressing table of entry indices + 1 (0: empty), hcap a power of 2 */
+  int *table;
   char own[1200];   /* appended to; "" for memory only */
   int nfiles;
   cache_file files[16];
 };
 
+static unsigned long key_hash(const long *key, int n)
+{
+  unsigned long h = 1469598103934665603UL;
+  for (int i = 0; i < n; ++i) {
+    h ^= (unsigned long)key[i];
+    h *= 1099511628211UL;
+  }
+  return h ^ (h >> 29);
+}
+
+static int cache_find(const r2i2_opt_cache *c, const long *key)
+{
+  if (!c->hcap)
+    return -1;
+  for (unsigned long i = key_hash(key, c->n) & (unsigned long)(c->hcap - 1);; i = (i + 1) & (unsigned long)(c->hcap - 1)) {
+    int e = c->table[i] - 1;
+    if (e < 0)
+      return -1;
+    if (memcmp(c->keys + (size_t)e * (size_t)c->n, key, (size_t)c->n * sizeof *key) == 0)
+      return e;
+  }
+}
+
+static void table_put(r2i2_opt_cache *c, int e)
+{
+  unsigned long i = key_hash(c->keys + (size_t)e * (size_t)c->n, c->n) & (unsigned long)(c->hcap - 1);
+  while (c->table[i])
+    i = (i + 1) & (unsigned long)(c->hcap - 1);
+  c->table[i] = e + 1;
+}
+
 static int cache_insert(r2i2_opt_cache *c, const long *key, double v)
 {
+  if (2 * (c->size + 1) > c->hcap) { /* load factor at most 1/2 */
+    int hcap = c->hcap ? 2 * c->hcap : 128;
+    int *t = calloc((size_t)hcap, sizeof *t);
+    R2I2_CHECK(t, R2I2_MEMORY, "cannot grow the evaluation cache");
+    free(c->table);
+    c->table = t;
+    c->hcap = hcap;
+    for (int e = 0; e < c->size; ++e)
+      table_put(c, e);
+  }
   if (c->size == c->cap) {
     int cap = c->cap ? 2 * c->cap : 64;
     long *k = realloc(c->keys, (size_t)cap * (size_t)c->n * sizeof *k);
@@ -67,16 +110,9 @@ static int cache_insert(r2i2_opt_cache *c, const long *key, double v)
     c->cap = cap;
   }
   memcpy(c->keys + (size_t)c->size * (size_t)c->n, key, (size_t)c->n * sizeof *key);
-  c->values[c->size++] = v;
+  c->values[c->size] = v;
+  table_put(c, c->size++);
   return 0;
-}
-
-static int cache_find(const r2i2_opt_cache *c, const long *key)
-{
-  for (int i = 0; i < c->size; ++i)
-    if (memcmp(c->keys + (size_t)i * (size_t)c->n, key, (size_t)c->n * sizeof *key) == 0)
-      return i;
-  return -1;
 }
 
 /* Read the complete rows of f from its offset on (a row still being written has no
@@ -210,6 +246,7 @@ void r2i2_opt_cache_destroy(r2i2_opt_cache **c)
     return;
   free((*c)->keys);
   free((*c)->values);
+  free((*c)->table);
   free(*c);
   *c = NULL;
 }

@@ -2,7 +2,9 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <ftw.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <math.h>
 #include <stdio.h>
@@ -438,6 +440,30 @@ static int wait_status(pid_t pid, int *status)
   return 0;
 }
 
+/* At most `jobs` membrane runs at once over all targets: a run holds an flock on one of
+ * the files runs/slot-0 .. slot-(jobs-1) (released when it closes, or when it dies).
+ * Targets that wait (for a slot or for another target's run) use no CPU, so every target
+ * runs at once and the cores go to whichever has a design to run. */
+static int take_slot(const inv_ctx *ic, int *fd)
+{
+  int jobs = ic->o->jobs > 0 ? ic->o->jobs : ic->spec->jobs;
+  for (;;) {
+    for (int i = 0; i < jobs; ++i) {
+      char path[1400];
+      snprintf(path, sizeof path, "%s/runs/slot-%d", ic->out, i);
+      int f = open(path, O_CREAT | O_RDWR, 0666);
+      R2I2_CHECK(f >= 0, R2I2_IO, "cannot open '%s': %s", path, strerror(errno));
+      if (flock(f, LOCK_EX | LOCK_NB) == 0) {
+        *fd = f;
+        return 0;
+      }
+      close(f);
+    }
+    R2I2_CHECK(!(ic->o->stop && *ic->o->stop), R2I2_INTERRUPT, "inverse design interrupted");
+    sleep(1);
+  }
+}
+
 /* A design two targets ask for at once is run by one of them: the first creates
  * runs/claim-KEY with its process id, the other waits for the result to appear in its
  * cache (it rereads the claimant's file). A claim whose process has ended without a result
@@ -494,12 +520,18 @@ static int eval_case(void *p, int n, const double *xf, double *response)
     if (got == 1)
       return 0;
   }
+  int slot = -1;
+  R2I2_CALL(take_slot(e->ic, &slot));
   char run_dir[1400];
   snprintf(run_dir, sizeof run_dir, "%s/runs/%s-%03d-%d", e->ic->out, e->label, ++e->count, (int)getpid());
   pid_t pid = start_run(e->ic, xf, run_dir);
+  if (pid <= 0)
+    close(slot);
   R2I2_CHECK(pid > 0, R2I2_INTERNAL, "cannot start a process for an evaluation: %s", strerror(errno));
   int status = 0;
-  R2I2_CALL(wait_status(pid, &status));
+  int rc = wait_status(pid, &status);
+  close(slot);
+  R2I2_CALL(rc);
   /* the claim stays: the result reaches the cache file right after this returns */
   (void)claimed;
   return finish_run(e->ic, run_dir, status, response);
@@ -1113,7 +1145,7 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
                 sp->nfree, sp->opt.budget);
   R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
 
-  int jobs = o->jobs > 0 ? o->jobs : sp->jobs;
+  int jobs = sp->ntargets; /* every target at once; the runs share `jobs` slots */
   pid_t pids[INV_MAX_TARGETS] = {0};
   int status[INV_MAX_TARGETS] = {0}, running = 0, next = 0, failed = 0;
   while (next < sp->ntargets || running > 0) {

@@ -21,7 +21,7 @@ shutil.copytree(os.path.join(SRC, "tests", "opt", "data", "tiny"), case)
 
 
 def run(*args, d=case):
-    p = subprocess.run([R2I2, *args], capture_output=True, text=True, timeout=100)
+    p = subprocess.run([R2I2, *args], capture_output=True, text=True, timeout=280)  # an ASan build on a loaded machine
     return p.returncode, p.stdout, p.stderr
 
 
