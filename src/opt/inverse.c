@@ -701,7 +701,8 @@ done:
   return rc;
 }
 
-/* No target runs yet: every claim is an interrupted run's. */
+/* No target runs (before they start, after they end): every claim and slot file is
+ * stale. */
 static void remove_claims(const inv_ctx *ic)
 {
   char dir[1300], path[1600];
@@ -711,7 +712,7 @@ static void remove_claims(const inv_ctx *ic)
     return;
   struct dirent *de;
   while ((de = readdir(d)))
-    if (!strncmp(de->d_name, "claim-", 6)) {
+    if (!strncmp(de->d_name, "claim-", 6) || !strncmp(de->d_name, "slot-", 5)) {
       snprintf(path, sizeof path, "%s/%.255s", dir, de->d_name);
       remove(path);
     }
@@ -1175,6 +1176,7 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
       }
   }
   R2I2_CALL_GOTO(rc, done, merge_cache(&ic, sp->nfree));
+  remove_claims(&ic);
   R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
                   "inverse design interrupted: evaluations done are kept in %s/cache; a rerun reuses them", ic.out);
   R2I2_CHECK_GOTO(rc, done, failed == 0, R2I2_NUMERIC, "%d of %d target(s) failed (messages above); evaluations done "

@@ -32,6 +32,8 @@ for f in ["designs.csv", "history.csv", "history.png", "pattern.svg", "cache/eva
           "designs/bent/case.yaml"]:
     check(os.path.isfile(os.path.join(inv, f)), f"inverse/{f} written")
 check(not os.path.exists(os.path.join(case, "inverse.partial")), "the partial folder was renamed")
+left = [f for f in os.listdir(os.path.join(inv, "runs")) if f.startswith(("claim-", "slot-"))]
+check(not left, f"no claim or slot file is left ({left})")
 rows = list(csv.DictReader(open(os.path.join(inv, "designs.csv"))))
 check(len(rows) == 1 and rows[0]["target"] == "bent", "one row per target")
 a = float(rows[0]["a [mm]"])
