@@ -154,6 +154,22 @@ void r2i2_plan_free(r2i2_plan *plan)
   plan->nstages = 0;
 }
 
+void r2i2_plan_force_all(r2i2_plan *plan)
+{
+  const r2i2_physics_entry *table = r2i2_physics_table();
+  for (int s = 0; s < plan->nstages; ++s)
+    for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
+      r2i2_stage_plan *p = &plan->stages[s];
+      if (p->run[k] || !table[k].ops)
+        continue;
+      char why[256];
+      snprintf(why, sizeof why, "forced by --all-physics (the planner skips it: %.190s)", p->why[k]);
+      snprintf(p->why[k], sizeof p->why[k], "%s", why);
+      p->run[k] = 1;
+      plan->used[k] = 1;
+    }
+}
+
 void r2i2_plan_print(const r2i2_case *c, const r2i2_plan *plan, FILE *out)
 {
   const r2i2_physics_entry *table = r2i2_physics_table();

@@ -26,6 +26,10 @@ typedef struct {
 
 int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan);
 void r2i2_plan_free(r2i2_plan *plan);
+/* The no-planner baseline (`r2i2 run --all-physics`): every physics that is part of the
+ * build runs in every stage; the reason says what the planner would have done. For
+ * measuring the time the planner saves, not for results. */
+void r2i2_plan_force_all(r2i2_plan *plan);
 /* Human-readable plan, one block per stage. */
 void r2i2_plan_print(const r2i2_case *c, const r2i2_plan *plan, FILE *out);
 

@@ -21,6 +21,7 @@ struct r2i2_scene {
   r2i2_plan plan;
   void *content[R2I2_PHYS_COUNT];
   int built[R2I2_PHYS_COUNT];
+  double wall[R2I2_PHYS_COUNT]; /* wall time in setup and advance, s */
   int stage;                 /* the stage being run */
   double stage_start;        /* its start time, s */
   int have_step;             /* a field output time has begun */
@@ -194,6 +195,7 @@ static int ensure_built(r2i2_scene *s, int k)
   double t0 = r2i2_wall_time();
   R2I2_CALL(e->ops->setup(s, &s->content[k]));
   s->built[k] = 1;
+  s->wall[k] += r2i2_wall_time() - t0;
   r2i2_log_info(s->log, "built %s (%s) in %.3f s", e->name, e->summary, r2i2_wall_time() - t0);
   return 0;
 }
@@ -226,8 +228,9 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
     int event = 0;
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
       if (p->run[k]) {
-        double tk = t1;
+        double tk = t1, w0 = r2i2_wall_time();
         int rc = table[k].ops->advance(s, s->content[k], st, tc, t1, &tk);
+        s->wall[k] += r2i2_wall_time() - w0;
         R2I2_CALL(rc);
         if (rc > 0 || tk < t1) {
           event = 1;
@@ -302,6 +305,14 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
   for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
     if (s->built[k] && table[k].ops->write)
       R2I2_CALL(table[k].ops->write(s, s->content[k]));
+  /* which physics were built, and the wall time each took (setup and advance) */
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
+    char key[128];
+    snprintf(key, sizeof key, "physics.%s.built", table[k].name);
+    R2I2_CALL(r2i2_summary_bool(s->summary, key, s->built[k]));
+    snprintf(key, sizeof key, "physics.%s.wall_time", table[k].name);
+    R2I2_CALL(r2i2_summary_number(s->summary, key, s->wall[k], "s"));
+  }
   return 0;
 }
 
@@ -335,6 +346,9 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_string(s.summary, "r2i2_version", R2I2_VERSION));
   R2I2_CALL_GOTO(rc, fail, write_case_outputs(&s));
   R2I2_CALL_GOTO(rc, fail, r2i2_plan_make(c, &s.plan));
+  if (o->all_physics)
+    r2i2_plan_force_all(&s.plan);
+  R2I2_CALL_GOTO(rc, fail, r2i2_summary_bool(s.summary, "all_physics", o->all_physics != 0));
   R2I2_CALL_GOTO(rc, fail, record_plan(&s));
 
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "before meshing"));

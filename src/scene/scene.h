@@ -21,6 +21,9 @@ typedef struct {
   volatile sig_atomic_t *stop;
   /* Folder that gets results/ (NULL: the case directory); sweeps give each point its own. */
   const char *results_parent;
+  /* Run every built physics in every stage (r2i2_plan_force_all): the baseline that
+   * measures what the planner saves. */
+  int all_physics;
 } r2i2_run_opts;
 
 /* What a run did, for the caller's report. */
