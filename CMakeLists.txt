@@ -62,6 +62,19 @@ target_link_libraries(r2i2lib PUBLIC
   GSL::gsl GEOS::geos_c cjson Gmsh::gmsh
   PkgConfig::YAML PkgConfig::HDF5 PkgConfig::CAIRO OpenMP::OpenMP_C m)
 
+# Optional: sweeps and studies across MPI ranks under mpirun (src/study/par.c)
+option(R2I2_MPI "Use MPI for sweeps and studies when it is found" ON)
+if(R2I2_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(R2I2_MPI AND MPI_C_FOUND)
+  target_link_libraries(r2i2lib PUBLIC MPI::MPI_C)
+  target_compile_definitions(r2i2lib PUBLIC R2I2_HAVE_MPI=1)
+  message(STATUS "MPI: sweeps and studies run across ranks under mpirun (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "MPI: not found or R2I2_MPI=OFF; sweeps and studies run on one rank")
+endif()
+
 add_executable(r2i2 src/cli/main.c)
 target_link_libraries(r2i2 PRIVATE r2i2lib)
 

@@ -12,7 +12,8 @@
 #include "core/log.h"
 #include "scene/plan.h"
 #include "scene/scene.h"
-#include "study/cooldown.h"
+#include "study/par.h"
+#include "study/study.h"
 #include "study/sweep.h"
 
 static const char usage_text[] =
@@ -32,6 +33,15 @@ static const char usage_text[] =
     "  study cooldown CASE_DIR --power P1,P2,... [--jobs N]\n"
     "                   heat-up, cool-down and total transition time against the\n"
     "                   power of the case's heater (CASE_DIR/sweep/cooldown.csv, .png)\n"
+    "  study seal-width CASE_DIR [--power P1,...] [--time T1,...] [--jobs N]\n"
+    "                   seal width formed against heater power and heating time, and\n"
+    "                   the bend angle it gives beside the nominal trace width's\n"
+    "                   (CASE_DIR/study-seal-width/seal_width.csv, .png)\n"
+    "  study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--report KEY ...]\n"
+    "                   refinement ladder: each quantity, its estimated error and the\n"
+    "                   wall time (CASE_DIR/study-accuracy/accuracy.csv, .png)\n"
+    "                   sweeps and studies: --force reruns points done earlier; under\n"
+    "                   mpirun the points are shared among the ranks\n"
     "\n"
     "options:\n"
     "  --set KEY=VALUE  override a case value, e.g. --set mesh.size_min=\"0.25 mm\"\n"
@@ -95,6 +105,8 @@ typedef struct {
   const char *command;
   const char *study;
   const char *power;
+  const char *time;
+  int force;
   const char *case_dir;
   const char *sets[MAX_SETS];
   int nsets;
@@ -150,10 +162,12 @@ static int parse_args(int argc, char **argv, cli_args *a)
       if (a->nsets == MAX_SETS)
         return usage_error("too many --set options (at most %d)", MAX_SETS);
       a->sets[a->nsets++] = v;
-    } else if (!strcmp(s, "--power")) {
+    } else if (!strcmp(s, "--power") || !strcmp(s, "--time")) {
       if (i + 1 >= argc)
         return usage_error("%s needs a value", s);
-      a->power = argv[++i];
+      *(s[2] == 'p' ? &a->power : &a->time) = argv[++i];
+    } else if (!strcmp(s, "--force")) {
+      a->force = 1;
     } else if (!strcmp(s, "--param") || !strcmp(s, "--report") || !strcmp(s, "--jobs")) {
       if (i + 1 >= argc)
         return usage_error("%s needs a value", s);
@@ -190,16 +204,17 @@ static int parse_args(int argc, char **argv, cli_args *a)
   if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
       strcmp(a->command, "sweep") && strcmp(a->command, "study"))
     return usage_error("unknown command '%s' (expected run, check, mesh, sweep or study)", a->command);
-  if (!strcmp(a->command, "study") && (!a->study || strcmp(a->study, "cooldown")))
-    return usage_error("study '%s': the studies built are: cooldown", a->study ? a->study : "");
-  if (!strcmp(a->command, "study") && !a->power)
-    return usage_error("%s", "study cooldown needs --power P1,P2,... (e.g. --power 1,3,5 W)");
-  if (strcmp(a->command, "study") && a->power)
-    return usage_error("--power belongs to '%s'", "study cooldown");
+  if (!strcmp(a->command, "study")) {
+    int status = r2i2_study_check_args(a->study, a->power, a->time, a->nparams, a->nreport);
+    if (status)
+      return usage_error("%s", r2i2_error_message());
+  } else if (a->power || a->time) {
+    return usage_error("%s", "--power and --time belong to 'study'");
+  }
   if (!strcmp(a->command, "sweep") && a->nparams == 0)
     return usage_error("%s", "sweep needs at least one --param KEY=V1,V2,...");
-  if (strcmp(a->command, "sweep") && (a->nparams || a->nreport))
-    return usage_error("--param and --report belong to '%s'", "sweep");
+  if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && (a->nparams || a->nreport || a->force))
+    return usage_error("--param, --report and --force belong to '%s' and 'study'", "sweep");
   if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && a->jobs)
     return usage_error("--jobs belongs to '%s' and 'study'", "sweep");
   if (a->all_physics && strcmp(a->command, "run"))
@@ -238,6 +253,9 @@ int main(int argc, char **argv)
   int status = parse_args(argc, argv, &a);
   if (status >= 0)
     return status;
+  int par = !strcmp(a.command, "sweep") || !strcmp(a.command, "study");
+  if (par)
+    r2i2_par_init(&argc, &argv);
   r2i2_log *log = NULL;
   if (r2i2_log_create(a.verbosity, &log) < 0)
     return fail(R2I2_MEMORY, &a);
@@ -247,20 +265,18 @@ int main(int argc, char **argv)
     rc = cmd_check(c);
   } else if (rc == 0 && !strcmp(a.command, "study")) {
     install_stop_handlers();
-    r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, 0, {0}, &stop_requested};
-    r2i2_sweep_report sr;
-    rc = r2i2_study_cooldown(a.case_dir, a.power, &so, log, &sr);
-    if (rc == 0)
-      printf("%d power(s): %d run, %d done earlier, %d failed; table in %s/sweep/cooldown.csv, plot cooldown.png\n",
-             sr.npoints, sr.nrun, sr.nreused, sr.nfailed, a.case_dir);
+    r2i2_sweep_opts so = {.jobs = a.jobs, .nsets = a.nsets, .sets = a.sets, .stop = &stop_requested, .force = a.force};
+    r2i2_study_args sa = {a.study, a.power, a.time, a.nparams, a.params, a.nreport, a.report};
+    rc = r2i2_study_run(a.case_dir, &sa, &so, log);
   } else if (rc == 0 && !strcmp(a.command, "sweep")) {
     install_stop_handlers();
-    r2i2_sweep_opts so = {a.jobs, a.nsets, a.sets, a.nreport, {0}, &stop_requested};
+    r2i2_sweep_opts so = {.jobs = a.jobs, .nsets = a.nsets, .sets = a.sets, .nreport = a.nreport,
+                          .stop = &stop_requested, .force = a.force};
     for (int i = 0; i < a.nreport; ++i)
       so.report[i] = a.report[i];
     r2i2_sweep_report sr;
     rc = r2i2_sweep_run(a.case_dir, a.nparams, a.params, &so, log, &sr);
-    if (rc == 0)
+    if (rc == 0 && sr.root)
       printf("%d point(s): %d run, %d done earlier, %d failed; table in %s\n", sr.npoints, sr.nrun, sr.nreused,
              sr.nfailed, sr.table);
     if (rc == 0 && sr.nfailed)
@@ -284,5 +300,7 @@ int main(int argc, char **argv)
   status = rc < 0 ? fail(rc, &a) : 0;
   r2i2_case_destroy(&c);
   r2i2_log_destroy(&log);
+  if (par)
+    r2i2_par_finalize();
   return status;
 }

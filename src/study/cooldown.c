@@ -109,6 +109,8 @@ int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_swe
     so.report[q] = keys[q];
   const char *params[1] = {param};
   R2I2_CALL(r2i2_sweep_run(case_dir, 1, params, &so, log, rep));
+  if (!rep->root)
+    return 0; /* rank 0 writes the study's table */
 
   /* the study's own table and figure */
   double y[NQ][MAX_POWERS];

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include "io/summary.h"
 #include "plot/plot.h"
 #include "scene/scene.h"
+#include "study/par.h"
 
 typedef struct {
   char key[256];
@@ -104,25 +106,104 @@ static int mkdir_p(const char *path)
   R2I2_FAIL(R2I2_IO, "cannot create folder '%s': %s", path, strerror(errno));
 }
 
-/* point.yaml records the overrides; a point is done when it matches and results exist. */
-static int point_text(const sweep_grid *g, int k, char *buf, size_t n)
+/* FNV-1a, 64 bits: a fingerprint, not a cryptographic hash. */
+static unsigned long long fnv(unsigned long long h, const void *data, size_t n)
+{
+  const unsigned char *p = data;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+static unsigned long long fnv_stream(unsigned long long h, FILE *f)
+{
+  unsigned char buf[8192];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+    h = fnv(h, buf, n);
+  return h;
+}
+
+static int by_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The case as this point resolves it (case.yaml with every override, material cards)
+ * and the bytes of the case folder's files (an SVG pattern), README files aside. */
+static int case_fingerprint(const r2i2_case *c, const char *case_dir, unsigned long long *out)
+{
+  unsigned long long h = 1469598103934665603ull;
+  FILE *tmp = tmpfile();
+  R2I2_CHECK(tmp, R2I2_IO, "cannot open a temporary file: %s", strerror(errno));
+  int rc = r2i2_case_write_resolved(c, tmp);
+  if (rc == 0) {
+    rewind(tmp);
+    h = fnv_stream(h, tmp);
+  }
+  fclose(tmp);
+  R2I2_CALL(rc);
+  DIR *d = opendir(case_dir);
+  R2I2_CHECK(d, R2I2_IO, "cannot read the case folder '%s': %s", case_dir, strerror(errno));
+  char *names[256];
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d)) && n < 256;) {
+    if (e->d_name[0] == '.' || !strncmp(e->d_name, "README", 6))
+      continue;
+    char path[1300];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", case_dir, e->d_name);
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode) && (names[n] = strdup(e->d_name)))
+      ++n;
+  }
+  closedir(d);
+  qsort(names, (size_t)n, sizeof *names, by_name);
+  for (int i = 0; i < n; ++i) {
+    char path[1300];
+    snprintf(path, sizeof path, "%s/%s", case_dir, names[i]);
+    h = fnv(h, names[i], strlen(names[i]) + 1);
+    FILE *f = fopen(path, "rb");
+    if (f) {
+      h = fnv_stream(h, f);
+      fclose(f);
+    }
+    free(names[i]);
+  }
+  *out = h;
+  return 0;
+}
+
+static void yaml_quoted(char *buf, size_t n, size_t *len, const char *text)
+{
+  for (const char *c = text; *c; ++c) {
+    const char *esc = *c == '"' ? "\\\"" : *c == '\\' ? "\\\\" : NULL;
+    int w = esc ? snprintf(buf + *len, *len < n ? n - *len : 0, "%s", esc)
+                : snprintf(buf + *len, *len < n ? n - *len : 0, "%c", *c);
+    *len += (size_t)(w > 0 ? w : 0);
+  }
+}
+
+/* point.yaml: what the point runs with. A point is done when its point.yaml is this
+ * text and its results are complete. */
+static int point_text(const r2i2_sweep_point *pt, const r2i2_sweep_opts *o, unsigned long long fp, int k,
+                      char *buf, size_t n)
 {
   size_t len = 0;
-  for (int j = 0; j < g->nparams; ++j) {
-    int w = snprintf(buf + len, len < n ? n - len : 0, "%s: \"%s\"\n", g->p[j].key, g->p[j].values[value_index(g, k, j)]);
-    R2I2_CHECK(w >= 0 && len + (size_t)w < n, R2I2_USAGE, "sweep point %d: overrides too long", k);
-    len += (size_t)w;
+  len += (size_t)snprintf(buf, n, "# r2i2 sweep point %d: rerun when any of this changes\n"
+                                  "case_fingerprint: \"%016llx\"\nsets:\n",
+                          k, fp);
+  for (int i = 0; i < o->nsets + pt->nsets; ++i) {
+    const char *set = i < o->nsets ? o->sets[i] : pt->sets[i - o->nsets];
+    len += (size_t)snprintf(buf + len, len < n ? n - len : 0, "  - \"");
+    yaml_quoted(buf, n, &len, set);
+    len += (size_t)snprintf(buf + len, len < n ? n - len : 0, "\"\n");
   }
+  R2I2_CHECK(len < n, R2I2_USAGE, "sweep point %d: overrides too long", k);
   return 0;
 }
 
 static int point_done(const char *dir, const char *text)
 {
-  char path[1300], have[4096];
-  snprintf(path, sizeof path, "%s/results/summary.json", dir);
-  struct stat st;
-  if (stat(path, &st) != 0)
-    return 0;
+  char path[1300], have[8192];
   snprintf(path, sizeof path, "%s/point.yaml", dir);
   FILE *f = fopen(path, "r");
   if (!f)
@@ -130,21 +211,36 @@ static int point_done(const char *dir, const char *text)
   size_t n = fread(have, 1, sizeof have - 1, f);
   have[n] = '\0';
   fclose(f);
-  return strcmp(have, text) == 0;
+  if (strcmp(have, text) != 0)
+    return 0;
+  snprintf(path, sizeof path, "%s/results/summary.json", dir);
+  r2i2_scalar_list l;
+  if (r2i2_summary_read_scalars(path, &l) < 0) {
+    r2i2_error_clear();
+    return 0;
+  }
+  const r2i2_scalar *c = r2i2_scalar_find(&l, "complete");
+  int done = c && c->value == 1;
+  r2i2_scalar_list_free(&l);
+  return done;
 }
 
-/* In the child: run one point and exit with the CLI's status. */
-static void run_point(const char *case_dir, const char *dir, const sweep_grid *g, int k, const r2i2_sweep_opts *o)
+static int point_sets(const r2i2_sweep_point *pt, const r2i2_sweep_opts *o, const char **sets)
 {
-  const char *sets[R2I2_SWEEP_MAX_PARAMS + 128];
-  char text[R2I2_SWEEP_MAX_PARAMS][1024];
   int n = 0;
   for (int i = 0; i < o->nsets && n < 128; ++i)
     sets[n++] = o->sets[i];
-  for (int j = 0; j < g->nparams; ++j) {
-    snprintf(text[j], sizeof text[j], "%s=%s", g->p[j].key, g->p[j].values[value_index(g, k, j)]);
-    sets[n++] = text[j];
-  }
+  for (int j = 0; j < pt->nsets; ++j)
+    sets[n++] = pt->sets[j];
+  return n;
+}
+
+/* In the child: run one point and exit with the CLI's status. */
+static void run_point(const char *case_dir, const char *dir, const r2i2_sweep_point *pt, int k,
+                      const r2i2_sweep_opts *o)
+{
+  const char *sets[128 + R2I2_SWEEP_MAX_PARAMS * 2];
+  int n = point_sets(pt, o, sets);
   r2i2_log *log = NULL;
   r2i2_case *c = NULL;
   int rc = r2i2_log_create(R2I2_LOG_WARN, &log);
@@ -163,6 +259,112 @@ static void run_point(const char *case_dir, const char *dir, const sweep_grid *g
   r2i2_log_destroy(&log);
   fflush(NULL);
   _exit(rc < 0 ? r2i2_code_exit_status(rc) : 0);
+}
+
+static const char *folder_of(const r2i2_sweep_opts *o) { return o->folder ? o->folder : "sweep"; }
+
+const char *r2i2_sweep_point_summary(const char *case_dir, const r2i2_sweep_opts *o, int k, char *buf, size_t n)
+{
+  snprintf(buf, n, "%s/%s/%03d/results/summary.json", case_dir, folder_of(o), k);
+  return buf;
+}
+
+int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point *pts, const r2i2_sweep_opts *o,
+                      r2i2_log *log, int *status, r2i2_sweep_report *rep)
+{
+  memset(rep, 0, sizeof *rep);
+  int rank = r2i2_par_rank(), nranks = r2i2_par_size(), rc = 0;
+  rep->root = rank == 0;
+  rep->nranks = nranks;
+  unsigned long long *fp = calloc((size_t)npoints, sizeof *fp);
+  pid_t *pids = calloc((size_t)npoints, sizeof *pids);
+  int *counts = NULL;
+  R2I2_CHECK_GOTO(rc, done, fp && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
+  memset(status, 0, (size_t)npoints * sizeof *status);
+  /* every point must be a valid case before anything runs */
+  for (int k = 0; k < npoints; ++k) {
+    const char *sets[128 + R2I2_SWEEP_MAX_PARAMS * 2];
+    int n = point_sets(&pts[k], o, sets);
+    r2i2_case *c = NULL;
+    rc = r2i2_case_load(case_dir, n, sets, NULL, &c);
+    if (rc == 0)
+      rc = case_fingerprint(c, case_dir, &fp[k]);
+    r2i2_case_destroy(&c);
+    if (rc < 0) {
+      r2i2_error_prefix(rc, "sweep point %d: ", k);
+      goto done;
+    }
+  }
+  rep->npoints = npoints;
+  char dir[1200];
+  snprintf(dir, sizeof dir, "%s/%s", case_dir, folder_of(o));
+  R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+  int jobs = o->jobs > 0 ? o->jobs : nranks > 1 ? 1 : (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (jobs < 1)
+    jobs = 1;
+  int running = 0, next = rank;
+  while (next < npoints || running > 0) {
+    while (running < jobs && next < npoints && !(o->stop && *o->stop)) {
+      int k = next;
+      next += nranks; /* round-robin over the ranks */
+      char text[8192], path[1300];
+      snprintf(dir, sizeof dir, "%s/%s/%03d", case_dir, folder_of(o), k);
+      R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+      R2I2_CALL_GOTO(rc, done, point_text(&pts[k], o, fp[k], k, text, sizeof text));
+      if (!o->force && point_done(dir, text)) {
+        rep->nreused++;
+        r2i2_log_info(log, "sweep point %d: done earlier with the same case and values (%s/results), not run again",
+                      k, dir);
+        continue;
+      }
+      snprintf(path, sizeof path, "%s/point.yaml", dir);
+      FILE *f = fopen(path, "w");
+      R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+      fputs(text, f);
+      R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
+      fflush(NULL);
+      pid_t pid = fork();
+      R2I2_CHECK_GOTO(rc, done, pid >= 0, R2I2_INTERNAL, "cannot start a process for sweep point %d: %s", k,
+                      strerror(errno));
+      if (pid == 0)
+        run_point(case_dir, dir, &pts[k], k, o);
+      pids[k] = pid;
+      running++;
+      rep->nrun++;
+      r2i2_log_info(log, "sweep point %d/%d started (%s)%s", k + 1, npoints, dir,
+                    nranks > 1 ? " on this rank" : "");
+    }
+    if (running == 0)
+      break;
+    int ws = 0;
+    pid_t pid = wait(&ws);
+    if (pid < 0 && errno == EINTR)
+      continue;
+    R2I2_CHECK_GOTO(rc, done, pid > 0, R2I2_INTERNAL, "waiting for sweep points: %s", strerror(errno));
+    for (int k = 0; k < npoints; ++k)
+      if (pids[k] == pid) {
+        status[k] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        pids[k] = 0;
+        running--;
+        if (status[k])
+          rep->nfailed++;
+        r2i2_log_info(log, "sweep point %d %s", k, status[k] ? "failed" : "finished");
+      }
+  }
+  /* every rank learns every point's status and the counts */
+  r2i2_par_max_ints(status, npoints);
+  int c3[3] = {rep->nrun, rep->nreused, rep->nfailed};
+  r2i2_par_sum_ints(c3, 3);
+  rep->nrun = c3[0];
+  rep->nreused = c3[1];
+  rep->nfailed = c3[2];
+  R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
+                  "sweep interrupted: finished points are kept and a rerun continues with the rest");
+done:
+  free(counts);
+  free(fp);
+  free(pids);
+  return rc;
 }
 
 /* The SI value of a sweep value "3 mm" (0.003), and its unit text; 0 if it has none. */
@@ -213,7 +415,7 @@ static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, 
     for (char *c = name; *c; ++c)
       if (*c == '.' || *c == '/')
         *c = '_';
-    snprintf(path, sizeof path, "%s/sweep/sweep_%s.png", case_dir, name);
+    snprintf(path, sizeof path, "%s/%s/sweep_%s.png", case_dir, folder_of(o), name);
     r2i2_series ser = {m, xm, ym, NULL, 1};
     r2i2_plot_opts po = {"r2i2 sweep", xl, yl, 0, 0, 0, 0};
     rc = r2i2_plot_lines(path, &po, 1, &ser);
@@ -230,12 +432,12 @@ static int write_table(const char *case_dir, const sweep_grid *g, int npoints, c
   int rc = 0, first = -1;
   for (int k = 0; k < npoints; ++k) {
     char path[1300];
-    snprintf(path, sizeof path, "%s/sweep/%03d/results/summary.json", case_dir, k);
+    r2i2_sweep_point_summary(case_dir, o, k, path, sizeof path);
     if (status[k] == 0 && r2i2_summary_read_scalars(path, &lists[k]) == 0 && first < 0)
       first = k;
     r2i2_error_clear();
   }
-  snprintf(rep->table, sizeof rep->table, "%s/sweep/sweep.csv", case_dir);
+  snprintf(rep->table, sizeof rep->table, "%s/%s/sweep.csv", case_dir, folder_of(o));
   FILE *f = fopen(rep->table, "w");
   R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", rep->table, strerror(errno));
   fprintf(f, "point");
@@ -304,89 +506,28 @@ int r2i2_sweep_run(const char *case_dir, int nparams, const char *const *params,
   sweep_grid g;
   int npoints = 0, rc = 0;
   int *status = NULL;
-  pid_t *pids = NULL;
+  r2i2_sweep_point *pts = NULL;
+  char (*text)[1024] = NULL;
   R2I2_CALL_GOTO(rc, done, make_grid(nparams, params, &g, &npoints));
-  /* every point must be a valid case before anything runs */
-  for (int k = 0; k < npoints; ++k) {
-    const char *sets[R2I2_SWEEP_MAX_PARAMS + 128];
-    char text[R2I2_SWEEP_MAX_PARAMS][1024];
-    int n = 0;
-    for (int i = 0; i < o->nsets && n < 128; ++i)
-      sets[n++] = o->sets[i];
-    for (int j = 0; j < g.nparams; ++j) {
-      snprintf(text[j], sizeof text[j], "%s=%s", g.p[j].key, g.p[j].values[value_index(&g, k, j)]);
-      sets[n++] = text[j];
-    }
-    r2i2_case *c = NULL;
-    rc = r2i2_case_load(case_dir, n, sets, NULL, &c);
-    r2i2_case_destroy(&c);
-    if (rc < 0) {
-      r2i2_error_prefix(rc, "sweep point %d: ", k);
-      goto done;
-    }
-  }
-  rep->npoints = npoints;
   status = calloc((size_t)npoints, sizeof *status);
-  pids = calloc((size_t)npoints, sizeof *pids);
-  R2I2_CHECK_GOTO(rc, done, status && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
-  char dir[1200];
-  snprintf(dir, sizeof dir, "%s/sweep", case_dir);
-  R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
-  int jobs = o->jobs > 0 ? o->jobs : (int)sysconf(_SC_NPROCESSORS_ONLN);
-  if (jobs < 1)
-    jobs = 1;
-  int running = 0, next = 0;
-  while (next < npoints || running > 0) {
-    while (running < jobs && next < npoints && !(o->stop && *o->stop)) {
-      int k = next++;
-      char text[4096], path[1300];
-      snprintf(dir, sizeof dir, "%s/sweep/%03d", case_dir, k);
-      R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
-      R2I2_CALL_GOTO(rc, done, point_text(&g, k, text, sizeof text));
-      if (point_done(dir, text)) {
-        rep->nreused++;
-        r2i2_log_info(log, "sweep point %d: done earlier (%s/results), not run again", k, dir);
-        continue;
-      }
-      snprintf(path, sizeof path, "%s/point.yaml", dir);
-      FILE *f = fopen(path, "w");
-      R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-      fputs(text, f);
-      fclose(f);
-      fflush(NULL);
-      pid_t pid = fork();
-      R2I2_CHECK_GOTO(rc, done, pid >= 0, R2I2_INTERNAL, "cannot start a process for sweep point %d: %s", k,
-                      strerror(errno));
-      if (pid == 0)
-        run_point(case_dir, dir, &g, k, o);
-      pids[k] = pid;
-      running++;
-      rep->nrun++;
-      r2i2_log_info(log, "sweep point %d/%d started (%s)", k + 1, npoints, dir);
+  pts = calloc((size_t)npoints, sizeof *pts);
+  text = calloc((size_t)npoints * (size_t)g.nparams, sizeof *text);
+  R2I2_CHECK_GOTO(rc, done, status && pts && text, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
+  for (int k = 0; k < npoints; ++k) {
+    for (int j = 0; j < g.nparams; ++j) {
+      char *t = text[k * g.nparams + j];
+      snprintf(t, 1024, "%s=%s", g.p[j].key, g.p[j].values[value_index(&g, k, j)]);
+      pts[k].sets[j] = t;
     }
-    if (running == 0)
-      break;
-    int ws = 0;
-    pid_t pid = wait(&ws);
-    if (pid < 0 && errno == EINTR)
-      continue;
-    R2I2_CHECK_GOTO(rc, done, pid > 0, R2I2_INTERNAL, "waiting for sweep points: %s", strerror(errno));
-    for (int k = 0; k < npoints; ++k)
-      if (pids[k] == pid) {
-        status[k] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-        pids[k] = 0;
-        running--;
-        if (status[k])
-          rep->nfailed++;
-        r2i2_log_info(log, "sweep point %d %s", k, status[k] ? "failed" : "finished");
-      }
+    pts[k].nsets = g.nparams;
   }
-  R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
-                  "sweep interrupted: finished points are kept and a rerun continues with the rest");
-  R2I2_CALL_GOTO(rc, done, write_table(case_dir, &g, npoints, status, o, rep));
+  R2I2_CALL_GOTO(rc, done, r2i2_sweep_points(case_dir, npoints, pts, o, log, status, rep));
+  if (rep->root)
+    R2I2_CALL_GOTO(rc, done, write_table(case_dir, &g, npoints, status, o, rep));
 done:
   free(status);
-  free(pids);
+  free(pts);
+  free(text);
   grid_free(&g);
   return rc;
 }
