@@ -203,17 +203,27 @@ static int read_drive(r2i2_node *node, const char *path, r2i2_drive *d)
                        "such as \"3 W\", \"1.2 V\", \"2 A\", or \"off\"", where, path, node->text);
 }
 
-static int read_stage(r2i2_reader *rd, r2i2_node *s, int index, r2i2_case *c, r2i2_stage *st)
+/* path: where the stage is in the file ("stages[2]", "stages[1].stages[0]"); index: its
+ * place in the schedule; cycle: 1-based repetition inside a `repeat:` (0: none), which
+ * becomes the name's suffix "-N". */
+static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index, int cycle, r2i2_case *c,
+                      r2i2_stage *st)
 {
-  char path[64], sub[160];
-  snprintf(path, sizeof path, "stages[%d]", index);
+  char sub[160];
   R2I2_CALL(r2i2_reader_expect_map(s, path));
   st->line = s->line;
   snprintf(sub, sizeof sub, "%s.name", path);
   R2I2_CALL(r2i2_read_string(s, "name", sub, R2I2_REQUIRED, st->name, sizeof st->name, NULL));
+  if (cycle > 0) {
+    char named[sizeof st->name];
+    int w = snprintf(named, sizeof named, "%s-%d", st->name, cycle);
+    if (w < 0 || (size_t)w >= sizeof named)
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "name"), sub, "stage name '%s' is too long to number", st->name));
+    memcpy(st->name, named, sizeof named);
+  }
   for (int i = 0; i < index; ++i)
     if (strcmp(c->stages[i].name, st->name) == 0)
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "name"), sub, "stage name '%s' is used twice (also stages[%d])", st->name, i));
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "name"), sub, "stage name '%s' is used twice (also stage %d)", st->name, i + 1));
   int nh = c->layout.nheaters;
   st->drive = calloc((size_t)(nh ? nh : 1), sizeof *st->drive);
   st->prescribed = calloc((size_t)(nh ? nh : 1), sizeof *st->prescribed);
@@ -283,11 +293,61 @@ static int read_stages(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   R2I2_CALL(r2i2_reader_expect_seq(s, "stages"));
   if (s->n == 0)
     R2I2_CALL(r2i2_reader_fail(s, "stages", "is empty: a case needs at least one stage"));
-  c->stages = calloc((size_t)s->n, sizeof *c->stages);
-  R2I2_CHECK(c->stages, R2I2_MEMORY, "cannot allocate %d stages", s->n);
+  /* an item is a stage, or {repeat: N, stages: [...]}: the list N times, names numbered */
+  long total = 0;
+  int reps[4096];
+  R2I2_CHECK(s->n <= 4096, R2I2_CASE, "stages: more than 4096 items");
   for (int i = 0; i < s->n; ++i) {
-    c->nstages = i + 1;
-    R2I2_CALL(read_stage(rd, s->items[i], i, c, &c->stages[i]));
+    r2i2_node *it = s->items[i];
+    reps[i] = 0;
+    if (it->kind == R2I2_NODE_MAP && r2i2_node_get(it, "repeat")) {
+      char path[64];
+      snprintf(path, sizeof path, "stages[%d]", i);
+      double n = 0;
+      char sub[96];
+      snprintf(sub, sizeof sub, "%s.repeat", path);
+      R2I2_CALL(r2i2_read_quantity(rd, it, "repeat", sub, R2I2_Q_DIMENSIONLESS, (r2i2_range){1, 10000, 0, 0},
+                                   R2I2_REQUIRED, &n, NULL));
+      if (n != (int)n)
+        R2I2_CALL(r2i2_reader_fail(r2i2_node_get(it, "repeat"), sub, "expected a whole number of repetitions"));
+      snprintf(sub, sizeof sub, "%s.stages", path);
+      r2i2_node *list = r2i2_node_get(it, "stages");
+      if (!list)
+        R2I2_CALL(r2i2_reader_fail(it, sub, "missing: 'repeat' needs the list of stages to repeat"));
+      R2I2_CALL(r2i2_reader_expect_seq(list, sub));
+      if (list->n == 0)
+        R2I2_CALL(r2i2_reader_fail(list, sub, "is empty: nothing to repeat"));
+      for (int j = 0; j < list->n; ++j)
+        if (list->items[j]->kind == R2I2_NODE_MAP && r2i2_node_get(list->items[j], "repeat"))
+          R2I2_CALL(r2i2_reader_fail(list->items[j], sub, "a repeat inside a repeat is not supported"));
+      R2I2_CALL(r2i2_reader_close_map(it, path, (const char *const[]){"repeat", "stages", NULL}));
+      reps[i] = (int)n;
+      total += (long)n * list->n;
+    } else {
+      total += 1;
+    }
+    R2I2_CHECK(total <= 100000, R2I2_CASE, "stages: more than 100000 stages after repetition");
+  }
+  c->stages = calloc((size_t)total, sizeof *c->stages);
+  R2I2_CHECK(c->stages, R2I2_MEMORY, "cannot allocate %ld stages", total);
+  int k = 0;
+  for (int i = 0; i < s->n; ++i) {
+    char path[96];
+    if (!reps[i]) {
+      snprintf(path, sizeof path, "stages[%d]", i);
+      c->nstages = k + 1;
+      R2I2_CALL(read_stage(rd, s->items[i], path, k, 0, c, &c->stages[k]));
+      ++k;
+      continue;
+    }
+    r2i2_node *list = r2i2_node_get(s->items[i], "stages");
+    for (int r = 1; r <= reps[i]; ++r)
+      for (int j = 0; j < list->n; ++j) {
+        snprintf(path, sizeof path, "stages[%d].stages[%d]", i, j);
+        c->nstages = k + 1;
+        R2I2_CALL(read_stage(rd, list->items[j], path, k, r, c, &c->stages[k]));
+        ++k;
+      }
   }
   return 0;
 }

@@ -3,3 +3,6 @@ r2i2_test(test_scene_store LABEL unit SOURCES test_store.c)
 # The planner skips physics a scene does not call for; --all-physics measures the time saved.
 r2i2_script_test(test_scene_plan_time_saved LABEL regression TIMEOUT 200
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plan_time_saved.py)
+# repeat: a list of stages N times (cases/cycle-50 cut to 3 cycles)
+r2i2_script_test(test_scene_repeat_cycles LABEL regression TIMEOUT 200
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_repeat_cycles.py)
