@@ -14,3 +14,5 @@ r2i2_script_test(test_cli_sweep_resume LABEL cli TIMEOUT 200
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_resume.py)
 r2i2_script_test(test_cli_study_seal_width LABEL cli TIMEOUT 250
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_seal_width.py)
+r2i2_script_test(test_cli_study_accuracy LABEL cli TIMEOUT 250
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_accuracy.py)
