@@ -22,7 +22,8 @@ cd "$top"
 packages=(gcc make cmake pkg-config
           libsundials-dev libsuitesparse-dev libgsl-dev libhdf5-dev hdf5-tools
           libgmsh-dev libgeos-dev libyaml-dev libcjson-dev libcairo2-dev
-          python3 python3-meshio python3-h5py)
+          python3 python3-meshio python3-h5py
+          libopenmpi-dev openmpi-bin)   # optional for the build: sweeps across MPI ranks
 # test mode also fuzzes (clang's libFuzzer) and runs valgrind memcheck
 if [ "$mode" = test ]; then
   packages+=(clang libclang-rt-14-dev libomp-dev valgrind)   # libomp-dev: OpenMP for clang

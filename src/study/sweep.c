@@ -331,8 +331,10 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
       pids[k] = pid;
       running++;
       rep->nrun++;
-      r2i2_log_info(log, "sweep point %d/%d started (%s)%s", k + 1, npoints, dir,
-                    nranks > 1 ? " on this rank" : "");
+      if (nranks > 1)
+        r2i2_log_info(log, "sweep point %d/%d started (%s) on rank %d of %d", k + 1, npoints, dir, rank, nranks);
+      else
+        r2i2_log_info(log, "sweep point %d/%d started (%s)", k + 1, npoints, dir);
     }
     if (running == 0)
       break;

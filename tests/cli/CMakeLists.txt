@@ -16,3 +16,13 @@ r2i2_script_test(test_cli_study_seal_width LABEL cli TIMEOUT 250
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_seal_width.py)
 r2i2_script_test(test_cli_study_accuracy LABEL cli TIMEOUT 250
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_accuracy.py)
+# Two MPI ranks against the serial run. Needs an MPI build and mpirun; not under ASan:
+# OpenMPI's own allocations (opal, pmix, hwloc) are reported as leaks at exit and ASan's
+# shadow memory makes its shared-memory transport unreliable, so the sanitizer tree
+# skips it rather than suppressing a library's internals wholesale.
+find_program(R2I2_MPIRUN NAMES mpirun)
+if(R2I2_MPI AND MPI_C_FOUND AND R2I2_MPIRUN AND NOT R2I2_SANITIZE)
+  r2i2_script_test(test_cli_sweep_mpi LABEL cli TIMEOUT 250
+    COMMAND ${CMAKE_COMMAND} -E env R2I2_MPIRUN=${R2I2_MPIRUN}
+            ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_mpi.py)
+endif()
