@@ -103,6 +103,12 @@ static void estimate(qoi *q, int L, const double *ratio)
     q->err[i] = fabs(q->v[i] - q->extrapolated);
 }
 
+static double rel_error(const qoi *q, int i, int L)
+{
+  double ref = fabs(q->richardson ? q->extrapolated : q->v[L - 1]);
+  return ref > 0 ? q->err[i] / ref : NAN;
+}
+
 int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log)
 {
   /* the ladder */
@@ -192,6 +198,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     for (int i = 0; i < fine->n && nq < MAX_Q; ++i)
       for (int d = 0; default_suffixes[d]; ++d)
         if (ends_with(fine->items[i].key, default_suffixes[d]) && isfinite(fine->items[i].value) &&
+            fine->items[i].value != 0 &&
             strncmp(fine->items[i].key, "stages.", 7) != 0) {
           snprintf(q[nq].key, sizeof q[nq].key, "%s", fine->items[i].key);
           snprintf(q[nq++].unit, sizeof q[nq].unit, "%s", fine->items[i].unit);
@@ -220,7 +227,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
       fprintf(f, "%d", i);
       for (int j = 0; j < np; ++j)
         fprintf(f, ",\"%s\"", vals[j][i]);
-      double rel = q[k].err[i] / fabs(q[k].richardson ? q[k].extrapolated : q[k].v[L - 1]);
+      double rel = rel_error(&q[k], i, L);
       fprintf(f, ",%.6g,%s,%s,%.10g,%.6g,%.6g,%s,%.4g,%.10g\n", wall[i], q[k].key, q[k].unit, q[k].v[i], q[k].err[i], rel,
               q[k].richardson ? "richardson" : "vs finest", q[k].order, q[k].extrapolated);
     }
@@ -246,7 +253,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     else
       printf("error against the finest level (not monotone or no refinement ratio: no extrapolation)\n");
     for (int i = 0; i < L; ++i) {
-      double rel = q[k].err[i] / fabs(q[k].richardson ? q[k].extrapolated : q[k].v[L - 1]);
+      double rel = rel_error(&q[k], i, L);
       printf("  level %d: %-16.10g error %-12.4g (%.3g %%)\n", i, q[k].v[i], q[k].err[i], 100 * rel);
     }
   }
@@ -259,7 +266,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     for (int k = 0; k < nq; ++k) {
       int m = 0;
       for (int i = 0; i < L; ++i) {
-        double rel = q[k].err[i] / fabs(q[k].richardson ? q[k].extrapolated : q[k].v[L - 1]);
+        double rel = rel_error(&q[k], i, L);
         if (isfinite(rel) && rel > 0 && isfinite(wall[i]) && wall[i] > 0) {
           xs[ns][m] = wall[i];
           ys[ns][m++] = rel;
