@@ -9,6 +9,7 @@
 #include "case/case.h"
 #include "core/error.h"
 #include "io/summary.h"
+#include "io/tree.h"
 #include "plot/plot.h"
 #include "study/study.h"
 
@@ -45,6 +46,12 @@ static int inspect(const char *case_dir, const r2i2_sweep_opts *o, r2i2_log *log
         w->heat = s;
         w->heater = h;
       }
+  {
+    r2i2_node *list = r2i2_node_get(r2i2_tree_root(c->tree), "stages");
+    R2I2_CHECK_GOTO(rc, done, list && list->n == c->nstages, R2I2_CASE,
+                    "%s: study seal-width addresses stages by their place in the file; a case with 'repeat:' "
+                    "is not supported (run it with sweep)", c->file);
+  }
   R2I2_CHECK_GOTO(rc, done, w->heat >= 0, R2I2_CASE,
                   "%s: no stage drives a heater under vacuum: no seal forms, nothing to study", c->file);
   R2I2_CHECK_GOTO(rc, done, c->outputs[R2I2_OUT_SEAL_WIDTH], R2I2_CASE,
