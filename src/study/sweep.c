@@ -278,7 +278,6 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   rep->nranks = nranks;
   unsigned long long *fp = calloc((size_t)npoints, sizeof *fp);
   pid_t *pids = calloc((size_t)npoints, sizeof *pids);
-  int *counts = NULL;
   R2I2_CHECK_GOTO(rc, done, fp && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
   memset(status, 0, (size_t)npoints * sizeof *status);
   /* every point must be a valid case before anything runs */
@@ -363,7 +362,6 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
                   "sweep interrupted: finished points are kept and a rerun continues with the rest");
 done:
-  free(counts);
   free(fp);
   free(pids);
   return rc;
