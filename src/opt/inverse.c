@@ -387,7 +387,7 @@ static pid_t start_run(const inv_ctx *ic, const double *xf, const char *run_dir)
   if (rc == 0)
     rc = r2i2_case_load(ic->case_dir, s.n, s.sets, log, &c);
   if (rc == 0) {
-    r2i2_run_opts ro = {0, 0, ic->o->stop, run_dir};
+    r2i2_run_opts ro = {.stop = ic->o->stop, .results_parent = run_dir};
     r2i2_run_report rr;
     rc = r2i2_scene_run(c, log, &ro, &rr);
   }
