@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "physics/membrane/chambers.h"
 #include "physics/membrane/kernels.h"
 
 enum { HIST_COLS = 5, HIST_CAP = 4096 };
@@ -30,6 +31,12 @@ struct r2i2_mem {
   double *ew;                      /* A0 h E/(1-nu^2) */
   unsigned char *ep;               /* 1: carries pressure */
   int *ebot;                       /* planar triangle -> bottom element (-1: laminate) */
+  int *ech;                        /* per element: chamber (-1: laminate) */
+  /* chambers: pressure (gauge), volume, gas p_abs V of the isolated ones, work */
+  r2i2_chambers ch;
+  unsigned char *ciso;
+  double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
+  int any_iso;
   double *eu, *evol;               /* per element: strain energy, volume contribution */
   /* hinges */
   int nh;
@@ -64,6 +71,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->nu = 0.3;
   p->bending = 1;
   p->bending_scale = 1.0;
+  p->p_atm = R2I2_P_ATM;
   p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
 }
 
@@ -74,9 +82,10 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
                     m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->eorder, m->ecol, m->horder, m->hcol,
-                    m->ct, m->cb, m->ck, m->cu};
+                    m->ct, m->cb, m->ck, m->cu, m->ech, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
+  r2i2_chambers_free(&m->ch);
   free(m);
   *mp = NULL;
 }
@@ -190,7 +199,8 @@ static int alloc_all(r2i2_mem *m, int nh_max)
   m->cb = calloc((size_t)m->nn + 1, sizeof(int));
   m->ck = calloc((size_t)m->nn + 1, sizeof(double));
   m->cu = calloc((size_t)m->nn + 1, sizeof(double));
-  R2I2_CHECK(m->x && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
+  m->ech = calloc(ne + 1, sizeof(int));
+  R2I2_CHECK(m->ech && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
                  m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
                  m->eorder && m->horder && m->ct && m->cb && m->ck && m->cu,
              R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
@@ -206,9 +216,39 @@ static void gather_x(const r2i2_mem *m, const int *n, int cnt, double x[][3])
   }
 }
 
-/* Element and hinge forces into fx, fy, fz at pressure p; per-element energies/volumes. */
+static double element_volume(const r2i2_mem *m, int e)
+{
+  double x[3][3], f[3][3];
+  gather_x(m, &m->en[3 * e], 3, x);
+  return r2i2_mem_pressure(x, 0.0, f);
+}
+
+/* Chamber pressures at applied pressure p: the connected chambers take p, the isolated
+ * ones the pressure of their gas at their volume in the current positions. */
+static void chamber_pressures(r2i2_mem *m, double p)
+{
+  const int nch = m->ch.n;
+  for (int c = 0; c < nch; ++c)
+    if (!m->ciso[c])
+      m->cp[c] = p;
+  if (!m->any_iso) /* no chamber with gas */
+    return;
+  double *v = m->cs; /* chamber volumes at the current positions */
+  for (int c = 0; c < nch; ++c)
+    v[c] = 0;
+  for (int e = 0; e < m->ne; ++e)
+    if (m->ep[e] && m->ciso[m->ech[e]] == 1)
+      v[m->ech[e]] += element_volume(m, e);
+  for (int c = 0; c < nch; ++c)
+    if (m->ciso[c] == 1)
+      m->cp[c] = r2i2_chamber_gauge(m->cgas[c], v[c], m->p.p_atm);
+}
+
+/* Element and hinge forces into fx, fy, fz at applied pressure p (chamber pressures
+ * from chamber_pressures); per-element energies/volumes, per-chamber volumes. */
 static void element_forces(r2i2_mem *m, double p)
 {
+  chamber_pressures(m, p);
   const r2i2_mem_law law = m->law;
   const int nd = m->ndof;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
@@ -229,7 +269,7 @@ static void element_forces(r2i2_mem *m, double p)
           b[a][1] = m->eb[6 * e + 2 * a + 1];
         }
         m->eu[e] = r2i2_mem_triangle(&law, x, b, m->ew[e], m->k, f, NULL, NULL, NULL);
-        m->evol[e] = m->ep[e] ? r2i2_mem_pressure(x, p, f) : 0.0;
+        m->evol[e] = m->ep[e] ? r2i2_mem_pressure(x, m->cp[m->ech[e]], f) : 0.0;
         for (int a = 0; a < 3; ++a) {
           fx[n[a]] += f[a][0];
           fy[n[a]] += f[a][1];
@@ -266,9 +306,13 @@ static void element_forces(r2i2_mem *m, double p)
     }
   }
   double um = 0, ub = 0, v = 0;
+  for (int c = 0; c < m->ch.n; ++c)
+    m->cv[c] = 0;
   for (int e = 0; e < m->ne; ++e) {
     um += m->eu[e];
     v += m->evol[e];
+    if (m->ech[e] >= 0)
+      m->cv[m->ech[e]] += m->evol[e];
   }
   for (int h = 0; h < m->nh; ++h)
     ub += m->hu[h];
@@ -350,10 +394,33 @@ static int build(r2i2_mem *m)
   m->k = p->E / (1.0 - p->nu * p->nu);
   m->top = malloc((size_t)nn * sizeof(int));
   m->bot = malloc((size_t)nn * sizeof(int));
+  R2I2_CALL(r2i2_chambers_find(nt, p->tri, p->xy, p->sealed, &m->ch));
+  {
+    size_t nc1 = (size_t)m->ch.n + 1;
+    m->ciso = calloc(nc1, 1);
+    double **arr[] = {&m->cp, &m->cv, &m->cgas, &m->cw, &m->cp0, &m->cv0, &m->cs};
+    int ok = m->ciso != NULL;
+    for (size_t i = 0; i < sizeof arr / sizeof arr[0]; ++i)
+      ok = (*arr[i] = calloc(nc1, sizeof(double))) != NULL && ok;
+    R2I2_CHECK(ok, R2I2_MEMORY, "cannot allocate the state of %d chambers", m->ch.n);
+  }
+  /* isolated from the start: the flat sheets hold no gas (an empty pocket); the
+   * atmosphere keeps its sheets together, so they share their nodes and carry no
+   * pressure (docs/membrane.md, "Chambers") */
+  if (p->inlet && !m->single) {
+    int in = r2i2_chambers_at(&m->ch, nt, p->tri, p->xy, p->inlet[0], p->inlet[1]);
+    for (int c = 0; c < m->ch.n; ++c)
+      if (c != in)
+        m->ciso[c] = 2;
+  }
   unsigned char *fz = calloc((size_t)nn, 1);
   R2I2_CHECK(m->top && m->bot && fz, R2I2_MEMORY, "cannot allocate %d node maps", nn);
+  for (int t = 0; t < nt; ++t)
+    if (m->ch.of_tri[t] >= 0 && m->ciso[m->ch.of_tri[t]] == 2)
+      for (int a = 0; a < 3; ++a)
+        fz[p->tri[3 * t + a]] = 1;
   for (int i = 0; i < nn; ++i)
-    fz[i] = (p->fused && p->fused[i]) || (p->clamped && p->clamped[i]);
+    fz[i] |= (p->fused && p->fused[i]) || (p->clamped && p->clamped[i]);
   int nsealed = 0;
   for (int t = 0; t < nt; ++t)
     if (p->sealed && p->sealed[t]) {
@@ -399,8 +466,9 @@ static int build(r2i2_mem *m)
     for (int a = 0; a < 3; ++a)
       m->en[3 * e + a] = m->top[tn[a]];
     m->ew[e] = area * he * m->k;
-    m->ep[e] = !sealed;
-    if (!sealed)
+    m->ech[e] = m->ch.of_tri[t];
+    m->ep[e] = !sealed && m->ciso[m->ech[e]] != 2;
+    if (m->ep[e])
       m->area_p += area;
     for (int a = 0; a < 3; ++a)
       m->mass[m->en[3 * e + a]] += rho * he * area / 3.0;
@@ -417,8 +485,10 @@ static int build(r2i2_mem *m)
       for (int a = 0; a < 3; ++a)
         m->en[3 * e + a] = m->bot[rev[a]];
       m->ew[e] = area * h * m->k;
-      m->ep[e] = 1;
-      m->area_p += area;
+      m->ech[e] = m->ch.of_tri[t];
+      m->ep[e] = m->ciso[m->ech[e]] != 2;
+      if (m->ep[e])
+        m->area_p += area;
       for (int a = 0; a < 3; ++a)
         m->mass[m->en[3 * e + a]] += rho * h * area / 3.0;
       m->ebot[t] = e;
@@ -542,7 +612,40 @@ static int build(r2i2_mem *m)
   R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
   m->hist_every = 10;
   element_forces(m, 0.0);
+  for (int c = 0; c < m->ch.n; ++c)
+    if (m->ciso[c] == 2)
+      m->cp[c] = -p->p_atm;
   return 0;
+}
+
+int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
+{
+  const r2i2_mem_problem *p = &m->p;
+  int in = inlet ? r2i2_chambers_at(&m->ch, p->ntri, p->tri, p->xy, inlet[0], inlet[1]) : -1;
+  m->any_iso = 0;
+  for (int c = 0; c < m->ch.n; ++c) {
+    if (m->ciso[c] == 2)
+      continue; /* an empty pocket stays one: its sheets share their nodes */
+    int iso = inlet && c != in && !m->single;
+    if (iso && !m->ciso[c])
+      m->cgas[c] = (m->cp[c] + p->p_atm) * (m->cv[c] > 0 ? m->cv[c] : 0.0);
+    m->ciso[c] = (unsigned char)iso;
+    m->any_iso |= iso;
+  }
+  element_forces(m, m->pres);
+  return 0;
+}
+
+int r2i2_mem_chambers(const r2i2_mem *m) { return m->ch.n; }
+const int *r2i2_mem_chamber_of(const r2i2_mem *m) { return m->ch.of_tri; }
+
+void r2i2_mem_chamber_get(const r2i2_mem *m, int c, r2i2_mem_chamber *out)
+{
+  memset(out, 0, sizeof *out);
+  if (c < 0 || c >= m->ch.n)
+    return;
+  *out = (r2i2_mem_chamber){m->ciso[c] != 0, m->ciso[c] == 2, m->cv[c], m->cp[c], m->cgas[c], m->cw[c],
+                            m->ch.area[c]};
 }
 
 int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
@@ -613,7 +716,10 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   memset(st, 0, sizeof *st);
   const r2i2_membrane_settings *set = &m->p.set;
   const double p0 = m->pres, T = set->ramp_time;
-  m->contact = (p < 0 || p0 < 0) && m->nc > 0;
+  int iso_vacuum = 0;
+  for (int c = 0; c < m->ch.n; ++c)
+    iso_vacuum |= m->ciso[c] == 1 && m->cp[c] < 0;
+  m->contact = (p < 0 || p0 < 0 || iso_vacuum) && m->nc > 0;
   const double dt = m->contact ? m->dt_contact : m->dt;
   const int rayleigh = set->damping == R2I2_DAMPING_RAYLEIGH, nd = m->ndof;
   const double cr = rayleigh ? 0.5 * m->p.rayleigh_alpha * dt : 0.0;
@@ -687,8 +793,17 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     ++n;
     ++m->step_count;
     double pn1 = ramp(p0, p, tau, T), v0 = m->vol;
+    memcpy(m->cp0, m->cp, (size_t)m->ch.n * sizeof(double));
+    memcpy(m->cv0, m->cv, (size_t)m->ch.n * sizeof(double));
     element_forces(m, pn1);
-    m->work += 0.5 * (pn + pn1) * (m->vol - v0);
+    double dw = 0;
+    for (int c = 0; c < m->ch.n; ++c) {
+      double dwc = 0.5 * (m->cp0[c] + m->cp[c]) * (m->cv[c] - m->cv0[c]);
+      m->cw[c] += dwc;
+      dw += dwc;
+    }
+    /* one pressure everywhere: the single-chamber sum, as before chambers existed */
+    m->work += m->any_iso ? dw : 0.5 * (pn + pn1) * (m->vol - v0);
     pn = pn1;
     m->pres = pn;
   }

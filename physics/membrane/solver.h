@@ -25,6 +25,13 @@ typedef struct {
   double bending_scale;          /* multiplies D (1 = physical) */
   r2i2_membrane_settings set;    /* damping, wrinkles, mass scaling, ramp, tolerances */
   double rayleigh_alpha;         /* mass-proportional damping, 1/s (rayleigh damping) */
+  /* Chambers (chambers.h): with inlet = NULL every chamber takes the applied pressure;
+   * with an inlet point [x, y] only the chamber it feeds does, and every other chamber
+   * keeps its gas, p_abs V = const. A chamber isolated from the start holds the gas
+   * of its flat volume, none: it is an empty pocket whose two sheets share their nodes
+   * (the atmosphere holds them together) and carry no pressure (reported at -p_atm). */
+  const double *inlet;
+  double p_atm;                  /* Pa, default R2I2_P_ATM */
 } r2i2_mem_problem;
 
 /* Defaults: settings as case.c's defaults, bending on with scale 1, no clamps. */
@@ -76,6 +83,24 @@ void r2i2_mem_positions(const r2i2_mem *m, int sheet, double *xyz);
  * Piola-Kirchhoff) and the wrinkle state (0 taut, 1 wrinkled, 2 slack; in resolved mode
  * 1 when s2 < 0). Any output may be NULL. */
 void r2i2_mem_stresses(const r2i2_mem *m, int sheet, double *s1, double *s2, double *wrinkle);
+
+/* Chambers: count; per planar triangle its chamber (-1 sealed); the state of one. */
+typedef struct {
+  int isolated;           /* 1: keeps its gas (pV = const), 0: follows the applied pressure */
+  int empty;              /* isolated from the start: no gas, sheets share their nodes */
+  double volume;          /* m^3 */
+  double pressure;        /* gauge, Pa */
+  double gas;             /* isolated: p_abs V, J (0: empty) */
+  double work;            /* integral of p dV on the sheets, J */
+  double area;            /* reference area of one sheet, m^2 */
+} r2i2_mem_chamber;
+int r2i2_mem_chambers(const r2i2_mem *m);
+const int *r2i2_mem_chamber_of(const r2i2_mem *m);
+void r2i2_mem_chamber_get(const r2i2_mem *m, int c, r2i2_mem_chamber *out);
+/* Change the inlet between relaxations (NULL: every chamber follows the applied
+ * pressure). A chamber that becomes isolated keeps the gas it holds now:
+ * p_abs V = (p + p_atm) V at its current pressure and volume. */
+int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet);
 
 /* History: samples of (step, time, pressure, residual, kinetic/internal energy). */
 int r2i2_mem_history(const r2i2_mem *m, const double **rows);   /* returns the count, 5 per row */
