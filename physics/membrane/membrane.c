@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "io/fields.h"
 #include "io/summary.h"
+#include "physics/membrane/curvature.h"
 #include "physics/membrane/measures.h"
 #include "physics/membrane/solver.h"
 #include "scene/progress.h"
@@ -21,6 +22,8 @@ typedef struct {
   unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for */
   double *top, *bot, *mid;        /* 3*nnodes positions */
   double *cell;                   /* ntri scratch */
+  double *curv;                   /* nnodes: Gaussian curvature of the mid-surface */
+  r2i2_curvature_stats kstat;
   double *disp;                   /* the store's "displacement" */
   long steps;                     /* total steps taken */
   double wall;                    /* s spent relaxing */
@@ -52,6 +55,7 @@ static void membrane_destroy(void **content)
   free(mb->bot);
   free(mb->mid);
   free(mb->cell);
+  free(mb->curv);
   free(mb);
   *content = NULL;
 }
@@ -68,7 +72,8 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   mb->bot = calloc(3 * nn, sizeof(double));
   mb->mid = calloc(3 * nn, sizeof(double));
   mb->cell = calloc(nt, sizeof(double));
-  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell) {
+  mb->curv = calloc(nn, sizeof(double));
+  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell || !mb->curv) {
     void *c = mb;
     membrane_destroy(&c);
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
@@ -120,6 +125,15 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   p.density = r2i2_material_value(sheet, "density");
   p.set = c->solver.membrane;
   p.rayleigh_alpha = 0;
+  double inlet[2];
+  if (p.set.chambers == R2I2_CHAMBERS_INLET) {
+    R2I2_CHECK(c->layout.has_inlet, R2I2_CASE,
+               "solver.membrane.chambers = inlet needs geometry.inlet (the point where the gas enters); add "
+               "geometry.inlet.at or use chambers: connected");
+    inlet[0] = c->layout.inlet.x;
+    inlet[1] = c->layout.inlet.y;
+    p.inlet = inlet;
+  }
   if (p.set.damping == R2I2_DAMPING_RAYLEIGH) {
     /* mass-proportional damping near critical for the slowest membrane mode of the
      * device: 2 omega_1, omega_1 ~ pi c_t / L with the tension wave speed at 15 kPa */
@@ -137,6 +151,14 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   for (int t = 0; t < mesh->ntri; ++t)
     nsealed += mb->sealed[t];
   r2i2_log *log = r2i2_scene_log(scene);
+  int nch = r2i2_mem_chambers(mb->m), niso = 0;
+  for (int k = 0; k < nch; ++k) {
+    r2i2_mem_chamber ck;
+    r2i2_mem_chamber_get(mb->m, k, &ck);
+    niso += ck.isolated;
+  }
+  r2i2_log_info(log, "membrane: %d chamber%s, %d not fed by the inlet%s", nch, nch == 1 ? "" : "s", niso,
+                niso ? " (empty pockets: no gas, their sheets held together)" : "");
   r2i2_log_info(log, "membrane: %d elements (%d sealed laminate triangles), %d hinges; stable step %.3g s%s",
                 r2i2_mem_triangles(mb->m), nsealed, r2i2_mem_hinges(mb->m), r2i2_mem_stable_step(mb->m),
                 p.set.mass_scaling > r2i2_mem_stable_step(mb->m) ? ", mass scaled" : "");
@@ -146,7 +168,7 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   return 0;
 }
 
-static void update_positions(const r2i2_mesh *mesh, membrane *mb)
+static int update_positions(const r2i2_mesh *mesh, membrane *mb)
 {
   r2i2_mem_positions(mb->m, 0, mb->top);
   r2i2_mem_positions(mb->m, 1, mb->bot);
@@ -156,6 +178,7 @@ static void update_positions(const r2i2_mesh *mesh, membrane *mb)
       double ref = d < 2 ? mesh->xy[2 * i + d] : 0.0;
       mb->disp[3 * i + d] = mb->mid[3 * i + d] - ref;
     }
+  return r2i2_mem_gaussian_curvature(mesh->nnodes, mesh->ntri, mesh->tri, mb->mid, mb->curv, &mb->kstat);
 }
 
 static int write_fields(r2i2_scene *scene, membrane *mb, double t)
@@ -186,6 +209,11 @@ static int write_fields(r2i2_scene *scene, membrane *mb, double t)
   for (int t2 = 0; t2 < mesh->ntri; ++t2)
     mb->cell[t2] = mb->sealed[t2];
   R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, "membrane_sealed", 1, mb->cell));
+  const int *of = r2i2_mem_chamber_of(mb->m);
+  for (int t2 = 0; t2 < mesh->ntri; ++t2)
+    mb->cell[t2] = of[t2];
+  R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, "chamber", 1, mb->cell));
+  R2I2_CALL_GOTO(rc, done, r2i2_fields_node(f, "gaussian_curvature", 1, mb->curv));
 done:
   free(d);
   return rc;
@@ -256,7 +284,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                        "stage duration or solver.membrane.max_steps",
                   stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
                   c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
-  update_positions(mesh, mb);
+  R2I2_CALL(update_positions(mesh, mb));
   mb->t_last = *t_end;
   if (*t_end >= t1 || s.converged) {
     R2I2_CALL(write_fields(scene, mb, *t_end));
@@ -275,6 +303,41 @@ static int membrane_write(r2i2_scene *scene, void *content)
   r2i2_mem_energy e;
   r2i2_mem_energy_get(mb->m, &e);
   R2I2_CALL(r2i2_summary_number(s, "membrane.volume", e.volume, "m^3"));
+  {
+    int nch = r2i2_mem_chambers(mb->m);
+    double *buf = malloc(5 * ((size_t)nch + 1) * sizeof(double));
+    R2I2_CHECK(buf, R2I2_MEMORY, "cannot allocate the summary of %d chambers", nch);
+    for (int k = 0; k < nch; ++k) {
+      r2i2_mem_chamber ck;
+      r2i2_mem_chamber_get(mb->m, k, &ck);
+      buf[k] = ck.volume;
+      buf[nch + k] = ck.pressure;
+      buf[2 * nch + k] = ck.work;
+      buf[3 * nch + k] = ck.area;
+      buf[4 * nch + k] = ck.isolated;
+    }
+    int rc = r2i2_summary_int(s, "membrane.chambers.count", nch);
+    if (rc == 0)
+      rc = r2i2_summary_array(s, "membrane.chambers.volume", nch, buf, "m^3");
+    if (rc == 0)
+      rc = r2i2_summary_array(s, "membrane.chambers.pressure", nch, buf + nch, "Pa");
+    if (rc == 0)
+      rc = r2i2_summary_array(s, "membrane.chambers.pressure_work", nch, buf + 2 * nch, "J");
+    if (rc == 0)
+      rc = r2i2_summary_array(s, "membrane.chambers.area", nch, buf + 3 * nch, "m^2");
+    if (rc == 0)
+      rc = r2i2_summary_array(s, "membrane.chambers.isolated", nch, buf + 4 * nch, "1");
+    free(buf);
+    R2I2_CALL(rc);
+    R2I2_CALL(r2i2_summary_string(s, "membrane.chambers.meaning",
+                                  "per chamber (the cell field 'chamber' numbers them; -1 = sealed): volume, gauge "
+                                  "pressure, pressure work; isolated = 1: not fed by the inlet (an empty pocket, "
+                                  "reported at -p_atm)"));
+  }
+  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.min", mb->kstat.min, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.max", mb->kstat.max, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.mean_abs", mb->kstat.mean_abs, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.integral", mb->kstat.integral, "1"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.pressure_work", e.pressure_work, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.strain", e.strain_energy, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.bending", e.bending_energy, "J"));

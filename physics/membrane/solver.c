@@ -72,7 +72,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->bending = 1;
   p->bending_scale = 1.0;
   p->p_atm = R2I2_P_ATM;
-  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1, R2I2_CHAMBERS_CONNECTED};
 }
 
 void r2i2_mem_destroy(r2i2_mem **mp)
@@ -662,6 +662,7 @@ int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
   if (m->p.set.threads < 1)
     m->p.set.threads = 1;
   int rc = build(m);
+  m->p.inlet = NULL; /* read by build only; the caller's array need not outlive create */
   if (rc < 0) {
     r2i2_mem_destroy(&m);
     return rc;

@@ -328,7 +328,7 @@ static void solver_defaults(r2i2_solver_settings *s)
   s->coupling_step = 0.1;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
-  s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+  s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1, R2I2_CHAMBERS_CONNECTED};
 }
 
 static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
@@ -401,9 +401,12 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_int(m, "threads", "solver.membrane.threads", R2I2_OPTIONAL, 1, 256, &th, NULL));
     ms->max_steps = steps;
     ms->threads = (int)th;
+    v = (int)ms->chambers;
+    R2I2_CALL(r2i2_read_enum(m, "chambers", "solver.membrane.chambers", R2I2_OPTIONAL, (const char *const[]){"connected", "inlet", NULL}, &v, NULL));
+    ms->chambers = (r2i2_chamber_mode)v;
     R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
-                                                          "energy_tol", "imperfection", "max_steps", "threads", NULL}));
+                                                          "energy_tol", "imperfection", "max_steps", "threads", "chambers", NULL}));
   }
   R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "electrothermal", "seal", "membrane", NULL}));
   return 0;

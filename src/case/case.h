@@ -73,6 +73,9 @@ typedef enum { R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_NATURAL } r2i2_convecti
 typedef enum { R2I2_SEALMODE_FUSED, R2I2_SEALMODE_COHESIVE } r2i2_seal_mode;
 typedef enum { R2I2_DAMPING_KINETIC, R2I2_DAMPING_RAYLEIGH } r2i2_damping;
 typedef enum { R2I2_WRINKLE_RESOLVED, R2I2_WRINKLE_TENSION_FIELD } r2i2_wrinkle_mode;
+/* Membrane chambers: every unsealed region takes the stage pressure (connected), or only
+ * the one the geometry's inlet feeds and the others keep their gas (inlet). */
+typedef enum { R2I2_CHAMBERS_CONNECTED, R2I2_CHAMBERS_INLET } r2i2_chamber_mode;
 
 typedef struct {
   r2i2_fidelity fidelity;
@@ -101,6 +104,7 @@ typedef struct {
   double imperfection;      /* seeded out-of-plane imperfection amplitude, m */
   long max_steps;
   int threads;
+  r2i2_chamber_mode chambers;
 } r2i2_membrane_settings;
 
 typedef struct {
