@@ -235,6 +235,25 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_ratio"), st->energy_ratio, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "wall_time"), wall, "s"));
+  /* the shape at the end of the stage (a case with several seal configurations gets
+   * every one; membrane.* holds the last) */
+  r2i2_mem_energy e;
+  r2i2_mem_energy_get(mb->m, &e);
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "volume"), e.volume, "m^3"));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.min"), mb->kstat.min, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.max"), mb->kstat.max, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.mean_abs"), mb->kstat.mean_abs,
+                                "1/m^2"));
+  double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
+                                       e.dissipated) / e.pressure_work - 1.0
+                                    : 0.0;
+  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_balance_error"), bal, "1"));
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_bend_measure bm;
+  if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0) {
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
+  }
   return 0;
 }
 
@@ -251,6 +270,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
       r2i2_log_warn(log, "membrane: the seal pattern changed in stage '%s'; the sheets restart from flat",
                     stage->name);
     R2I2_CALL(build_solver(scene, mb));
+    mb->last = (r2i2_mem_status){0}; /* a new solver starts at pseudo-time 0 */
   }
   double p = stage->pressure;
   if (p < 0 && !mb->warned_vacuum) {
