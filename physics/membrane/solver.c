@@ -15,6 +15,8 @@
 #include "physics/membrane/kernels.h"
 
 enum { HIST_COLS = 5, HIST_CAP = 4096 };
+/* chamber states: follows the applied pressure, isolated with its gas, empty pocket */
+enum { CH_FED = 0, CH_GAS = 1, CH_EMPTY = 2 };
 static const double STEP_SAFETY = 0.8;
 
 struct r2i2_mem {
@@ -34,7 +36,7 @@ struct r2i2_mem {
   int *ech;                        /* per element: chamber (-1: laminate) */
   /* chambers: pressure (gauge), volume, gas p_abs V of the isolated ones, work */
   r2i2_chambers ch;
-  unsigned char *ciso;
+  unsigned char *ciso;              /* per chamber: CH_FED, CH_GAS or CH_EMPTY */
   double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
   int any_iso;
   double *eu, *evol;               /* per element: strain energy, volume contribution */
@@ -200,7 +202,7 @@ static int alloc_all(r2i2_mem *m, int nh_max)
   m->ck = calloc((size_t)m->nn + 1, sizeof(double));
   m->cu = calloc((size_t)m->nn + 1, sizeof(double));
   m->ech = calloc(ne + 1, sizeof(int));
-  R2I2_CHECK(m->ech && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
+  R2I2_CHECK(m->x && m->ech && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
                  m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
                  m->eorder && m->horder && m->ct && m->cb && m->ck && m->cu,
              R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
@@ -237,10 +239,10 @@ static void chamber_pressures(r2i2_mem *m, double p)
   for (int c = 0; c < nch; ++c)
     v[c] = 0;
   for (int e = 0; e < m->ne; ++e)
-    if (m->ep[e] && m->ciso[m->ech[e]] == 1)
+    if (m->ep[e] && m->ciso[m->ech[e]] == CH_GAS)
       v[m->ech[e]] += element_volume(m, e);
   for (int c = 0; c < nch; ++c)
-    if (m->ciso[c] == 1)
+    if (m->ciso[c] == CH_GAS)
       m->cp[c] = r2i2_chamber_gauge(m->cgas[c], v[c], m->p.p_atm);
 }
 
@@ -411,12 +413,12 @@ static int build(r2i2_mem *m)
     int in = r2i2_chambers_at(&m->ch, nt, p->tri, p->xy, p->inlet[0], p->inlet[1]);
     for (int c = 0; c < m->ch.n; ++c)
       if (c != in)
-        m->ciso[c] = 2;
+        m->ciso[c] = CH_EMPTY;
   }
   unsigned char *fz = calloc((size_t)nn, 1);
   R2I2_CHECK(m->top && m->bot && fz, R2I2_MEMORY, "cannot allocate %d node maps", nn);
   for (int t = 0; t < nt; ++t)
-    if (m->ch.of_tri[t] >= 0 && m->ciso[m->ch.of_tri[t]] == 2)
+    if (m->ch.of_tri[t] >= 0 && m->ciso[m->ch.of_tri[t]] == CH_EMPTY)
       for (int a = 0; a < 3; ++a)
         fz[p->tri[3 * t + a]] = 1;
   for (int i = 0; i < nn; ++i)
@@ -467,7 +469,7 @@ static int build(r2i2_mem *m)
       m->en[3 * e + a] = m->top[tn[a]];
     m->ew[e] = area * he * m->k;
     m->ech[e] = m->ch.of_tri[t];
-    m->ep[e] = !sealed && m->ciso[m->ech[e]] != 2;
+    m->ep[e] = !sealed && m->ciso[m->ech[e]] != CH_EMPTY;
     if (m->ep[e])
       m->area_p += area;
     for (int a = 0; a < 3; ++a)
@@ -486,7 +488,7 @@ static int build(r2i2_mem *m)
         m->en[3 * e + a] = m->bot[rev[a]];
       m->ew[e] = area * h * m->k;
       m->ech[e] = m->ch.of_tri[t];
-      m->ep[e] = m->ciso[m->ech[e]] != 2;
+      m->ep[e] = m->ciso[m->ech[e]] != CH_EMPTY;
       if (m->ep[e])
         m->area_p += area;
       for (int a = 0; a < 3; ++a)
@@ -613,7 +615,7 @@ static int build(r2i2_mem *m)
   m->hist_every = 10;
   element_forces(m, 0.0);
   for (int c = 0; c < m->ch.n; ++c)
-    if (m->ciso[c] == 2)
+    if (m->ciso[c] == CH_EMPTY)
       m->cp[c] = -p->p_atm;
   return 0;
 }
@@ -624,12 +626,12 @@ int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
   int in = inlet ? r2i2_chambers_at(&m->ch, p->ntri, p->tri, p->xy, inlet[0], inlet[1]) : -1;
   m->any_iso = 0;
   for (int c = 0; c < m->ch.n; ++c) {
-    if (m->ciso[c] == 2)
+    if (m->ciso[c] == CH_EMPTY)
       continue; /* an empty pocket stays one: its sheets share their nodes */
     int iso = inlet && c != in && !m->single;
     if (iso && !m->ciso[c])
       m->cgas[c] = (m->cp[c] + p->p_atm) * (m->cv[c] > 0 ? m->cv[c] : 0.0);
-    m->ciso[c] = (unsigned char)iso;
+    m->ciso[c] = iso ? CH_GAS : CH_FED;
     m->any_iso |= iso;
   }
   element_forces(m, m->pres);
@@ -644,7 +646,7 @@ void r2i2_mem_chamber_get(const r2i2_mem *m, int c, r2i2_mem_chamber *out)
   memset(out, 0, sizeof *out);
   if (c < 0 || c >= m->ch.n)
     return;
-  *out = (r2i2_mem_chamber){m->ciso[c] != 0, m->ciso[c] == 2, m->cv[c], m->cp[c], m->cgas[c], m->cw[c],
+  *out = (r2i2_mem_chamber){m->ciso[c] != CH_FED, m->ciso[c] == CH_EMPTY, m->cv[c], m->cp[c], m->cgas[c], m->cw[c],
                             m->ch.area[c]};
 }
 
@@ -719,7 +721,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   const double p0 = m->pres, T = set->ramp_time;
   int iso_vacuum = 0;
   for (int c = 0; c < m->ch.n; ++c)
-    iso_vacuum |= m->ciso[c] == 1 && m->cp[c] < 0;
+    iso_vacuum |= m->ciso[c] == CH_GAS && m->cp[c] < 0;
   m->contact = (p < 0 || p0 < 0 || iso_vacuum) && m->nc > 0;
   const double dt = m->contact ? m->dt_contact : m->dt;
   const int rayleigh = set->damping == R2I2_DAMPING_RAYLEIGH, nd = m->ndof;
