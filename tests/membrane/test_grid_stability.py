@@ -5,7 +5,10 @@ exit naming the step, so exit 0 means no NaN), every stage's energy balance (pre
 = strain + bending + contact + kinetic + dissipated) holds within 1 %, the volumes and
 curvatures in summary.json are finite, and fields.h5 holds a finite `gaussian_curvature`
 node field and a `chamber` cell field with one chamber (the strips close no cell off) and
--1 exactly on the sealed triangles."""
+-1 exactly on the sealed triangles.
+
+Arguments: the stages to run (default all three). A sanitizer build (about ten times
+slower) runs only seal-x; the case file's stage list is cut to those stages."""
 import math
 import os
 import subprocess
@@ -18,13 +21,22 @@ import h5py  # noqa: E402
 import json  # noqa: E402
 import numpy as np  # noqa: E402
 
+STAGES = sys.argv[1:] or ["seal-x", "seal-y", "seal-diagonal"]
 tmp, case = copy_case("grid-3x3")
+yml = os.path.join(case, "case.yaml")
+text = open(yml).read()
+head, rest = text.split("\nstages:\n", 1)
+body, tail = rest.split("\noutputs:", 1)
+blocks = ["  - name:" + b for b in body.split("  - name:")[1:]]
+keep = [b for b in blocks if b.split()[2] in STAGES]
+check(len(keep) == len(STAGES), "stages %s found in the case" % STAGES)
+open(yml, "w").write(head + "\nstages:\n" + "".join(keep).rstrip("\n") + "\noutputs:" + tail)
 r = subprocess.run([R2I2, "-q", "run", case, "--no-progress", "--set", "mesh.size_max=10 mm",
                     "--set", "mesh.size_min=3.5 mm", "--set", "mesh.grading=3 mm"],
                    capture_output=True, text=True)
 check(r.returncode == 0, "r2i2 run exits 0 (no NaN) " + r.stderr[-400:])
 d = json.load(open(os.path.join(case, "results/summary.json")))
-for name in ("seal-x", "seal-y", "seal-diagonal"):
+for name in STAGES:
     m = d["stages"][name]["membrane"]
     bal = m["energy_balance_error"]["value"]
     vol = m["volume"]["value"]
