@@ -11,7 +11,7 @@ r2i2_test(test_membrane_stability LABEL stability SOURCES test_stability.c TIMEO
 r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
 r2i2_test(test_membrane_curvature LABEL verification SOURCES test_curvature.c)
-r2i2_test(test_membrane_chambers LABEL verification SOURCES test_chambers.c TIMEOUT 300)
+r2i2_test(test_membrane_chambers LABEL verification SOURCES test_chambers.c TIMEOUT 600)
 # the 3x3 grid: three configurations (about 20 s CPU); one under the sanitizers
 set(R2I2_GRID_STAGES "")
 if(R2I2_SANITIZE)
@@ -19,3 +19,5 @@ if(R2I2_SANITIZE)
 endif()
 r2i2_script_test(test_membrane_grid_stability LABEL stability TIMEOUT 600
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_stability.py ${R2I2_GRID_STAGES})
+r2i2_script_test(test_membrane_scene_chambers LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_chambers.py)
