@@ -28,8 +28,15 @@ typedef struct {
   double t_last;                  /* case time of the last state, s */
   int fields_at_last;             /* fields written at t_last */
   int warned_vacuum;
+  int in_relax;                   /* inside r2i2_mem_relax (its hook may checkpoint) */
   r2i2_mem_status last;
 } membrane;
+
+static int mem_hook(void *ctx, r2i2_mem *m)
+{
+  (void)m;
+  return r2i2_scene_poll(ctx);
+}
 
 /* Process CPU time, s (all threads): on a shared machine the honest measure of cost. */
 static double cpu_time(void)
@@ -102,6 +109,39 @@ static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
   }
 }
 
+/* limits.max_explicit_steps and limits.max_wall_time, up front: the steps the membrane
+ * stages from the present one on can take (each at most its duration over the step, all
+ * together at most what is left of solver.membrane.max_steps), times the elements, times
+ * limits.triangle_step_cost. */
+static int check_budgets(r2i2_scene *scene, membrane *mb)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_limits *L = &c->limits;
+  double dt = r2i2_mem_step(mb->m), steps = 0;
+  for (int st = r2i2_scene_stage(scene); st < c->nstages; ++st)
+    if (r2i2_scene_runs(scene, st, R2I2_PHYS_MEMBRANE))
+      steps += ceil(c->stages[st].duration / dt);
+  steps = fmin(steps, (double)(c->solver.membrane.max_steps - mb->steps));
+  double tsteps = steps * r2i2_mem_triangles(mb->m), est = tsteps * L->triangle_step_cost;
+  r2i2_log_info(r2i2_scene_log(scene), "membrane: at most %.4g explicit steps left (step %.3g s), %.3g triangle-steps, "
+                                       "about %.3g s of wall time at %.3g s per triangle-step",
+                steps, dt, tsteps, est, L->triangle_step_cost);
+  R2I2_CHECK(L->max_explicit_steps <= 0 || steps <= L->max_explicit_steps, R2I2_LIMIT,
+             "membrane: the stages from '%s' on may take %.4g explicit steps (step %.3g s, stage durations up to "
+             "solver.membrane.max_steps = %ld), more than limits.max_explicit_steps = %.4g; shorten the stages, "
+             "coarsen the mesh, or raise the limit (--set limits.max_explicit_steps=%.0f)",
+             c->stages[r2i2_scene_stage(scene)].name, steps, dt, c->solver.membrane.max_steps, L->max_explicit_steps,
+             ceil(steps));
+  double left = L->max_wall_time - r2i2_scene_wall_used(scene);
+  R2I2_CHECK(L->max_wall_time <= 0 || est <= left, R2I2_LIMIT,
+             "membrane: the explicit stages from '%s' on are estimated at %.3g s of wall time (%.4g steps x %d "
+             "elements x limits.triangle_step_cost = %.3g s), more than the %.3g s left of limits.max_wall_time = "
+             "%.6g s; coarsen the mesh, shorten the stages, or raise the limit (--set limits.max_wall_time=\"%.0f s\")",
+             c->stages[r2i2_scene_stage(scene)].name, est, steps, r2i2_mem_triangles(mb->m), L->triangle_step_cost,
+             fmax(left, 0.0), L->max_wall_time, ceil(1.5 * (est + r2i2_scene_wall_used(scene))));
+  return 0;
+}
+
 static int build_solver(r2i2_scene *scene, membrane *mb)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
@@ -132,7 +172,9 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   }
   r2i2_mem_destroy(&mb->m);
   R2I2_CALL(r2i2_mem_create(&p, &mb->m));
+  r2i2_mem_set_hook(mb->m, mem_hook, scene);
   memcpy(mb->sealed, mb->want, (size_t)mesh->ntri);
+  R2I2_CALL(check_budgets(scene, mb));
   int nsealed = 0;
   for (int t = 0; t < mesh->ntri; ++t)
     nsealed += mb->sealed[t];
@@ -236,7 +278,10 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
              c->solver.membrane.max_steps);
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
-  R2I2_CALL(r2i2_mem_relax(mb->m, p, t1 - t0, budget, &s));
+  mb->in_relax = 1;
+  int rrc = r2i2_mem_relax(mb->m, p, t1 - t0, budget, &s);
+  mb->in_relax = 0;
+  R2I2_CALL(rrc);
   double wall = r2i2_wall_time() - w0;
   mb->wall += wall;
   mb->cpu += cpu_time() - c0;
@@ -352,6 +397,76 @@ static int membrane_write(r2i2_scene *scene, void *content)
   return 0;
 }
 
+/* Checkpoint: the solver (if built) with its seal pattern and state, and the totals. */
+static int membrane_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
+{
+  membrane *mb = content;
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->m != NULL));
+  if (mb->m) {
+    R2I2_CALL(r2i2_ckpt_put(o, mb->sealed, (size_t)mesh->ntri));
+    size_t n = r2i2_mem_state_size(mb->m);
+    double *b = malloc(n * sizeof *b);
+    R2I2_CHECK(b, R2I2_MEMORY, "cannot allocate the membrane checkpoint (%zu values)", n);
+    r2i2_mem_state_get(mb->m, mb->in_relax && r2i2_scene_in_poll(scene), b);
+    int rc = r2i2_ckpt_put_doubles(o, b, n);
+    free(b);
+    R2I2_CALL(rc);
+  }
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->steps));
+  R2I2_CALL(r2i2_ckpt_put_f64(o, mb->wall));
+  R2I2_CALL(r2i2_ckpt_put_f64(o, mb->cpu));
+  R2I2_CALL(r2i2_ckpt_put_f64(o, mb->t_last));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->fields_at_last));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->warned_vacuum));
+  return r2i2_ckpt_put(o, &mb->last, sizeof mb->last);
+}
+
+static int membrane_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
+{
+  membrane *mb = content;
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  int64_t has, v;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &has, "the membrane"));
+  if (has) {
+    R2I2_CALL(r2i2_ckpt_get(in, mb->want, (size_t)mesh->ntri, "the membrane's seal pattern"));
+    R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane state"));
+    in->pos -= sizeof v;
+    R2I2_CHECK(v > 0 && (uint64_t)v <= (in->len - in->pos) / sizeof(double), R2I2_CASE,
+               "checkpoint '%s': the membrane state has an impossible length %lld", in->file, (long long)v);
+    size_t n = (size_t)v;
+    double *b = malloc(n * sizeof *b);
+    R2I2_CHECK(b, R2I2_MEMORY, "cannot allocate the membrane checkpoint (%zu values)", n);
+    int rc = r2i2_ckpt_get_doubles(in, b, n, "the membrane state");
+    if (rc == 0) {
+      int64_t steps;
+      size_t pos = in->pos;
+      rc = r2i2_ckpt_get_i64(in, &steps, "the membrane steps");
+      in->pos = pos;
+      mb->steps = (long)steps;
+    }
+    if (rc == 0)
+      rc = build_solver(scene, mb);
+    if (rc == 0)
+      rc = r2i2_mem_state_set(mb->m, b, n);
+    free(b);
+    R2I2_CALL(rc);
+  }
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane steps"));
+  mb->steps = (long)v;
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &mb->wall, "the membrane wall time"));
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &mb->cpu, "the membrane CPU time"));
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &mb->t_last, "the membrane time"));
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane flags"));
+  mb->fields_at_last = (int)v;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane flags"));
+  mb->warned_vacuum = (int)v;
+  R2I2_CALL(r2i2_ckpt_get(in, &mb->last, sizeof mb->last, "the membrane status"));
+  if (mb->m)
+    update_positions(mesh, mb);
+  return 0;
+}
+
 const r2i2_physics_ops r2i2_membrane_ops = {
     .name = "membrane",
     .summary = "explicit membrane inflation of the two sheets",
@@ -360,4 +475,6 @@ const r2i2_physics_ops r2i2_membrane_ops = {
     .advance = membrane_advance,
     .write = membrane_write,
     .destroy = membrane_destroy,
+    .checkpoint_write = membrane_ckpt_write,
+    .checkpoint_read = membrane_ckpt_read,
 };

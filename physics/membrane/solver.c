@@ -56,6 +56,13 @@ struct r2i2_mem {
   double hist[HIST_COLS * HIST_CAP];
   int nhist, hist_every;
   long step_count;
+  /* checkpoint: the hook called between steps, and the relaxation in progress (to
+   * resume one from a checkpoint: r2i2_mem_state_get/set at the end of this file) */
+  r2i2_mem_hook_fn hook;
+  void *hook_ctx;
+  int resume;
+  double rx_p0, rx_p, rx_tau, rx_ke_prev;
+  long rx_n;
 };
 
 void r2i2_mem_problem_default(r2i2_mem_problem *p)
@@ -612,17 +619,29 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
 {
   memset(st, 0, sizeof *st);
   const r2i2_membrane_settings *set = &m->p.set;
-  const double p0 = m->pres, T = set->ramp_time;
+  R2I2_CHECK(!m->resume || m->rx_p == p, R2I2_INTERNAL,
+             "membrane: the relaxation resumed from a checkpoint was towards %.6g Pa, not %.6g Pa", m->rx_p, p);
+  const double p0 = m->resume ? m->rx_p0 : m->pres, T = set->ramp_time;
   m->contact = (p < 0 || p0 < 0) && m->nc > 0;
   const double dt = m->contact ? m->dt_contact : m->dt;
   const int rayleigh = set->damping == R2I2_DAMPING_RAYLEIGH, nd = m->ndof;
   const double cr = rayleigh ? 0.5 * m->p.rayleigh_alpha * dt : 0.0;
   double pscale = fmax(fabs(p), fabs(p0)) * m->area_p;
-  double tau = 0, pn = ramp(p0, p, 0, T);
+  double tau = m->resume ? m->rx_tau : 0, pn = ramp(p0, p, tau, T);
   element_forces(m, pn);
-  double ke_prev = m->ke, res = INFINITY, ratio = INFINITY;
-  long n = 0;
+  double ke_prev = m->resume ? m->rx_ke_prev : m->ke, res = INFINITY, ratio = INFINITY;
+  long n = m->resume ? m->rx_n : 0;
+  const long n_start = n;
+  m->resume = 0;
   for (;;) {
+    if (m->hook && n > n_start) { /* a step boundary: the state a checkpoint can resume from */
+      m->rx_p0 = p0;
+      m->rx_p = p;
+      m->rx_tau = tau;
+      m->rx_ke_prev = ke_prev;
+      m->rx_n = n;
+      R2I2_CALL(m->hook(m->hook_ctx, m));
+    }
     /* gather, residual, velocity update */
     double r2 = 0, ke = 0, dis = 0;
     const double *restrict fxa = m->fx, *restrict fya = m->fy, *restrict fza = m->fz;
@@ -756,4 +775,72 @@ int r2i2_mem_history(const r2i2_mem *m, const double **rows)
 {
   *rows = m->hist;
   return m->nhist;
+}
+
+/* ---------------------------------------------------------------- checkpoint state */
+
+void r2i2_mem_set_hook(r2i2_mem *m, r2i2_mem_hook_fn hook, void *ctx)
+{
+  m->hook = hook;
+  m->hook_ctx = ctx;
+}
+
+enum { STATE_HEAD = 22 };
+
+size_t r2i2_mem_state_size(const r2i2_mem *m)
+{
+  return STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)m->nhist;
+}
+
+/* Layout (doubles): ndof, ne, nh, nhist, hist_every, step_count, t, pres, ke, u_m, u_b,
+ * u_c, vol, work, diss, in_relax, p0, p, tau, ke_prev, n, contact; then x y z vx vy vz
+ * and the history rows. in_relax = 1 when taken from the hook (inside a relaxation). */
+void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *b)
+{
+  const double head[STATE_HEAD] = {m->ndof, m->ne, m->nh, m->nhist, m->hist_every, (double)m->step_count,
+                                   m->t, m->pres, m->ke, m->u_m, m->u_b, m->u_c, m->vol, m->work, m->diss,
+                                   in_relax, m->rx_p0, m->rx_p, m->rx_tau, m->rx_ke_prev, (double)m->rx_n,
+                                   m->contact};
+  memcpy(b, head, sizeof head);
+  size_t nd = (size_t)m->ndof;
+  const double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
+  for (int k = 0; k < 6; ++k)
+    memcpy(b + STATE_HEAD + k * nd, arr[k], nd * sizeof(double));
+  memcpy(b + STATE_HEAD + 6 * nd, m->hist, HIST_COLS * (size_t)m->nhist * sizeof(double));
+}
+
+int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
+{
+  R2I2_CHECK(n >= STATE_HEAD && b[0] == m->ndof && b[1] == m->ne && b[2] == m->nh && b[3] >= 0 &&
+                 b[3] <= HIST_CAP && b[4] >= 1 && n == STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)b[3],
+             R2I2_CASE,
+             "membrane checkpoint: it holds %.0f dofs, %.0f elements and %.0f hinges (%zu values), the solver has "
+             "%d, %d and %d: the checkpoint is of another mesh or seal pattern",
+             n >= 3 ? b[0] : -1.0, n >= 3 ? b[1] : -1.0, n >= 3 ? b[2] : -1.0, n, m->ndof, m->ne, m->nh);
+  m->nhist = (int)b[3];
+  m->hist_every = (int)b[4];
+  m->step_count = (long)b[5];
+  m->t = b[6];
+  m->pres = b[7];
+  m->ke = b[8];
+  m->u_m = b[9];
+  m->u_b = b[10];
+  m->u_c = b[11];
+  m->vol = b[12];
+  m->work = b[13];
+  m->diss = b[14];
+  m->resume = b[15] != 0;
+  m->rx_p0 = b[16];
+  m->rx_p = b[17];
+  m->rx_tau = b[18];
+  m->rx_ke_prev = b[19];
+  m->rx_n = (long)b[20];
+  m->contact = b[21] != 0;
+  size_t nd = (size_t)m->ndof;
+  double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
+  for (int k = 0; k < 6; ++k)
+    memcpy(arr[k], b + STATE_HEAD + k * nd, nd * sizeof(double));
+  memcpy(m->hist, b + STATE_HEAD + 6 * nd, HIST_COLS * (size_t)m->nhist * sizeof(double));
+  element_forces(m, m->pres); /* energies and volume of the restored positions */
+  return 0;
 }

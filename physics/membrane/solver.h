@@ -80,4 +80,17 @@ void r2i2_mem_stresses(const r2i2_mem *m, int sheet, double *s1, double *s2, dou
 /* History: samples of (step, time, pressure, residual, kinetic/internal energy). */
 int r2i2_mem_history(const r2i2_mem *m, const double **rows);   /* returns the count, 5 per row */
 
+/* Checkpoint and restart. The hook (NULL: none) is called inside r2i2_mem_relax at every
+ * step boundary, where the state can be taken with in_relax = 1 and resumed exactly: a
+ * negative return stops the relaxation with that code. The state is a flat array of
+ * r2i2_mem_state_size() doubles (positions, velocities, step count, pseudo-time,
+ * ramp, energy accumulators, kinetic-damping state, history rows); after state_set
+ * with in_relax = 1 the next r2i2_mem_relax (same target pressure) continues that
+ * relaxation step for step. state_set refuses a state of another mesh or seal pattern. */
+typedef int (*r2i2_mem_hook_fn)(void *ctx, r2i2_mem *m);
+void r2i2_mem_set_hook(r2i2_mem *m, r2i2_mem_hook_fn hook, void *ctx);
+size_t r2i2_mem_state_size(const r2i2_mem *m);
+void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *buf);
+int r2i2_mem_state_set(r2i2_mem *m, const double *buf, size_t n);
+
 #endif

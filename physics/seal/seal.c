@@ -250,5 +250,12 @@ static void seal_destroy(void **content)
 }
 
 const r2i2_physics_ops r2i2_seal_ops = {
-    "seal", "bond formation and the temperature-dependent cohesive seal", 1u << R2I2_PHYS_ELECTROTHERMAL,
-    seal_setup, seal_advance, seal_write, seal_destroy, seal_stage_end};
+    .name = "seal",
+    .summary = "bond formation and the temperature-dependent cohesive seal",
+    .needs = 1u << R2I2_PHYS_ELECTROTHERMAL,
+    .setup = seal_setup,
+    .advance = seal_advance,
+    .write = seal_write,
+    .destroy = seal_destroy,
+    .stage_end = seal_stage_end,
+};

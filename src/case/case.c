@@ -145,12 +145,23 @@ double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *
 static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 {
   c->limits.max_triangles = 2e6;
+  c->limits.max_wall_time = 0;
+  c->limits.max_explicit_steps = 0;
+  c->limits.triangle_step_cost = 6e-7; /* s, measured: docs/robustness.md "Budgets" */
   r2i2_node *lim = r2i2_node_get(root, "limits");
   if (lim) {
     R2I2_CALL(r2i2_reader_expect_map(lim, "limits"));
     R2I2_CALL(r2i2_read_quantity(rd, lim, "max_triangles", "limits.max_triangles", R2I2_Q_DIMENSIONLESS,
                                  (r2i2_range){1, 1e10, 0, 0}, R2I2_OPTIONAL, &c->limits.max_triangles, NULL));
-    R2I2_CALL(r2i2_reader_close_map(lim, "limits", (const char *const[]){"max_triangles", NULL}));
+    R2I2_CALL(r2i2_read_quantity(rd, lim, "max_wall_time", "limits.max_wall_time", R2I2_Q_TIME, R2I2_NONNEG,
+                                 R2I2_OPTIONAL, &c->limits.max_wall_time, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, lim, "max_explicit_steps", "limits.max_explicit_steps", R2I2_Q_DIMENSIONLESS,
+                                 (r2i2_range){0, 1e15, 0, 0}, R2I2_OPTIONAL, &c->limits.max_explicit_steps, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, lim, "triangle_step_cost", "limits.triangle_step_cost", R2I2_Q_TIME,
+                                 R2I2_POSITIVE, R2I2_OPTIONAL, &c->limits.triangle_step_cost, NULL));
+    R2I2_CALL(r2i2_reader_close_map(lim, "limits", (const char *const[]){"max_triangles", "max_wall_time",
+                                                                         "max_explicit_steps", "triangle_step_cost",
+                                                                         NULL}));
   }
   double n = r2i2_case_triangles_estimate(&c->layout, &c->mesh);
   c->limits.triangles_estimate = n;
@@ -326,6 +337,8 @@ static void solver_defaults(r2i2_solver_settings *s)
 {
   s->output_interval = 0;
   s->coupling_step = 0.1;
+  s->checkpoint_interval = 30.0;
+  s->checkpoint_steps = 0;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, R2I2_CONVECTION_CONSTANT, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
@@ -343,6 +356,12 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                                R2I2_OPTIONAL, &s->output_interval, NULL));
   R2I2_CALL(r2i2_read_quantity(rd, sv, "coupling_step", "solver.coupling_step", R2I2_Q_TIME, R2I2_POSITIVE,
                                R2I2_OPTIONAL, &s->coupling_step, NULL));
+  R2I2_CALL(r2i2_read_quantity(rd, sv, "checkpoint_interval", "solver.checkpoint_interval", R2I2_Q_TIME, R2I2_NONNEG,
+                               R2I2_OPTIONAL, &s->checkpoint_interval, NULL));
+  double ck_steps = 0;
+  R2I2_CALL(r2i2_read_quantity(rd, sv, "checkpoint_steps", "solver.checkpoint_steps", R2I2_Q_DIMENSIONLESS,
+                               (r2i2_range){0, 1e12, 0, 0}, R2I2_OPTIONAL, &ck_steps, NULL));
+  s->checkpoint_steps = (long)ck_steps;
   r2i2_node *t = r2i2_node_get(sv, "electrothermal");
   if (t) {
     int v = (int)s->thermal.fidelity;
@@ -405,7 +424,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
                                                           "energy_tol", "imperfection", "max_steps", "threads", NULL}));
   }
-  R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "electrothermal", "seal", "membrane", NULL}));
+  R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "checkpoint_interval", "checkpoint_steps", "electrothermal", "seal", "membrane", NULL}));
   return 0;
 }
 

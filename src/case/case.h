@@ -106,6 +106,8 @@ typedef struct {
 typedef struct {
   double output_interval;   /* s between field outputs (0: stage ends only) */
   double coupling_step;     /* s: macro-step of physics advancing together in a stage */
+  double checkpoint_interval; /* s of wall time between checkpoints inside explicit stages (0: none) */
+  long checkpoint_steps;      /* explicit steps between checkpoints (0: none) */
   r2i2_thermal_settings thermal;
   r2i2_seal_settings seal;
   r2i2_membrane_settings membrane;
@@ -115,6 +117,9 @@ typedef struct {
 typedef struct {
   double max_triangles;       /* refuse a case whose mesh estimate exceeds this */
   double triangles_estimate;  /* the estimate, from the outline area and mesh sizes */
+  double max_wall_time;       /* s: refuse a run estimated longer, stop one that runs longer (0: none) */
+  double max_explicit_steps;  /* refuse explicit stages estimated to need more steps (0: none) */
+  double triangle_step_cost;  /* s of wall time per membrane triangle and step (for the estimate) */
 } r2i2_limits;
 
 typedef struct {

@@ -39,6 +39,8 @@ static const char usage_text[] =
     "  -q, --quiet      warnings and errors only\n"
     "  -v, --verbose    more detail (and the error trace on failure)\n"
     "  --no-progress    no live progress line even on a terminal\n"
+    "  --restart        (run) continue from the checkpoint of the last failed or\n"
+    "                   interrupted run (CASE/results.failed/checkpoint.r2i2)\n"
     "  -h, --help       this text\n"
     "  --version        versions of r2i2 and of every library it uses\n"
     "\n"
@@ -103,6 +105,7 @@ typedef struct {
   const char *report[R2I2_SWEEP_MAX_REPORT];
   int nreport;
   int jobs;
+  int restart;
 } cli_args;
 
 __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
@@ -134,6 +137,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
       a->verbosity = R2I2_LOG_WARN;
     } else if (!strcmp(s, "-v") || !strcmp(s, "--verbose")) {
       a->verbosity = R2I2_LOG_DEBUG;
+    } else if (!strcmp(s, "--restart")) {
+      a->restart = 1;
     } else if (!strcmp(s, "--no-progress")) {
       a->progress = 0;
     } else if (!strcmp(s, "--set") || !strncmp(s, "--set=", 6)) {
@@ -197,6 +202,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
     return usage_error("--param and --report belong to '%s'", "sweep");
   if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && a->jobs)
     return usage_error("--jobs belongs to '%s' and 'study'", "sweep");
+  if (a->restart && strcmp(a->command, "run"))
+    return usage_error("--restart belongs to '%s'", "run");
   if (!a->case_dir)
     return usage_error("'%s' needs a case directory", a->command);
   return -1;
@@ -261,7 +268,8 @@ int main(int argc, char **argv)
                           sr.nfailed, sr.npoints);
   } else if (rc == 0) {
     install_stop_handlers();
-    r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested};
+    r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested,
+                      .restart = a.restart};
     r2i2_run_report rep;
     rc = r2i2_scene_run(c, log, &o, &rep);
     if (rc == 0 && a.verbosity >= R2I2_LOG_INFO) {

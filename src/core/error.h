@@ -28,7 +28,8 @@
   X(INTERNAL,   -9,  70,  "internal error")                             \
   X(NUMERIC,   -10,   1,  "numerical failure")                          \
   X(NOTBUILT,  -11,  65,  "feature not built")                          \
-  X(INTERRUPT, -12, 130,  "interrupted")
+  X(INTERRUPT, -12, 130,  "interrupted")                              \
+  X(LIMIT,     -13,  75,  "budget exceeded")
 
 typedef enum {
 #define R2I2_CODE_ENUM(name, value, exitc, text) R2I2_##name = value,

@@ -216,6 +216,76 @@ done:
   return rc;
 }
 
+typedef struct {
+  char *buf;
+  size_t len, cap;
+} dump_buf;
+
+static int dump_add(dump_buf *d, const char *a, const char *b)
+{
+  size_t need = d->len + strlen(a) + strlen(b) + 3;
+  if (need > d->cap) {
+    size_t cap = need * 2;
+    char *g = realloc(d->buf, cap);
+    R2I2_CHECK(g, R2I2_MEMORY, "out of memory saving the summary");
+    d->buf = g;
+    d->cap = cap;
+  }
+  d->len += (size_t)snprintf(d->buf + d->len, d->cap - d->len, "%s\t%s\n", a, b);
+  return 0;
+}
+
+static int dump_walk(const r2i2_summary *s, const cJSON *node, const char *prefix, dump_buf *d)
+{
+  for (const cJSON *c = node->child; c; c = c->next) {
+    char path[512];
+    snprintf(path, sizeof path, "%s%s%s", prefix, prefix[0] ? "." : "", c->string);
+    if (leaf_index(s, c) >= 0) {
+      char *json = cJSON_PrintUnformatted(c);
+      R2I2_CHECK(json, R2I2_MEMORY, "out of memory saving the summary");
+      int rc = dump_add(d, path, json);
+      cJSON_free(json);
+      R2I2_CALL(rc);
+    } else {
+      R2I2_CALL(dump_walk(s, c, path, d));
+    }
+  }
+  return 0;
+}
+
+int r2i2_summary_dump(const r2i2_summary *s, char **text)
+{
+  dump_buf d = {0};
+  int rc = dump_add(&d, "", "") == 0 ? dump_walk(s, s->root, "", &d) : -1;
+  if (rc < 0) {
+    free(d.buf);
+    return rc < 0 ? rc : R2I2_MEMORY;
+  }
+  *text = d.buf; /* the first line is an empty "\t": it keeps an empty summary non-empty */
+  return 0;
+}
+
+int r2i2_summary_load(r2i2_summary *s, const char *text)
+{
+  const char *p = text;
+  while (*p) {
+    const char *tab = strchr(p, '\t'), *nl = strchr(p, '\n');
+    R2I2_CHECK(tab && nl && tab < nl, R2I2_CASE, "checkpoint: a summary line is not PATH<TAB>JSON");
+    if (tab > p) {
+      char path[512];
+      size_t n = (size_t)(tab - p);
+      R2I2_CHECK(n < sizeof path, R2I2_CASE, "checkpoint: a summary key is %zu characters long", n);
+      memcpy(path, p, n);
+      path[n] = '\0';
+      cJSON *item = cJSON_ParseWithLength(tab + 1, (size_t)(nl - tab - 1));
+      R2I2_CHECK(item, R2I2_CASE, "checkpoint: the summary value of '%s' is not JSON", path);
+      R2I2_CALL(put(s, path, item));
+    }
+    p = nl + 1;
+  }
+  return 0;
+}
+
 const char *r2i2_summary_cjson_version(void)
 {
   return cJSON_Version();

@@ -15,6 +15,10 @@ int r2i2_summary_bool(r2i2_summary *s, const char *path, int v);
 int r2i2_summary_array(r2i2_summary *s, const char *path, int n, const double *v,
                        const char *unit);
 int r2i2_summary_write(const r2i2_summary *s, const char *file);
+/* Checkpoints: every leaf as a line "PATH<TAB>JSON" in insertion order (malloc'd text,
+ * numbers printed so they read back exactly), and those lines put back into s. */
+int r2i2_summary_dump(const r2i2_summary *s, char **text);
+int r2i2_summary_load(r2i2_summary *s, const char *text);
 
 /* Reading a summary back (studies collect the scalars of many runs). */
 typedef struct {

@@ -7,6 +7,7 @@
 #define R2I2_SCENE_PHYSICS_H
 
 #include "case/case.h"
+#include "scene/checkpoint.h"
 
 typedef struct r2i2_scene r2i2_scene;
 
@@ -36,6 +37,13 @@ typedef struct {
    * at its duration or at an event of any physics — the place for per-stage fields and
    * measures. */
   int (*stage_end)(r2i2_scene *scene, void *content, int stage, double t);
+  /* Optional (may be NULL): put into a checkpoint everything needed to continue, and
+   * take it back into a freshly set-up content (scene/checkpoint.h). Called at stage
+   * boundaries, and inside a stage when the physics asks for it through
+   * r2i2_scene_poll(). A physics without them makes the scene skip the stage-boundary
+   * checkpoints while it is built (docs/robustness.md says which physics have them). */
+  int (*checkpoint_write)(r2i2_scene *scene, void *content, r2i2_ckpt_out *out);
+  int (*checkpoint_read)(r2i2_scene *scene, void *content, r2i2_ckpt_in *in);
 } r2i2_physics_ops;
 
 /* The product's physics, in coupling order. An entry whose ops is NULL is known but

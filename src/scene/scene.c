@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "io/results.h"
 #include "plot/plot.h"
+#include "scene/checkpoint.h"
 #include "scene/progress.h"
 
 struct r2i2_scene {
@@ -25,6 +26,18 @@ struct r2i2_scene {
   double stage_start;        /* its start time, s */
   int have_step;             /* a field output time has begun */
   double step_time;          /* the current field output time */
+  /* checkpoints (docs/robustness.md) */
+  const r2i2_run_opts *o;
+  r2i2_run_report *rep;
+  r2i2_ckpt_id id;           /* the case and mesh this run is of */
+  char ckpt_path[1200];      /* results.partial/checkpoint.r2i2 */
+  double wall0;              /* wall clock at the start of this run */
+  double wall_before;        /* wall time of the runs this one continues, s */
+  double last_ckpt;          /* wall clock of the last checkpoint */
+  long polls;                /* r2i2_scene_poll() calls */
+  int in_poll;
+  double macro_t0;           /* start of the advance call in progress */
+  int skip_noted;            /* said once why no stage-boundary checkpoint is written */
 };
 
 const r2i2_case *r2i2_scene_case(const r2i2_scene *s) { return s->c; }
@@ -35,6 +48,8 @@ r2i2_fields *r2i2_scene_fields(r2i2_scene *s) { return s->fields; }
 r2i2_summary *r2i2_scene_summary(r2i2_scene *s) { return s->summary; }
 int r2i2_scene_stage(const r2i2_scene *s) { return s->stage; }
 double r2i2_scene_stage_start(const r2i2_scene *s) { return s->stage_start; }
+
+int r2i2_scene_in_poll(const r2i2_scene *s) { return s->in_poll; }
 
 int r2i2_scene_runs(const r2i2_scene *s, int stage, int id)
 {
@@ -203,7 +218,9 @@ static int ensure_built(r2i2_scene *s, int k)
  * in macro-steps of solver.coupling_step, in coupling order (electrothermal, seal,
  * membrane), each reading the fields the previous ones published for that step. An
  * event (t_end < t1 from any physics) ends the stage at the earliest event time. */
-static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t0, r2i2_progress *prog,
+static int check_wall_budget(r2i2_scene *s, const char *where);
+
+static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t0, double t_from, r2i2_progress *prog,
                          double *t_end)
 {
   const r2i2_physics_entry *table = r2i2_physics_table();
@@ -214,11 +231,15 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
     nrun += p->run[k];
   double t_final = t0 + stage->duration;
   double step = nrun > 1 ? s->c->solver.coupling_step : stage->duration;
-  double tc = t0;
+  double tc = t_from;
   s->stage = st;
   s->stage_start = t0;
   while (tc < t_final) {
     R2I2_CHECK(!(o->stop && *o->stop), R2I2_INTERRUPT, "interrupted in stage '%s' at t = %.6g s", stage->name, tc);
+    char where[160];
+    snprintf(where, sizeof where, "in stage '%s' at t = %.6g s", stage->name, tc);
+    R2I2_CALL(check_wall_budget(s, where));
+    s->macro_t0 = tc;
     double t1 = tc + step;
     if (t1 > t_final - 1e-12 * stage->duration)
       t1 = t_final;
@@ -243,13 +264,252 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
   return 0;
 }
 
-static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *rep)
+static int checkpoint_write(r2i2_scene *s, int mid);
+
+/* Where the stages start: 0 at time 0, or where a checkpoint left them. */
+typedef struct {
+  int stage, mid;
+  double t, tc;
+} stage_start;
+
+
+/* ---------------------------------------------------------------- checkpoints */
+
+/* The case's identity for checkpoints: its resolved text without the keys a restart may
+ * change: the budgets (limits.*, solver.membrane.max_steps), solver.checkpoint_* and
+ * solver.membrane.threads (the answer does not depend on the thread count). */
+static int case_hash(const r2i2_case *c, uint64_t *h)
+{
+  FILE *f = tmpfile();
+  R2I2_CHECK(f, R2I2_IO, "cannot open a temporary file to identify the case");
+  int rc = r2i2_case_write_resolved(c, f);
+  if (rc < 0) {
+    fclose(f);
+    return rc;
+  }
+  rewind(f);
+  char line[4096];
+  int in_limits = 0, first = 1;
+  *h = R2I2_FNV_SEED;
+  while (fgets(line, sizeof line, f)) {
+    if (first) { /* "# r2i2 VERSION: ..." */
+      first = 0;
+      continue;
+    }
+    if (line[0] != ' ' && line[0] != '-')
+      in_limits = !strncmp(line, "limits:", 7);
+    const char *k = line + strspn(line, " -");
+    if (in_limits || !strncmp(k, "checkpoint_interval:", 20) || !strncmp(k, "checkpoint_steps:", 17) ||
+        !strncmp(k, "threads:", 8) || !strncmp(k, "max_steps:", 10))
+      continue;
+    *h = r2i2_fnv(*h, line, strlen(line));
+  }
+  fclose(f);
+  return 0;
+}
+
+static uint64_t mesh_hash(const r2i2_mesh *m)
+{
+  uint64_t h = r2i2_fnv(R2I2_FNV_SEED, m->xy, 2 * (size_t)m->nnodes * sizeof(double));
+  return r2i2_fnv(h, m->tri, 3 * (size_t)m->ntri * sizeof(int));
+}
+
+enum { CKPT_NAME = 64 };
+
+/* Write CASE/results.partial/checkpoint.r2i2. mid = 0: at the start of stage s->stage
+ * (about to begin); 1: inside the advance call that began at s->macro_t0, from the
+ * physics that called r2i2_scene_poll(). Skipped (0 returned) when a built physics has
+ * no checkpoint hooks, or mid-stage when the stage runs more than one physics. */
+static int checkpoint_write(r2i2_scene *s, int mid)
+{
+  const r2i2_physics_entry *table = r2i2_physics_table();
+  const char *missing = NULL;
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    if (s->built[k] && (!table[k].ops->checkpoint_write || !table[k].ops->checkpoint_read))
+      missing = table[k].name;
+  int nrun = 0;
+  if (mid)
+    for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+      nrun += s->plan.stages[s->stage].run[k];
+  if (missing || nrun > 1) {
+    if (!s->skip_noted)
+      r2i2_log_info(s->log, "checkpoint: none written %s (%s%s)", mid ? "inside this stage" : "from here on",
+                    missing ? missing : "the stage couples several physics",
+                    missing ? " has no checkpoint hooks yet" : "; the last stage-boundary checkpoint stands");
+    s->skip_noted = 1;
+    return 0;
+  }
+  double w0 = r2i2_wall_time();
+  r2i2_ckpt_out o = {0};
+  int rc = 0;
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, s->stage));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, mid));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_f64(&o, s->stage_start));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_f64(&o, mid ? s->macro_t0 : s->stage_start));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, s->rep->stages_simulated));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_f64(&o, s->wall_before + r2i2_wall_time() - s->wall0));
+  int64_t mask = 0;
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    mask |= (int64_t)s->built[k] << k;
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, mask));
+  int nf = r2i2_store_count(s->store);
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, nf));
+  for (int i = 0; i < nf; ++i) {
+    r2i2_location loc;
+    int ncomp, nv;
+    double *d = r2i2_store_field(s->store, i, &loc, &ncomp, &nv);
+    char name[CKPT_NAME] = {0};
+    snprintf(name, sizeof name, "%s", r2i2_store_name(s->store, i));
+    R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put(&o, name, sizeof name));
+    R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, loc));
+    R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_i64(&o, ncomp));
+    R2I2_CALL_GOTO(rc, done, r2i2_ckpt_put_doubles(&o, d, (size_t)nv));
+  }
+  char *text = NULL;
+  R2I2_CALL_GOTO(rc, done, r2i2_summary_dump(s->summary, &text));
+  size_t tl = strlen(text);
+  rc = r2i2_ckpt_put_i64(&o, (int64_t)tl);
+  if (rc == 0)
+    rc = r2i2_ckpt_put(&o, text, tl);
+  free(text);
+  R2I2_CALL_GOTO(rc, done, rc);
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    if (s->built[k])
+      R2I2_CALL_GOTO(rc, done, table[k].ops->checkpoint_write(s, s->content[k], &o));
+  R2I2_CALL_GOTO(rc, done, r2i2_ckpt_write_file(s->ckpt_path, &s->id, &o));
+  s->last_ckpt = r2i2_wall_time();
+  r2i2_log_debug(s->log, "checkpoint: %s of stage '%s'%s, %zu bytes in %.3f s", mid ? "inside" : "at the start",
+                 s->c->stages[s->stage].name, mid ? " (explicit steps)" : "", o.len, s->last_ckpt - w0);
+done:
+  r2i2_ckpt_out_free(&o);
+  return rc;
+}
+
+/* Take the scene's part of a checkpoint back; builds the physics it holds and has them
+ * read theirs. */
+static int checkpoint_restore(r2i2_scene *s, r2i2_ckpt_in *in, stage_start *from)
+{
+  const r2i2_physics_entry *table = r2i2_physics_table();
+  int64_t stage, mid, nsim, mask, nf;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &stage, "the stage"));
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &mid, "the stage"));
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &from->t, "the stage start"));
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &from->tc, "the stage time"));
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &nsim, "the stage count"));
+  R2I2_CALL(r2i2_ckpt_get_f64(in, &s->wall_before, "the wall time"));
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &mask, "the physics built"));
+  R2I2_CHECK(stage >= 0 && stage < s->c->nstages && nsim >= 0 && nsim <= stage && (mid == 0 || mid == 1) &&
+                 mask >= 0 && mask < (1 << R2I2_PHYS_COUNT),
+             R2I2_CASE, "checkpoint '%s': stage %lld of %d, %lld simulated: not a checkpoint of this case", in->file,
+             (long long)stage, s->c->nstages, (long long)nsim);
+  from->stage = (int)stage;
+  from->mid = (int)mid;
+  s->rep->stages_simulated = (int)nsim;
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    if (mask >> k & 1) {
+      R2I2_CHECK(table[k].ops && table[k].ops->checkpoint_read, R2I2_CASE,
+                 "checkpoint '%s' holds the state of %s, which this build cannot read", in->file, table[k].name);
+      R2I2_CALL(ensure_built(s, k));
+    }
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &nf, "the field count"));
+  R2I2_CHECK(nf >= 0 && nf <= 64, R2I2_CASE, "checkpoint '%s': %lld fields", in->file, (long long)nf);
+  for (int i = 0; i < nf; ++i) {
+    char name[CKPT_NAME];
+    int64_t loc, ncomp;
+    R2I2_CALL(r2i2_ckpt_get(in, name, sizeof name, "a field name"));
+    name[CKPT_NAME - 1] = '\0';
+    R2I2_CALL(r2i2_ckpt_get_i64(in, &loc, name));
+    R2I2_CALL(r2i2_ckpt_get_i64(in, &ncomp, name));
+    R2I2_CHECK((loc == R2I2_ON_NODES || loc == R2I2_ON_CELLS) && ncomp >= 1 && ncomp <= 9, R2I2_CASE,
+               "checkpoint '%s': field '%s' has location %lld and %lld components", in->file, name, (long long)loc,
+               (long long)ncomp);
+    double *d;
+    R2I2_CALL(r2i2_store_publish(s->store, name, (r2i2_location)loc, (int)ncomp, &d));
+    size_t nv = (size_t)ncomp * (size_t)(loc == R2I2_ON_NODES ? s->mesh->nnodes : s->mesh->ntri);
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, d, nv, name));
+  }
+  int64_t tl;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &tl, "the summary"));
+  R2I2_CHECK(tl >= 0 && (uint64_t)tl <= in->len - in->pos, R2I2_CASE, "checkpoint '%s': summary of %lld bytes",
+             in->file, (long long)tl);
+  char *text = malloc((size_t)tl + 1);
+  R2I2_CHECK(text, R2I2_MEMORY, "out of memory reading the checkpoint summary");
+  int rc = r2i2_ckpt_get(in, text, (size_t)tl, "the summary");
+  text[tl] = '\0';
+  if (rc == 0)
+    rc = r2i2_summary_load(s->summary, text);
+  free(text);
+  R2I2_CALL(rc);
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    if (mask >> k & 1) {
+      s->stage = from->stage;
+      s->stage_start = from->t;
+      R2I2_CALL(table[k].ops->checkpoint_read(s, s->content[k], in));
+    }
+  R2I2_CHECK(in->pos == in->len, R2I2_CASE, "checkpoint '%s': %zu bytes left over after its last section",
+             in->file, in->len - in->pos);
+  r2i2_log_info(s->log, "restart: continuing %s stage '%s' (t = %.6g s) from the checkpoint %s",
+                from->mid ? "inside" : "at the start of", s->c->stages[from->stage].name, from->mid ? from->tc : from->t,
+                in->file);
+  return 0;
+}
+
+static int check_wall_budget(r2i2_scene *s, const char *where)
+{
+  double lim = s->c->limits.max_wall_time;
+  if (lim <= 0)
+    return 0;
+  double used = s->wall_before + r2i2_wall_time() - s->wall0;
+  R2I2_CHECK(used <= lim, R2I2_LIMIT,
+             "the run has used %.1f s of wall time %s, more than limits.max_wall_time = %.6g s; what it wrote is "
+             "kept in results.failed/ with its last checkpoint: raise the limit (--set limits.max_wall_time=\"%.0f "
+             "s\") and continue with `r2i2 run CASE --restart`",
+             used, where, lim, ceil(2 * lim));
+  return 0;
+}
+
+double r2i2_scene_wall_used(const r2i2_scene *s) { return s->wall_before + r2i2_wall_time() - s->wall0; }
+
+int r2i2_scene_poll(r2i2_scene *s)
+{
+  const r2i2_run_opts *o = s->o;
+  const r2i2_solver_settings *sv = &s->c->solver;
+  ++s->polls;
+  int stop = o && o->stop && *o->stop;
+  int due = sv->checkpoint_steps > 0 && s->polls % sv->checkpoint_steps == 0;
+  int over = 0;
+  if ((s->polls & 15) == 0 || stop || due) {
+    double now = r2i2_wall_time();
+    if (sv->checkpoint_interval > 0 && now - s->last_ckpt >= sv->checkpoint_interval)
+      due = 1;
+    if (s->c->limits.max_wall_time > 0 && s->wall_before + now - s->wall0 > s->c->limits.max_wall_time)
+      over = 1;
+  }
+  if (stop || due || over) {
+    s->in_poll = 1;
+    int rc = checkpoint_write(s, 1);
+    s->in_poll = 0;
+    R2I2_CALL(rc);
+  }
+  R2I2_CHECK(!stop, R2I2_INTERRUPT, "interrupted by a signal in stage '%s' (`r2i2 run CASE --restart` continues "
+                                    "from the last checkpoint)",
+             s->c->stages[s->stage].name);
+  if (over) {
+    char where[160];
+    snprintf(where, sizeof where, "in stage '%s'", s->c->stages[s->stage].name);
+    R2I2_CALL(check_wall_budget(s, where));
+  }
+  return 0;
+}
+
+static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *rep, const stage_start *from)
 {
   const r2i2_physics_entry *table = r2i2_physics_table();
   r2i2_progress prog;
   r2i2_progress_init(&prog, o->progress, r2i2_log_verbosity(s->log) < R2I2_LOG_INFO);
-  double t = 0;
-  for (int st = 0; st < s->c->nstages; ++st) {
+  double t = from->t;
+  for (int st = from->stage; st < s->c->nstages; ++st) {
+    int resume_mid = st == from->stage && from->mid;
     const r2i2_stage *stage = &s->c->stages[st];
     const r2i2_stage_plan *p = &s->plan.stages[st];
     char missing[256] = "", key[256];
@@ -265,6 +525,11 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     char where[128];
     snprintf(where, sizeof where, "before stage '%s'", stage->name);
     R2I2_CALL(check_stop(o, where));
+    s->stage = st;
+    s->stage_start = t;
+    if (!resume_mid)
+      R2I2_CALL(checkpoint_write(s, 0)); /* at the stage boundary */
+    R2I2_CALL(check_wall_budget(s, where));
     r2i2_progress_begin(&prog, st, s->c->nstages, stage->name, stage->duration);
     snprintf(key, sizeof key, "stages.%s.start", stage->name);
     R2I2_CALL(r2i2_summary_number(s->summary, key, t, "s"));
@@ -285,7 +550,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
       for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
         if (p->run[k])
           R2I2_CALL(ensure_built(s, k));
-      R2I2_CALL(advance_stage(s, o, st, t, &prog, &t_end));
+      R2I2_CALL(advance_stage(s, o, st, t, resume_mid ? from->tc : t, &prog, &t_end));
       for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
         if (p->run[k] && table[k].ops->stage_end)
           R2I2_CALL(table[k].ops->stage_end(s, s->content[k], st, t_end));
@@ -324,10 +589,38 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   r2i2_scene s = {0};
   s.c = c;
   s.log = log;
+  s.o = o;
+  s.rep = rep;
   int rc = 0;
   double wall0 = r2i2_wall_time();
-  char path[1200];
-  R2I2_CALL(r2i2_results_open(o->results_parent ? o->results_parent : c->dir, &s.res));
+  s.wall0 = s.last_ckpt = wall0;
+  char path[1200], old_ckpt[1200];
+  unsigned char *raw = NULL;
+  size_t rawlen = 0;
+  r2i2_ckpt_in in = {0};
+  r2i2_ckpt_id got = {0};
+  stage_start from = {0, 0, 0.0, 0.0};
+  const char *parent = o->results_parent ? o->results_parent : c->dir;
+  R2I2_CALL(case_hash(c, &s.id.case_hash));
+  if (o->restart && !o->mesh_only) {
+    snprintf(old_ckpt, sizeof old_ckpt, "%s/results.failed/checkpoint.r2i2", parent);
+    R2I2_CALL(r2i2_ckpt_read_file(old_ckpt, &got, &raw, &rawlen, &in));
+    if (got.case_hash != s.id.case_hash) {
+      free(raw);
+      R2I2_FAIL(R2I2_CASE,
+                "checkpoint '%s' is of another case (its resolved parameters differ from this case's; only limits.*, "
+                "solver.checkpoint_*, solver.membrane.max_steps and solver.membrane.threads may change for a restart): run without --restart",
+                old_ckpt);
+    }
+  }
+  rc = r2i2_results_open(parent, &s.res);
+  if (rc < 0) {
+    free(raw);
+    return rc;
+  }
+  r2i2_results_path(s.res, "checkpoint.r2i2", s.ckpt_path, sizeof s.ckpt_path);
+  if (raw) /* the restarted run keeps the checkpoint it started from until it writes its own */
+    R2I2_CALL_GOTO(rc, fail, r2i2_ckpt_write_raw(s.ckpt_path, raw, rawlen));
   snprintf(rep->results_dir, sizeof rep->results_dir, "%s", r2i2_results_final_dir(s.res));
   R2I2_CALL_GOTO(rc, fail, r2i2_log_set_file(log, r2i2_results_path(s.res, "run.log", path, sizeof path)));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_create(&s.summary));
@@ -345,22 +638,40 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   rep->nodes = s.mesh->nnodes;
   rep->triangles = s.mesh->ntri;
   rep->min_angle = s.mesh->min_angle;
+  s.id.mesh_hash = mesh_hash(s.mesh);
+  s.id.nnodes = s.mesh->nnodes;
+  s.id.ntri = s.mesh->ntri;
+  R2I2_CHECK_GOTO(rc, fail, !raw || (got.mesh_hash == s.id.mesh_hash && got.nnodes == s.id.nnodes &&
+                                     got.ntri == s.id.ntri),
+                  R2I2_CASE,
+                  "checkpoint '%s' is of another mesh (%d nodes, %d triangles; this run meshed %d nodes, %d "
+                  "triangles%s): run without --restart",
+                  old_ckpt, got.nnodes, got.ntri, s.id.nnodes, s.id.ntri,
+                  got.nnodes == s.id.nnodes && got.ntri == s.id.ntri ? ", at other positions" : "");
   R2I2_CALL_GOTO(rc, fail, r2i2_store_create(s.mesh->nnodes, s.mesh->ntri, &s.store));
   R2I2_CALL_GOTO(rc, fail, write_mesh_outputs(&s));
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "after writing the mesh"));
   rep->stages_total = o->mesh_only ? 0 : c->nstages;
+  if (raw)
+    R2I2_CALL_GOTO(rc, fail, checkpoint_restore(&s, &in, &from));
   if (!o->mesh_only)
-    R2I2_CALL_GOTO(rc, fail, run_stages(&s, o, rep));
+    R2I2_CALL_GOTO(rc, fail, run_stages(&s, o, rep, &from));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_total", rep->stages_total));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_simulated", rep->stages_simulated));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_bool(s.summary, "complete", rep->stages_simulated == rep->stages_total));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "wall_time", r2i2_wall_time() - wall0, "s"));
+  if (raw)
+    R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "restart.wall_time_before", s.wall_before, "s"));
+  remove(s.ckpt_path); /* a finished run needs no checkpoint */
   R2I2_CALL_GOTO(rc, fail, r2i2_fields_close(&s.fields));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_write(s.summary, r2i2_results_path(s.res, "summary.json", path, sizeof path)));
   r2i2_log_info(log, "results in %s (wall %.2f s)", rep->results_dir, r2i2_wall_time() - wall0);
   r2i2_log_set_file(log, NULL);
   scene_free(&s);
+  free(raw);
   R2I2_CALL(r2i2_results_commit(&s.res));
+  if (o->restart && !o->mesh_only)
+    remove(old_ckpt); /* continued to the end: the failed run's checkpoint is spent */
   return 0;
 fail:
   {
@@ -375,6 +686,7 @@ fail:
     }
     r2i2_log_set_file(log, NULL);
     scene_free(&s);
+    free(raw);
     r2i2_results_abandon(&s.res, reason);
   }
   return rc;

@@ -21,6 +21,8 @@ typedef struct {
   volatile sig_atomic_t *stop;
   /* Folder that gets results/ (NULL: the case directory); sweeps give each point its own. */
   const char *results_parent;
+  /* 1: continue from the checkpoint in results.failed/ (`r2i2 run CASE --restart`). */
+  int restart;
 } r2i2_run_opts;
 
 /* What a run did, for the caller's report. */
@@ -53,6 +55,17 @@ const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, si
 /* Make t the current field output time (a new step in fields.h5 unless t is already
  * the current one), so that several physics writing at one time share a step. */
 int r2i2_scene_output_time(r2i2_scene *s, double t);
+
+/* For physics with long inner loops (explicit steps): call between steps. Returns 0 to
+ * go on, or a negative code to stop with (R2I2_INTERRUPT after a signal, R2I2_LIMIT past
+ * limits.max_wall_time), after writing a checkpoint from which the physics can resume
+ * this step when the stage runs it alone; also writes the periodic checkpoints
+ * (solver.checkpoint_steps, solver.checkpoint_interval). */
+int r2i2_scene_poll(r2i2_scene *s);
+/* 1 while r2i2_scene_poll() writes a checkpoint from inside the current step loop. */
+int r2i2_scene_in_poll(const r2i2_scene *s);
+/* Wall time used by the run so far, s, including the runs a restart continues. */
+double r2i2_scene_wall_used(const r2i2_scene *s);
 
 /* Versions of r2i2 and of every library it links, one per line. */
 void r2i2_versions_write(FILE *out);

@@ -82,3 +82,14 @@ double *r2i2_store_get(const r2i2_store *s, const char *name, r2i2_location loc,
 int r2i2_store_count(const r2i2_store *s) { return s->n; }
 
 const char *r2i2_store_name(const r2i2_store *s, int i) { return i >= 0 && i < s->n ? s->f[i].name : NULL; }
+
+double *r2i2_store_field(const r2i2_store *s, int i, r2i2_location *loc, int *ncomp, int *nvalues)
+{
+  if (!s || i < 0 || i >= s->n)
+    return NULL;
+  const store_field *f = &s->f[i];
+  *loc = f->loc;
+  *ncomp = f->ncomp;
+  *nvalues = f->ncomp * (f->loc == R2I2_ON_NODES ? s->nnodes : s->ncells);
+  return f->data;
+}

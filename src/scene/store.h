@@ -18,5 +18,7 @@ int r2i2_store_publish(r2i2_store *s, const char *name, r2i2_location loc, int n
 double *r2i2_store_get(const r2i2_store *s, const char *name, r2i2_location loc, int ncomp);
 int r2i2_store_count(const r2i2_store *s);
 const char *r2i2_store_name(const r2i2_store *s, int i);
+/* Field i's location, component count and data (for checkpoints); data NULL if no i. */
+double *r2i2_store_field(const r2i2_store *s, int i, r2i2_location *loc, int *ncomp, int *nvalues);
 
 #endif

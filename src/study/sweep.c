@@ -151,7 +151,7 @@ static void run_point(const char *case_dir, const char *dir, const sweep_grid *g
   if (rc == 0)
     rc = r2i2_case_load(case_dir, n, sets, log, &c);
   if (rc == 0) {
-    r2i2_run_opts ro = {0, 0, o->stop, dir};
+    r2i2_run_opts ro = {0, 0, o->stop, dir, 0};
     r2i2_run_report rr;
     rc = r2i2_scene_run(c, log, &ro, &rr);
   }
