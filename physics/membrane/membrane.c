@@ -127,14 +127,14 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
                                        "about %.3g s of wall time at %.3g s per triangle-step",
                 steps, dt, tsteps, est, L->triangle_step_cost);
   R2I2_CHECK(L->max_explicit_steps <= 0 || steps <= L->max_explicit_steps, R2I2_LIMIT,
-             "membrane: the stages from '%s' on may take %.4g explicit steps (step %.3g s, stage durations up to "
+             "membrane: the stages from '%s' on may take %.10g explicit steps (step %.3g s, stage durations up to "
              "solver.membrane.max_steps = %ld), more than limits.max_explicit_steps = %.4g; shorten the stages, "
              "coarsen the mesh, or raise the limit (--set limits.max_explicit_steps=%.0f)",
              c->stages[r2i2_scene_stage(scene)].name, steps, dt, c->solver.membrane.max_steps, L->max_explicit_steps,
              ceil(steps));
   double left = L->max_wall_time - r2i2_scene_wall_used(scene);
   R2I2_CHECK(L->max_wall_time <= 0 || est <= left, R2I2_LIMIT,
-             "membrane: the explicit stages from '%s' on are estimated at %.3g s of wall time (%.4g steps x %d "
+             "membrane: the explicit stages from '%s' on are estimated at %.6g s of wall time (%.10g steps x %d "
              "elements x limits.triangle_step_cost = %.3g s), more than the %.3g s left of limits.max_wall_time = "
              "%.6g s; coarsen the mesh, shorten the stages, or raise the limit (--set limits.max_wall_time=\"%.0f s\")",
              c->stages[r2i2_scene_stage(scene)].name, est, steps, r2i2_mem_triangles(mb->m), L->triangle_step_cost,

@@ -461,7 +461,7 @@ static int check_wall_budget(r2i2_scene *s, const char *where)
     return 0;
   double used = s->wall_before + r2i2_wall_time() - s->wall0;
   R2I2_CHECK(used <= lim, R2I2_LIMIT,
-             "the run has used %.1f s of wall time %s, more than limits.max_wall_time = %.6g s; what it wrote is "
+             "the run has used %.3g s of wall time %s, more than limits.max_wall_time = %.6g s; what it wrote is "
              "kept in results.failed/ with its last checkpoint: raise the limit (--set limits.max_wall_time=\"%.0f "
              "s\") and continue with `r2i2 run CASE --restart`",
              used, where, lim, ceil(2 * lim));
@@ -670,8 +670,10 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   scene_free(&s);
   free(raw);
   R2I2_CALL(r2i2_results_commit(&s.res));
-  if (o->restart && !o->mesh_only)
-    remove(old_ckpt); /* continued to the end: the failed run's checkpoint is spent */
+  if (!o->mesh_only) { /* the failed run's checkpoint is spent (or stale) once a run of the case finished */
+    snprintf(old_ckpt, sizeof old_ckpt, "%s/results.failed/checkpoint.r2i2", parent);
+    remove(old_ckpt);
+  }
   return 0;
 fail:
   {
