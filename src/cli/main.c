@@ -61,8 +61,8 @@ static const char usage_text[] =
 enum { MAX_SETS = 128 };
 
 /* Set by SIGINT/SIGTERM; the run checks it between its phases and steps and stops
- * cleanly (exit 130, previous results kept, this run's in results.failed/). A phase that
- * cannot be cut short (gmsh meshing) runs to its end first; a second signal ends the
+ * cleanly (exit 130, previous results kept, this run's in results.failed/; gmsh meshing
+ * runs in a child process the run kills, membrane steps check it); a second signal ends the
  * process at once, as the default action would (results.partial/ is then left behind). */
 static volatile sig_atomic_t stop_requested;
 

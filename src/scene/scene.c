@@ -1,6 +1,12 @@
+#define _POSIX_C_SOURCE 200809L /* fork, poll, kill */
 #include "scene/scene.h"
 
+#include <errno.h>
 #include <math.h>
+#include <poll.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -272,6 +278,187 @@ typedef struct {
   double t, tc;
 } stage_start;
 
+
+
+/* ---------------------------------------------------------------- meshing a signal can stop */
+
+/* gmsh 4.8's API cannot interrupt a meshing call (General.AbortOnError only governs its
+ * own errors, its logger has no callback), so when the caller can ask for a stop the
+ * meshing runs in a child process that sends the mesh back through a pipe; the parent
+ * checks the stop flag every 50 ms and kills the child when it is set. */
+static int mesh_put(r2i2_ckpt_out *o, const r2i2_mesh *m)
+{
+  int64_t head[5] = {m->nnodes, m->ntri, m->nelec, m->nelec ? m->elec_ptr[m->nelec] : 0, m->nedges};
+  R2I2_CALL(r2i2_ckpt_put(o, head, sizeof head));
+  double q[3] = {m->min_angle, m->h_min, m->h_max};
+  R2I2_CALL(r2i2_ckpt_put(o, q, sizeof q));
+  R2I2_CALL(r2i2_ckpt_put(o, m->xy, 2 * (size_t)m->nnodes * sizeof(double)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->tri, 3 * (size_t)m->ntri * sizeof(int)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->region, (size_t)m->ntri * sizeof(unsigned)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->heater_top, (size_t)m->ntri * sizeof(int)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->heater_bottom, (size_t)m->ntri * sizeof(int)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->seal, (size_t)m->ntri * sizeof(int)));
+  if (m->elec_ptr)
+    R2I2_CALL(r2i2_ckpt_put(o, m->elec_ptr, (size_t)(m->nelec + 1) * sizeof(int)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->elec_nodes, (size_t)head[3] * sizeof(int)));
+  R2I2_CALL(r2i2_ckpt_put(o, m->elec_heater, (size_t)m->nelec * sizeof(int)));
+  return r2i2_ckpt_put(o, m->edges, 2 * (size_t)m->nedges * sizeof(int));
+}
+
+static int mesh_get_array(r2i2_ckpt_in *in, void **p, size_t n, const char *what)
+{
+  *p = malloc(n ? n : 1);
+  R2I2_CHECK(*p, R2I2_MEMORY, "cannot allocate the mesh's %s (%zu bytes)", what, n);
+  return r2i2_ckpt_get(in, *p, n, what);
+}
+
+static int mesh_get(r2i2_ckpt_in *in, r2i2_mesh **out)
+{
+  int64_t head[5];
+  double q[3];
+  R2I2_CALL(r2i2_ckpt_get(in, head, sizeof head, "the mesh sizes"));
+  R2I2_CALL(r2i2_ckpt_get(in, q, sizeof q, "the mesh quality"));
+  R2I2_CHECK(head[0] > 0 && head[1] > 0 && head[2] >= 0 && head[3] >= 0 && head[4] >= 0 && head[0] < INT32_MAX &&
+                 head[1] < INT32_MAX && head[3] < INT32_MAX && head[4] < INT32_MAX,
+             R2I2_INTERNAL, "the meshing process sent a bad mesh header");
+  r2i2_mesh *m = calloc(1, sizeof *m);
+  R2I2_CHECK(m, R2I2_MEMORY, "cannot allocate a mesh");
+  m->nnodes = (int)head[0];
+  m->ntri = (int)head[1];
+  m->nelec = (int)head[2];
+  m->nedges = (int)head[4];
+  m->min_angle = q[0];
+  m->h_min = q[1];
+  m->h_max = q[2];
+  size_t nt = (size_t)m->ntri;
+  int rc = 0;
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->xy, 2 * (size_t)m->nnodes * sizeof(double), "nodes"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->tri, 3 * nt * sizeof(int), "triangles"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->region, nt * sizeof(unsigned), "regions"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->heater_top, nt * sizeof(int), "heater tags"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->heater_bottom, nt * sizeof(int), "heater tags"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->seal, nt * sizeof(int), "seal tags"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_ptr, (size_t)(m->nelec + 1) * sizeof(int),
+                                          "electrodes"));
+  if (m->nelec == 0)
+    m->elec_ptr[0] = 0;
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_nodes, (size_t)head[3] * sizeof(int), "electrodes"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_heater, (size_t)m->nelec * sizeof(int), "electrodes"));
+  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->edges, 2 * (size_t)m->nedges * sizeof(int), "edges"));
+  *out = m;
+  return 0;
+fail:
+  r2i2_mesh_destroy(&m);
+  return rc;
+}
+
+static void write_all(int fd, const void *data, size_t n)
+{
+  const char *p = data;
+  while (n > 0) {
+    ssize_t k = write(fd, p, n);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k <= 0)
+      return;
+    p += k;
+    n -= (size_t)k;
+  }
+}
+
+static _Noreturn void mesh_child(int fd, const r2i2_case *c, r2i2_log *log)
+{
+  signal(SIGINT, SIG_IGN); /* the parent decides; a terminal's Ctrl-C reaches the whole group */
+  signal(SIGTERM, SIG_DFL);
+  r2i2_mesh *m = NULL;
+  r2i2_ckpt_out o = {0};
+  int64_t rc = r2i2_mesh_generate(&c->layout, &c->mesh, log, &m);
+  if (rc == 0)
+    rc = mesh_put(&o, m);
+  if (rc < 0) {
+    const char *msg = r2i2_error_message();
+    int64_t len = (int64_t)strlen(msg);
+    write_all(fd, &rc, sizeof rc);
+    write_all(fd, &len, sizeof len);
+    write_all(fd, msg, (size_t)len);
+  } else {
+    int64_t len = (int64_t)o.len;
+    write_all(fd, &rc, sizeof rc);
+    write_all(fd, &len, sizeof len);
+    write_all(fd, o.p, o.len);
+  }
+  fflush(NULL);
+  _exit(0);
+}
+
+static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
+{
+  if (!o->stop)
+    return r2i2_mesh_generate(&s->c->layout, &s->c->mesh, s->log, &s->mesh);
+  int fd[2];
+  R2I2_CHECK(pipe(fd) == 0, R2I2_IO, "cannot open a pipe for the meshing process: %s", strerror(errno));
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid < 0) {
+    close(fd[0]);
+    close(fd[1]);
+    R2I2_FAIL(R2I2_INTERNAL, "cannot start the meshing process: %s", strerror(errno));
+  }
+  if (pid == 0) {
+    close(fd[0]);
+    mesh_child(fd[1], s->c, s->log);
+  }
+  close(fd[1]);
+  r2i2_ckpt_out buf = {0};
+  int rc = 0, stopped = 0;
+  for (;;) {
+    if (*o->stop) {
+      stopped = 1;
+      kill(pid, SIGKILL);
+      break;
+    }
+    struct pollfd pf = {fd[0], POLLIN, 0};
+    int k = poll(&pf, 1, 50);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k <= 0)
+      continue;
+    char chunk[65536];
+    ssize_t n = read(fd[0], chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      break;
+    if ((rc = r2i2_ckpt_put(&buf, chunk, (size_t)n)) < 0)
+      break;
+  }
+  close(fd[0]);
+  if (rc < 0)
+    kill(pid, SIGKILL);
+  int ws = 0;
+  while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
+    ;
+  if (rc == 0 && stopped)
+    rc = r2i2_error_set(R2I2_INTERRUPT, __FILE__, __LINE__, __func__,
+                        "interrupted by a signal during meshing (the meshing process was stopped)");
+  if (rc == 0) {
+    r2i2_ckpt_in in = {buf.p, buf.len, 0, "the meshing process"};
+    int64_t crc = 0, len = 0;
+    rc = r2i2_ckpt_get_i64(&in, &crc, "the meshing result");
+    if (rc == 0)
+      rc = r2i2_ckpt_get_i64(&in, &len, "the meshing result");
+    if (rc == 0 && (len < 0 || (uint64_t)len != buf.len - in.pos))
+      rc = r2i2_error_set(R2I2_INTERNAL, __FILE__, __LINE__, __func__,
+                          "the meshing process ended without sending its mesh (exit status %d)",
+                          WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
+    else if (rc == 0 && crc < 0)
+      rc = r2i2_error_set((int)crc, __FILE__, __LINE__, __func__, "%.*s", (int)len, (const char *)in.p + in.pos);
+    else if (rc == 0)
+      rc = mesh_get(&in, &s->mesh);
+  }
+  r2i2_ckpt_out_free(&buf);
+  return rc;
+}
 
 /* ---------------------------------------------------------------- checkpoints */
 
@@ -632,7 +819,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
 
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "before meshing"));
   double tm = r2i2_wall_time();
-  R2I2_CALL_GOTO(rc, fail, r2i2_mesh_generate(&c->layout, &c->mesh, log, &s.mesh));
+  R2I2_CALL_GOTO(rc, fail, generate_mesh(&s, o));
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "after meshing"));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "mesh.wall_time", r2i2_wall_time() - tm, "s"));
   rep->nodes = s.mesh->nnodes;

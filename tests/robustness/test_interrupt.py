@@ -7,7 +7,8 @@ The case is the default one with its schedule replaced by a stage that needs no
 physics. The run is made long by a fine mesh (size_min 0.05 mm: gmsh meshes for a few seconds);
 the signal is sent once the run has started writing (results.partial/run.log exists) and
 the test checks that the run was still going when it arrived, so it cannot pass by the
-run finishing first."""
+run finishing first. The signal arrives during meshing, which runs in a child process
+the run kills, so the run must stop within 1 s of it."""
 import json
 import os
 import shutil
@@ -72,6 +73,10 @@ def main():
                 continue
             print(f"{name}: exit {rc}, stopped {latency:.2f} s after the signal; stderr: {err.strip()}")
             check(rc == 130, f"{name}: exit status {rc}, want 130")
+            # meshing runs in a child process that is killed: the stop is prompt (the
+            # fine mesh alone takes several seconds)
+            check(latency < 1.0, f"{name}: stopped {latency:.2f} s after the signal, want < 1 s")
+            check("during meshing" in err, f"{name}: stderr does not say it stopped during meshing: {err!r}")
             check("interrupted" in err, f"{name}: stderr does not say interrupted: {err!r}")
             check(open(summary, "rb").read() == before, f"{name}: results/summary.json changed")
             check(sorted(os.listdir(os.path.join(case, "results"))) == before_files,
