@@ -255,6 +255,8 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
       if (p->run[k]) {
         double tk = t1;
         int rc = table[k].ops->advance(s, s->content[k], st, tc, t1, &tk);
+        if (rc == R2I2_NUMERIC && !strstr(r2i2_error_message(), "stage '"))
+          r2i2_error_prefix(rc, "%s in stage '%s' (t = %.6g to %.6g s): ", table[k].name, stage->name, tc, t1);
         R2I2_CALL(rc);
         if (rc > 0 || tk < t1) {
           event = 1;
