@@ -389,6 +389,9 @@ static _Noreturn void mesh_child(int fd, const r2i2_case *c, r2i2_log *log)
     write_all(fd, &len, sizeof len);
     write_all(fd, o.p, o.len);
   }
+  r2i2_ckpt_out_free(&o);
+  r2i2_mesh_destroy(&m);
+  close(fd);
   fflush(NULL);
   _exit(0);
 }
