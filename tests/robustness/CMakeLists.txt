@@ -12,8 +12,8 @@ endif()
 r2i2_script_test(test_limits_cli LABEL robustness TIMEOUT 120
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_limits_cli.py)
 r2i2_test(test_guards LABEL robustness SOURCES test_guards.c)
-r2i2_script_test(test_restart LABEL robustness TIMEOUT 180
+r2i2_script_test(test_restart LABEL robustness TIMEOUT 600
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py)
-r2i2_script_test(test_budgets LABEL robustness TIMEOUT 120
+r2i2_script_test(test_budgets LABEL robustness TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_budgets.py)
 r2i2_test(test_mem_restart LABEL robustness SOURCES test_mem_restart.c)

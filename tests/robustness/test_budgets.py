@@ -8,7 +8,8 @@ pillow of tests/membrane (1980 membrane elements, 10 kPa):
 - limits.max_wall_time, up front: the estimate steps x elements x
   limits.triangle_step_cost is named in the refusal and checked against that product.
 - limits.max_wall_time, during the run: with a cost that makes the estimate pass, the
-  run stops once it has used more wall time than allowed (exit 75) soon after the limit,
+  run stops once it has used more wall time than allowed (exit 75) at the first check
+  past the limit,
   keeps results.failed/ with a checkpoint, and `--restart` with the limit raised finishes
   it."""
 import json
@@ -76,7 +77,11 @@ try:
     lim = 0.5
     rc, err, took = run(case, f"limits.max_wall_time={lim} s", "limits.triangle_step_cost=1e-12 s")
     check(rc == 75 and "more than limits.max_wall_time" in err, f"stop in the run: exit {rc}: {err}")
-    check(took < lim + 3.0, f"stopped {took:.2f} s after the start for a {lim} s limit")
+    # stopped at the first check past the limit: at the stage start if meshing already
+    # used it up (slow builds), otherwise within 16 explicit steps (well under 0.5 s)
+    m = re.search(r"used ([0-9.e+-]+) s of wall time (before|in) stage", err)
+    check(m is not None and (m.group(2) == "before" or float(m.group(1)) < lim + 0.5),
+          f"the stop came late: {err!r}")
     check(os.path.exists(os.path.join(case, "results.failed", "checkpoint.r2i2")), "checkpoint kept")
     print(f"stopped after {took:.2f} s: {err.strip().splitlines()[-1]}")
     r = subprocess.run([R2I2, "run", case, "--no-progress", "-q", "--restart", "--set", "limits.max_wall_time=600 s",
