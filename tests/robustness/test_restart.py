@@ -74,7 +74,8 @@ def make_case(tmp, name, stages=None):
     shutil.copytree(os.path.join(SRC, "tests/membrane/data/pillow"), case)
     path = os.path.join(case, "case.yaml")
     text = open(path).read()
-    text = text.replace("solver:\n", "solver:\n  checkpoint_steps: 200\n")
+    text = text.replace("solver:\n", "solver:\n  checkpoint_steps: 100\n")
+    text = text.replace("size_max: 2 mm\n  size_min: 2 mm", "size_max: 3 mm\n  size_min: 3 mm")
     if stages:
         text = text[:text.index("stages:")] + stages + text[text.index("outputs:"):]
     open(path, "w").write(text)
@@ -133,7 +134,7 @@ def main():
         check(p.returncode == 75 and os.path.exists(ckf), f"wall budget stop: exit {p.returncode}: {p.stderr}")
         r = run(case, "--restart", "--set", "stages[0].pressure=9 kPa")
         check(r.returncode == 65 and "another case" in r.stderr, f"other case: {r.returncode} {r.stderr}")
-        r = run(case, "--restart", "--set", "mesh.size_max=2.5 mm")
+        r = run(case, "--restart", "--set", "mesh.size_max=3.5 mm")
         check(r.returncode == 65 and "another" in r.stderr, f"other mesh: {r.returncode} {r.stderr}")
         data = bytearray(open(ckf, "rb").read())
         data[len(data) // 2] ^= 0xFF
