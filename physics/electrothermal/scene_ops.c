@@ -430,6 +430,125 @@ static void destroy(void **content)
   *content = NULL;
 }
 
+/* Checkpoint at a stage boundary: the model's state (temperatures and energy integrals,
+ * stored-heat bookkeeping, sampling clock, heater conductances and drives) and the
+ * outputs gathered so far (T_max history, per-stage peaks and crossing times, how far
+ * electrothermal.csv got). The next stage begins with a fresh CVODE start from the state
+ * as it does in a run never stopped. */
+static int put_ints(r2i2_ckpt_out *o, const int *v, size_t n)
+{
+  R2I2_CALL(r2i2_ckpt_put_i64(o, (int64_t)n));
+  return r2i2_ckpt_put(o, v, n * sizeof *v);
+}
+
+static int get_ints(r2i2_ckpt_in *in, int *v, size_t n, const char *what)
+{
+  int64_t c;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &c, what));
+  R2I2_CHECK(c == (int64_t)n, R2I2_CASE, "checkpoint '%s': %s has %lld values, this run %zu", in->file, what,
+             (long long)c, n);
+  return r2i2_ckpt_get(in, v, n * sizeof *v, what);
+}
+
+static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
+{
+  et_scene *s = content;
+  r2i2_et *et = s->et;
+  int ns = r2i2_scene_case(scene)->nstages;
+  long off = 0;
+  R2I2_CALL(r2i2_csv_offset(s->csv, &off));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, et->y, (size_t)et->neq));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, et->temperature, (size_t)et->nnodes));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, et->joule, (size_t)et->ntri));
+  double v[8] = {et->stored_stage0, et->stored_prev, et->stage, et->t, et->event_fired, et->t_sample,
+                 et->t_last_sample, (double)et->resolves};
+  R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
+  for (int h = 0; h < et->nh; ++h) {
+    const et_heater *H = &et->heaters[h];
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, H->sigma, (size_t)H->ne));
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, H->q_unit, (size_t)H->ne));
+    double hv[6] = {H->r_unit, H->joule_unit, H->voltage, H->current, H->power, H->r_squares};
+    R2I2_CALL(r2i2_ckpt_put(o, hv, sizeof hv));
+  }
+  double sv[6] = {(double)s->nsample_stage, s->cur_stage, s->nhist, s->last_t, s->last_tmax, s->last_field_t};
+  R2I2_CALL(r2i2_ckpt_put(o, sv, sizeof sv));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, s->ht, (size_t)s->nhist));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, s->htmax, (size_t)s->nhist));
+  R2I2_CALL(put_ints(o, s->hstage, (size_t)s->nhist));
+  const double *per[4] = {s->peak, s->heat_up, s->cool_down, s->start_tmax};
+  for (int k = 0; k < 4; ++k)
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, per[k], (size_t)ns));
+  R2I2_CALL(put_ints(o, s->ran, (size_t)ns));
+  return r2i2_ckpt_put_i64(o, off);
+}
+
+static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
+{
+  et_scene *s = content;
+  r2i2_et *et = s->et;
+  int ns = r2i2_scene_case(scene)->nstages;
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, et->y, (size_t)et->neq, "the electrothermal state"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, et->temperature, (size_t)et->nnodes, "the temperatures"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, et->joule, (size_t)et->ntri, "the Joule heat"));
+  double v[8];
+  R2I2_CALL(r2i2_ckpt_get(in, v, sizeof v, "the electrothermal clock"));
+  et->stored_stage0 = v[0];
+  et->stored_prev = v[1];
+  et->stage = (int)v[2];
+  et->t = v[3];
+  et->event_fired = (int)v[4];
+  et->t_sample = v[5];
+  et->t_last_sample = v[6];
+  et->resolves = (long)v[7];
+  for (int h = 0; h < et->nh; ++h) {
+    et_heater *H = &et->heaters[h];
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, H->sigma, (size_t)H->ne, "a heater's conductances"));
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, H->q_unit, (size_t)H->ne, "a heater's Joule heat"));
+    double hv[6];
+    R2I2_CALL(r2i2_ckpt_get(in, hv, sizeof hv, "a heater's drive"));
+    H->r_unit = hv[0];
+    H->joule_unit = hv[1];
+    H->voltage = hv[2];
+    H->current = hv[3];
+    H->power = hv[4];
+    H->r_squares = hv[5];
+  }
+  double sv[6];
+  R2I2_CALL(r2i2_ckpt_get(in, sv, sizeof sv, "the electrothermal outputs"));
+  R2I2_CHECK(sv[2] >= 0 && sv[2] < 1e9, R2I2_CASE, "checkpoint '%s': a history of %g samples", in->file, sv[2]);
+  s->nsample_stage = (long)sv[0];
+  s->cur_stage = (int)sv[1];
+  int nh = (int)sv[2];
+  s->last_t = sv[3];
+  s->last_tmax = sv[4];
+  s->last_field_t = sv[5];
+  if (nh > s->caphist) {
+    double *a = realloc(s->ht, (size_t)nh * sizeof *a);
+    if (a)
+      s->ht = a;
+    double *b = realloc(s->htmax, (size_t)nh * sizeof *b);
+    if (b)
+      s->htmax = b;
+    int *d = realloc(s->hstage, (size_t)nh * sizeof *d);
+    if (d)
+      s->hstage = d;
+    R2I2_CHECK(a && b && d, R2I2_MEMORY, "cannot allocate a temperature history of %d samples", nh);
+    s->caphist = nh;
+  }
+  s->nhist = nh;
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, s->ht, (size_t)nh, "the T_max history"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, s->htmax, (size_t)nh, "the T_max history"));
+  R2I2_CALL(get_ints(in, s->hstage, (size_t)nh, "the T_max history"));
+  double *per[4] = {s->peak, s->heat_up, s->cool_down, s->start_tmax};
+  for (int k = 0; k < 4; ++k)
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, per[k], (size_t)ns, "the per-stage results"));
+  R2I2_CALL(get_ints(in, s->ran, (size_t)ns, "the per-stage results"));
+  int64_t off;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the electrothermal CSV"));
+  char from[1200];
+  return r2i2_csv_resume(s->csv, r2i2_scene_restart_path(scene, "electrothermal.csv", from, sizeof from), (long)off);
+}
+
 const r2i2_physics_ops r2i2_electrothermal_ops = {
     .name = "electrothermal",
     .summary = "Joule heating in the heater fabric and heat flow in the laminate",
@@ -438,4 +557,6 @@ const r2i2_physics_ops r2i2_electrothermal_ops = {
     .advance = advance,
     .write = write,
     .destroy = destroy,
+    .checkpoint_write = et_ckpt_write,
+    .checkpoint_read = et_ckpt_read,
 };

@@ -249,6 +249,48 @@ static void seal_destroy(void **content)
   *content = NULL;
 }
 
+/* Checkpoint at a stage boundary: every point's state, the last temperature, the
+ * transition times, the width profiles and how far seal.csv got. The published fields
+ * travel with the scene's store. */
+static int seal_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
+{
+  (void)scene;
+  seal_content *S = content;
+  long off = 0;
+  R2I2_CALL(r2i2_csv_offset(S->csv, &off));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, S->n));
+  R2I2_CALL(r2i2_ckpt_put(o, S->pt, (size_t)S->n * sizeof *S->pt));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, S->T_prev, (size_t)S->n));
+  double v[7] = {S->have_T, S->t_form_on, S->t_power_off, S->t_set, S->t_release_on, S->t_released, S->nbonded_peak};
+  R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, off));
+  return r2i2_seal_width_save(S->width, o);
+}
+
+static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
+{
+  seal_content *S = content;
+  int64_t n, off;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &n, "the seal"));
+  R2I2_CHECK(n == S->n, R2I2_CASE, "checkpoint '%s': the seal has %lld points, this mesh %d", in->file, (long long)n,
+             S->n);
+  R2I2_CALL(r2i2_ckpt_get(in, S->pt, (size_t)S->n * sizeof *S->pt, "the seal points"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, S->T_prev, (size_t)S->n, "the seal temperatures"));
+  double v[7];
+  R2I2_CALL(r2i2_ckpt_get(in, v, sizeof v, "the seal times"));
+  S->have_T = (int)v[0];
+  S->t_form_on = v[1];
+  S->t_power_off = v[2];
+  S->t_set = v[3];
+  S->t_release_on = v[4];
+  S->t_released = v[5];
+  S->nbonded_peak = (int)v[6];
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the seal CSV"));
+  char from[1200];
+  R2I2_CALL(r2i2_csv_resume(S->csv, r2i2_scene_restart_path(scene, "seal.csv", from, sizeof from), (long)off));
+  return r2i2_seal_width_load(S->width, in);
+}
+
 const r2i2_physics_ops r2i2_seal_ops = {
     .name = "seal",
     .summary = "bond formation and the temperature-dependent cohesive seal",
@@ -258,4 +300,6 @@ const r2i2_physics_ops r2i2_seal_ops = {
     .write = seal_write,
     .destroy = seal_destroy,
     .stage_end = seal_stage_end,
+    .checkpoint_write = seal_ckpt_write,
+    .checkpoint_read = seal_ckpt_read,
 };

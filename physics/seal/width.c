@@ -204,3 +204,34 @@ int r2i2_seal_width_write(r2i2_seal_width *W, r2i2_scene *scene)
   }
   return 0;
 }
+
+int r2i2_seal_width_save(const r2i2_seal_width *W, r2i2_ckpt_out *o)
+{
+  for (int h = 0; h < W->c->layout.nheaters; ++h) {
+    const heater_profile *P = &W->hp[h];
+    R2I2_CALL(r2i2_ckpt_put_i64(o, P->nst));
+    R2I2_CALL(r2i2_ckpt_put_f64(o, P->mean));
+    R2I2_CALL(r2i2_ckpt_put(o, P->stage, sizeof P->stage));
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, P->s, (size_t)P->nst));
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, P->w, (size_t)P->nst));
+  }
+  return 0;
+}
+
+int r2i2_seal_width_load(r2i2_seal_width *W, r2i2_ckpt_in *in)
+{
+  for (int h = 0; h < W->c->layout.nheaters; ++h) {
+    heater_profile *P = &W->hp[h];
+    int64_t n;
+    R2I2_CALL(r2i2_ckpt_get_i64(in, &n, "a seal width profile"));
+    R2I2_CHECK(n >= 0 && n <= MAX_STATIONS, R2I2_CASE, "checkpoint '%s': a seal width profile of %lld stations",
+               in->file, (long long)n);
+    P->nst = (int)n;
+    R2I2_CALL(r2i2_ckpt_get_f64(in, &P->mean, "a seal width profile"));
+    R2I2_CALL(r2i2_ckpt_get(in, P->stage, sizeof P->stage, "a seal width profile"));
+    P->stage[sizeof P->stage - 1] = '\0';
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, P->s, (size_t)n, "a seal width profile"));
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, P->w, (size_t)n, "a seal width profile"));
+  }
+  return 0;
+}

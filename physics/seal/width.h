@@ -6,6 +6,7 @@
 #include "case/case.h"
 #include "mesh/locate.h"
 #include "mesh/mesh.h"
+#include "scene/checkpoint.h"
 #include "scene/scene.h"
 
 /* Width profile across one centreline: at stations `spacing` apart along each segment,
@@ -29,5 +30,8 @@ int r2i2_seal_width_measure(r2i2_seal_width *w, r2i2_scene *scene, const char *s
                             const double *field);
 /* The widest set profile of each heater: seal_width_HEATER.csv and .png. */
 int r2i2_seal_width_write(r2i2_seal_width *w, r2i2_scene *scene);
+/* Checkpoints: the profiles measured so far (what write() reports). */
+int r2i2_seal_width_save(const r2i2_seal_width *w, r2i2_ckpt_out *o);
+int r2i2_seal_width_load(r2i2_seal_width *w, r2i2_ckpt_in *in);
 
 #endif

@@ -113,3 +113,36 @@ int r2i2_csv_close(r2i2_csv **csv)
   free(c);
   return rc;
 }
+
+int r2i2_csv_offset(r2i2_csv *csv, long *bytes)
+{
+  R2I2_CHECK(csv && csv->fp, R2I2_INTERNAL, "r2i2_csv_offset: no open CSV file");
+  R2I2_CHECK(fflush(csv->fp) == 0 && (*bytes = ftell(csv->fp)) >= 0, R2I2_IO, "cannot write '%s': %s", csv->path,
+             strerror(errno));
+  return 0;
+}
+
+int r2i2_csv_resume(r2i2_csv *csv, const char *from, long bytes)
+{
+  R2I2_CHECK(csv && csv->fp, R2I2_INTERNAL, "r2i2_csv_resume: no open CSV file");
+  FILE *in = fopen(from, "rb");
+  R2I2_CHECK(in, R2I2_MISSING, "restart: cannot open '%s' (the failed run's CSV file): %s", from, strerror(errno));
+  int rc = 0;
+  FILE *out = freopen(csv->path, "wb", csv->fp);
+  csv->fp = out;
+  R2I2_CHECK_GOTO(rc, done, out, R2I2_IO, "cannot write '%s': %s", csv->path, strerror(errno));
+  char buf[65536];
+  long left = bytes;
+  while (left > 0) {
+    size_t want = left < (long)sizeof buf ? (size_t)left : sizeof buf;
+    size_t got = fread(buf, 1, want, in);
+    R2I2_CHECK_GOTO(rc, done, got == want, R2I2_CASE,
+                    "restart: '%s' is shorter than the %ld bytes the checkpoint recorded", from, bytes);
+    R2I2_CHECK_GOTO(rc, done, fwrite(buf, 1, got, out) == got, R2I2_IO, "cannot write '%s': %s", csv->path,
+                    strerror(errno));
+    left -= (long)got;
+  }
+done:
+  fclose(in);
+  return rc;
+}

@@ -8,5 +8,10 @@ int r2i2_csv_open(const char *path, int ncols, const char *const *names,
                   const char *const *units, r2i2_csv **csv);
 int r2i2_csv_row(r2i2_csv *csv, const double *values);
 int r2i2_csv_close(r2i2_csv **csv);
+/* Checkpoints: the bytes written so far (after a flush), and, in a restarted run,
+ * replace the file with the first `bytes` bytes of `from` (the failed run's copy) and
+ * go on appending to it. */
+int r2i2_csv_offset(r2i2_csv *csv, long *bytes);
+int r2i2_csv_resume(r2i2_csv *csv, const char *from, long bytes);
 
 #endif

@@ -44,6 +44,7 @@ struct r2i2_scene {
   int in_poll;
   double macro_t0;           /* start of the advance call in progress */
   int skip_noted;            /* said once why no stage-boundary checkpoint is written */
+  char restart_dir[1100];    /* the failed run's folder a restart continues ("" if none) */
 };
 
 const r2i2_case *r2i2_scene_case(const r2i2_scene *s) { return s->c; }
@@ -660,6 +661,16 @@ static int check_wall_budget(r2i2_scene *s, const char *where)
   return 0;
 }
 
+const char *r2i2_scene_restart_path(const r2i2_scene *s, const char *name, char *buf, size_t n)
+{
+  if (n == 0)
+    return buf;
+  buf[0] = '\0';
+  if (s->restart_dir[0] && snprintf(buf, n, "%s/%s", s->restart_dir, name) >= (int)n)
+    buf[0] = '\0';
+  return buf;
+}
+
 double r2i2_scene_wall_used(const r2i2_scene *s) { return s->wall_before + r2i2_wall_time() - s->wall0; }
 
 int r2i2_scene_poll(r2i2_scene *s)
@@ -716,11 +727,11 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     }
     char where[128];
     snprintf(where, sizeof where, "before stage '%s'", stage->name);
-    R2I2_CALL(check_stop(o, where));
     s->stage = st;
     s->stage_start = t;
     if (!resume_mid)
-      R2I2_CALL(checkpoint_write(s, 0)); /* at the stage boundary */
+      R2I2_CALL(checkpoint_write(s, 0)); /* at the stage boundary (also when stopping here) */
+    R2I2_CALL(check_stop(o, where));
     R2I2_CALL(check_wall_budget(s, where));
     r2i2_progress_begin(&prog, st, s->c->nstages, stage->name, stage->duration);
     snprintf(key, sizeof key, "stages.%s.start", stage->name);
@@ -796,6 +807,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   R2I2_CALL(case_hash(c, &s.id.case_hash));
   if (o->restart && !o->mesh_only) {
     snprintf(old_ckpt, sizeof old_ckpt, "%s/results.failed/checkpoint.r2i2", parent);
+    snprintf(s.restart_dir, sizeof s.restart_dir, "%s/results.failed", parent);
     R2I2_CALL(r2i2_ckpt_read_file(old_ckpt, &got, &raw, &rawlen, &in));
     if (got.case_hash != s.id.case_hash) {
       free(raw);

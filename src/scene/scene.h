@@ -66,6 +66,9 @@ int r2i2_scene_poll(r2i2_scene *s);
 int r2i2_scene_in_poll(const r2i2_scene *s);
 /* Wall time used by the run so far, s, including the runs a restart continues. */
 double r2i2_scene_wall_used(const r2i2_scene *s);
+/* In a restarted run, the path of a file the failed run wrote (its results.failed/), so
+ * a physics can carry on a file it streams (CSV); "" otherwise. */
+const char *r2i2_scene_restart_path(const r2i2_scene *s, const char *name, char *buf, size_t n);
 
 /* Versions of r2i2 and of every library it links, one per line. */
 void r2i2_versions_write(FILE *out);

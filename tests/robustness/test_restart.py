@@ -12,9 +12,10 @@ case (inflate to 5 kPa, then to 10 kPa) whose step budget (solver.membrane.max_s
 one of the keys a restart may raise) is spent by the first stage, so that it fails at the
 start of the second.
 
-A case with heating stages (cases/seal-strip-30x4, coarse mesh) stopped in its first
-stage restarts from the checkpoint before it (the electrothermal and seal physics have
-no checkpoint hooks yet) and gives the same answer.
+A case with heating stages (cases/seal-strip-30x4, coarse mesh: electrothermal and
+seal, then the membrane) stopped by SIGTERM after its second stage continues at the
+start of the third: summary.json and the streamed electrothermal.csv and seal.csv are
+byte-identical to the run never stopped.
 
 Also checked: a damaged checkpoint and one of another case or mesh are refused with
 exit 65 and a message naming the checkpoint."""
@@ -163,31 +164,31 @@ def main():
         check("restart: continuing at the start of stage 'full'" in rlog, "restart at the stage boundary")
         compare(want2, got2, "stage-boundary restart")
 
-        # --- a case with heating stages: the electrothermal and seal physics have no
-        # checkpoint hooks yet, so the last checkpoint is the one before the first
-        # heating stage; the restart starts there and still gives the same answer
+        # --- a case with heating stages (electrothermal, seal, then membrane), stopped
+        # by SIGTERM once its second stage has ended: it continues at the start of the
+        # third with the state of every physics, and the streamed CSV files carry on
         seal = os.path.join(tmp, "seal")
         shutil.copytree(os.path.join(SRC, "cases", "seal-strip-30x4"), seal, ignore=shutil.ignore_patterns("results*"))
         coarse = ["--set", "mesh.size_min=0.5 mm", "--set", "mesh.size_max=4 mm"]
         r = run(seal, *coarse)
         check(r.returncode == 0, f"seal-strip reference: exit {r.returncode}: {r.stderr}")
         want3 = json.load(open(os.path.join(seal, "results/summary.json")))
-        p = subprocess.Popen([R2I2, "run", seal, "--no-progress", "-q", *coarse], stdout=subprocess.PIPE,
+        ref_csv = {n: open(os.path.join(seal, "results", n), "rb").read() for n in ("electrothermal.csv", "seal.csv")}
+        p = subprocess.Popen([R2I2, "run", seal, "--no-progress", *coarse], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
-        csv = os.path.join(seal, "results.partial", "seal.csv")
-        t0 = time.monotonic()
-        while p.poll() is None and not os.path.exists(csv) and time.monotonic() - t0 < 60:
-            time.sleep(0.005)
-        running = p.poll() is None
-        if running:
-            p.send_signal(signal.SIGTERM)
+        for line in p.stderr:  # one line per stage when stderr is not a terminal
+            if "stage 'cool'" in line and "simulated" in line:
+                p.send_signal(signal.SIGTERM)
+                break
         p.communicate(timeout=120)
-        check(running and p.returncode == 130, f"seal-strip SIGTERM in a heating stage: exit {p.returncode}")
+        check(p.returncode == 130, f"seal-strip SIGTERM after stage 'cool': exit {p.returncode}")
         r = run(seal, "--restart", *coarse)
         check(r.returncode == 0, f"seal-strip restart: exit {r.returncode}: {r.stderr}")
         rlog = open(os.path.join(seal, "results/run.log")).read()
-        check("restart: continuing at the start of stage 'form'" in rlog, "seal-strip restarted before 'form'")
+        check("restart: continuing at the start of stage 'inflate'" in rlog, "seal-strip restarted at 'inflate'")
         compare(want3, json.load(open(os.path.join(seal, "results/summary.json"))), "seal-strip restart")
+        for n, data in ref_csv.items():
+            check(open(os.path.join(seal, "results", n), "rb").read() == data, f"{n} differs after the restart")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 1 if failures else 0
