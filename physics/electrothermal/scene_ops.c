@@ -34,6 +34,9 @@ typedef struct {
   double last_t, last_tmax;
   double last_field_t;        /* time of the last field output */
   int *cand;
+  /* integrator counts of the last stage that ran, from a checkpoint, until it runs again */
+  long cv_saved[3];
+  int cv_saved_valid;
 } et_scene;
 
 static int sample_cb(void *ctx, int stage, double t, const double *T);
@@ -315,6 +318,7 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
 {
   et_scene *s = content;
   const r2i2_case *c = r2i2_scene_case(scene);
+  s->cv_saved_valid = 0;
   r2i2_et_defer_set_event(s->et, r2i2_scene_runs(scene, stage, R2I2_PHYS_SEAL));
   R2I2_CALL(r2i2_et_advance(s->et, stage, t0, t1, t_end));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)r2i2_et_nnodes(s->et) * sizeof(double));
@@ -395,6 +399,11 @@ static int write(r2i2_scene *scene, void *content)
                                 e.input > 0 ? "1" : "J"));
   long steps, nf, nj;
   et_cvode_stats(s->et->cv, &steps, &nf, &nj);
+  if (s->cv_saved_valid) {
+    steps = s->cv_saved[0];
+    nf = s->cv_saved[1];
+    nj = s->cv_saved[2];
+  }
   R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.steps", steps));
   R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.rhs_evaluations", nf));
   R2I2_CALL(r2i2_summary_int(sm, "electrothermal.solver.jacobian_evaluations", nj));
@@ -479,6 +488,12 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   for (int k = 0; k < 4; ++k)
     R2I2_CALL(r2i2_ckpt_put_doubles(o, per[k], (size_t)ns));
   R2I2_CALL(put_ints(o, s->ran, (size_t)ns));
+  long cs[3];
+  et_cvode_stats(et->cv, &cs[0], &cs[1], &cs[2]);
+  if (s->cv_saved_valid)
+    memcpy(cs, s->cv_saved, sizeof cs);
+  for (int k = 0; k < 3; ++k)
+    R2I2_CALL(r2i2_ckpt_put_i64(o, cs[k]));
   return r2i2_ckpt_put_i64(o, off);
 }
 
@@ -543,6 +558,12 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   for (int k = 0; k < 4; ++k)
     R2I2_CALL(r2i2_ckpt_get_doubles(in, per[k], (size_t)ns, "the per-stage results"));
   R2I2_CALL(get_ints(in, s->ran, (size_t)ns, "the per-stage results"));
+  for (int k = 0; k < 3; ++k) {
+    int64_t c;
+    R2I2_CALL(r2i2_ckpt_get_i64(in, &c, "the integrator counts"));
+    s->cv_saved[k] = (long)c;
+  }
+  s->cv_saved_valid = 1;
   int64_t off;
   R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the electrothermal CSV"));
   char from[1200];

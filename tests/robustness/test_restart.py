@@ -185,10 +185,44 @@ def main():
         r = run(seal, "--restart", *coarse)
         check(r.returncode == 0, f"seal-strip restart: exit {r.returncode}: {r.stderr}")
         rlog = open(os.path.join(seal, "results/run.log")).read()
-        check("restart: continuing at the start of stage 'inflate'" in rlog, "seal-strip restarted at 'inflate'")
+        # 'inflate' needs no physics here (no shape output), so the stop may land at 'release'
+        check("restart: continuing at the start of stage 'inflate'" in rlog or
+              "restart: continuing at the start of stage 'release'" in rlog, "seal-strip restarted after 'cool'")
         compare(want3, json.load(open(os.path.join(seal, "results/summary.json"))), "seal-strip restart")
         for n, data in ref_csv.items():
             check(open(os.path.join(seal, "results", n), "rb").read() == data, f"{n} differs after the restart")
+
+        # --- inside the membrane stage of a case whose earlier stages built the
+        # electrothermal and seal physics (cases/bend-diamond-28x28, coarse mesh)
+        bend = os.path.join(tmp, "bend")
+        shutil.copytree(os.path.join(SRC, "cases", "bend-diamond-28x28"), bend, ignore=shutil.ignore_patterns("results*"))
+        coarse = ["--set", "mesh.size_min=1.5 mm", "--set", "mesh.size_max=6 mm", "--set", "solver.checkpoint_steps=200"]
+        r = run(bend, *coarse)
+        check(r.returncode == 0, f"bend reference: exit {r.returncode}: {r.stderr}")
+        want4 = json.load(open(os.path.join(bend, "results/summary.json")))
+        hist = open(os.path.join(bend, "results/membrane_history.csv"), "rb").read()
+        p = subprocess.Popen([R2I2, "run", bend, "--no-progress", *coarse], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        for line in p.stderr:
+            if "stage 'cool'" in line and "simulated" in line:
+                break
+        log = os.path.join(bend, "results.partial", "run.log")
+        t0 = time.monotonic()
+        while p.poll() is None and time.monotonic() - t0 < 60 and "membrane: at most" not in open(log).read():
+            time.sleep(0.005)
+        time.sleep(0.25)  # a few hundred steps into the relaxation (it takes about 1 s)
+        running = p.poll() is None
+        if running:
+            p.send_signal(signal.SIGTERM)
+        p.communicate(timeout=120)
+        check(running and p.returncode == 130, f"bend SIGTERM inside 'inflate': exit {p.returncode}")
+        r = run(bend, "--restart", *coarse)
+        check(r.returncode == 0, f"bend restart: exit {r.returncode}: {r.stderr}")
+        rlog = open(os.path.join(bend, "results/run.log")).read()
+        check("restart: continuing inside stage 'inflate'" in rlog, "bend restarted inside 'inflate'")
+        compare(want4, json.load(open(os.path.join(bend, "results/summary.json"))), "bend mid-membrane restart")
+        check(open(os.path.join(bend, "results/membrane_history.csv"), "rb").read() == hist,
+              "membrane_history.csv differs after the restart")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return 1 if failures else 0
