@@ -55,6 +55,8 @@ static const char usage_text[] =
     "  --no-progress    no live progress line even on a terminal\n"
     "  --all-physics    run: every physics in every stage, skipping the planner (to\n"
     "                   measure the time the planner saves; not for results)\n"
+    "  --restart        (run) continue from the checkpoint of the last failed or\n"
+    "                   interrupted run (CASE/results.failed/checkpoint.r2i2)\n"
     "  -h, --help       this text\n"
     "  --version        versions of r2i2 and of every library it uses\n"
     "\n"
@@ -75,8 +77,8 @@ static const char usage_text[] =
 enum { MAX_SETS = 128 };
 
 /* Set by SIGINT/SIGTERM; the run checks it between its phases and steps and stops
- * cleanly (exit 130, previous results kept, this run's in results.failed/). A phase that
- * cannot be cut short (gmsh meshing) runs to its end first; a second signal ends the
+ * cleanly (exit 130, previous results kept, this run's in results.failed/; gmsh meshing
+ * runs in a child process the run kills, membrane steps check it); a second signal ends the
  * process at once, as the default action would (results.partial/ is then left behind). */
 static volatile sig_atomic_t stop_requested;
 
@@ -122,6 +124,7 @@ typedef struct {
   int nreport;
   int jobs;
   int all_physics;
+  int restart;
 } cli_args;
 
 __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
@@ -153,6 +156,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
       a->verbosity = R2I2_LOG_WARN;
     } else if (!strcmp(s, "-v") || !strcmp(s, "--verbose")) {
       a->verbosity = R2I2_LOG_DEBUG;
+    } else if (!strcmp(s, "--restart")) {
+      a->restart = 1;
     } else if (!strcmp(s, "--no-progress")) {
       a->progress = 0;
     } else if (!strcmp(s, "--all-physics")) {
@@ -223,6 +228,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
     return usage_error("--jobs belongs to '%s', 'study' and 'inverse'", "sweep");
   if (a->all_physics && strcmp(a->command, "run"))
     return usage_error("%s", "--all-physics belongs to 'run'");
+  if (a->restart && strcmp(a->command, "run"))
+    return usage_error("--restart belongs to '%s'", "run");
   if (!a->case_dir)
     return usage_error("'%s' needs a case directory", a->command);
   return -1;
@@ -293,7 +300,7 @@ int main(int argc, char **argv)
   } else if (rc == 0) {
     install_stop_handlers();
     r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested,
-                       .all_physics = a.all_physics};
+                       .all_physics = a.all_physics, .restart = a.restart};
     r2i2_run_report rep;
     rc = r2i2_scene_run(c, log, &o, &rep);
     if (rc == 0 && a.verbosity >= R2I2_LOG_INFO) {
