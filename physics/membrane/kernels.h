@@ -149,8 +149,11 @@ static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
   r2i2_mem_cross(a2, b2, n2);
   double l2 = r2i2_mem_dot(e, e), le = sqrt(l2);
   double q1 = r2i2_mem_dot(n1, n1), q2 = r2i2_mem_dot(n2, n2);
-  if (!(q1 > 0) || !(q2 > 0) || !(le > 0))
+  if (!(q1 > 0) || !(q2 > 0) || !(le > 0)) {
+    for (int a = 0; a < 4; ++a)
+      g[a][0] = g[a][1] = g[a][2] = 0.0;
     return NAN;
+  }
   double m[3], il = 1.0 / le;
   r2i2_mem_cross(n1, n2, m);
   double theta = r2i2_mem_atan2(r2i2_mem_dot(m, e) * il, r2i2_mem_dot(n1, n2));

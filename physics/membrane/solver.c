@@ -13,7 +13,21 @@
 #include "core/error.h"
 #include "physics/membrane/kernels.h"
 
-enum { HIST_COLS = 5, HIST_CAP = 4096 };
+enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 8 };
+
+typedef struct {
+  double b[6];    /* reference gradients */
+  double w;       /* A0 h E/(1-nu^2) */
+  int n[3];       /* dofs */
+  int e;          /* element index */
+  int pres;       /* 1: carries pressure */
+} mem_elem;
+
+typedef struct {
+  double k;       /* stiffness */
+  int n[4];       /* dofs: wing, wing, edge start, edge end */
+  int h;          /* hinge index */
+} mem_hinge;
 static const double STEP_SAFETY = 0.8;
 
 struct r2i2_mem {
@@ -48,6 +62,9 @@ struct r2i2_mem {
   int ne_col, nh_col;
   int *eorder, *ecol;              /* elements by colour; ne_col+1 colour pointers */
   int *horder, *hcol;
+  double *pk;                      /* PK doubles per dof: x y z . fx fy fz . (64-byte lines) */
+  mem_elem *pe;                    /* elements in colour order */
+  mem_hinge *ph;                   /* hinges in colour order */
   double k;                        /* E/(1-nu^2) */
   double area_p;                   /* reference area under pressure */
   double dt, dt_stable, added_mass, dt_contact;
@@ -74,7 +91,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
                     m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->eorder, m->ecol, m->horder, m->hcol,
-                    m->ct, m->cb, m->ck, m->cu};
+                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
   free(m);
@@ -206,80 +223,145 @@ static void gather_x(const r2i2_mem *m, const int *n, int cnt, double x[][3])
   }
 }
 
-/* Element and hinge forces into fx, fy, fz at pressure p; per-element energies/volumes. */
+/* Element and hinge forces into fx, fy, fz at pressure p; per-element energies/volumes
+ * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on the packed copies:
+ * node k's position and force share one 64-byte line of pk (x y z . fx fy fz .), and
+ * elements and hinges are stored in colour order (pe, ph), so an item touches one cache
+ * line per node and reads its own data sequentially. The energy sums are left to
+ * sum_energy (the relaxation needs them only near convergence). */
 static void element_forces(r2i2_mem *m, double p)
 {
   const r2i2_mem_law law = m->law;
   const int nd = m->ndof;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
+  double *restrict pk = m->pk;
+  const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+  const mem_elem *restrict pe = m->pe;
+  const mem_hinge *restrict ph = m->ph;
+  double *restrict eu = m->eu, *restrict ev = m->evol, *restrict hu = m->hu;
 #pragma omp parallel num_threads(m->p.set.threads)
   {
 #pragma omp for schedule(static)
-    for (int d = 0; d < nd; ++d)
-      fx[d] = fy[d] = fz[d] = 0.0;
+    for (int d = 0; d < nd; ++d) {
+      double *q = &pk[PK * d];
+      q[0] = xs[d];
+      q[1] = ys[d];
+      q[2] = zs[d];
+      q[4] = q[5] = q[6] = 0.0;
+    }
     for (int c = 0; c < m->ne_col; ++c) {
 #pragma omp for schedule(static)
       for (int k = m->ecol[c]; k < m->ecol[c + 1]; ++k) {
-        const int e = m->eorder[k];
-        const int *n = &m->en[3 * e];
+        const mem_elem *el = &pe[k];
         double x[3][3], f[3][3] = {{0}}, b[3][2];
-        gather_x(m, n, 3, x);
         for (int a = 0; a < 3; ++a) {
-          b[a][0] = m->eb[6 * e + 2 * a];
-          b[a][1] = m->eb[6 * e + 2 * a + 1];
+          const double *q = &pk[PK * el->n[a]];
+          x[a][0] = q[0];
+          x[a][1] = q[1];
+          x[a][2] = q[2];
+          b[a][0] = el->b[2 * a];
+          b[a][1] = el->b[2 * a + 1];
         }
-        m->eu[e] = r2i2_mem_triangle(&law, x, b, m->ew[e], m->k, f, NULL, NULL, NULL);
-        m->evol[e] = m->ep[e] ? r2i2_mem_pressure(x, p, f) : 0.0;
+        eu[el->e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
+        ev[el->e] = el->pres ? r2i2_mem_pressure(x, p, f) : 0.0;
         for (int a = 0; a < 3; ++a) {
-          fx[n[a]] += f[a][0];
-          fy[n[a]] += f[a][1];
-          fz[n[a]] += f[a][2];
+          double *q = &pk[PK * el->n[a] + 4];
+          q[0] += f[a][0];
+          q[1] += f[a][1];
+          q[2] += f[a][2];
         }
       }
     }
     if (m->contact) {
 #pragma omp for schedule(static)
       for (int q = 0; q < m->nc; ++q) {
-        double g = m->z[m->ct[q]] - m->z[m->cb[q]];
+        double *qt = &pk[PK * m->ct[q]], *qb = &pk[PK * m->cb[q]];
+        double g = qt[2] - qb[2];
         double fc = g < 0 ? -m->ck[q] * g : 0.0;
         m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
-        fz[m->ct[q]] += fc;
-        fz[m->cb[q]] -= fc;
+        qt[6] += fc;
+        qb[6] -= fc;
       }
     }
     for (int c = 0; c < m->nh_col; ++c) {
 #pragma omp for schedule(static)
       for (int k = m->hcol[c]; k < m->hcol[c + 1]; ++k) {
-        const int h = m->horder[k];
-        const int *n = &m->hn[4 * h];
+        const mem_hinge *hg = &ph[k];
         double x[4][3], g[4][3];
-        gather_x(m, n, 4, x);
-        double th = r2i2_mem_hinge_angle(x, g);
-        double cf = -m->hk[h] * th;
-        m->hu[h] = 0.5 * m->hk[h] * th * th;
         for (int a = 0; a < 4; ++a) {
-          fx[n[a]] += cf * g[a][0];
-          fy[n[a]] += cf * g[a][1];
-          fz[n[a]] += cf * g[a][2];
+          const double *q = &pk[PK * hg->n[a]];
+          x[a][0] = q[0];
+          x[a][1] = q[1];
+          x[a][2] = q[2];
+        }
+        double th = r2i2_mem_hinge_angle(x, g);
+        double cf = -hg->k * th;
+        hu[hg->h] = 0.5 * hg->k * th * th;
+        for (int a = 0; a < 4; ++a) {
+          double *q = &pk[PK * hg->n[a] + 4];
+          q[0] += cf * g[a][0];
+          q[1] += cf * g[a][1];
+          q[2] += cf * g[a][2];
         }
       }
     }
+#pragma omp for schedule(static)
+    for (int d = 0; d < nd; ++d) {
+      const double *q = &pk[PK * d + 4];
+      fx[d] = q[0];
+      fy[d] = q[1];
+      fz[d] = q[2];
+    }
   }
-  double um = 0, ub = 0, v = 0;
-  for (int e = 0; e < m->ne; ++e) {
+  double v = 0;
+  for (int e = 0; e < m->ne; ++e)
+    v += ev[e];
+  m->vol = v;
+}
+
+/* Strain, bending and contact energy from the per-item energies of the last force pass. */
+static void sum_energy(r2i2_mem *m)
+{
+  double um = 0, ub = 0, uc = 0;
+  for (int e = 0; e < m->ne; ++e)
     um += m->eu[e];
-    v += m->evol[e];
-  }
   for (int h = 0; h < m->nh; ++h)
     ub += m->hu[h];
-  m->u_m = um;
-  m->u_b = ub;
-  double uc = 0;
   if (m->contact)
     for (int q = 0; q < m->nc; ++q)
       uc += m->cu[q];
+  m->u_m = um;
+  m->u_b = ub;
   m->u_c = uc;
-  m->vol = v;
+}
+
+/* The packed colour-ordered copies of the elements and hinges that element_forces reads. */
+static int pack_items(r2i2_mem *m)
+{
+  m->pk = aligned_alloc(64, sizeof(double) * PK * (size_t)(m->ndof > 0 ? m->ndof : 1));
+  m->pe = malloc(sizeof(mem_elem) * (size_t)(m->ne + 1));
+  m->ph = malloc(sizeof(mem_hinge) * (size_t)(m->nh + 1));
+  R2I2_CHECK(m->pk && m->pe && m->ph, R2I2_MEMORY, "cannot allocate the packed membrane arrays (%d nodes)", m->ndof);
+  memset(m->pk, 0, sizeof(double) * PK * (size_t)m->ndof);
+  for (int k = 0; k < m->ne; ++k) {
+    int e = m->eorder[k];
+    mem_elem *el = &m->pe[k];
+    memcpy(el->b, &m->eb[6 * e], sizeof el->b);
+    el->w = m->ew[e];
+    for (int a = 0; a < 3; ++a)
+      el->n[a] = m->en[3 * e + a];
+    el->e = e;
+    el->pres = m->ep[e];
+  }
+  for (int k = 0; k < m->nh; ++k) {
+    int h = m->horder[k];
+    mem_hinge *hg = &m->ph[k];
+    hg->k = m->hk[h];
+    for (int a = 0; a < 4; ++a)
+      hg->n[a] = m->hn[4 * h + a];
+    hg->h = h;
+  }
+  return 0;
 }
 
 /* Greedy colouring of items (cnt nodes each) so that no two items of a colour share a
@@ -473,6 +555,7 @@ static int build(r2i2_mem *m)
   nc = colour(m->nh, 4, m->hn, nd, m->horder, &m->hcol);
   R2I2_CALL(nc);
   m->nh_col = nc;
+  R2I2_CALL(pack_items(m));
   /* stable step: omega^2 <= max_i sum_{e ni i} lambda_e / m_i (element bound) */
   double *stiff = calloc((size_t)nd, sizeof(double));
   R2I2_CHECK(stiff, R2I2_MEMORY, "cannot allocate %d stiffness bounds", nd);
@@ -542,6 +625,7 @@ static int build(r2i2_mem *m)
   R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
   m->hist_every = 10;
   element_forces(m, 0.0);
+  sum_energy(m);
   return 0;
 }
 
@@ -646,10 +730,20 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
       dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
     }
     m->diss += dis;
-    double u = m->u_m + m->u_b + m->u_c;
     res = pscale > 0 ? sqrt(r2) / pscale : 0.0;
-    ratio = u > 0 ? ke / u : (ke > 0 ? INFINITY : 0.0);
-    if (!isfinite(u) || !isfinite(ke) || !isfinite(r2)) {
+    /* the energies are summed only where they are read: the convergence test once the
+     * residual passes, the history sample, and a non-finite force */
+    int sample = m->step_count % m->hist_every == 0;
+    int finite = isfinite(ke) && isfinite(r2);
+    ratio = NAN;
+    if (sample || !finite || (tau >= T && res < set->residual_tol) || n >= max_steps ||
+        (max_time > 0 && tau >= max_time)) {
+      sum_energy(m);
+      double u = m->u_m + m->u_b + m->u_c;
+      ratio = u > 0 ? ke / u : (ke > 0 ? INFINITY : 0.0);
+      finite = finite && isfinite(u);
+    }
+    if (!finite) {
       double dens;
       int w = worst_element(m, &dens);
       R2I2_FAIL(R2I2_NUMERIC,
@@ -657,7 +751,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
                 "element %d (strain energy density %.3g); lower solver.membrane.mass_scaling or add a ramp_time",
                 m->step_count, m->t, dt, ratio, w, dens);
     }
-    if (m->step_count % m->hist_every == 0)
+    if (sample)
       record(m, res, ratio);
     if (tau >= T && res < set->residual_tol && ratio < set->energy_tol) {
       st->converged = 1;
@@ -693,6 +787,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     m->pres = pn;
   }
   m->pres = pn;
+  sum_energy(m);
   record(m, res, ratio);
   st->steps = n;
   st->time = m->t;
