@@ -5,15 +5,15 @@
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator meshed
 #           uniformly at 1 mm and 0.5 mm (1000 steps each, no convergence needed)
-# converge: wall time to a converged 28x28 bend angle with the case's settings, at
-#           two mesh sizes
+# converge: the converged 28x28 bend angle (case settings) at five meshes: the band
+#           size (size_min) refined at size_max 3 mm, then both sizes
 # designs:  bend angles of the three designs (14x28, 28x28, 42x28)
-# sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width;
-#           the leads are moved with it so that they stay on the band)
+# sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
+#           `r2i2 sweep` (CSV and PNG copied to the current folder)
 #
-# The 28x28 prescribed-seal actuator is cases/bend-diamond-14x28 with the span and the
-# electrodes moved to a = 28 mm (cases/bend-diamond-28x28 itself runs the
-# whole seal/cool/inflate chain). Results go to a temporary folder; a table on stdout.
+# The 28x28 prescribed-seal actuator is cases/bend-diamond-28x28-sealed (leads 0.4 mm
+# long, on the band for any t >= 1 mm; cases/bend-diamond-28x28 itself runs the whole
+# seal/cool/inflate chain). Results go to a temporary folder; a table on stdout.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
@@ -24,19 +24,9 @@ py=/usr/bin/python3
 work=$(mktemp -d /tmp/r2i2-bench-membrane.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
-make_case() { # name span_a [trace width t, mm]
+make_case() { # name design (14x28, 28x28-sealed, 42x28)
   mkdir -p "$work/$1"
-  t=${3:-3}
-  # the leads run from each junction 0.5 t inward (on the band for any t)
-  half=$($py -c "print($2/2)"); inner=$($py -c "print($2/2-0.5*$t)"); ninner=$($py -c "print(14-0.5*$t)")
-  sed -e "s/span: \[14 mm, 28 mm\]/span: [$2 mm, 28 mm]/" \
-      -e "s/width: 3 mm/width: $t mm/" \
-      -e "s/\[\[7.0, 0\], \[4.5, 0\]\]/[[$half, 0], [$inner, 0]]/" \
-      -e "s/\[\[-7.0, 0\], \[-4.5, 0\]\]/[[-$half, 0], [-$inner, 0]]/" \
-      -e "s/\[\[0, 14\], \[0, 11.5\]\]/[[0, 14], [0, $ninner]]/" \
-      -e "s/\[\[0, -14\], \[0, -11.5\]\]/[[0, -14], [0, -$ninner]]/" \
-      -e "s/^name: .*/name: $1/" \
-      "$here/cases/bend-diamond-14x28/case.yaml" > "$work/$1/case.yaml"
+  sed -e "s/^name: .*/name: $1/" "$here/cases/bend-diamond-$2/case.yaml" > "$work/$1/case.yaml"
 }
 
 value() { # case key
@@ -52,7 +42,7 @@ run() { # case [--set ...]
 }
 
 bench() {
-  make_case b28 28
+  make_case b28 28x28-sealed
   echo "## triangle-steps per second (28x28, 1000 steps)"
   echo "| mesh size | elements | hinges | threads | wall s | CPU s | triangle-steps per wall s | per CPU s |"
   echo "|---|---|---|---|---|---|---|---|"
@@ -66,14 +56,14 @@ bench() {
 }
 
 converge() {
-  make_case c28 28
-  echo "## converged 28x28 bend angle against mesh size (1 thread)"
-  echo "| size_max / size_min | elements | steps | membrane wall s | membrane CPU s | run wall s | included deg | deflection deg |"
-  echo "|---|---|---|---|---|---|---|---|"
-  for s in "3 1" "2 0.75"; do
+  make_case c28 28x28-sealed
+  echo "## converged 28x28 bend angle against mesh size (1 thread, case settings)"
+  echo "| size_max / size_min | elements | steps | added mass | membrane CPU s | membrane wall s | included deg | deflection deg | twist deg |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for s in "3 1" "3 0.75" "3 0.5" "2 0.75" "1.5 0.5"; do
     set -- $s
     run c28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm"
-    echo "| $1 / $2 mm | $(value c28 membrane.elements) | $(value c28 membrane.steps) | $(value c28 membrane.wall_time) | $(value c28 membrane.cpu_time) | $(value c28 wall_time) | $(value c28 membrane.bend_angle.included) | $(value c28 membrane.bend_angle.deflection) |"
+    echo "| $1 / $2 mm | $(value c28 membrane.elements) | $(value c28 membrane.steps) | $(value c28 membrane.added_mass) | $(value c28 membrane.cpu_time) | $(value c28 membrane.wall_time) | $(value c28 membrane.bend_angle.included) | $(value c28 membrane.bend_angle.deflection) | $(value c28 membrane.twist_angle) |"
   done
 }
 
@@ -82,27 +72,23 @@ designs() {
   echo "| design | a x b | converged | steps | CPU s | included deg | deflection deg | twist deg |"
   echo "|---|---|---|---|---|---|---|---|"
   n=1
-  for a in 14 28 42; do
-    if [ $a = 28 ]; then
-      make_case d$a $a
-    else
-      mkdir -p "$work/d$a" && cp "$here/cases/bend-diamond-${a}x28/case.yaml" "$work/d$a/"
-    fi
-    run d$a
-    echo "| $n | $a x 28 | $(value d$a membrane.converged) | $(value d$a membrane.steps) | $(value d$a membrane.cpu_time) | $(value d$a membrane.bend_angle.included) | $(value d$a membrane.bend_angle.deflection) | $(value d$a membrane.twist_angle) |"
+  for d in 14x28 28x28-sealed 42x28; do
+    make_case d$n $d
+    run d$n
+    echo "| $n | $d | $(value d$n membrane.converged) | $(value d$n membrane.steps) | $(value d$n membrane.cpu_time) | $(value d$n membrane.bend_angle.included) | $(value d$n membrane.bend_angle.deflection) | $(value d$n membrane.twist_angle) |"
     n=$((n + 1))
   done
 }
 
 sweep() {
-  echo "## 28x28: bend angle against seal thickness t"
-  echo "| t mm | converged | steps | included deg | deflection deg |"
-  echo "|---|---|---|---|---|"
-  for t in 1 2 3 4 5; do
-    make_case s28 28 $t
-    run s28
-    echo "| $t | $(value s28 membrane.converged) | $(value s28 membrane.steps) | $(value s28 membrane.bend_angle.included) | $(value s28 membrane.bend_angle.deflection) |"
-  done
+  make_case s28 28x28-sealed
+  echo "## 28x28: bend angle against seal thickness t (r2i2 sweep, one point at a time)"
+  "$r2i2" sweep "$work/s28" --jobs 1 --param 'geometry.heaters[0].width=1 mm,2 mm,3 mm,4 mm,5 mm' \
+      --report membrane.bend_angle.included --report membrane.bend_angle.deflection \
+      --report membrane.twist_angle --report membrane.steps --report membrane.converged
+  cp "$work/s28/sweep/sweep.csv" ./sweep-seal-width.csv
+  for f in "$work"/s28/sweep/*.png; do [ -e "$f" ] && cp "$f" .; done
+  echo "(sweep.csv and the plots copied to $(pwd))"
 }
 
 case $what in

@@ -40,8 +40,8 @@ solver:
     ramp_time: 2 ms
     mass_scaling: 1 us
     imperfection: 0.2 mm
-    residual_tol: 1e-4
-    energy_tol: 1e-6
+    residual_tol: 1e-6        # 1e-4 can stop on the unbuckled branch (docs/membrane.md)
+    energy_tol: 1e-8
     max_steps: 200000
 stages:
   - name: seal

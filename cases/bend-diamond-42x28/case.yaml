@@ -40,8 +40,8 @@ solver:
     ramp_time: 2 ms           # pseudo-time of the smooth load ramp
     mass_scaling: 1 us        # target step (docs/membrane.md: what this buys and costs)
     imperfection: 0.2 mm      # seeded bow that picks the buckling direction
-    residual_tol: 1e-4        # 1e-3 can stop on the unbuckled branch
-    energy_tol: 1e-6
+    residual_tol: 1e-6        # 1e-4 can stop on the unbuckled branch (docs/membrane.md)
+    energy_tol: 1e-8
     max_steps: 200000
 stages:
   - name: inflate

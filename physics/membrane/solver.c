@@ -81,7 +81,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->nu = 0.3;
   p->bending = 1;
   p->bending_scale = 1.0;
-  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-3, 1e-4, 1e-5, 2000000, 1};
+  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1};
 }
 
 void r2i2_mem_destroy(r2i2_mem **mp)
