@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "physics/membrane/kernels.h"
 
-enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 8 };
+enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 4 };
 
 typedef struct {
   double b[6];    /* reference gradients */
@@ -55,16 +55,15 @@ struct r2i2_mem {
   int *ct, *cb;
   double *ck, *cu;
   int contact;                     /* active in the current relaxation (vacuum) */
-  /* nodal forces; elements and hinges are visited colour by colour (no two items of a
-   * colour share a node), so the scatter needs no atomics and each node sums its
-   * contributions in the same order whatever the number of threads */
+  /* nodal forces: every element and hinge writes its nodal forces into its own slots
+   * (sf), then each dof sums its slots in a fixed order (the CSR list sp/si), so there
+   * are no atomics and the sums do not depend on the number of threads */
   double *fx, *fy, *fz;
-  int ne_col, nh_col;
-  int *eorder, *ecol;              /* elements by colour; ne_col+1 colour pointers */
-  int *horder, *hcol;
-  double *pk;                      /* PK doubles per dof: x y z . fx fy fz . (64-byte lines) */
-  mem_elem *pe;                    /* elements in colour order */
-  mem_hinge *ph;                   /* hinges in colour order */
+  double *sf;                      /* 9 per element, then 12 per hinge */
+  int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
+  double *pk;                      /* PK doubles per dof: x y z . (one 32-byte line part) */
+  mem_elem *pe;                    /* packed element data */
+  mem_hinge *ph;                   /* packed hinge data */
   double k;                        /* E/(1-nu^2) */
   double area_p;                   /* reference area under pressure */
   double dt, dt_stable, added_mass, dt_contact;
@@ -90,7 +89,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
     return;
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
-                    m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->eorder, m->ecol, m->horder, m->hcol,
+                    m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
                     m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
@@ -201,15 +200,13 @@ static int alloc_all(r2i2_mem *m, int nh_max)
   m->fx = calloc(nd, sizeof(double));
   m->fy = calloc(nd, sizeof(double));
   m->fz = calloc(nd, sizeof(double));
-  m->eorder = calloc(ne + 1, sizeof(int));
-  m->horder = calloc(nh + 1, sizeof(int));
   m->ct = calloc((size_t)m->nn + 1, sizeof(int));
   m->cb = calloc((size_t)m->nn + 1, sizeof(int));
   m->ck = calloc((size_t)m->nn + 1, sizeof(double));
   m->cu = calloc((size_t)m->nn + 1, sizeof(double));
   R2I2_CHECK(m->x && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
                  m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
-                 m->eorder && m->horder && m->ct && m->cb && m->ck && m->cu,
+                 m->ct && m->cb && m->ck && m->cu,
              R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
   return 0;
 }
@@ -224,17 +221,18 @@ static void gather_x(const r2i2_mem *m, const int *n, int cnt, double x[][3])
 }
 
 /* Element and hinge forces into fx, fy, fz at pressure p; per-element energies/volumes
- * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on the packed copies:
- * node k's position and force share one 64-byte line of pk (x y z . fx fy fz .), and
- * elements and hinges are stored in colour order (pe, ph), so an item touches one cache
- * line per node and reads its own data sequentially. The energy sums are left to
- * sum_energy (the relaxation needs them only near convergence). */
+ * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
+ * positions in pk (x y z . per dof), element and hinge data in pe, ph, items in their
+ * natural (mesh) order so that neighbours are visited together. Each item writes its
+ * nodal forces into its own slots; each dof then sums its slots in a fixed order. The
+ * energy sums are left to sum_energy (the relaxation needs them only near convergence). */
 static void element_forces(r2i2_mem *m, double p)
 {
   const r2i2_mem_law law = m->law;
-  const int nd = m->ndof;
+  const int nd = m->ndof, ne = m->ne, nh = m->nh;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
-  double *restrict pk = m->pk;
+  double *restrict pk = m->pk, *restrict sf = m->sf;
+  const int *restrict sp = m->sp, *restrict si = m->si;
   const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
   const mem_elem *restrict pe = m->pe;
   const mem_hinge *restrict ph = m->ph;
@@ -247,74 +245,69 @@ static void element_forces(r2i2_mem *m, double p)
       q[0] = xs[d];
       q[1] = ys[d];
       q[2] = zs[d];
-      q[4] = q[5] = q[6] = 0.0;
     }
-    for (int c = 0; c < m->ne_col; ++c) {
-#pragma omp for schedule(static)
-      for (int k = m->ecol[c]; k < m->ecol[c + 1]; ++k) {
-        const mem_elem *el = &pe[k];
-        double x[3][3], f[3][3] = {{0}}, b[3][2];
-        for (int a = 0; a < 3; ++a) {
-          const double *q = &pk[PK * el->n[a]];
-          x[a][0] = q[0];
-          x[a][1] = q[1];
-          x[a][2] = q[2];
-          b[a][0] = el->b[2 * a];
-          b[a][1] = el->b[2 * a + 1];
-        }
-        eu[el->e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
-        ev[el->e] = el->pres ? r2i2_mem_pressure(x, p, f) : 0.0;
-        for (int a = 0; a < 3; ++a) {
-          double *q = &pk[PK * el->n[a] + 4];
-          q[0] += f[a][0];
-          q[1] += f[a][1];
-          q[2] += f[a][2];
-        }
+#pragma omp for schedule(static) nowait
+    for (int e = 0; e < ne; ++e) {
+      const mem_elem *el = &pe[e];
+      double x[3][3], f[3][3] = {{0}}, b[3][2];
+      for (int a = 0; a < 3; ++a) {
+        const double *q = &pk[PK * el->n[a]];
+        x[a][0] = q[0];
+        x[a][1] = q[1];
+        x[a][2] = q[2];
+        b[a][0] = el->b[2 * a];
+        b[a][1] = el->b[2 * a + 1];
       }
+      eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
+      ev[e] = el->pres ? r2i2_mem_pressure(x, p, f) : 0.0;
+      memcpy(&sf[9 * (size_t)e], f, sizeof f);
     }
-    if (m->contact) {
 #pragma omp for schedule(static)
-      for (int q = 0; q < m->nc; ++q) {
-        double *qt = &pk[PK * m->ct[q]], *qb = &pk[PK * m->cb[q]];
-        double g = qt[2] - qb[2];
-        double fc = g < 0 ? -m->ck[q] * g : 0.0;
-        m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
-        qt[6] += fc;
-        qb[6] -= fc;
+    for (int h = 0; h < nh; ++h) {
+      const mem_hinge *hg = &ph[h];
+      double x[4][3], g[4][3];
+      for (int a = 0; a < 4; ++a) {
+        const double *q = &pk[PK * hg->n[a]];
+        x[a][0] = q[0];
+        x[a][1] = q[1];
+        x[a][2] = q[2];
       }
-    }
-    for (int c = 0; c < m->nh_col; ++c) {
-#pragma omp for schedule(static)
-      for (int k = m->hcol[c]; k < m->hcol[c + 1]; ++k) {
-        const mem_hinge *hg = &ph[k];
-        double x[4][3], g[4][3];
-        for (int a = 0; a < 4; ++a) {
-          const double *q = &pk[PK * hg->n[a]];
-          x[a][0] = q[0];
-          x[a][1] = q[1];
-          x[a][2] = q[2];
-        }
-        double th = r2i2_mem_hinge_angle(x, g);
-        double cf = -hg->k * th;
-        hu[hg->h] = 0.5 * hg->k * th * th;
-        for (int a = 0; a < 4; ++a) {
-          double *q = &pk[PK * hg->n[a] + 4];
-          q[0] += cf * g[a][0];
-          q[1] += cf * g[a][1];
-          q[2] += cf * g[a][2];
-        }
+      double th = r2i2_mem_hinge_angle(x, g);
+      double cf = -hg->k * th;
+      hu[h] = 0.5 * hg->k * th * th;
+      double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
+      for (int a = 0; a < 4; ++a) {
+        o[3 * a] = cf * g[a][0];
+        o[3 * a + 1] = cf * g[a][1];
+        o[3 * a + 2] = cf * g[a][2];
       }
     }
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
-      const double *q = &pk[PK * d + 4];
-      fx[d] = q[0];
-      fy[d] = q[1];
-      fz[d] = q[2];
+      double sx = 0, sy = 0, sz = 0;
+      for (int j = sp[d]; j < sp[d + 1]; ++j) {
+        const double *o = &sf[si[j]];
+        sx += o[0];
+        sy += o[1];
+        sz += o[2];
+      }
+      fx[d] = sx;
+      fy[d] = sy;
+      fz[d] = sz;
+    }
+    if (m->contact) {
+#pragma omp for schedule(static)
+      for (int q = 0; q < m->nc; ++q) {
+        double g = zs[m->ct[q]] - zs[m->cb[q]];
+        double fc = g < 0 ? -m->ck[q] * g : 0.0;
+        m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
+        fz[m->ct[q]] += fc;
+        fz[m->cb[q]] -= fc;
+      }
     }
   }
   double v = 0;
-  for (int e = 0; e < m->ne; ++e)
+  for (int e = 0; e < ne; ++e)
     v += ev[e];
   m->vol = v;
 }
@@ -335,17 +328,23 @@ static void sum_energy(r2i2_mem *m)
   m->u_c = uc;
 }
 
-/* The packed colour-ordered copies of the elements and hinges that element_forces reads. */
+/* The packed copies of the elements and hinges that element_forces reads, the force
+ * slots and, per dof, the list of its slots (elements, then hinges, ascending). */
 static int pack_items(r2i2_mem *m)
 {
-  m->pk = aligned_alloc(64, sizeof(double) * PK * (size_t)(m->ndof > 0 ? m->ndof : 1));
-  m->pe = malloc(sizeof(mem_elem) * (size_t)(m->ne + 1));
-  m->ph = malloc(sizeof(mem_hinge) * (size_t)(m->nh + 1));
-  R2I2_CHECK(m->pk && m->pe && m->ph, R2I2_MEMORY, "cannot allocate the packed membrane arrays (%d nodes)", m->ndof);
-  memset(m->pk, 0, sizeof(double) * PK * (size_t)m->ndof);
-  for (int k = 0; k < m->ne; ++k) {
-    int e = m->eorder[k];
-    mem_elem *el = &m->pe[k];
+  const int nd = m->ndof, ne = m->ne, nh = m->nh;
+  size_t nslot = 3 * (size_t)ne + 4 * (size_t)nh;
+  m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
+  m->pe = malloc(sizeof(mem_elem) * (size_t)(ne + 1));
+  m->ph = malloc(sizeof(mem_hinge) * (size_t)(nh + 1));
+  m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
+  m->sp = calloc((size_t)nd + 2, sizeof(int));
+  m->si = malloc(sizeof(int) * (nslot + 1));
+  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
+             "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
+  memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
+  for (int e = 0; e < ne; ++e) {
+    mem_elem *el = &m->pe[e];
     memcpy(el->b, &m->eb[6 * e], sizeof el->b);
     el->w = m->ew[e];
     for (int a = 0; a < 3; ++a)
@@ -353,73 +352,36 @@ static int pack_items(r2i2_mem *m)
     el->e = e;
     el->pres = m->ep[e];
   }
-  for (int k = 0; k < m->nh; ++k) {
-    int h = m->horder[k];
-    mem_hinge *hg = &m->ph[k];
+  for (int h = 0; h < nh; ++h) {
+    mem_hinge *hg = &m->ph[h];
     hg->k = m->hk[h];
     for (int a = 0; a < 4; ++a)
       hg->n[a] = m->hn[4 * h + a];
     hg->h = h;
   }
-  return 0;
-}
-
-/* Greedy colouring of items (cnt nodes each) so that no two items of a colour share a
- * node; order gets the items colour by colour (ascending within a colour), *ptr the
- * colour pointers. Returns the number of colours or a negative code. */
-static int colour(int nitems, int cnt, const int *nodes, int ndof, int *order, int **ptr)
-{
-  enum { WORDS = 4 };
-  unsigned long long *used = calloc((size_t)ndof * WORDS, sizeof *used);
-  int *col = malloc((size_t)(nitems + 1) * sizeof *col);
-  int ncol = 0;
-  if (!used || !col) {
-    free(used);
-    free(col);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the colouring of %d items", nitems);
-  }
-  for (int i = 0; i < nitems; ++i) {
-    unsigned long long busy[WORDS] = {0};
-    for (int a = 0; a < cnt; ++a)
-      for (int w = 0; w < WORDS; ++w)
-        busy[w] |= used[(size_t)nodes[cnt * i + a] * WORDS + w];
-    int c = 0;
-    while (c < 64 * WORDS && (busy[c / 64] >> (c % 64) & 1ull))
-      ++c;
-    if (c == 64 * WORDS) {
-      free(used);
-      free(col);
-      R2I2_FAIL(R2I2_GEOMETRY, "membrane: a node is shared by more than %d elements; the mesh is too irregular",
-                64 * WORDS);
+  /* CSR of slots per dof: count, prefix sum, fill in item order */
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a)
+      m->sp[m->en[3 * e + a] + 1]++;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a)
+      m->sp[m->hn[4 * h + a] + 1]++;
+  for (int d = 0; d < nd; ++d)
+    m->sp[d + 1] += m->sp[d];
+  int *fill = calloc((size_t)nd + 1, sizeof *fill);
+  R2I2_CHECK(fill, R2I2_MEMORY, "cannot allocate %d slot counters", nd);
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a) {
+      int d = m->en[3 * e + a];
+      m->si[m->sp[d] + fill[d]++] = 9 * e + 3 * a;
     }
-    col[i] = c;
-    for (int a = 0; a < cnt; ++a)
-      used[(size_t)nodes[cnt * i + a] * WORDS + c / 64] |= 1ull << (c % 64);
-    if (c + 1 > ncol)
-      ncol = c + 1;
-  }
-  free(used);
-  int *pc = calloc((size_t)ncol + 2, sizeof *pc);
-  if (!pc) {
-    free(col);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d colour pointers", ncol);
-  }
-  for (int i = 0; i < nitems; ++i)
-    pc[col[i] + 1]++;
-  for (int c = 0; c < ncol; ++c)
-    pc[c + 1] += pc[c];
-  int *fill = calloc((size_t)ncol + 1, sizeof *fill);
-  if (!fill) {
-    free(col);
-    free(pc);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d colour counters", ncol);
-  }
-  for (int i = 0; i < nitems; ++i)
-    order[pc[col[i]] + fill[col[i]]++] = i;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a) {
+      int d = m->hn[4 * h + a];
+      m->si[m->sp[d] + fill[d]++] = 9 * ne + 12 * h + 3 * a;
+    }
   free(fill);
-  free(col);
-  *ptr = pc;
-  return ncol;
+  return 0;
 }
 
 static int build(r2i2_mem *m)
@@ -549,12 +511,6 @@ static int build(r2i2_mem *m)
       m->z[ids[s]] = zi;
     }
   }
-  int nc = colour(m->ne, 3, m->en, nd, m->eorder, &m->ecol);
-  R2I2_CALL(nc);
-  m->ne_col = nc;
-  nc = colour(m->nh, 4, m->hn, nd, m->horder, &m->hcol);
-  R2I2_CALL(nc);
-  m->nh_col = nc;
   R2I2_CALL(pack_items(m));
   /* stable step: omega^2 <= max_i sum_{e ni i} lambda_e / m_i (element bound) */
   double *stiff = calloc((size_t)nd, sizeof(double));
