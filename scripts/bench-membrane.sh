@@ -21,6 +21,9 @@ what=${2:-all}
 r2i2=$build/r2i2
 py=/usr/bin/python3
 [ -x "$r2i2" ] || { echo "bench-membrane: no r2i2 binary in $build" >&2; exit 66; }
+# OpenMP threads sleep at barriers instead of spinning (this machine is shared; spinning
+# made 2 threads 17x slower in wall time, docs/performance.md)
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 work=$(mktemp -d /tmp/r2i2-bench-membrane.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
