@@ -19,14 +19,12 @@ typedef struct {
   double b[6];    /* reference gradients */
   double w;       /* A0 h E/(1-nu^2) */
   int n[3];       /* dofs */
-  int e;          /* element index */
   int pres;       /* 1: carries pressure */
 } mem_elem;
 
 typedef struct {
   double k;       /* stiffness */
   int n[4];       /* dofs: wing, wing, edge start, edge end */
-  int h;          /* hinge index */
 } mem_hinge;
 static const double STEP_SAFETY = 0.8;
 
@@ -349,7 +347,6 @@ static int pack_items(r2i2_mem *m)
     el->w = m->ew[e];
     for (int a = 0; a < 3; ++a)
       el->n[a] = m->en[3 * e + a];
-    el->e = e;
     el->pres = m->ep[e];
   }
   for (int h = 0; h < nh; ++h) {
@@ -357,7 +354,6 @@ static int pack_items(r2i2_mem *m)
     hg->k = m->hk[h];
     for (int a = 0; a < 4; ++a)
       hg->n[a] = m->hn[4 * h + a];
-    hg->h = h;
   }
   /* CSR of slots per dof: count, prefix sum, fill in item order */
   for (int e = 0; e < ne; ++e)
