@@ -77,7 +77,9 @@ try:
                      f"limits.max_explicit_steps={int(3e-3 / dt) + 1}")
     check(rc == 0, f"within the budgets: exit {rc}: {err}")
     # exceeded during the run
-    lim = 0.5
+    # a limit well inside the reference run's own wall time, so the run is always cut
+    # short however fast the machine (the reference took `wall`, meshing included)
+    lim = round(min(0.5, 0.4 * wall), 3)
     rc, err, took = run(case, f"limits.max_wall_time={lim} s", "limits.triangle_step_cost=1e-12 s")
     check(rc == 75 and "more than limits.max_wall_time" in err, f"stop in the run: exit {rc}: {err}")
     # stopped at the first check past the limit: at the stage start if meshing already
