@@ -60,9 +60,12 @@ if [ "$mode" = run ]; then
   exit 0
 fi
 
-# The whole suite, then again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The whole suite, then again under AddressSanitizer + UndefinedBehaviorSanitizer. The
+# sanitized tree is a Debug build (asserts on) at -O1, as ASan's documentation suggests:
+# the explicit membrane tests at -O0 took most of the suite's time (docs/robustness.md).
 ctest --test-dir build --output-on-failure -j "$jobs"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DR2I2_WERROR=ON -DR2I2_SANITIZE=ON >> build.log 2>&1 \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="-g -O1" \
+      -DR2I2_WERROR=ON -DR2I2_SANITIZE=ON >> build.log 2>&1 \
   || { tail -n 60 build.log >&2; exit 1; }
 cmake --build build-asan -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

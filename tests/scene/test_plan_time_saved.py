@@ -45,7 +45,11 @@ def thermal(s):
 tmp, case = copy_case("heat-strip-30x4", "r2i2-plan-")
 cut = ["--set", "stages[0].duration=5 s", "--set", "stages[1].duration=5 s", "--set", "mesh.size_min=0.5 mm",
        "--set", "solver.coupling_step=0.5 s", "--set", "solver.membrane.mass_scaling=10 us",
-       "--set", "solver.membrane.ramp_time=0.2 ms"]
+       "--set", "solver.membrane.ramp_time=0.2 ms",
+       # the forced membrane lies flat under vacuum on penalty contact; at the cases' default
+       # tolerances (1e-6, 1e-8) it relaxes for 30x longer without changing what this test
+       # measures (which physics are built, the thermal results, that forcing costs time)
+       "--set", "solver.membrane.residual_tol=1e-3", "--set", "solver.membrane.energy_tol=1e-4"]
 code, planned, err = run(case, *cut)
 check(code == 0, f"the cool-down run exits 0 ({err.strip()[-200:]})")
 check(built(planned, "electrothermal") and not built(planned, "membrane") and not built(planned, "seal"),
