@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "physics/membrane/chambers.h"
+#include "physics/membrane/cohesive.h"
 #include "physics/membrane/kernels.h"
 
 enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 4 };
@@ -62,6 +63,12 @@ struct r2i2_mem {
   int *ct, *cb;
   double *ck, *cu;
   int contact;                     /* active in the current relaxation (vacuum) */
+  /* cohesive seals: pairs, their elastic energy and the damage dissipation */
+  r2i2_coh coh;
+  double u_coh, d_coh;
+  int coh_grew;                    /* the last damage update moved some damage */
+  int *coh_new;                    /* scratch: triangles opened in a step */
+  double *fp;                      /* cohesive mode: pressure force per dof (3 per dof) */
   /* nodal forces: every element and hinge writes its nodal forces into its own slots
    * (sf), then each dof sums its slots in a fixed order (the CSR list sp/si), so there
    * are no atomics and the sums do not depend on the number of threads */
@@ -111,6 +118,9 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
   r2i2_chambers_free(&m->ch);
+  r2i2_coh_free(&m->coh);
+  free(m->coh_new);
+  free(m->fp);
   free(m);
   *mp = NULL;
 }
@@ -260,7 +270,7 @@ static void chamber_pressures(r2i2_mem *m, double p)
   for (int c = 0; c < nch; ++c)
     v[c] = 0;
   for (int e = 0; e < m->ne; ++e)
-    if (m->ep[e] && m->ciso[m->ech[e]] == CH_GAS)
+    if (m->ep[e] && m->ech[e] >= 0 && m->ciso[m->ech[e]] == CH_GAS)
       v[m->ech[e]] += element_volume(m, e);
   for (int c = 0; c < nch; ++c)
     if (m->ciso[c] == CH_GAS)
@@ -310,7 +320,7 @@ static void element_forces(r2i2_mem *m, double p)
         b[a][1] = el->b[2 * a + 1];
       }
       eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
-      ev[e] = el->pres ? r2i2_mem_pressure(x, cp[ech[e]], f) : 0.0;
+      ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, f) : 0.0; /* -1: opened cohesive */
       memcpy(&sf[9 * (size_t)e], f, sizeof f);
     }
 #pragma omp for schedule(static)
@@ -357,6 +367,29 @@ static void element_forces(r2i2_mem *m, double p)
       }
     }
   }
+  if (m->coh.n > 0) { /* the pressure forces alone, for the work (the open seam: below) */
+    memset(m->fp, 0, 3 * (size_t)nd * sizeof(double));
+    for (int e = 0; e < ne; ++e)
+      if (pe[e].pres) {
+        double x[3][3], f[3][3] = {{0}};
+        gather_x(m, pe[e].n, 3, x);
+        r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, f);
+        for (int a = 0; a < 3; ++a)
+          for (int k = 0; k < 3; ++k)
+            m->fp[3 * pe[e].n[a] + k] += f[a][k];
+      }
+  }
+  for (int q = 0; q < m->coh.n; ++q) { /* cohesive seal pairs (few: serial) */
+    int t = m->coh.dt[q], b = m->coh.db[q];
+    double d[3] = {xs[t] - xs[b], ys[t] - ys[b], zs[t] - zs[b]}, f[3];
+    m->coh.u[q] = r2i2_coh_pair_force(&m->coh, q, d, f);
+    fx[t] += f[0];
+    fy[t] += f[1];
+    fz[t] += f[2];
+    fx[b] -= f[0];
+    fy[b] -= f[1];
+    fz[b] -= f[2];
+  }
   double v = 0;
   for (int c = 0; c < m->ch.n; ++c)
     m->cv[c] = 0;
@@ -382,6 +415,10 @@ static void sum_energy(r2i2_mem *m)
   m->u_m = um;
   m->u_b = ub;
   m->u_c = uc;
+  double uk = 0;
+  for (int q = 0; q < m->coh.n; ++q)
+    uk += m->coh.u[q];
+  m->u_coh = uk;
 }
 
 /* The packed copies of the elements and hinges that element_forces reads, the force
@@ -438,6 +475,122 @@ static int pack_items(r2i2_mem *m)
   return 0;
 }
 
+/* Cohesive pairs: every planar node of a cohesive triangle whose two sheets have their
+ * own dofs; tributary area 1/3 of its cohesive triangles; penalty K (given, or 1/4 of
+ * the larger stiffness bound of the pair per area, as the contact penalty); the pair
+ * adds 2 K A to both nodes' stiffness bounds (the stable step includes it). */
+static int build_cohesive(r2i2_mem *m, double *stiff)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nn = p->nnodes, nt = p->ntri;
+  r2i2_coh *c = &m->coh;
+  c->pair_of = malloc((size_t)nn * sizeof(int));
+  double *area = calloc((size_t)nn, sizeof(double));
+  R2I2_CHECK(c->pair_of && area, R2I2_MEMORY, "cannot allocate the cohesive pairs of %d nodes", nn);
+  int ntc = 0;
+  for (int t = 0; t < nt; ++t)
+    if (p->cohesive[t]) {
+      const int *v = &p->tri[3 * t];
+      double b6[6], a = fabs(ref_gradients(p->xy, v[0], v[1], v[2], b6));
+      for (int k = 0; k < 3; ++k)
+        area[v[k]] += a / 3.0;
+      ++ntc;
+    }
+  int np = 0;
+  for (int i = 0; i < nn; ++i)
+    np += area[i] > 0 && m->top[i] != m->bot[i];
+  c->n = np;
+  c->nt = ntc;
+  size_t n1 = (size_t)np + 1, t1 = (size_t)ntc + 1;
+  c->node = malloc(n1 * sizeof(int));
+  c->dt = malloc(n1 * sizeof(int));
+  c->db = malloc(n1 * sizeof(int));
+  c->area = malloc(n1 * sizeof(double));
+  c->K = malloc(n1 * sizeof(double));
+  c->gc = calloc(n1, sizeof(double));
+  c->smax = calloc(n1, sizeof(double));
+  c->pt = calloc(n1, sizeof(r2i2_seal_point));
+  c->u = calloc(n1, sizeof(double));
+  c->tri = malloc(t1 * sizeof(int));
+  c->etop = malloc(t1 * sizeof(int));
+  c->ebot = malloc(t1 * sizeof(int));
+  c->open = calloc(t1, 1);
+  m->coh_new = malloc(t1 * sizeof(int));
+  m->fp = calloc(3 * (size_t)m->ndof + 3, sizeof(double));
+  int ok = c->node && c->dt && c->db && c->area && c->K && c->gc && c->smax && c->pt && c->u && c->tri && c->etop &&
+           c->ebot && c->open && m->coh_new && m->fp;
+  if (!ok) {
+    free(area);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d cohesive pairs", np);
+  }
+  int q = 0;
+  for (int i = 0; i < nn; ++i) {
+    c->pair_of[i] = -1;
+    if (!(area[i] > 0) || m->top[i] == m->bot[i])
+      continue;
+    c->pair_of[i] = q;
+    c->node[q] = i;
+    c->dt[q] = m->top[i];
+    c->db[q] = m->bot[i];
+    c->area[q] = area[i];
+    c->K[q] = p->coh_penalty > 0 ? p->coh_penalty : 0.25 * fmax(stiff[m->top[i]], stiff[m->bot[i]]) / area[i];
+    c->gc[q] = p->coh_gc ? p->coh_gc[i] : 0.0;
+    c->smax[q] = p->coh_smax ? p->coh_smax[i] : 0.0;
+    ++q;
+  }
+  for (q = 0; q < np; ++q) {
+    double kA = c->K[q] * c->area[q];
+    stiff[c->dt[q]] += 2.0 * kA;
+    stiff[c->db[q]] += 2.0 * kA;
+  }
+  free(area);
+  int j = 0;
+  for (int t = 0; t < nt; ++t)
+    if (p->cohesive[t]) {
+      c->tri[j] = t;
+      c->etop[j] = t;
+      c->ebot[j] = m->ebot[t];
+      ++j;
+    }
+  return 0;
+}
+
+/* Damage from the openings at the current positions (once per step, before the
+ * forces), and the gas-entry rule: newly opened cohesive triangles take the pressure;
+ * their volume at this moment is added to the reference of the pressure work (gas
+ * enters the gap: no work jump). */
+static void cohesive_step(r2i2_mem *m, double dt)
+{
+  m->d_coh += r2i2_coh_update(&m->coh, m->x, m->y, m->z, dt, m->p.coh_viscosity, &m->coh_grew);
+  int k = r2i2_coh_open(&m->coh, m->p.tri, m->coh_new);
+  for (int i = 0; i < k; ++i) {
+    int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
+    double b6[6];
+    const int *v = &m->p.tri[3 * m->coh.tri[j]];
+    double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
+    for (int s2 = 0; s2 < 2; ++s2) {
+      int e = es[s2];
+      m->ep[e] = m->pe[e].pres = 1;
+      m->vol += element_volume(m, e);
+      m->area_p += a;
+    }
+  }
+  if (k > 0)
+    m->coh_grew = 1;
+}
+
+/* Cohesive mode: the pressure forces times the displacement of the step (dt v). While
+ * a seal pair has parted but its triangles have not opened, the pressurised surface
+ * is not closed and the follower load is not p grad V of the volume sum: its work is
+ * summed from the forces (trapezoid in time) instead. */
+static double pressure_power(const r2i2_mem *m, double dt)
+{
+  double w = 0;
+  for (int d = 0; d < m->ndof; ++d)
+    w += m->fp[3 * d] * m->vx[d] + m->fp[3 * d + 1] * m->vy[d] + m->fp[3 * d + 2] * m->vz[d];
+  return w * dt;
+}
+
 static int build(r2i2_mem *m)
 {
   const r2i2_mem_problem *p = &m->p;
@@ -448,7 +601,22 @@ static int build(r2i2_mem *m)
   m->k = p->E / (1.0 - p->nu * p->nu);
   m->top = malloc((size_t)nn * sizeof(int));
   m->bot = malloc((size_t)nn * sizeof(int));
-  R2I2_CALL(r2i2_chambers_find(nt, p->tri, p->xy, p->sealed, &m->ch));
+  const unsigned char *coh = p->cohesive;
+  R2I2_CHECK(!coh || !p->inlet, R2I2_CASE,
+             "membrane: cohesive seals need every chamber at the stage pressure (solver.membrane.chambers: connected); "
+             "cohesive seals with an inlet are not built");
+  {
+    unsigned char *sep = NULL;
+    if (coh) { /* closed cohesive triangles separate chambers */
+      sep = malloc((size_t)nt);
+      R2I2_CHECK(sep, R2I2_MEMORY, "cannot allocate %d triangle flags", nt);
+      for (int t = 0; t < nt; ++t)
+        sep[t] = (unsigned char)((p->sealed && p->sealed[t]) || coh[t]);
+    }
+    int rcf = r2i2_chambers_find(nt, p->tri, p->xy, sep ? sep : p->sealed, &m->ch);
+    free(sep);
+    R2I2_CALL(rcf);
+  }
   {
     size_t nc1 = (size_t)m->ch.n + 1;
     m->ciso = calloc(nc1, 1);
@@ -521,7 +689,7 @@ static int build(r2i2_mem *m)
       m->en[3 * e + a] = m->top[tn[a]];
     m->ew[e] = area * he * m->k;
     m->ech[e] = m->ch.of_tri[t];
-    m->ep[e] = !sealed && m->ciso[m->ech[e]] != CH_EMPTY;
+    m->ep[e] = !sealed && m->ech[e] >= 0 && m->ciso[m->ech[e]] != CH_EMPTY;
     if (m->ep[e])
       m->area_p += area;
     for (int a = 0; a < 3; ++a)
@@ -540,7 +708,7 @@ static int build(r2i2_mem *m)
         m->en[3 * e + a] = m->bot[rev[a]];
       m->ew[e] = area * h * m->k;
       m->ech[e] = m->ch.of_tri[t];
-      m->ep[e] = m->ciso[m->ech[e]] != CH_EMPTY;
+      m->ep[e] = m->ech[e] >= 0 && m->ciso[m->ech[e]] != CH_EMPTY;
       if (m->ep[e])
         m->area_p += area;
       for (int a = 0; a < 3; ++a)
@@ -618,6 +786,8 @@ static int build(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       stiff[hq[a]] += m->hk[hh] * g2;
   }
+  if (coh && !m->single)
+    R2I2_CALL(build_cohesive(m, stiff));
   double dts = INFINITY, target = p->set.mass_scaling, m0 = 0, m1 = 0;
   for (int d = 0; d < nd; ++d)
     if (stiff[d] > 0 && m->mass[d] > 0)
@@ -671,6 +841,8 @@ static int build(r2i2_mem *m)
 int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
 {
   const r2i2_mem_problem *p = &m->p;
+  R2I2_CHECK(!inlet || m->coh.n == 0, R2I2_CASE,
+             "membrane: cohesive seals with an inlet (isolated chambers) are not built; use chambers: connected");
   int in = inlet ? r2i2_chambers_at(&m->ch, p->ntri, p->tri, p->xy, inlet[0], inlet[1]) : -1;
   m->any_iso = 0;
   for (int c = 0; c < m->ch.n; ++c) {
@@ -824,7 +996,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     if (sample || !finite || (tau >= T && res < set->residual_tol) || n >= max_steps ||
         (max_time > 0 && tau >= max_time)) {
       sum_energy(m);
-      double u = m->u_m + m->u_b + m->u_c;
+      double u = m->u_m + m->u_b + m->u_c + m->u_coh;
       ratio = u > 0 ? ke / u : (ke > 0 ? INFINITY : 0.0);
       finite = finite && isfinite(u);
     }
@@ -838,7 +1010,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     }
     if (sample)
       record(m, res, ratio);
-    if (tau >= T && res < set->residual_tol && ratio < set->energy_tol) {
+    if (tau >= T && res < set->residual_tol && ratio < set->energy_tol && !m->coh_grew) {
       st->converged = 1;
       break;
     }
@@ -865,10 +1037,17 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     m->t += dt;
     ++n;
     ++m->step_count;
+    double wf = 0; /* cohesive mode: trapezoid of the pressure forces on the step */
+    if (m->coh.n > 0) {
+      wf = 0.5 * pressure_power(m, dt);
+      cohesive_step(m, dt);
+    }
     double pn1 = ramp(p0, p, tau, T), v0 = m->vol;
     memcpy(m->cp0, m->cp, (size_t)m->ch.n * sizeof(double));
     memcpy(m->cv0, m->cv, (size_t)m->ch.n * sizeof(double));
     element_forces(m, pn1);
+    if (m->coh.n > 0)
+      wf += 0.5 * pressure_power(m, dt);
     double dw = 0;
     for (int c = 0; c < m->ch.n; ++c) {
       double dwc = 0.5 * (m->cp0[c] + m->cp[c]) * (m->cv[c] - m->cv0[c]);
@@ -876,7 +1055,10 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
       dw += dwc;
     }
     /* one pressure everywhere: the single-chamber sum, as before chambers existed */
-    m->work += m->any_iso ? dw : 0.5 * (pn + pn1) * (m->vol - v0);
+    if (m->coh.n > 0)
+      m->work += wf;
+    else
+      m->work += m->any_iso ? dw : 0.5 * (pn + pn1) * (m->vol - v0);
     pn = pn1;
     m->pres = pn;
   }
@@ -906,6 +1088,47 @@ void r2i2_mem_energy_get(const r2i2_mem *m, r2i2_mem_energy *e)
   e->kinetic_energy = m->ke;
   e->dissipated = m->diss;
   e->volume = m->vol;
+  e->cohesive_energy = m->u_coh;
+  e->cohesive_dissipated = m->d_coh;
+}
+
+int r2i2_mem_cohesive_strength(r2i2_mem *m, const double *gc, const double *smax)
+{
+  for (int q = 0; q < m->coh.n; ++q) {
+    int i = m->coh.node[q];
+    R2I2_CHECK(isfinite(gc[i]) && gc[i] >= 0 && isfinite(smax[i]) && smax[i] >= 0, R2I2_NUMERIC,
+               "membrane: cohesive strength at node %d is G_c = %g J/m^2, sigma_max = %g Pa; expected finite and >= 0",
+               i, gc[i], smax[i]);
+    m->coh.gc[q] = gc[i];
+    m->coh.smax[q] = smax[i];
+  }
+  return 0;
+}
+
+void r2i2_mem_cohesive_damage(const r2i2_mem *m, double *d)
+{
+  for (int i = 0; i < m->nn; ++i)
+    d[i] = -1.0;
+  for (int q = 0; q < m->coh.n; ++q)
+    d[m->coh.node[q]] = m->coh.pt[q].damage;
+}
+
+int r2i2_mem_cohesive_pairs(const r2i2_mem *m) { return m->coh.n; }
+
+int r2i2_mem_cohesive_open(const r2i2_mem *m)
+{
+  int k = 0;
+  for (int j = 0; j < m->coh.nt; ++j)
+    k += m->coh.open[j];
+  return k;
+}
+
+void r2i2_mem_cohesive_cells(const r2i2_mem *m, double *cell)
+{
+  for (int t = 0; t < m->p.ntri; ++t)
+    cell[t] = 0;
+  for (int j = 0; j < m->coh.nt; ++j)
+    cell[m->coh.tri[j]] = m->coh.open[j] ? 2.0 : 1.0;
 }
 
 void r2i2_mem_positions(const r2i2_mem *m, int sheet, double *xyz)
@@ -957,9 +1180,13 @@ void r2i2_mem_set_hook(r2i2_mem *m, r2i2_mem_hook_fn hook, void *ctx)
 
 enum { STATE_HEAD = 22 };
 
+/* cohesive seals (none in the fused path: the layout is unchanged there): per pair
+ * damage, largest opening, G_c, sigma_max; then the dissipation and the moving flag */
+static size_t coh_state_size(const r2i2_mem *m) { return m->coh.n > 0 ? 4 * (size_t)m->coh.n + 2 : 0; }
+
 size_t r2i2_mem_state_size(const r2i2_mem *m)
 {
-  return STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)m->nhist + 3 * (size_t)m->ch.n;
+  return STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)m->nhist + 3 * (size_t)m->ch.n + coh_state_size(m);
 }
 
 /* Layout (doubles): ndof, ne, nh, nhist, hist_every, step_count, t, pres, ke, u_m, u_b,
@@ -983,13 +1210,25 @@ void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *b)
     cb[3 * c + 1] = m->cgas[c];
     cb[3 * c + 2] = m->cw[c];
   }
+  if (m->coh.n > 0) {
+    double *kb = cb + 3 * (size_t)m->ch.n;
+    for (int q = 0; q < m->coh.n; ++q) {
+      kb[4 * q] = m->coh.pt[q].damage;
+      kb[4 * q + 1] = m->coh.pt[q].opening_max;
+      kb[4 * q + 2] = m->coh.gc[q];
+      kb[4 * q + 3] = m->coh.smax[q];
+    }
+    kb[4 * (size_t)m->coh.n] = m->d_coh;
+    kb[4 * (size_t)m->coh.n + 1] = m->coh_grew;
+  }
 }
 
 int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
 {
   R2I2_CHECK(n >= STATE_HEAD && b[0] == m->ndof && b[1] == m->ne && b[2] == m->nh && b[3] >= 0 &&
                  b[3] <= HIST_CAP && b[4] >= 1 &&
-                 n == STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)b[3] + 3 * (size_t)m->ch.n,
+                 n == STATE_HEAD + 6 * (size_t)m->ndof + HIST_COLS * (size_t)b[3] + 3 * (size_t)m->ch.n +
+                          coh_state_size(m),
              R2I2_CASE,
              "membrane checkpoint: it holds %.0f dofs, %.0f elements and %.0f hinges (%zu values), the solver has "
              "%d, %d and %d: the checkpoint is of another mesh or seal pattern",
@@ -1029,6 +1268,41 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
     m->cgas[c] = cb[3 * c + 1];
     m->cw[c] = cb[3 * c + 2];
     m->any_iso |= m->ciso[c] == CH_GAS;
+  }
+  if (m->coh.n > 0) {
+    const double *kb = cb + 3 * (size_t)m->ch.n;
+    for (int q = 0; q < m->coh.n; ++q) {
+      m->coh.pt[q].damage = kb[4 * q];
+      m->coh.pt[q].opening_max = kb[4 * q + 1];
+      m->coh.gc[q] = kb[4 * q + 2];
+      m->coh.smax[q] = kb[4 * q + 3];
+    }
+    m->d_coh = kb[4 * (size_t)m->coh.n];
+    m->coh_grew = kb[4 * (size_t)m->coh.n + 1] != 0;
+    /* the open triangles follow from the damage: close all, then apply the rule */
+    for (int j = 0; j < m->coh.nt; ++j)
+      if (m->coh.open[j]) {
+        m->coh.open[j] = 0;
+        int es[2] = {m->coh.etop[j], m->coh.ebot[j]};
+        double b6[6];
+        const int *v = &m->p.tri[3 * m->coh.tri[j]];
+        double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
+        for (int s2 = 0; s2 < 2; ++s2) {
+          m->ep[es[s2]] = m->pe[es[s2]].pres = 0;
+          m->area_p -= a;
+        }
+      }
+    int k = r2i2_coh_open(&m->coh, m->p.tri, m->coh_new);
+    for (int i = 0; i < k; ++i) {
+      int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
+      double b6[6];
+      const int *v = &m->p.tri[3 * m->coh.tri[j]];
+      double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
+      for (int s2 = 0; s2 < 2; ++s2) {
+        m->ep[es[s2]] = m->pe[es[s2]].pres = 1;
+        m->area_p += a;
+      }
+    }
   }
   element_forces(m, m->pres); /* energies and volume of the restored positions */
   return 0;

@@ -32,6 +32,15 @@ typedef struct {
    * (the atmosphere holds them together) and carry no pressure (reported at -p_atm). */
   const double *inlet;
   double p_atm;                  /* Pa, default R2I2_P_ATM */
+  /* Cohesive seals (cohesive.h, docs/membrane.md "Cohesive seals"): per planar triangle
+   * (or NULL) 1 = a heater seal held by the cohesive law: both sheets keep their own
+   * elements there and every unfused node of such a triangle joins its top and bottom
+   * copy by a cohesive spring; the triangle carries pressure only once all its unfused
+   * nodes are fully damaged. Needs chambers connected (no inlet). */
+  const unsigned char *cohesive;
+  const double *coh_gc, *coh_smax; /* nnodes (or NULL: 0, no bond): G_c (J/m^2), sigma_max (Pa) */
+  double coh_penalty;            /* law penalty K, Pa/m (0: 1/4 of the pair's stiffness bound per area) */
+  double coh_viscosity;          /* s: viscous regularisation of the damage (pseudo-time) */
 } r2i2_mem_problem;
 
 /* Defaults: settings as case.c's defaults, bending on with scale 1, no clamps. */
@@ -54,6 +63,8 @@ typedef struct {
   double kinetic_energy;  /* J */
   double dissipated;      /* kinetic damping resets + Rayleigh work, J */
   double volume;          /* enclosed volume, m^3 */
+  double cohesive_energy; /* elastic energy of the cohesive seal springs, J */
+  double cohesive_dissipated; /* energy dissipated by cohesive damage (G_c per opened area), J */
 } r2i2_mem_energy;
 
 typedef struct r2i2_mem r2i2_mem;
@@ -101,6 +112,17 @@ void r2i2_mem_chamber_get(const r2i2_mem *m, int c, r2i2_mem_chamber *out);
  * pressure). A chamber that becomes isolated keeps the gas it holds now:
  * p_abs V = (p + p_atm) V at its current pressure and volume. */
 int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet);
+
+/* Cohesive seals: the strength of every planar node (G_c J/m^2, sigma_max Pa; nodes
+ * without a cohesive pair are ignored), to be changed between relaxations as the
+ * temperature changes; the damage per planar node (-1 where there is no pair); the
+ * number of cohesive pairs and of opened cohesive triangles. */
+int r2i2_mem_cohesive_strength(r2i2_mem *m, const double *gc, const double *smax);
+void r2i2_mem_cohesive_damage(const r2i2_mem *m, double *d);
+int r2i2_mem_cohesive_pairs(const r2i2_mem *m);
+int r2i2_mem_cohesive_open(const r2i2_mem *m);
+/* The cohesive triangles' state for the fields: 1 closed, 2 open, 0 not cohesive. */
+void r2i2_mem_cohesive_cells(const r2i2_mem *m, double *cell);
 
 /* History: samples of (step, time, pressure, residual, kinetic/internal energy). */
 int r2i2_mem_history(const r2i2_mem *m, const double **rows);   /* returns the count, 5 per row */

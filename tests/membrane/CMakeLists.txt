@@ -21,3 +21,4 @@ r2i2_script_test(test_membrane_grid_stability LABEL stability TIMEOUT 600
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_stability.py ${R2I2_GRID_STAGES})
 r2i2_script_test(test_membrane_scene_chambers LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_chambers.py)
+r2i2_test(test_membrane_cohesive LABEL verification SOURCES test_cohesive.c TIMEOUT 300)
