@@ -21,7 +21,23 @@
 #include "meshes.h"
 #include "physics/membrane/solver.h"
 
-static const double LX = 0.06, LY = 0.02, BAND = 0.0025, WT = 0.0075;
+static double LX = 0.06, BAND = 0.0025, WT = 0.015;
+static int NB = 10, NC = 10; /* cells across the band and across each tube */
+
+/* The rectangle, its y graded: NB cells across the band, NC across each tube. */
+static test_mesh mesh(int nx)
+{
+  int ny = NB + 2 * NC;
+  test_mesh rm = test_rect(LX, (double)ny, nx, ny);
+  for (int i = 0; i < rm.nnodes; ++i) {
+    double j = rm.xy[2 * i + 1] + 0.5 * ny; /* cell index 0..ny */
+    double y = j <= NC ? -BAND - WT + WT * j / NC
+             : j <= NC + NB ? -BAND + 2 * BAND * (j - NC) / NB
+                            : BAND + WT * (j - NC - NB) / NC;
+    rm.xy[2 * i + 1] = y;
+  }
+  return rm;
+}
 
 static unsigned char *band(const test_mesh *rm)
 {
@@ -82,10 +98,10 @@ static double env(const char *n, double d)
 }
 
 /* (a), (c) */
-static void peel(int nx, int ny)
+static void peel(int nx)
 {
-  const double R = WT / M_PI, Gc = env("GC", 20.0), smax = env("SMAX", 10e3), pc = Gc / (2 * R);
-  test_mesh rm = test_rect(LX, LY, nx, ny);
+  const double R = WT / M_PI, Gc = 20.0, smax = 20e3, pc = Gc / (2 * R);
+  test_mesh rm = mesh(nx);
   unsigned char *coh = band(&rm);
   double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
   for (int i = 0; i < rm.nnodes; ++i) {
@@ -102,31 +118,153 @@ static void peel(int nx, int ny)
   if (!m)
     return;
   int nb = nband(coh, rm.ntri);
-  fprintf(stderr, "peel %dx%d: %d band triangles, %d pairs; R = %.4g mm, p_c = G_c/(2R) = %.1f Pa\n", nx, ny, nb,
-          r2i2_mem_cohesive_pairs(m), 1e3 * R, pc);
+  fprintf(stderr, "(a) peel, %d band triangles, %d pairs; R = w/pi = %.4g mm, delta_f = 2 G_c/sigma = %.3g mm, "
+          "p_c = G_c/(2R) = %.1f Pa\n", nb, r2i2_mem_cohesive_pairs(m), 1e3 * R, 2e3 * Gc / smax, pc);
+  const double f[] = {0.9, 1.1, 1.3, 1.5};
   double p_open = NAN;
-  int open_at_08 = -1;
-  for (int k = 1; k <= 20; ++k) {
-    double p = 0.1 * k * pc;
+  int open_09 = -1;
+  for (int k = 0; k < 4; ++k) {
     r2i2_mem_status st;
-    CHECK_OK(r2i2_mem_relax(m, p, 0, 400000, &st));
+    CHECK_OK(r2i2_mem_relax(m, f[k] * pc, 0, 400000, &st));
     r2i2_mem_energy e;
     r2i2_mem_energy_get(m, &e);
     int no = r2i2_mem_cohesive_open(m);
-    fprintf(stderr, "  p = %.2f p_c: %s in %ld steps, open %d / %d, V %.4e m^3, D_coh %.3e J\n", 0.1 * k,
+    fprintf(stderr, "  p = %.2f p_c: %s in %ld steps, open %d / %d, V %.4e m^3, D_coh %.3e J\n", f[k],
             st.converged ? "converged" : "stopped", st.steps, no, nb, e.volume, e.cohesive_dissipated);
-    if (getenv("VERBOSE"))
-      balance(m, "step");
-    if (k == 8)
-      open_at_08 = no;
+    CHECK(st.converged);
+    if (k == 0)
+      open_09 = no;
     if (no == nb) {
-      p_open = p;
+      p_open = f[k] * pc;
       break;
     }
   }
-  fprintf(stderr, "  band open at %.3g p_c\n", p_open / pc);
-  CHECK(open_at_08 == 0);
-  balance(m, "peel");
+  fprintf(stderr, "  band fully open at %.3g p_c\n", p_open / pc);
+  CHECK(open_09 == 0);
+  CHECK(p_open >= 1.0 * pc && p_open <= 1.5 * pc);
+  /* (c) */
+  double err = balance(m, "(c) energy after the opening");
+  CHECK_ABS(err, 0.0, 0.01);
+  r2i2_mem_energy e;
+  r2i2_mem_energy_get(m, &e);
+  double area = 0;
+  double *d = malloc((size_t)rm.nnodes * sizeof(double));
+  r2i2_mem_cohesive_damage(m, d);
+  for (int t = 0; t < rm.ntri; ++t)
+    if (coh[t]) {
+      const int *v = &rm.tri[3 * t];
+      double a = 0.5 * fabs((rm.xy[2 * v[1]] - rm.xy[2 * v[0]]) * (rm.xy[2 * v[2] + 1] - rm.xy[2 * v[0] + 1]) -
+                            (rm.xy[2 * v[2]] - rm.xy[2 * v[0]]) * (rm.xy[2 * v[1] + 1] - rm.xy[2 * v[0] + 1]));
+      for (int j = 0; j < 3; ++j)
+        if (d[v[j]] >= 0)
+          area += a / 3 * d[v[j]];
+    }
+  fprintf(stderr, "  D_coh / (G_c x damaged pair area %.4g m^2) = %.4f\n", area, e.cohesive_dissipated / (Gc * area));
+  CHECK(e.cohesive_dissipated >= 0.99 * Gc * area && e.cohesive_dissipated <= 1.2 * Gc * area);
+  free(d);
+  free(gc);
+  free(sm);
+  free(coh);
+  r2i2_mem_destroy(&m);
+  test_mesh_free(&rm);
+}
+
+/* (b): a cold seal (G_c = 1400 J/m^2, sigma_max = 2 MPa, the bond card at 23 degC) at
+ * 5 kPa against the same band fused (laminate). */
+static void strong(int nx)
+{
+  const double p = 5000;
+  test_mesh rm = mesh(nx);
+  unsigned char *coh = band(&rm);
+  double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
+  for (int i = 0; i < rm.nnodes; ++i) {
+    gc[i] = 1400;
+    sm[i] = 2e6;
+  }
+  double vol[2], mid[2];
+  for (int k = 0; k < 2; ++k) {
+    r2i2_mem_problem pb;
+    problem(&pb, &rm);
+    if (k == 0) {
+      pb.cohesive = coh;
+      pb.coh_gc = gc;
+      pb.coh_smax = sm;
+    } else {
+      pb.sealed = coh;
+    }
+    r2i2_mem *m = NULL;
+    CHECK_OK(r2i2_mem_create(&pb, &m));
+    if (!m)
+      return;
+    r2i2_mem_status st;
+    CHECK_OK(r2i2_mem_relax(m, p, 0, 400000, &st));
+    CHECK(st.converged);
+    r2i2_mem_energy e;
+    r2i2_mem_energy_get(m, &e);
+    vol[k] = e.volume;
+    /* the largest gap between the sheets on the band */
+    double *top = malloc((size_t)rm.nnodes * 3 * sizeof(double)), *bot = malloc((size_t)rm.nnodes * 3 * sizeof(double));
+    r2i2_mem_positions(m, 0, top);
+    r2i2_mem_positions(m, 1, bot);
+    double gmax = 0, zmax = 0;
+    for (int i = 0; i < rm.nnodes; ++i) {
+      zmax = fmax(zmax, top[3 * i + 2]);
+      if (fabs(rm.xy[2 * i + 1]) < BAND + 1e-9)
+        gmax = fmax(gmax, fabs(top[3 * i + 2] - bot[3 * i + 2]));
+    }
+    mid[k] = zmax;
+    fprintf(stderr, "(b) %s band at %.0f Pa: %ld steps, V %.6e m^3, top z_max %.5g mm, largest gap inside the band "
+            "%.3g um, open %d, stable step %.3g s\n", k ? "fused" : "cold cohesive", p, st.steps, e.volume, 1e3 * zmax,
+            1e6 * gmax, r2i2_mem_cohesive_open(m), r2i2_mem_stable_step(m));
+    if (k == 0) {
+      CHECK(r2i2_mem_cohesive_open(m) == 0);
+      CHECK(gmax < 10e-6); /* 10 um: the penalty holds the sheets together */
+      CHECK(fabs(balance(m, "(b) energy")) < 0.01);
+    }
+    free(top);
+    free(bot);
+    r2i2_mem_destroy(&m);
+  }
+  fprintf(stderr, "(b) cohesive/fused: volume %+.4f %%, height %+.4f %%\n", 100 * (vol[0] / vol[1] - 1),
+          100 * (mid[0] / mid[1] - 1));
+  CHECK_REL(vol[0], vol[1], 0.005);
+  CHECK_REL(mid[0], mid[1], 0.005);
+  free(gc);
+  free(sm);
+  free(coh);
+  test_mesh_free(&rm);
+}
+
+/* (d): the weak band under a sudden 2 p_c (no ramp). */
+static void sudden(int nx)
+{
+  const double R = WT / M_PI, Gc = 20.0, pc = Gc / (2 * R);
+  test_mesh rm = mesh(nx);
+  unsigned char *coh = band(&rm);
+  double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
+  for (int i = 0; i < rm.nnodes; ++i) {
+    gc[i] = Gc;
+    sm[i] = 20e3;
+  }
+  r2i2_mem_problem pb;
+  problem(&pb, &rm);
+  pb.cohesive = coh;
+  pb.coh_gc = gc;
+  pb.coh_smax = sm;
+  pb.set.ramp_time = 0;
+  r2i2_mem *m = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  if (!m)
+    return;
+  r2i2_mem_status st;
+  CHECK_OK(r2i2_mem_relax(m, 2 * pc, 0, 200000, &st));
+  r2i2_mem_energy e;
+  r2i2_mem_energy_get(m, &e);
+  fprintf(stderr, "(d) sudden 2 p_c: %s in %ld steps, open %d / %d, V %.4e m^3\n", st.converged ? "converged" : "stopped",
+          st.steps, r2i2_mem_cohesive_open(m), nband(coh, rm.ntri), e.volume);
+  CHECK(isfinite(e.volume) && isfinite(e.strain_energy) && isfinite(e.cohesive_energy));
+  CHECK(r2i2_mem_cohesive_open(m) == nband(coh, rm.ntri));
+  CHECK(fabs(balance(m, "(d) energy")) < 0.01);
   free(gc);
   free(sm);
   free(coh);
@@ -136,7 +274,16 @@ static void peel(int nx, int ny)
 
 int main(int argc, char **argv)
 {
-  int nx = argc > 1 ? atoi(argv[1]) : 30, ny = argc > 2 ? atoi(argv[2]) : 16;
-  peel(nx, ny);
+  int nx = argc > 1 ? atoi(argv[1]) : 30;
+  WT = env("WT", WT);
+  NB = (int)env("NB", NB);
+  NC = (int)env("NC", NC);
+  const char *only = getenv("ONLY");
+  if (!only || strchr(only, 'b'))
+    strong(nx);
+  if (!only || strchr(only, 'd'))
+    sudden(nx);
+  if (!only || strchr(only, 'a'))
+    peel(nx);
   return check_result("test_membrane_cohesive");
 }
