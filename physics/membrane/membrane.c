@@ -14,12 +14,14 @@
 #include "physics/membrane/curvature.h"
 #include "physics/membrane/measures.h"
 #include "physics/membrane/solver.h"
+#include "physics/seal/seal.h"
 #include "scene/progress.h"
 #include "scene/scene.h"
 
 typedef struct {
   r2i2_mem *m;
-  unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for */
+  unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for
+                                   * (1 fused laminate, 2 cohesive heater seal) */
   double *top, *bot, *mid;        /* 3*nnodes positions */
   double *cell;                   /* ntri scratch */
   double *curv;                   /* nnodes: Gaussian curvature of the mid-surface */
@@ -95,21 +97,23 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   return 0;
 }
 
-/* The seal pattern of stage st: perimeter and pre-patterned seals, the heaters the stage
- * prescribes, and the cells the seal physics has marked set. */
+/* The seal pattern of stage st: perimeter and pre-patterned seals (fused, 1), the heaters
+ * the stage prescribes and the cells the seal physics has marked set (fused, 1; with
+ * solver.seal.mode = cohesive these heater seals are cohesive, 2). */
 static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   const r2i2_stage *stage = &c->stages[st];
   const double *set = r2i2_store_get(r2i2_scene_store(scene), "seal_set", R2I2_ON_CELLS, 1);
+  const int heat = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE ? 2 : 1;
   for (int t = 0; t < mesh->ntri; ++t) {
     int s = (mesh->region[t] & (R2I2_REGION_PERIMETER | R2I2_REGION_SEAL)) != 0;
     int ht = mesh->heater_top[t], hb = mesh->heater_bottom[t];
-    if (stage->prescribed && ((ht >= 0 && stage->prescribed[ht]) || (hb >= 0 && stage->prescribed[hb])))
-      s = 1;
-    if (set && set[t] > 0.5)
-      s = 1;
+    if (!s && stage->prescribed && ((ht >= 0 && stage->prescribed[ht]) || (hb >= 0 && stage->prescribed[hb])))
+      s = heat;
+    if (!s && set && set[t] > 0.5)
+      s = heat;
     sealed[t] = (unsigned char)s;
   }
 }
@@ -144,6 +148,32 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
              "%.6g s; coarsen the mesh, shorten the stages, or raise the limit (--set limits.max_wall_time=\"%.0f s\")",
              c->stages[r2i2_scene_stage(scene)].name, est, steps, r2i2_mem_triangles(mb->m), L->triangle_step_cost,
              fmax(left, 0.0), L->max_wall_time, ceil(1.5 * (est + r2i2_scene_wall_used(scene))));
+  return 0;
+}
+
+/* Cohesive seals: G_c and sigma_max per node from the seal physics' strength at the
+ * node's temperature (interface_temperature or temperature in the store, else the
+ * ambient temperature) and its bond degree (bond_degree in the store, else 1: a
+ * prescribed seal is a full bond). Called at build and before every macro-step. */
+static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double *sm)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_store *store = r2i2_scene_store(scene);
+  r2i2_seal_params sp;
+  R2I2_CALL(r2i2_seal_params_from_case(c, &sp));
+  const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
+  if (!T)
+    T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
+  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
+  double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
+  for (int i = 0; i < mesh->nnodes; ++i) {
+    double Ti = T ? T[i] : t_amb, Di = D && D[i] > 0 ? D[i] : 1.0;
+    gc[i] = r2i2_seal_fracture_energy(&sp, Ti, Di, 0.0);
+    sm[i] = r2i2_seal_peak_traction(&sp, Ti, Di, 0.0);
+  }
+  if (mb->m)
+    R2I2_CALL(r2i2_mem_cohesive_strength(mb->m, gc, sm));
   return 0;
 }
 
@@ -185,7 +215,42 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
     p.rayleigh_alpha = 2.0 * M_PI * 30.0 / (xmax - xmin);
   }
   r2i2_mem_destroy(&mb->m);
-  R2I2_CALL(r2i2_mem_create(&p, &mb->m));
+  /* cohesive heater seals (want = 2): their own pattern and the strength per node */
+  int ncoh = 0;
+  for (int t = 0; t < mesh->ntri; ++t)
+    ncoh += mb->want[t] == 2;
+  unsigned char *fused = NULL, *coh = NULL;
+  double *gc = NULL, *sm = NULL;
+  if (ncoh > 0) {
+    fused = malloc((size_t)mesh->ntri);
+    coh = malloc((size_t)mesh->ntri);
+    gc = malloc((size_t)mesh->nnodes * sizeof(double));
+    sm = malloc((size_t)mesh->nnodes * sizeof(double));
+    int rc = fused && coh && gc && sm ? 0 : R2I2_MEMORY;
+    for (int t = 0; rc == 0 && t < mesh->ntri; ++t) {
+      fused[t] = mb->want[t] == 1;
+      coh[t] = mb->want[t] == 2;
+    }
+    if (rc == 0)
+      rc = cohesive_strength(scene, mb, gc, sm);
+    p.sealed = fused;
+    p.cohesive = coh;
+    p.coh_gc = gc;
+    p.coh_smax = sm;
+    p.coh_viscosity = c->solver.seal.viscosity;
+    if (rc == 0)
+      rc = r2i2_mem_create(&p, &mb->m);
+    free(fused);
+    free(coh);
+    free(gc);
+    free(sm);
+    R2I2_CHECK(rc != R2I2_MEMORY || mb->m, R2I2_MEMORY, "cannot allocate the cohesive seal arrays");
+    R2I2_CALL(rc);
+    r2i2_log_info(r2i2_scene_log(scene),
+                  "membrane: %d cohesive heater-seal triangles (solver.seal.mode = cohesive), %d node pairs", ncoh,
+                  r2i2_mem_cohesive_pairs(mb->m));
+  } else
+    R2I2_CALL(r2i2_mem_create(&p, &mb->m));
   r2i2_mem_set_hook(mb->m, mem_hook, scene);
   memcpy(mb->sealed, mb->want, (size_t)mesh->ntri);
   R2I2_CALL(check_budgets(scene, mb));
@@ -324,6 +389,14 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   long budget = c->solver.membrane.max_steps - mb->steps;
   R2I2_CHECK(budget > 0, R2I2_NUMERIC, "membrane: the step budget solver.membrane.max_steps = %ld is spent",
              c->solver.membrane.max_steps);
+  if (r2i2_mem_cohesive_pairs(mb->m) > 0) { /* G_c(T) of this macro-step */
+    double *gc = malloc((size_t)mesh->nnodes * sizeof(double)), *sm = malloc((size_t)mesh->nnodes * sizeof(double));
+    int rc = gc && sm ? cohesive_strength(scene, mb, gc, sm) : R2I2_MEMORY;
+    free(gc);
+    free(sm);
+    R2I2_CHECK(rc != R2I2_MEMORY, R2I2_MEMORY, "cannot allocate the cohesive strengths");
+    R2I2_CALL(rc);
+  }
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
   mb->in_relax = 1;
