@@ -13,7 +13,9 @@
  * (c) Energy balance of the opening run, W = U + U_coh + D_coh + KE + D, within 1 %;
  *     the dissipated cohesive energy equals G_c times the opened area within 10 %.
  * (d) Stability: a sudden pressure step (no ramp) on the weak band: no NaN, finite
- *     energies, the band opens. */
+ *     energies, the band opens.
+ * The geometry of the text: tubes w = 15 mm (WT), graded mesh (docs/membrane.md has the
+ * study at w = 7.5 mm and sigma_max = 40 kPa that explains the tolerance of (a)). */
 #include <stdio.h>
 #include <string.h>
 
@@ -89,12 +91,6 @@ static int nband(const unsigned char *b, int n)
   for (int t = 0; t < n; ++t)
     k += b[t];
   return k;
-}
-
-static double env(const char *n, double d)
-{
-  const char *s = getenv(n);
-  return s ? atof(s) : d;
 }
 
 /* (a), (c) */
@@ -272,18 +268,16 @@ static void sudden(int nx)
   test_mesh_free(&rm);
 }
 
+/* argv[1]: the parts to run (a peel and energy, b cold seal = fused, d sudden step) */
 int main(int argc, char **argv)
 {
-  int nx = argc > 1 ? atoi(argv[1]) : 30;
-  WT = env("WT", WT);
-  NB = (int)env("NB", NB);
-  NC = (int)env("NC", NC);
-  const char *only = getenv("ONLY");
-  if (!only || strchr(only, 'b'))
+  const int nx = 30;
+  const char *only = argc > 1 ? argv[1] : "abd";
+  if (strchr(only, 'b'))
     strong(nx);
-  if (!only || strchr(only, 'd'))
+  if (strchr(only, 'd'))
     sudden(nx);
-  if (!only || strchr(only, 'a'))
+  if (strchr(only, 'a'))
     peel(nx);
   return check_result("test_membrane_cohesive");
 }
