@@ -268,7 +268,89 @@ static void sudden(int nx)
   test_mesh_free(&rm);
 }
 
-/* argv[1]: the parts to run (a peel and energy, b cold seal = fused, d sudden step) */
+/* (r) restart: the sudden-step run snapshotted by the step hook while the band opens and
+ * resumed in a fresh solver ends bit for bit where the uninterrupted run ends (the
+ * per-pair damage, opening, strength and D_coh are in the state). */
+typedef struct {
+  long at, calls;
+  double *snap;
+  size_t n;
+  int open_at_snap;
+} snap_ctx;
+
+static int snap_hook(void *ctx, r2i2_mem *m)
+{
+  snap_ctx *s = ctx;
+  if (++s->calls == s->at) {
+    s->n = r2i2_mem_state_size(m);
+    s->snap = malloc(s->n * sizeof(double));
+    r2i2_mem_state_get(m, 1, s->snap);
+    s->open_at_snap = r2i2_mem_cohesive_open(m);
+  }
+  return 0;
+}
+
+static void restart(int nx)
+{
+  const double R = WT / M_PI, Gc = 20.0, pc = Gc / (2 * R);
+  test_mesh rm = mesh(nx);
+  unsigned char *coh = band(&rm);
+  double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
+  for (int i = 0; i < rm.nnodes; ++i) {
+    gc[i] = Gc;
+    sm[i] = 20e3;
+  }
+  r2i2_mem_problem pb;
+  problem(&pb, &rm);
+  pb.cohesive = coh;
+  pb.coh_gc = gc;
+  pb.coh_smax = sm;
+  pb.set.ramp_time = 0;
+  r2i2_mem *a = NULL, *b = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &a));
+  CHECK_OK(r2i2_mem_create(&pb, &b));
+  if (!a || !b)
+    return;
+  snap_ctx sc = {6000, 0, NULL, 0, 0};
+  r2i2_mem_set_hook(a, snap_hook, &sc);
+  r2i2_mem_status sa, sb;
+  CHECK_OK(r2i2_mem_relax(a, 2 * pc, 0, 200000, &sa));
+  CHECK(sc.snap != NULL);
+  if (sc.snap) {
+    CHECK_OK(r2i2_mem_state_set(b, sc.snap, sc.n));
+    CHECK_OK(r2i2_mem_relax(b, 2 * pc, 0, 200000, &sb));
+    size_t nn = (size_t)rm.nnodes * 3;
+    double *xa = malloc(nn * sizeof(double)), *xb = malloc(nn * sizeof(double));
+    double dmax = 0;
+    for (int s2 = 0; s2 < 2; ++s2) {
+      r2i2_mem_positions(a, s2, xa);
+      r2i2_mem_positions(b, s2, xb);
+      for (size_t i = 0; i < nn; ++i)
+        dmax = fmax(dmax, fabs(xa[i] - xb[i]));
+    }
+    r2i2_mem_energy ea, eb;
+    r2i2_mem_energy_get(a, &ea);
+    r2i2_mem_energy_get(b, &eb);
+    fprintf(stderr, "(r) restart at step 6000 (%d band triangles open then): %ld / %ld steps, max position "
+            "difference %.3g m, D_coh %.17g / %.17g J, open %d / %d\n", sc.open_at_snap, sa.steps, sb.steps, dmax,
+            ea.cohesive_dissipated, eb.cohesive_dissipated, r2i2_mem_cohesive_open(a), r2i2_mem_cohesive_open(b));
+    CHECK(sa.steps == sb.steps);
+    CHECK(dmax == 0.0);
+    CHECK(ea.cohesive_dissipated == eb.cohesive_dissipated && ea.pressure_work == eb.pressure_work);
+    CHECK(r2i2_mem_cohesive_open(a) == r2i2_mem_cohesive_open(b));
+    free(xa);
+    free(xb);
+  }
+  free(sc.snap);
+  free(gc);
+  free(sm);
+  free(coh);
+  r2i2_mem_destroy(&a);
+  r2i2_mem_destroy(&b);
+  test_mesh_free(&rm);
+}
+
+/* argv[1]: the parts to run (a peel and energy, b cold seal = fused, d sudden step, r restart) */
 int main(int argc, char **argv)
 {
   const int nx = 30;
@@ -279,5 +361,7 @@ int main(int argc, char **argv)
     sudden(nx);
   if (strchr(only, 'a'))
     peel(nx);
+  if (strchr(only, 'r'))
+    restart(nx);
   return check_result("test_membrane_cohesive");
 }
