@@ -256,7 +256,7 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   R2I2_CALL(check_budgets(scene, mb));
   int nsealed = 0;
   for (int t = 0; t < mesh->ntri; ++t)
-    nsealed += mb->sealed[t];
+    nsealed += mb->sealed[t] == 1;
   r2i2_log *log = r2i2_scene_log(scene);
   int nch = r2i2_mem_chambers(mb->m), niso = 0;
   for (int k = 0; k < nch; ++k) {
@@ -316,6 +316,10 @@ static int write_fields(r2i2_scene *scene, membrane *mb, double t)
   for (int t2 = 0; t2 < mesh->ntri; ++t2)
     mb->cell[t2] = mb->sealed[t2];
   R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, "membrane_sealed", 1, mb->cell));
+  if (r2i2_mem_cohesive_pairs(mb->m) > 0) { /* 1 closed, 2 open (pressurised) cohesive seal */
+    r2i2_mem_cohesive_cells(mb->m, mb->cell);
+    R2I2_CALL_GOTO(rc, done, r2i2_fields_cell(f, "cohesive_seal", 1, mb->cell));
+  }
   const int *of = r2i2_mem_chamber_of(mb->m);
   for (int t2 = 0; t2 < mesh->ntri; ++t2)
     mb->cell[t2] = of[t2];
@@ -352,7 +356,7 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.mean_abs"), mb->kstat.mean_abs,
                                 "1/m^2"));
   double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
-                                       e.dissipated) / e.pressure_work - 1.0
+                                       e.dissipated + e.cohesive_energy + e.cohesive_dissipated) / e.pressure_work - 1.0
                                     : 0.0;
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_balance_error"), bal, "1"));
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
@@ -482,8 +486,14 @@ static int membrane_write(r2i2_scene *scene, void *content)
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.contact", e.contact_energy, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.kinetic", e.kinetic_energy, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.dissipated", e.dissipated, "J"));
+  if (r2i2_mem_cohesive_pairs(mb->m) > 0) {
+    R2I2_CALL(r2i2_summary_number(s, "membrane.energy.cohesive", e.cohesive_energy, "J"));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.energy.cohesive_dissipated", e.cohesive_dissipated, "J"));
+    R2I2_CALL(r2i2_summary_int(s, "membrane.cohesive.pairs", r2i2_mem_cohesive_pairs(mb->m)));
+    R2I2_CALL(r2i2_summary_int(s, "membrane.cohesive.open_triangles", r2i2_mem_cohesive_open(mb->m)));
+  }
   double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
-                                               e.dissipated) /
+                                               e.dissipated + e.cohesive_energy + e.cohesive_dissipated) /
                                               e.pressure_work - 1.0
                                     : 0.0;
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.balance_error", bal, "1"));
