@@ -494,6 +494,7 @@ static int build_cohesive(r2i2_mem *m, double *stiff)
       double b6[6], a = fabs(ref_gradients(p->xy, v[0], v[1], v[2], b6));
       for (int k = 0; k < 3; ++k)
         area[v[k]] += a / 3.0;
+      m->area_p += 2.0 * a; /* the residual's scale counts them from the start (fixed: restarts) */
       ++ntc;
     }
   int np = 0;
@@ -565,14 +566,10 @@ static void cohesive_step(r2i2_mem *m, double dt)
   int k = r2i2_coh_open(&m->coh, m->p.tri, m->coh_new);
   for (int i = 0; i < k; ++i) {
     int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
-    double b6[6];
-    const int *v = &m->p.tri[3 * m->coh.tri[j]];
-    double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
     for (int s2 = 0; s2 < 2; ++s2) {
       int e = es[s2];
       m->ep[e] = m->pe[e].pres = 1;
       m->vol += element_volume(m, e);
-      m->area_p += a;
     }
   }
   if (k > 0)
@@ -1284,24 +1281,14 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
       if (m->coh.open[j]) {
         m->coh.open[j] = 0;
         int es[2] = {m->coh.etop[j], m->coh.ebot[j]};
-        double b6[6];
-        const int *v = &m->p.tri[3 * m->coh.tri[j]];
-        double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
-        for (int s2 = 0; s2 < 2; ++s2) {
+        for (int s2 = 0; s2 < 2; ++s2)
           m->ep[es[s2]] = m->pe[es[s2]].pres = 0;
-          m->area_p -= a;
-        }
       }
     int k = r2i2_coh_open(&m->coh, m->p.tri, m->coh_new);
     for (int i = 0; i < k; ++i) {
       int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
-      double b6[6];
-      const int *v = &m->p.tri[3 * m->coh.tri[j]];
-      double a = fabs(ref_gradients(m->p.xy, v[0], v[1], v[2], b6));
-      for (int s2 = 0; s2 < 2; ++s2) {
+      for (int s2 = 0; s2 < 2; ++s2)
         m->ep[es[s2]] = m->pe[es[s2]].pres = 1;
-        m->area_p += a;
-      }
     }
   }
   element_forces(m, m->pres); /* energies and volume of the restored positions */

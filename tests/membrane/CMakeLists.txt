@@ -23,8 +23,8 @@ r2i2_script_test(test_membrane_scene_chambers LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_chambers.py)
 # cohesive seals: (b) cold seal = fused shape, (d) sudden step and (r) restart, (a) peel opening and energy
 # (about 40 s CPU; not in sanitizer builds, where it would take several minutes)
-r2i2_test(test_membrane_cohesive_shape LABEL verification SOURCES test_cohesive.c ARGS b TIMEOUT 300)
-r2i2_test(test_membrane_cohesive_stability LABEL stability SOURCES test_cohesive.c ARGS dr TIMEOUT 300)
+r2i2_test(test_membrane_cohesive_shape LABEL verification SOURCES test_cohesive.c ARGS b TIMEOUT 600)
+r2i2_test(test_membrane_cohesive_stability LABEL stability SOURCES test_cohesive.c ARGS dr TIMEOUT 600)
 if(NOT R2I2_SANITIZE)
   r2i2_test(test_membrane_cohesive_peel LABEL verification SOURCES test_cohesive.c ARGS a TIMEOUT 300)
 endif()

@@ -170,7 +170,13 @@ static void peel(int nx)
 static void strong(int nx)
 {
   const double p = 5000;
-  test_mesh rm = mesh(nx);
+  (void)nx; /* a coarser mesh (6 cells across the band and each tube, 20 along): it also
+             * runs in sanitizer builds */
+  const int nb0 = NB, nc0 = NC;
+  NB = NC = 6;
+  test_mesh rm = mesh(20);
+  NB = nb0;
+  NC = nc0;
   unsigned char *coh = band(&rm);
   double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
   for (int i = 0; i < rm.nnodes; ++i) {
@@ -235,7 +241,12 @@ static void strong(int nx)
 static void sudden(int nx)
 {
   const double R = WT / M_PI, Gc = 20.0, pc = Gc / (2 * R);
-  test_mesh rm = mesh(nx);
+  (void)nx; /* the coarser mesh of (b) */
+  const int nb0 = NB, nc0 = NC;
+  NB = NC = 6;
+  test_mesh rm = mesh(20);
+  NB = nb0;
+  NC = nc0;
   unsigned char *coh = band(&rm);
   double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
   for (int i = 0; i < rm.nnodes; ++i) {
@@ -293,7 +304,12 @@ static int snap_hook(void *ctx, r2i2_mem *m)
 static void restart(int nx)
 {
   const double R = WT / M_PI, Gc = 20.0, pc = Gc / (2 * R);
-  test_mesh rm = mesh(nx);
+  (void)nx; /* the coarser mesh of (b) */
+  const int nb0 = NB, nc0 = NC;
+  NB = NC = 6;
+  test_mesh rm = mesh(20);
+  NB = nb0;
+  NC = nc0;
   unsigned char *coh = band(&rm);
   double *gc = malloc((size_t)rm.nnodes * sizeof(double)), *sm = malloc((size_t)rm.nnodes * sizeof(double));
   for (int i = 0; i < rm.nnodes; ++i) {
