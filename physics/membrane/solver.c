@@ -1188,7 +1188,9 @@ size_t r2i2_mem_state_size(const r2i2_mem *m)
 
 /* Layout (doubles): ndof, ne, nh, nhist, hist_every, step_count, t, pres, ke, u_m, u_b,
  * u_c, vol, work, diss, in_relax, p0, p, tau, ke_prev, n, contact; then x y z vx vy vz,
- * the history rows, and per chamber its state (fed/gas/empty), gas amount and work. in_relax = 1 when taken from the hook (inside a relaxation). */
+ * the history rows, and per chamber its state (fed/gas/empty), gas amount and work; with
+ * cohesive seals then per pair damage, largest opening, G_c, sigma_max, and D_coh and the
+ * damage-moving flag. in_relax = 1 when taken from the hook (inside a relaxation). */
 void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *b)
 {
   const double head[STATE_HEAD] = {m->ndof, m->ne, m->nh, m->nhist, m->hist_every, (double)m->step_count,

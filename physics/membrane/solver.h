@@ -131,7 +131,7 @@ int r2i2_mem_history(const r2i2_mem *m, const double **rows);   /* returns the c
  * step boundary, where the state can be taken with in_relax = 1 and resumed exactly: a
  * negative return stops the relaxation with that code. The state is a flat array of
  * r2i2_mem_state_size() doubles (positions, velocities, step count, pseudo-time,
- * ramp, energy accumulators, kinetic-damping state, history rows); after state_set
+ * ramp, energy accumulators, kinetic-damping state, history rows, cohesive damage); after state_set
  * with in_relax = 1 the next r2i2_mem_relax (same target pressure) continues that
  * relaxation step for step. state_set refuses a state of another mesh or seal pattern. */
 typedef int (*r2i2_mem_hook_fn)(void *ctx, r2i2_mem *m);
