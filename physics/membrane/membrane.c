@@ -343,6 +343,9 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                      "residual %.2e, kinetic/internal %.2e",
                 stage->name, p, s.converged ? "converged" : "not converged", s.steps, used, wall, s.residual,
                 s.energy_ratio);
+  if (c->solver.membrane.increments > 1)
+    r2i2_log_info(log, "membrane: stage '%s': %d of %d load increments relaxed", stage->name, s.increments,
+                  c->solver.membrane.increments);
   if (!s.converged && (stage->until == R2I2_UNTIL_CONVERGED) && *t_end >= t1)
     r2i2_log_warn(log, "membrane: stage '%s' ended before the membrane came to rest (residual %.2e for tolerance "
                        "%.2e, kinetic/internal %.2e for %.2e, pseudo-time %.3g s with a ramp of %.3g s); raise the "

@@ -84,8 +84,9 @@ struct r2i2_mem {
   r2i2_mem_hook_fn hook;
   void *hook_ctx;
   int resume;
-  double rx_p0, rx_p, rx_tau, rx_ke_prev;
+  double rx_p0, rx_p, rx_tau, rx_ke_prev, rx_el;
   long rx_n;
+  int rx_inc;                      /* load increment in progress, 1-based */
 };
 
 void r2i2_mem_problem_default(r2i2_mem_problem *p)
@@ -96,7 +97,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->bending_scale = 1.0;
   p->p_atm = R2I2_P_ATM;
   p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                    R2I2_CHAMBERS_CONNECTED};
+                                    R2I2_CHAMBERS_CONNECTED, 1};
 }
 
 void r2i2_mem_destroy(r2i2_mem **mp)
@@ -737,6 +738,13 @@ static void record(r2i2_mem *m, double res, double ratio)
   r[4] = ratio;
 }
 
+/* Load continuation: the pressure at the end of increment k of n on the way from ps to p
+ * (exactly p at k = n, so one increment is the plain ramp). */
+static double increment_end(double ps, double p, int k, int n)
+{
+  return k >= n ? p : ps + (p - ps) * ((double)k / n);
+}
+
 static double ramp(double p0, double p1, double tau, double T)
 {
   if (T <= 0 || tau >= T)
@@ -768,16 +776,23 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   const r2i2_membrane_settings *set = &m->p.set;
   R2I2_CHECK(!m->resume || m->rx_p == p, R2I2_INTERNAL,
              "membrane: the relaxation resumed from a checkpoint was towards %.6g Pa, not %.6g Pa", m->rx_p, p);
-  const double p0 = m->resume ? m->rx_p0 : m->pres, T = set->ramp_time;
+  /* ps -> p in ninc increments; increment k ramps p0 -> pk over T and relaxes to the
+   * tolerances before the next one starts (one increment: the plain ramp) */
+  const double ps = m->resume ? m->rx_p0 : m->pres, T = set->ramp_time;
+  const int ninc = set->increments > 1 && ps != p ? set->increments : 1;
+  int k = m->resume ? m->rx_inc : 1;
+  R2I2_CHECK(k >= 1 && k <= ninc, R2I2_INTERNAL, "membrane: the checkpoint resumes load increment %d of %d", k, ninc);
+  double p0 = increment_end(ps, p, k - 1, ninc), pk = increment_end(ps, p, k, ninc);
   int iso_vacuum = 0;
   for (int c = 0; c < m->ch.n; ++c)
     iso_vacuum |= m->ciso[c] == CH_GAS && m->cp[c] < 0;
-  m->contact = (p < 0 || p0 < 0 || iso_vacuum) && m->nc > 0;
+  m->contact = (p < 0 || ps < 0 || iso_vacuum) && m->nc > 0;
   const double dt = m->contact ? m->dt_contact : m->dt;
   const int rayleigh = set->damping == R2I2_DAMPING_RAYLEIGH, nd = m->ndof;
   const double cr = rayleigh ? 0.5 * m->p.rayleigh_alpha * dt : 0.0;
-  double pscale = fmax(fabs(p), fabs(p0)) * m->area_p;
-  double tau = m->resume ? m->rx_tau : 0, pn = ramp(p0, p, tau, T);
+  double pscale = fmax(fabs(pk), fabs(p0)) * m->area_p;
+  /* tau: pseudo-time in the increment (the ramp); el: in this call (max_time) */
+  double tau = m->resume ? m->rx_tau : 0, el = m->resume ? m->rx_el : 0, pn = ramp(p0, pk, tau, T);
   element_forces(m, pn);
   double ke_prev = m->resume ? m->rx_ke_prev : m->ke, res = INFINITY, ratio = INFINITY;
   long n = m->resume ? m->rx_n : 0;
@@ -785,8 +800,10 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   m->resume = 0;
   for (;;) {
     if (m->hook && n > n_start) { /* a step boundary: the state a checkpoint can resume from */
-      m->rx_p0 = p0;
+      m->rx_p0 = ps;
       m->rx_p = p;
+      m->rx_inc = k;
+      m->rx_el = el;
       m->rx_tau = tau;
       m->rx_ke_prev = ke_prev;
       m->rx_n = n;
@@ -822,7 +839,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     int finite = isfinite(ke) && isfinite(r2);
     ratio = NAN;
     if (sample || !finite || (tau >= T && res < set->residual_tol) || n >= max_steps ||
-        (max_time > 0 && tau >= max_time)) {
+        (max_time > 0 && el >= max_time)) {
       sum_energy(m);
       double u = m->u_m + m->u_b + m->u_c;
       ratio = u > 0 ? ke / u : (ke > 0 ? INFINITY : 0.0);
@@ -839,10 +856,17 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     if (sample)
       record(m, res, ratio);
     if (tau >= T && res < set->residual_tol && ratio < set->energy_tol) {
-      st->converged = 1;
-      break;
+      if (k == ninc) {
+        st->converged = 1;
+        break;
+      }
+      ++k; /* this increment is at rest: start the next one from here */
+      p0 = pk;
+      pk = increment_end(ps, p, k, ninc);
+      pscale = fmax(fabs(pk), fabs(p0)) * m->area_p;
+      tau = 0;
     }
-    if (n >= max_steps || (max_time > 0 && tau >= max_time)) {
+    if (n >= max_steps || (max_time > 0 && el >= max_time)) {
       st->stopped = 1;
       break;
     }
@@ -862,10 +886,11 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
       m->z[d] += dt * m->vz[d];
     }
     tau += dt;
+    el += dt;
     m->t += dt;
     ++n;
     ++m->step_count;
-    double pn1 = ramp(p0, p, tau, T), v0 = m->vol;
+    double pn1 = ramp(p0, pk, tau, T), v0 = m->vol;
     memcpy(m->cp0, m->cp, (size_t)m->ch.n * sizeof(double));
     memcpy(m->cv0, m->cv, (size_t)m->ch.n * sizeof(double));
     element_forces(m, pn1);
@@ -884,6 +909,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   sum_energy(m);
   record(m, res, ratio);
   st->steps = n;
+  st->increments = k - (st->converged ? 0 : 1);
   st->time = m->t;
   st->residual = res;
   st->energy_ratio = ratio;
@@ -955,7 +981,7 @@ void r2i2_mem_set_hook(r2i2_mem *m, r2i2_mem_hook_fn hook, void *ctx)
   m->hook_ctx = ctx;
 }
 
-enum { STATE_HEAD = 22 };
+enum { STATE_HEAD = 24 };
 
 size_t r2i2_mem_state_size(const r2i2_mem *m)
 {
@@ -963,14 +989,15 @@ size_t r2i2_mem_state_size(const r2i2_mem *m)
 }
 
 /* Layout (doubles): ndof, ne, nh, nhist, hist_every, step_count, t, pres, ke, u_m, u_b,
- * u_c, vol, work, diss, in_relax, p0, p, tau, ke_prev, n, contact; then x y z vx vy vz,
+ * u_c, vol, work, diss, in_relax, p0 (start of the load path), p, tau, ke_prev, n,
+ * contact, load increment, pseudo-time in the relaxation; then x y z vx vy vz,
  * the history rows, and per chamber its state (fed/gas/empty), gas amount and work. in_relax = 1 when taken from the hook (inside a relaxation). */
 void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *b)
 {
   const double head[STATE_HEAD] = {m->ndof, m->ne, m->nh, m->nhist, m->hist_every, (double)m->step_count,
                                    m->t, m->pres, m->ke, m->u_m, m->u_b, m->u_c, m->vol, m->work, m->diss,
                                    in_relax, m->rx_p0, m->rx_p, m->rx_tau, m->rx_ke_prev, (double)m->rx_n,
-                                   m->contact};
+                                   m->contact, m->rx_inc, m->rx_el};
   memcpy(b, head, sizeof head);
   size_t nd = (size_t)m->ndof;
   const double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
@@ -1013,6 +1040,8 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
   m->rx_ke_prev = b[19];
   m->rx_n = (long)b[20];
   m->contact = b[21] != 0;
+  m->rx_inc = (int)b[22];
+  m->rx_el = b[23];
   size_t nd = (size_t)m->ndof;
   double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
   for (int k = 0; k < 6; ++k)

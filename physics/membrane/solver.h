@@ -41,6 +41,7 @@ typedef struct {
   int converged;
   int stopped;            /* 1: the step budget or the pseudo-time ended the relaxation */
   long steps;             /* steps taken in this call */
+  int increments;         /* load increments completed (settings.increments; 1 without continuation) */
   double time;            /* solver pseudo-time at the end, s */
   double residual;        /* |f|_2 / (p A) */
   double energy_ratio;    /* kinetic / internal */

@@ -403,7 +403,7 @@ static void solver_defaults(r2i2_solver_settings *s)
                                        1e-3, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                          R2I2_CHAMBERS_CONNECTED};
+                                          R2I2_CHAMBERS_CONNECTED, 1};
 }
 
 /* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map
@@ -490,7 +490,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   if (m) {
     r2i2_membrane_settings *ms = &s->membrane;
     int v = (int)ms->damping;
-    long th = ms->threads, steps = ms->max_steps;
+    long th = ms->threads, steps = ms->max_steps, inc = ms->increments;
     R2I2_CALL(r2i2_reader_expect_map(m, "solver.membrane"));
     R2I2_CALL(r2i2_read_enum(m, "damping", "solver.membrane.damping", R2I2_OPTIONAL, (const char *const[]){"kinetic", "rayleigh", NULL}, &v, NULL));
     ms->damping = (r2i2_damping)v;
@@ -509,9 +509,12 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     v = (int)ms->chambers;
     R2I2_CALL(r2i2_read_enum(m, "chambers", "solver.membrane.chambers", R2I2_OPTIONAL, (const char *const[]){"connected", "inlet", NULL}, &v, NULL));
     ms->chambers = (r2i2_chamber_mode)v;
+    R2I2_CALL(r2i2_read_int(m, "increments", "solver.membrane.increments", R2I2_OPTIONAL, 1, 10000, &inc, NULL));
+    ms->increments = (int)inc;
     R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
-                                                          "energy_tol", "imperfection", "max_steps", "threads", "chambers", NULL}));
+                                                          "energy_tol", "imperfection", "max_steps", "threads", "chambers", "increments",
+                                                          NULL}));
   }
   R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "checkpoint_interval", "checkpoint_steps", "electrothermal", "seal", "membrane", NULL}));
   return 0;

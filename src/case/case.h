@@ -106,6 +106,9 @@ typedef struct {
   long max_steps;
   int threads;
   r2i2_chamber_mode chambers;
+  int increments;           /* load continuation: each relaxation raises the pressure in
+                             * this many equal increments, each relaxed to the tolerances
+                             * (1: one ramp, the default) */
 } r2i2_membrane_settings;
 
 typedef struct {

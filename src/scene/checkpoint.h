@@ -16,7 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define R2I2_CKPT_VERSION 1u
+#define R2I2_CKPT_VERSION 2u /* 2: membrane load increment in the state */
 
 typedef struct {
   unsigned char *p;
