@@ -1,13 +1,16 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|designs|sweep|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|designs|sweep|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator meshed
 #           uniformly at 1 mm and 0.5 mm (1000 steps each, no convergence needed)
 # converge: the converged 28x28 bend angle (case settings) at five meshes: the band
 #           size (size_min) refined at size_max 3 mm, then both sizes
 # designs:  bend angles of the three designs (14x28, 28x28, 42x28)
+# continuation: the 28x28 bend angle with and without load continuation
+#           (solver.membrane.increments 1 / 10) at three meshes, then the imperfection
+#           and mass scaling with continuation
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
 #           `r2i2 sweep` (CSV and PNG copied to the current folder)
 #
@@ -70,6 +73,20 @@ converge() {
   done
 }
 
+continuation() {
+  make_case k28 28x28-sealed
+  echo "## 28x28 bend angle with load continuation (1 thread, case settings otherwise)"
+  echo "| size_max / size_min | increments | imperfection | mass scaling | elements | steps | membrane CPU s | converged | included deg | twist deg | volume m3 | energy balance |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  for s in "3 1 1 0.2 1" "3 1 10 0.2 1" "2 0.75 1 0.2 1" "2 0.75 10 0.2 1" "1.5 0.5 10 0.2 1" "1.5 0.5 1 0.2 1" \
+           "3 1 10 1 1" "2 0.75 10 1 1" "3 1 10 0.2 0" "1.5 0.5 10 1 1"; do
+    set -- $s
+    run k28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
+        --set "solver.membrane.imperfection=$4 mm" --set "solver.membrane.mass_scaling=$5 us" || continue
+    echo "| $1 / $2 mm | $3 | $4 mm | $5 us | $(value k28 membrane.elements) | $(value k28 membrane.steps) | $(value k28 membrane.cpu_time) | $(value k28 stages.inflate.membrane.converged) | $(value k28 membrane.bend_angle.included) | $(value k28 membrane.twist_angle) | $(value k28 membrane.volume) | $(value k28 membrane.energy.balance_error) |"
+  done
+}
+
 designs() {
   echo "## the three designs (case settings)"
   echo "| design | a x b | converged | steps | CPU s | included deg | deflection deg | twist deg |"
@@ -97,8 +114,9 @@ sweep() {
 case $what in
   bench) bench ;;
   converge) converge ;;
+  continuation) continuation ;;
   designs) designs ;;
   sweep) sweep ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|designs|sweep|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|designs|sweep|all]" >&2; exit 64 ;;
 esac

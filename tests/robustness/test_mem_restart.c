@@ -101,8 +101,8 @@ int main(void)
     r2i2_mem_destroy(&c);
     test_mesh_free(&dm2);
     /* a non-finite position: the guard names step, pseudo-time and element */
-    size_t nd = (sc.n - 22 - 5 * (size_t)sc.snap[3]) / 6;
-    sc.snap[22 + 2 * nd] = NAN; /* z of dof 0 */
+    size_t nd = (sc.n - 24 - 5 * (size_t)sc.snap[3] - 3) / 6; /* STATE_HEAD 24, one chamber */
+    sc.snap[24 + 2 * nd] = NAN; /* z of dof 0 */
     r2i2_mem_destroy(&b);
     CHECK_OK(r2i2_mem_create(&pb, &b));
     if (b) {
