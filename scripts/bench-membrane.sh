@@ -78,11 +78,12 @@ continuation() {
   echo "## 28x28 bend angle with load continuation (1 thread, case settings otherwise)"
   echo "| size_max / size_min | increments | imperfection | mass scaling | elements | steps | membrane CPU s | converged | included deg | twist deg | volume m3 | energy balance |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-  for s in "3 1 1 0.2 1" "3 1 10 0.2 1" "2 0.75 1 0.2 1" "2 0.75 10 0.2 1" "1.5 0.5 10 0.2 1" "1.5 0.5 1 0.2 1" \
-           "3 1 10 1 1" "2 0.75 10 1 1" "3 1 10 0.2 0" "1.5 0.5 10 1 1"; do
+  # (10 increments on 1.5/0.5 mm take 207 000 steps: max_steps raised for all)
+  for s in "3 1 1 0.2 1" "3 1 10 0.2 1" "3 1 10 1 1" "2 0.75 1 0.2 1" "2 0.75 10 0.2 1" "1.5 0.5 1 0.2 1" \
+           "1.5 0.5 10 0.2 1"; do
     set -- $s
     run k28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
-        --set "solver.membrane.imperfection=$4 mm" --set "solver.membrane.mass_scaling=$5 us" || continue
+        --set "solver.membrane.imperfection=$4 mm" --set "solver.membrane.mass_scaling=$5 us" --set solver.membrane.max_steps=400000 || continue
     echo "| $1 / $2 mm | $3 | $4 mm | $5 us | $(value k28 membrane.elements) | $(value k28 membrane.steps) | $(value k28 membrane.cpu_time) | $(value k28 stages.inflate.membrane.converged) | $(value k28 membrane.bend_angle.included) | $(value k28 membrane.twist_angle) | $(value k28 membrane.volume) | $(value k28 membrane.energy.balance_error) |"
   done
 }
