@@ -42,7 +42,10 @@ solver:
     imperfection: 0.2 mm      # seeded bow that picks the buckling direction
     residual_tol: 1e-6        # 1e-4 can stop on the unbuckled branch (docs/membrane.md)
     energy_tol: 1e-8
-    max_steps: 200000
+    max_steps: 400000
+    increments: 10            # load continuation: 10 relaxed increments (docs/membrane.md,
+                              # "Load continuation and the bend angle"): 3.4 deg spread over
+                              # three meshes instead of 30 deg, for 5x the steps
 stages:
   - name: inflate
     pressure: 15 kPa
