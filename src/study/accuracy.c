@@ -30,28 +30,7 @@ static int split(const char *text, char *buf, size_t n, char **out, int *count)
 {
   R2I2_CHECK(strlen(text) < n, R2I2_USAGE, "--param '%s': too long", text);
   snprintf(buf, n, "%s", text);
-  int k = 0, depth = 0;
-  char *start = buf;
-  for (char *c = buf;; ++c) {
-    if (*c == '[' || *c == '{')
-      ++depth;
-    else if (*c == ']' || *c == '}')
-      --depth;
-    if ((*c == ',' && depth == 0) || *c == '\0') {
-      int end = *c == '\0';
-      *c = '\0';
-      while (*start == ' ')
-        ++start;
-      R2I2_CHECK(*start && k < MAX_LEVELS, R2I2_USAGE, "--param '%s': empty value or more than %d levels", text,
-                 MAX_LEVELS);
-      out[k++] = start;
-      start = c + 1;
-      if (end)
-        break;
-    }
-  }
-  *count = k;
-  return 0;
+  return r2i2_split_values(text, buf, out, MAX_LEVELS, count);
 }
 
 static double number_si(const char *v)

@@ -32,6 +32,33 @@ typedef struct {
 
 static void grid_free(sweep_grid *g) { free(g->buf); }
 
+int r2i2_split_values(const char *text, char *s, char **out, int max, int *count)
+{
+  int k = 0, depth = 0;
+  char *start = s;
+  for (char *c = s;; ++c) {
+    if (*c == '[' || *c == '{')
+      ++depth;
+    else if (*c == ']' || *c == '}')
+      --depth;
+    if ((*c == ',' && depth == 0) || *c == '\0') {
+      int end = *c == '\0';
+      *c = '\0';
+      while (*start == ' ')
+        ++start;
+      R2I2_CHECK(*start, R2I2_USAGE, "--param '%s': an empty value", text);
+      R2I2_CHECK(k < max, R2I2_USAGE, "--param '%s': more than %d values", text, max);
+      out[k++] = start;
+      start = c + 1;
+      if (end)
+        break;
+    }
+  }
+  R2I2_CHECK(depth == 0, R2I2_USAGE, "--param '%s': unbalanced brackets", text);
+  *count = k;
+  return 0;
+}
+
 /* "key=v1,v2" -> key and values; commas inside brackets belong to the value. */
 static int parse_param(const char *text, sweep_param *p, char **storage)
 {
@@ -43,30 +70,7 @@ static int parse_param(const char *text, sweep_param *p, char **storage)
   char *v = *storage;
   strcpy(v, eq + 1);
   *storage += strlen(eq + 1) + 1;
-  p->nvalues = 0;
-  int depth = 0;
-  char *start = v;
-  for (char *c = v;; ++c) {
-    if (*c == '[' || *c == '{')
-      ++depth;
-    else if (*c == ']' || *c == '}')
-      --depth;
-    if ((*c == ',' && depth == 0) || *c == '\0') {
-      int end = *c == '\0';
-      *c = '\0';
-      while (*start == ' ')
-        ++start;
-      R2I2_CHECK(*start, R2I2_USAGE, "--param '%s': an empty value", text);
-      R2I2_CHECK(p->nvalues < R2I2_SWEEP_MAX_VALUES, R2I2_USAGE, "--param '%s': more than %d values", text,
-                 R2I2_SWEEP_MAX_VALUES);
-      p->values[p->nvalues++] = start;
-      start = c + 1;
-      if (end)
-        break;
-    }
-  }
-  R2I2_CHECK(depth == 0, R2I2_USAGE, "--param '%s': unbalanced brackets", text);
-  return 0;
+  return r2i2_split_values(text, v, p->values, R2I2_SWEEP_MAX_VALUES, &p->nvalues);
 }
 
 static int make_grid(int nparams, const char *const *params, sweep_grid *g, int *npoints)
