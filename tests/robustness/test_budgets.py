@@ -48,6 +48,10 @@ try:
     shutil.copytree(os.path.join(SRC, "tests/membrane/data/pillow"), case)
     path = os.path.join(case, "case.yaml")
     text = open(path).read().replace("size_max: 2 mm\n  size_min: 2 mm", "size_max: 3 mm\n  size_min: 3 mm")
+    # ten load increments: the relaxation takes several times longer than the start-up
+    # and meshing, so a wall limit at a quarter of the reference run always falls in it
+    text = text.replace("    ramp_time: 1 ms\n", "    ramp_time: 1 ms\n    increments: 10\n")
+    assert "increments: 10" in text
     open(path, "w").write(text)
     rc, err, wall = run(case)
     check(rc == 0, f"reference: exit {rc}: {err}")
@@ -79,7 +83,7 @@ try:
     # exceeded during the run
     # a limit well inside the reference run's own wall time, so the run is always cut
     # short however fast the machine (the reference took `wall`, meshing included)
-    lim = round(min(0.5, 0.4 * wall), 3)
+    lim = round(min(0.5, 0.25 * wall), 3)
     rc, err, took = run(case, f"limits.max_wall_time={lim} s", "limits.triangle_step_cost=1e-12 s")
     check(rc == 75 and "more than limits.max_wall_time" in err, f"stop in the run: exit {rc}: {err}")
     # stopped at the first check past the limit: at the stage start if meshing already
