@@ -412,7 +412,7 @@ static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, 
     }
     if (m < 1)
       continue;
-    char xl[300], yl[300], path[1400], name[200];
+    char xl[400], yl[400], path[1400], name[200];
     snprintf(xl, sizeof xl, "%s [SI%s%s]", g->p[0].key, *xunit ? ", given in " : "", xunit);
     snprintf(yl, sizeof yl, "%s [%s]", o->report[r], unit);
     snprintf(name, sizeof name, "%s", o->report[r]);
