@@ -20,7 +20,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 static double LX = 0.06, BAND = 0.0025, WT = 0.015;
@@ -54,16 +54,7 @@ static unsigned char *band(const test_mesh *rm)
 
 static void problem(r2i2_mem_problem *pb, const test_mesh *rm)
 {
-  r2i2_mem_problem_default(pb);
-  pb->nnodes = rm->nnodes;
-  pb->xy = rm->xy;
-  pb->ntri = rm->ntri;
-  pb->tri = rm->tri;
-  pb->fused = rm->boundary;
-  pb->E = 510e6;
-  pb->nu = 0.38;
-  pb->thickness = 1.5e-4;
-  pb->density = 1100;
+  test_sheet_problem(pb, rm);
   pb->bending = 0;
   pb->set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
   pb->set.imperfection = 0;

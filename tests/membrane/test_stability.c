@@ -3,21 +3,12 @@
  * ratio 20, stable step 23 times smaller, run with mass scaling to 5e-7 s); vacuum
  * collapse after an inflation; a degenerate triangle is refused with R2I2_GEOMETRY before any step. */
 #include "check.h"
-#include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 static void setup(r2i2_mem_problem *pb, const test_mesh *rm)
 {
-  r2i2_mem_problem_default(pb);
-  pb->nnodes = rm->nnodes;
-  pb->xy = rm->xy;
-  pb->ntri = rm->ntri;
-  pb->tri = rm->tri;
-  pb->fused = rm->boundary;
-  pb->E = 510e6;
-  pb->nu = 0.38;
-  pb->thickness = 1.5e-4;
-  pb->density = 1100;
+  test_sheet_problem(pb, rm);
   pb->set.residual_tol = 1e-4;
   pb->set.energy_tol = 1e-6;
 }

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "membrane/meshes.h"
+#include "membrane/sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 typedef struct {
@@ -35,16 +35,7 @@ static int snap_hook(void *ctx, r2i2_mem *m)
 
 static void problem(const test_mesh *dm, r2i2_mem_problem *pb)
 {
-  r2i2_mem_problem_default(pb);
-  pb->nnodes = dm->nnodes;
-  pb->xy = dm->xy;
-  pb->ntri = dm->ntri;
-  pb->tri = dm->tri;
-  pb->fused = dm->boundary;
-  pb->E = 510e6;
-  pb->nu = 0.38;
-  pb->thickness = 1.5e-4;
-  pb->density = 1100;
+  test_sheet_problem(pb, dm);
   pb->set.ramp_time = 5e-3;
   pb->set.residual_tol = 1e-4;
   pb->set.energy_tol = 1e-6;

@@ -1,0 +1,24 @@
+/* r2i2 membrane tests — a solver problem on a test mesh with the sheet card's values
+ * (nylon-200d-tpu: E 510 MPa, nu 0.38, h 0.15 mm, rho 1100 kg/m^3), the outer boundary
+ * fused (a pillow sealed all round); the caller sets the load path and tolerances. */
+#ifndef R2I2_TESTS_MEMBRANE_SHEET_PROBLEM_H
+#define R2I2_TESTS_MEMBRANE_SHEET_PROBLEM_H
+
+#include "meshes.h"
+#include "physics/membrane/solver.h"
+
+static inline void test_sheet_problem(r2i2_mem_problem *pb, const test_mesh *m)
+{
+  r2i2_mem_problem_default(pb);
+  pb->nnodes = m->nnodes;
+  pb->xy = m->xy;
+  pb->ntri = m->ntri;
+  pb->tri = m->tri;
+  pb->fused = m->boundary;
+  pb->E = 510e6;
+  pb->nu = 0.38;
+  pb->thickness = 1.5e-4;
+  pb->density = 1100;
+}
+
+#endif
