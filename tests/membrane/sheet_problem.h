@@ -21,4 +21,23 @@ static inline void test_sheet_problem(r2i2_mem_problem *pb, const test_mesh *m)
   pb->density = 1100;
 }
 
+/* A relaxation hook (r2i2_mem_set_hook) that takes the solver state at its at-th call, as
+ * a checkpoint inside a relaxation would; the caller frees snap. */
+typedef struct {
+  long at, calls;
+  double *snap;
+  size_t n;
+} test_snap;
+
+static inline int test_snap_hook(void *ctx, r2i2_mem *m)
+{
+  test_snap *s = ctx;
+  if (++s->calls == s->at) {
+    s->n = r2i2_mem_state_size(m);
+    s->snap = malloc(s->n * sizeof(double));
+    r2i2_mem_state_get(m, 1, s->snap);
+  }
+  return 0;
+}
+
 #endif

@@ -274,21 +274,16 @@ static void sudden(int nx)
  * resumed in a fresh solver ends bit for bit where the uninterrupted run ends (the
  * per-pair damage, opening, strength and D_coh are in the state). */
 typedef struct {
-  long at, calls;
-  double *snap;
-  size_t n;
+  test_snap s;
   int open_at_snap;
 } snap_ctx;
 
 static int snap_hook(void *ctx, r2i2_mem *m)
 {
-  snap_ctx *s = ctx;
-  if (++s->calls == s->at) {
-    s->n = r2i2_mem_state_size(m);
-    s->snap = malloc(s->n * sizeof(double));
-    r2i2_mem_state_get(m, 1, s->snap);
-    s->open_at_snap = r2i2_mem_cohesive_open(m);
-  }
+  snap_ctx *c = ctx;
+  test_snap_hook(&c->s, m);
+  if (c->s.calls == c->s.at)
+    c->open_at_snap = r2i2_mem_cohesive_open(m);
   return 0;
 }
 
@@ -318,13 +313,13 @@ static void restart(int nx)
   CHECK_OK(r2i2_mem_create(&pb, &b));
   if (!a || !b)
     return;
-  snap_ctx sc = {6000, 0, NULL, 0, 0};
+  snap_ctx sc = {{6000, 0, NULL, 0}, 0};
   r2i2_mem_set_hook(a, snap_hook, &sc);
   r2i2_mem_status sa, sb;
   CHECK_OK(r2i2_mem_relax(a, 2 * pc, 0, 200000, &sa));
-  CHECK(sc.snap != NULL);
-  if (sc.snap) {
-    CHECK_OK(r2i2_mem_state_set(b, sc.snap, sc.n));
+  CHECK(sc.s.snap != NULL);
+  if (sc.s.snap) {
+    CHECK_OK(r2i2_mem_state_set(b, sc.s.snap, sc.s.n));
     CHECK_OK(r2i2_mem_relax(b, 2 * pc, 0, 200000, &sb));
     size_t nn = (size_t)rm.nnodes * 3;
     double *xa = malloc(nn * sizeof(double)), *xb = malloc(nn * sizeof(double));
@@ -348,7 +343,7 @@ static void restart(int nx)
     free(xa);
     free(xb);
   }
-  free(sc.snap);
+  free(sc.s.snap);
   free(gc);
   free(sm);
   free(coh);

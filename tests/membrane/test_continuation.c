@@ -18,25 +18,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
-
-typedef struct {
-  long at, calls;
-  double *snap;
-  size_t n;
-} snap_ctx;
-
-static int snap_hook(void *ctx, r2i2_mem *m)
-{
-  snap_ctx *s = ctx;
-  if (++s->calls == s->at) {
-    s->n = r2i2_mem_state_size(m);
-    s->snap = malloc(s->n * sizeof(double));
-    r2i2_mem_state_get(m, 1, s->snap);
-  }
-  return 0;
-}
 
 static const double A = 0.05, E = 510e6, H = 1.5e-4, NU = 0.38, Q = 0.003;
 
@@ -112,9 +95,9 @@ int main(void)
     r2i2_mem *a = NULL, *b = NULL;
     CHECK_OK(r2i2_mem_create(&pb, &a));
     CHECK_OK(r2i2_mem_create(&pb, &b));
-    snap_ctx sc = {steps5 / 2, 0, NULL, 0};
+    test_snap sc = {steps5 / 2, 0, NULL, 0};
     if (a && b) {
-      r2i2_mem_set_hook(a, snap_hook, &sc);
+      r2i2_mem_set_hook(a, test_snap_hook, &sc);
       r2i2_mem_status sa, sb;
       CHECK_OK(r2i2_mem_relax(a, p, 0, 400000, &sa));
       CHECK(sc.snap != NULL);

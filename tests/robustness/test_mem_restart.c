@@ -16,23 +16,6 @@
 #include "membrane/sheet_problem.h"
 #include "physics/membrane/solver.h"
 
-typedef struct {
-  long at, calls;
-  double *snap;
-  size_t n;
-} snap_ctx;
-
-static int snap_hook(void *ctx, r2i2_mem *m)
-{
-  snap_ctx *s = ctx;
-  if (++s->calls == s->at) {
-    s->n = r2i2_mem_state_size(m);
-    s->snap = malloc(s->n * sizeof(double));
-    r2i2_mem_state_get(m, 1, s->snap);
-  }
-  return 0;
-}
-
 static void problem(const test_mesh *dm, r2i2_mem_problem *pb)
 {
   test_sheet_problem(pb, dm);
@@ -51,8 +34,8 @@ int main(void)
   CHECK_OK(r2i2_mem_create(&pb, &b));
   if (!a || !b)
     return check_result("test_membrane_restart");
-  snap_ctx sc = {700, 0, NULL, 0};
-  r2i2_mem_set_hook(a, snap_hook, &sc);
+  test_snap sc = {700, 0, NULL, 0};
+  r2i2_mem_set_hook(a, test_snap_hook, &sc);
   r2i2_mem_status sa, sb;
   CHECK_OK(r2i2_mem_relax(a, 1000, 0, 200000, &sa));
   CHECK(sc.snap != NULL && sa.steps > 700);
