@@ -4,8 +4,9 @@ description: >
   The paper's reconfigurability test (Sec. II-B: 50 form/remove cycles without loss of
   function) on the seal-strip-30x4 actuator: a 60 mm square inflatable with a 30 x 4 mm
   heater. Each cycle: form the seal at 1.5 W under -80 kPa, cool until set, inflate to
-  7 kPa, reheat at 1.5 W while inflated until the seal releases. `repeat: 50` runs the
-  four stages 50 times (stage names form-1 ... release-50).
+  7 kPa, reheat at 1.5 W while inflated until the seal releases, rest (vented, power
+  off) until the laminate is below 30 degC everywhere. `repeat: 50` runs the five
+  stages 50 times (stage names form-1 ... rest-50).
 geometry:
   units: mm
   outline:
@@ -47,6 +48,11 @@ stages:
         heaters: {strip: 1.5 W}
         until: released
         duration: 60 s
+      - name: rest
+        pressure: 0 kPa
+        until: cooled
+        until_temperature: 30 degC
+        duration: 300 s
 outputs: [seal_map, seal_width]
 solver:
   seal: {load_radius: 20 mm}
