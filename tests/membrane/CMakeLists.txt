@@ -9,6 +9,7 @@ r2i2_test(test_membrane_balloon LABEL verification SOURCES test_balloon.c TIMEOU
 r2i2_test(test_membrane_tube LABEL verification SOURCES test_tube.c TIMEOUT 300)
 r2i2_test(test_membrane_energy LABEL verification SOURCES test_energy.c TIMEOUT 300)
 r2i2_test(test_membrane_stability LABEL stability SOURCES test_stability.c TIMEOUT 300)
+r2i2_test(test_membrane_fine_mesh LABEL stability SOURCES test_fine_mesh.c TIMEOUT 600)
 r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
 r2i2_test(test_membrane_curvature LABEL verification SOURCES test_curvature.c)
