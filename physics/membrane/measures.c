@@ -68,7 +68,7 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     free(all);
     return -1;
   }
-  double dir[2][3], trans[2][3];
+  double dir[2][3], trans[2][3], centre[2][3];
   int rc = 0;
   for (int side = 0; side < 2; ++side) {
     double lo = side == 0 ? x0 + 0.06 * L : x1 - 0.30 * L, hi = side == 0 ? x0 + 0.30 * L : x1 - 0.06 * L;
@@ -106,6 +106,7 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     /* transverse direction: the arm's principal axis closest to y, pointing to +y */
     double ca[3], e1[3], e2[3];
     r2i2_mem_principal_axes(na, all, ca, e1, e2);
+    memcpy(centre[side], ca, sizeof ca);
     const double *t = fabs(e1[1]) > fabs(e2[1]) ? e1 : e2;
     for (int d = 0; d < 3; ++d)
       trans[side][d] = t[1] < 0 ? -t[d] : t[d];
@@ -114,6 +115,13 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     b->included = angle_deg(dir[0], dir[1]);
     b->deflection = 180.0 - b->included;
     b->twist = angle_deg(trans[0], trans[1]);
+    /* its sense: right-handed about the axis from the left arm's centre to the right's */
+    double ax[3], cr[3] = {trans[0][1] * trans[1][2] - trans[0][2] * trans[1][1],
+                           trans[0][2] * trans[1][0] - trans[0][0] * trans[1][2],
+                           trans[0][0] * trans[1][1] - trans[0][1] * trans[1][0]};
+    for (int d = 0; d < 3; ++d)
+      ax[d] = centre[1][d] - centre[0][d];
+    b->twist_signed = cr[0] * ax[0] + cr[1] * ax[1] + cr[2] * ax[2] < 0 ? -b->twist : b->twist;
   }
   free(pts);
   free(all);

@@ -7,6 +7,8 @@ typedef struct {
   double included;     /* angle between the two end arms, deg: 180 when straight */
   double deflection;   /* 180 - included, deg: 0 when straight */
   double twist;        /* angle between the transverse directions of the two arms, deg */
+  double twist_signed; /* the same with its sense: > 0 right-handed about the axis from the
+                        * left end (smallest planar x) to the right end, deg */
   int nleft, nright;   /* centreline nodes fitted in each arm */
 } r2i2_bend_measure;
 
