@@ -27,6 +27,10 @@ typedef struct {
   double *curv;                   /* nnodes: Gaussian curvature of the mid-surface */
   r2i2_curvature_stats kstat;
   double *disp;                   /* the store's "displacement" */
+  double *coh_dmg;                /* cohesive mode: the store's "cohesive_damage" (per node the
+                                   * damage of its pair, -1 where it has none) */
+  int rebuilds;                   /* solver rebuilds from flat after the first build */
+  int rb_stage, rb_stage_count;   /* ... of them in stage rb_stage */
   long steps;                     /* total steps taken */
   double wall;                    /* s spent relaxing */
   double cpu;                     /* process CPU s spent relaxing (all threads) */
@@ -88,6 +92,12 @@ static int membrane_setup(r2i2_scene *scene, void **content)
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
   }
   int rc = r2i2_store_publish(r2i2_scene_store(scene), "displacement", R2I2_ON_NODES, 3, &mb->disp);
+  if (rc == 0 && r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE) {
+    rc = r2i2_store_publish(r2i2_scene_store(scene), "cohesive_damage", R2I2_ON_NODES, 1, &mb->coh_dmg);
+    for (size_t i = 0; rc == 0 && i < nn; ++i)
+      mb->coh_dmg[i] = -1.0; /* no pair before the solver is built */
+  }
+  mb->rb_stage = -1;
   if (rc < 0) {
     void *c = mb;
     membrane_destroy(&c);
@@ -116,6 +126,49 @@ static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
       s = heat;
     sealed[t] = (unsigned char)s;
   }
+}
+
+/* Does the seal pattern want (stage_seals) need a new solver? Fused mode: any change.
+ * Cohesive mode (docs/scene.md, "The coupled release"): a triangle built cohesive stays
+ * in the solver while the seal physics still has a bond at one of its nodes (hot, not
+ * set, not yet open) or the membrane's pair damage there has begun (the membrane decides
+ * its release: an opened triangle stays as an open cohesive one); the solver is rebuilt
+ * only when a fused triangle changes, a new heater seal appears, a set seal re-forms
+ * (seal_set) on a triangle whose cohesive element has opened, or a cohesive triangle is
+ * neither bonded nor damaged any more (a prescribed seal the stage drops). On a rebuild
+ * want keeps the still-bonded cohesive triangles. */
+static int pattern_changed(r2i2_scene *scene, membrane *mb)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  if (!mb->m)
+    return 1;
+  if (c->solver.seal.mode != R2I2_SEALMODE_COHESIVE)
+    return memcmp(mb->want, mb->sealed, (size_t)mesh->ntri) != 0;
+  r2i2_store *store = r2i2_scene_store(scene);
+  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
+  const double *set = r2i2_store_get(store, "seal_set", R2I2_ON_CELLS, 1);
+  r2i2_mem_cohesive_cells(mb->m, mb->cell); /* 1 closed, 2 open */
+  int changed = 0;
+  for (int t = 0; t < mesh->ntri; ++t) {
+    int w = mb->want[t], s = mb->sealed[t];
+    const int *v = &mesh->tri[3 * t];
+    if (s == 2 && w == 0) {
+      int bonded = 0, damaged = 0;
+      for (int a = 0; a < 3; ++a) {
+        bonded |= D && D[v[a]] > 0;
+        damaged |= mb->coh_dmg[v[a]] > 0;
+      }
+      if (bonded)
+        mb->want[t] = 2; /* hot but not open: the membrane's pairs decide */
+      else if (!damaged)
+        changed = 1;
+    } else if ((w == 1) != (s == 1) || (w == 2 && s != 2))
+      changed = 1;
+    else if (w == 2 && mb->cell[t] == 2.0 && set && set[t] > 0.5)
+      changed = 1; /* re-formed on an opened triangle (under vacuum the sheets lie flat) */
+  }
+  return changed;
 }
 
 /* limits.max_explicit_steps and limits.max_wall_time, up front: the steps the membrane
@@ -346,6 +399,8 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_ratio"), st->energy_ratio, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "wall_time"), wall, "s"));
+  if (r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE)
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "rebuilds"), mb->rb_stage_count));
   /* the shape at the end of the stage (a case with several seal configurations gets
    * every one; membrane.* holds the last) */
   r2i2_mem_energy e;
@@ -368,6 +423,22 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   return 0;
 }
 
+/* The coupled release is done: the solver has cohesive pairs, every one fully damaged,
+ * and the seal physics holds no bond (degree >= 0.5) at a node without an open pair. */
+static int release_done(r2i2_scene *scene, const membrane *mb)
+{
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  const double *D = r2i2_store_get(r2i2_scene_store(scene), "bond_degree", R2I2_ON_NODES, 1);
+  if (r2i2_mem_cohesive_pairs(mb->m) == 0)
+    return 0;
+  for (int i = 0; i < mesh->nnodes; ++i) {
+    double d = mb->coh_dmg[i];
+    if ((d >= 0 && d < 1.0) || (D && D[i] >= 0.5 && d < 1.0))
+      return 0;
+  }
+  return 1;
+}
+
 static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0, double t1, double *t_end)
 {
   membrane *mb = content;
@@ -375,14 +446,27 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   const r2i2_stage *stage = &c->stages[st];
   r2i2_log *log = r2i2_scene_log(scene);
+  const int cohesive = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE;
+  /* quasi-static coupling (cohesive mode, a stage that runs other physics too): every
+   * macro-step relaxes to rest at that step's seals and strengths */
+  const int qs = cohesive && (r2i2_scene_runs(scene, st, R2I2_PHYS_ELECTROTHERMAL) ||
+                              r2i2_scene_runs(scene, st, R2I2_PHYS_SEAL));
+  if (st != mb->rb_stage) {
+    mb->rb_stage = st;
+    mb->rb_stage_count = 0;
+  }
   stage_seals(scene, st, mb->want);
-  if (!mb->m || memcmp(mb->want, mb->sealed, (size_t)mesh->ntri) != 0) {
-    if (mb->m)
+  if (pattern_changed(scene, mb)) {
+    if (mb->m) {
       r2i2_log_warn(log, "membrane: the seal pattern changed in stage '%s'; the sheets restart from flat",
                     stage->name);
+      mb->rebuilds++;
+      mb->rb_stage_count++;
+    }
     R2I2_CALL(build_solver(scene, mb));
     mb->last = (r2i2_mem_status){0}; /* a new solver starts at pseudo-time 0 */
   }
+  r2i2_mem_set_quasi_static(mb->m, qs);
   double p = stage->pressure;
   if (p < 0 && !mb->warned_vacuum) {
     r2i2_log_info(log, "membrane: stage '%s' is under vacuum: the sheets are kept apart by paired-node penalty "
@@ -404,7 +488,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
   mb->in_relax = 1;
-  int rrc = r2i2_mem_relax(mb->m, p, t1 - t0, budget, &s);
+  int rrc = r2i2_mem_relax(mb->m, p, qs ? 0.0 : t1 - t0, budget, &s);
   mb->in_relax = 0;
   R2I2_CALL(rrc);
   double wall = r2i2_wall_time() - w0;
@@ -415,7 +499,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   double used = s.time - tau0;
   *t_end = t1;
   if (s.converged && stage->until == R2I2_UNTIL_CONVERGED)
-    *t_end = fmin(t1, t0 + used);
+    *t_end = qs ? t1 : fmin(t1, t0 + used); /* quasi-static: at rest at the macro-step's end */
   r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa: %s after %ld steps (pseudo-time %.4g s, %.2f s wall), "
                      "residual %.2e, kinetic/internal %.2e",
                 stage->name, p, s.converged ? "converged" : "not converged", s.steps, used, wall, s.residual,
@@ -430,12 +514,21 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                   stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
                   c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
   R2I2_CALL(update_positions(mesh, mb));
+  int event = 0;
+  if (mb->coh_dmg) {
+    r2i2_mem_cohesive_damage(mb->m, mb->coh_dmg); /* for the seal's next macro-step */
+    event = qs && stage->until == R2I2_UNTIL_RELEASED && s.converged && release_done(scene, mb);
+    if (event)
+      r2i2_log_info(log, "membrane: stage '%s': every cohesive pair is fully open and no other bonded point is "
+                         "left; the shape converged at t = %.6g s: the release is decided by the membrane",
+                    stage->name, t1);
+  }
   mb->t_last = *t_end;
   if (*t_end >= t1 || s.converged) {
     R2I2_CALL(write_fields(scene, mb, *t_end));
     R2I2_CALL(stage_summary(scene, mb, stage->name, wall));
   }
-  return 0;
+  return event;
 }
 
 static int membrane_write(r2i2_scene *scene, void *content)
@@ -495,6 +588,8 @@ static int membrane_write(r2i2_scene *scene, void *content)
     R2I2_CALL(r2i2_summary_int(s, "membrane.cohesive.pairs", r2i2_mem_cohesive_pairs(mb->m)));
     R2I2_CALL(r2i2_summary_int(s, "membrane.cohesive.open_triangles", r2i2_mem_cohesive_open(mb->m)));
   }
+  if (r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE)
+    R2I2_CALL(r2i2_summary_int(s, "membrane.rebuilds", mb->rebuilds));
   double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
                                                e.dissipated + e.cohesive_energy + e.cohesive_dissipated) /
                                               e.pressure_work - 1.0
@@ -588,6 +683,9 @@ static int membrane_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *
   R2I2_CALL(r2i2_ckpt_put_f64(o, mb->t_last));
   R2I2_CALL(r2i2_ckpt_put_i64(o, mb->fields_at_last));
   R2I2_CALL(r2i2_ckpt_put_i64(o, mb->warned_vacuum));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->rebuilds));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->rb_stage));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, mb->rb_stage_count));
   return r2i2_ckpt_put(o, &mb->last, sizeof mb->last);
 }
 
@@ -630,6 +728,12 @@ static int membrane_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in
   mb->fields_at_last = (int)v;
   R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane flags"));
   mb->warned_vacuum = (int)v;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane rebuilds"));
+  mb->rebuilds = (int)v;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane rebuilds"));
+  mb->rb_stage = (int)v;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &v, "the membrane rebuilds"));
+  mb->rb_stage_count = (int)v;
   R2I2_CALL(r2i2_ckpt_get(in, &mb->last, sizeof mb->last, "the membrane status"));
   if (mb->m)
     update_positions(mesh, mb);

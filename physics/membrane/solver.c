@@ -94,6 +94,7 @@ struct r2i2_mem {
   double rx_p0, rx_p, rx_tau, rx_ke_prev, rx_el;
   long rx_n;
   int rx_inc;                      /* load increment in progress, 1-based */
+  int quasi_static;                /* r2i2_mem_set_quasi_static: no ramp to wait for at p = ps */
 };
 
 void r2i2_mem_problem_default(r2i2_mem_problem *p)
@@ -939,6 +940,77 @@ static int worst_element(const r2i2_mem *m, double *dens)
   return w;
 }
 
+/* Quasi-static coupling: the device floats free (nothing holds it), and while a cohesive
+ * pair has parted but its triangles have not opened the pressurised surface is not
+ * closed, so the pressure has a small net force and moment that would carry the whole
+ * device off as a rigid body (measured: 0.5 m and a large in-plane turn over 0.6 s of
+ * pseudo-time, cases/release-strip). A quasi-static shape has no rigid motion: remove
+ * the rigid part (translation and rotation about the centre of mass) of the velocities;
+ * returns the kinetic energy removed (counted as dissipated). */
+static double remove_rigid(r2i2_mem *m)
+{
+  const int nd = m->ndof;
+  double M = 0, c[3] = {0, 0, 0}, P[3] = {0, 0, 0};
+  for (int d = 0; d < nd; ++d) {
+    if (m->minv[d] == 0)
+      continue;
+    double w = m->mass[d];
+    M += w;
+    c[0] += w * m->x[d];
+    c[1] += w * m->y[d];
+    c[2] += w * m->z[d];
+    P[0] += w * m->vx[d];
+    P[1] += w * m->vy[d];
+    P[2] += w * m->vz[d];
+  }
+  if (!(M > 0))
+    return 0.0;
+  double V[3], L[3] = {0, 0, 0}, I[3][3] = {{0}};
+  for (int a = 0; a < 3; ++a) {
+    c[a] /= M;
+    V[a] = P[a] / M;
+  }
+  for (int d = 0; d < nd; ++d) {
+    if (m->minv[d] == 0)
+      continue;
+    double w = m->mass[d], r[3] = {m->x[d] - c[0], m->y[d] - c[1], m->z[d] - c[2]};
+    double u[3] = {m->vx[d] - V[0], m->vy[d] - V[1], m->vz[d] - V[2]};
+    L[0] += w * (r[1] * u[2] - r[2] * u[1]);
+    L[1] += w * (r[2] * u[0] - r[0] * u[2]);
+    L[2] += w * (r[0] * u[1] - r[1] * u[0]);
+    double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        I[a][b] += w * ((a == b ? rr : 0.0) - r[a] * r[b]);
+  }
+  /* omega = I^-1 L (Cramer; I is symmetric positive definite for a sheet that is not a line) */
+  double det = I[0][0] * (I[1][1] * I[2][2] - I[1][2] * I[2][1]) - I[0][1] * (I[1][0] * I[2][2] - I[1][2] * I[2][0]) +
+               I[0][2] * (I[1][0] * I[2][1] - I[1][1] * I[2][0]);
+  double om[3] = {0, 0, 0};
+  if (det > 0) {
+    double inv[3][3] = {{I[1][1] * I[2][2] - I[1][2] * I[2][1], I[0][2] * I[2][1] - I[0][1] * I[2][2],
+                         I[0][1] * I[1][2] - I[0][2] * I[1][1]},
+                        {I[1][2] * I[2][0] - I[1][0] * I[2][2], I[0][0] * I[2][2] - I[0][2] * I[2][0],
+                         I[0][2] * I[1][0] - I[0][0] * I[1][2]},
+                        {I[1][0] * I[2][1] - I[1][1] * I[2][0], I[0][1] * I[2][0] - I[0][0] * I[2][1],
+                         I[0][0] * I[1][1] - I[0][1] * I[1][0]}};
+    for (int a = 0; a < 3; ++a)
+      om[a] = (inv[a][0] * L[0] + inv[a][1] * L[1] + inv[a][2] * L[2]) / det;
+  }
+  double ke0 = 0, ke1 = 0;
+  for (int d = 0; d < nd; ++d) {
+    if (m->minv[d] == 0)
+      continue;
+    double w = m->mass[d], r[3] = {m->x[d] - c[0], m->y[d] - c[1], m->z[d] - c[2]};
+    ke0 += 0.5 * w * (m->vx[d] * m->vx[d] + m->vy[d] * m->vy[d] + m->vz[d] * m->vz[d]);
+    m->vx[d] -= V[0] + om[1] * r[2] - om[2] * r[1];
+    m->vy[d] -= V[1] + om[2] * r[0] - om[0] * r[2];
+    m->vz[d] -= V[2] + om[0] * r[1] - om[1] * r[0];
+    ke1 += 0.5 * w * (m->vx[d] * m->vx[d] + m->vy[d] * m->vy[d] + m->vz[d] * m->vz[d]);
+  }
+  return ke0 - ke1;
+}
+
 int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st)
 {
   memset(st, 0, sizeof *st);
@@ -947,7 +1019,10 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
              "membrane: the relaxation resumed from a checkpoint was towards %.6g Pa, not %.6g Pa", m->rx_p, p);
   /* ps -> p in ninc increments; increment k ramps p0 -> pk over T and relaxes to the
    * tolerances before the next one starts (one increment: the plain ramp) */
-  const double ps = m->resume ? m->rx_p0 : m->pres, T = set->ramp_time;
+  const double ps = m->resume ? m->rx_p0 : m->pres;
+  /* quasi-static coupling: towards the pressure the state already has there is no ramp,
+   * so the relaxation may converge as soon as it is at rest (not after a ramp_time) */
+  const double T = m->quasi_static && ps == p ? 0.0 : set->ramp_time;
   const int ninc = set->increments > 1 && ps != p ? set->increments : 1;
   int k = m->resume ? m->rx_inc : 1;
   R2I2_CHECK(k >= 1 && k <= ninc, R2I2_INTERNAL, "membrane: the checkpoint resumes load increment %d of %d", k, ninc);
@@ -999,6 +1074,11 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
       ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
       double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
       dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+    }
+    if (m->quasi_static && m->coh.n > 0) { /* the free device's rigid drift (cohesive seals) */
+      double rig = remove_rigid(m);
+      m->diss += rig;
+      ke -= rig;
     }
     m->diss += dis;
     res = pscale > 0 ? sqrt(r2) / pscale : 0.0;
@@ -1122,11 +1202,15 @@ int r2i2_mem_cohesive_strength(r2i2_mem *m, const double *gc, const double *smax
     R2I2_CHECK(isfinite(gc[i]) && gc[i] >= 0 && isfinite(smax[i]) && smax[i] >= 0, R2I2_NUMERIC,
                "membrane: cohesive strength at node %d is G_c = %g J/m^2, sigma_max = %g Pa; expected finite and >= 0",
                i, gc[i], smax[i]);
+    if (m->coh.gc[q] != gc[i] || m->coh.smax[q] != smax[i])
+      m->coh_grew = 1; /* new strengths: the damage may move, the state is not known at rest */
     m->coh.gc[q] = gc[i];
     m->coh.smax[q] = smax[i];
   }
   return 0;
 }
+
+void r2i2_mem_set_quasi_static(r2i2_mem *m, int on) { m->quasi_static = on != 0; }
 
 void r2i2_mem_cohesive_damage(const r2i2_mem *m, double *d)
 {

@@ -74,6 +74,20 @@ int r2i2_seal_point_step(const r2i2_seal_params *p, r2i2_seal_point *s, double T
   return released;
 }
 
+int r2i2_seal_point_follow(const r2i2_seal_params *p, r2i2_seal_point *s, double T, double d_pair)
+{
+  int released = 0;
+  if (s->degree > 0 && d_pair > s->damage)
+    s->damage = fmin(1.0, d_pair); /* the damage of the membrane's pair (irreversible) */
+  if (s->degree > 0 && d_pair >= 1.0) {
+    /* the membrane's pair has parted completely: the bond is gone, the sheets separate */
+    s->healing = s->degree = s->damage = s->opening_max = 0.0;
+    released = 1;
+  }
+  s->set = s->degree > 0 && r2i2_seal_fracture_energy(p, T, s->degree, s->damage) >= p->load;
+  return released;
+}
+
 double r2i2_seal_cohesive(r2i2_seal_point *s, double delta, double K, double sigma_max, double G_c,
                           double eta, double dt)
 {

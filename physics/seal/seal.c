@@ -66,6 +66,11 @@ typedef struct {
   double t_release_on;         /* power on while inflated (releasing) */
   double t_released;           /* no bonded point is left */
   int nbonded_peak;
+  /* the coupled release (solver.seal.mode cohesive, loaded, membrane running): the
+   * membrane's pair damage decides (docs/scene.md, "The coupled release") */
+  int coupled_release;         /* the last release ran in such a stage */
+  double t_rel_converged;      /* the stage ended on the membrane's release event */
+  int rel_by_membrane, rel_by_peel; /* points released by the pair damage, by the peel rule */
   r2i2_seal_width *width;
   r2i2_csv *csv;
 } seal_content;
@@ -93,7 +98,7 @@ static int seal_setup(r2i2_scene *scene, void **content)
   R2I2_CALL(r2i2_store_publish(st, "seal_strength", R2I2_ON_NODES, 1, &S->strength));
   R2I2_CALL(r2i2_store_publish(st, "seal_set_node", R2I2_ON_NODES, 1, &S->set_node));
   R2I2_CALL(r2i2_store_publish(st, "seal_set", R2I2_ON_CELLS, 1, &S->seal_set));
-  S->t_form_on = S->t_power_off = S->t_set = S->t_release_on = S->t_released = NAN;
+  S->t_form_on = S->t_power_off = S->t_set = S->t_release_on = S->t_released = S->t_rel_converged = NAN;
   R2I2_CALL(r2i2_seal_width_create(c, m, &S->width));
   char path[1200];
   static const char *const names[] = {"time", "bonded_area", "set_area", "max_degree", "min_set_temperature"};
@@ -134,6 +139,41 @@ static int write_fields(r2i2_scene *scene, seal_content *S, double t)
   return 0;
 }
 
+/* A loaded stage in which the membrane runs with cohesive seals: the membrane's pair
+ * damage decides the release, not the peel-load rule. */
+static int coupled_stage(r2i2_scene *scene, int stage)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  return c->solver.seal.mode == R2I2_SEALMODE_COHESIVE && c->stages[stage].pressure > 0 &&
+         r2i2_scene_runs(scene, stage, R2I2_PHYS_MEMBRANE);
+}
+
+static const char *decided_by(const seal_content *S)
+{
+  if (S->rel_by_membrane > 0 && S->rel_by_peel == 0)
+    return "membrane (cohesive pair damage)";
+  if (S->rel_by_membrane > 0)
+    return "membrane (cohesive pair damage) and seal (peel-load rule where the membrane has no pair)";
+  return "seal (peel-load rule)";
+}
+
+static void note_released(r2i2_scene *scene, seal_content *S, double t)
+{
+  S->t_released = t;
+  r2i2_log_info(r2i2_scene_log(scene), "seal: every bonded point released at t = %.6g s (%.6g s after power on); "
+                                       "decided by the %s",
+                t, t - S->t_release_on, decided_by(S));
+}
+
+/* The cell field seal_set from the node flags: a triangle is set when its three nodes are. */
+static void cells_set(const r2i2_mesh *m, seal_content *S)
+{
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    S->seal_set[t] = S->set_node[v[0]] > 0 && S->set_node[v[1]] > 0 && S->set_node[v[2]] > 0;
+  }
+}
+
 static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end)
 {
   seal_content *S = content;
@@ -156,7 +196,9 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
     }
     if (on && !before && st->pressure > 0) { /* a new release */
       S->t_release_on = t0;
-      S->t_released = NAN;
+      S->t_released = S->t_rel_converged = NAN;
+      S->coupled_release = coupled_stage(scene, stage);
+      S->rel_by_membrane = S->rel_by_peel = 0;
     }
     if (!on && before && isnan(S->t_power_off) && !isnan(S->t_form_on))
       S->t_power_off = t0;
@@ -166,13 +208,28 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
     }
   }
   int contact = st->pressure < 0, loaded = st->pressure > 0;
+  /* coupled: the membrane's pair damage of the previous macro-step (it advances after the
+   * seal: one macro-step of lag, the state at t0); -1 where it has no pair, and no field
+   * before the membrane's first macro-step: there the peel-load rule still applies */
+  const double *dmg = coupled_stage(scene, stage)
+                          ? r2i2_store_get(store, "cohesive_damage", R2I2_ON_NODES, 1) : NULL;
   double dt = t1 - t0;
-  int nbonded = 0, nset = 0, nreleased = 0;
+  int nbonded = 0, nset = 0, nreleased = 0, npair = 0, nrel_mem = 0, nrel_peel = 0;
   double min_set_T = INFINITY;
   for (int i = 0; i < S->n; ++i) {
     r2i2_seal_point *p = &S->pt[i];
     int was_set = p->set;
-    nreleased += r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, contact, loaded) && was_set;
+    if (dmg && dmg[i] >= 0) {
+      ++npair;
+      r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, 0, 0); /* no peel rule */
+      int r = r2i2_seal_point_follow(&S->par, p, T[i], dmg[i]);
+      nrel_mem += r;
+      nreleased += r;
+    } else {
+      int r = r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, contact, loaded);
+      nreleased += r && was_set;
+      nrel_peel += r && dmg;
+    }
     S->degree[i] = p->degree;
     S->strength[i] = r2i2_seal_fracture_energy(&S->par, T[i], p->degree, p->damage);
     S->set_node[i] = p->set;
@@ -182,10 +239,7 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
       min_set_T = fmin(min_set_T, T[i]);
   }
   memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
-  for (int t = 0; t < m->ntri; ++t) {
-    const int *v = &m->tri[3 * t];
-    S->seal_set[t] = S->set_node[v[0]] > 0 && S->set_node[v[1]] > 0 && S->set_node[v[2]] > 0;
-  }
+  cells_set(m, S);
   if (nbonded > S->nbonded_peak)
     S->nbonded_peak = nbonded;
   double max_degree = 0;
@@ -199,10 +253,18 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   int all_set = nbonded > 0 && nset == nbonded;
   if (all_set && !any_drive(c, stage) && isnan(S->t_set))
     S->t_set = t1;
-  if (loaded && nreleased > 0 && isnan(S->t_released) && nbonded == 0)
-    S->t_released = t1;
+  S->rel_by_membrane += nrel_mem;
+  S->rel_by_peel += nrel_peel;
+  if (loaded && nreleased > 0 && isnan(S->t_released) && nbonded == 0) {
+    if (dmg)
+      note_released(scene, S, nrel_peel > 0 ? t1 : t0); /* the pair damage is the state at t0 */
+    else
+      S->t_released = t1;
+  }
+  /* with the membrane's pairs the membrane owns `until: released` (every pair open and
+   * the shape converged on it) */
   int event = (st->until == R2I2_UNTIL_SET && all_set && !any_drive(c, stage)) ||
-              (st->until == R2I2_UNTIL_RELEASED && S->nbonded_peak > 0 && nbonded == 0);
+              (st->until == R2I2_UNTIL_RELEASED && S->nbonded_peak > 0 && nbonded == 0 && npair == 0);
   return event;
 }
 
@@ -211,6 +273,36 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
 {
   seal_content *S = content;
   const char *name = r2i2_scene_case(scene)->stages[stage].name;
+  r2i2_store *store = r2i2_scene_store(scene);
+  const double *dmg = coupled_stage(scene, stage) ? r2i2_store_get(store, "cohesive_damage", R2I2_ON_NODES, 1) : NULL;
+  if (dmg) { /* the coupled release catches up with the membrane's last state (no lag at the end) */
+    const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
+    if (!T)
+      T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
+    int nrel = 0, nbonded = 0, npair = 0;
+    for (int i = 0; i < S->n; ++i) {
+      r2i2_seal_point *p = &S->pt[i];
+      if (dmg[i] >= 0 && T) {
+        ++npair;
+        nrel += r2i2_seal_point_follow(&S->par, p, T[i], dmg[i]);
+        S->degree[i] = p->degree;
+        S->strength[i] = r2i2_seal_fracture_energy(&S->par, T[i], p->degree, p->damage);
+        S->set_node[i] = p->set;
+      }
+      nbonded += p->degree >= 0.5;
+    }
+    cells_set(r2i2_scene_mesh(scene), S);
+    S->rel_by_membrane += nrel;
+    if (nrel > 0 && nbonded == 0 && isnan(S->t_released))
+      note_released(scene, S, t);
+    if (npair > 0 && nbonded == 0 && r2i2_scene_event_physics(scene) == R2I2_PHYS_MEMBRANE &&
+        isnan(S->t_rel_converged)) {
+      S->t_rel_converged = t;
+      r2i2_log_info(r2i2_scene_log(scene), "seal: stage '%s': the membrane re-converged on the released shape at "
+                                           "t = %.6g s (%.6g s after power on)",
+                    name, t, t - S->t_release_on);
+    }
+  }
   R2I2_CALL(write_fields(scene, S, t));
   R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "bonded", S->degree));
   R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "set", S->set_node));
@@ -230,7 +322,17 @@ static int seal_write(r2i2_scene *scene, void *content)
   R2I2_CALL(r2i2_summary_number(sm, "seal.formation.total", S->t_set - S->t_form_on, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.release.power_on", S->t_release_on, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.release.released", S->t_released, "s"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
+  if (S->coupled_release && S->rel_by_membrane > 0) { /* the membrane decided: power on -> released -> converged */
+    R2I2_CALL(r2i2_summary_number(sm, "seal.release.converged", S->t_rel_converged, "s"));
+    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_rel_converged - S->t_release_on, "s"));
+    R2I2_CALL(r2i2_summary_string(sm, "seal.release.decided_by", decided_by(S)));
+    R2I2_CALL(r2i2_summary_string(sm, "seal.release.meaning",
+                                  "coupled release (solver.seal.mode cohesive): power_on = heaters on while "
+                                  "inflated, released = the membrane state in which the last bonded point's pair "
+                                  "was fully open, converged = the membrane at rest on that shape (the stage's "
+                                  "end), total = converged - power_on; all resolved to solver.coupling_step"));
+  } else
+    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
   R2I2_CALL(r2i2_seal_width_write(S->width, scene));
   return 0;
 }
@@ -261,7 +363,9 @@ static int seal_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   R2I2_CALL(r2i2_ckpt_put_i64(o, S->n));
   R2I2_CALL(r2i2_ckpt_put(o, S->pt, (size_t)S->n * sizeof *S->pt));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, S->T_prev, (size_t)S->n));
-  double v[7] = {S->have_T, S->t_form_on, S->t_power_off, S->t_set, S->t_release_on, S->t_released, S->nbonded_peak};
+  double v[11] = {S->have_T,        S->t_form_on,        S->t_power_off,   S->t_set,
+                  S->t_release_on,  S->t_released,       S->nbonded_peak,  S->coupled_release,
+                  S->t_rel_converged, S->rel_by_membrane, S->rel_by_peel};
   R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
   R2I2_CALL(r2i2_ckpt_put_i64(o, off));
   return r2i2_seal_width_save(S->width, o);
@@ -276,7 +380,7 @@ static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
              S->n);
   R2I2_CALL(r2i2_ckpt_get(in, S->pt, (size_t)S->n * sizeof *S->pt, "the seal points"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, S->T_prev, (size_t)S->n, "the seal temperatures"));
-  double v[7];
+  double v[11];
   R2I2_CALL(r2i2_ckpt_get(in, v, sizeof v, "the seal times"));
   S->have_T = (int)v[0];
   S->t_form_on = v[1];
@@ -285,6 +389,10 @@ static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   S->t_release_on = v[4];
   S->t_released = v[5];
   S->nbonded_peak = (int)v[6];
+  S->coupled_release = (int)v[7];
+  S->t_rel_converged = v[8];
+  S->rel_by_membrane = (int)v[9];
+  S->rel_by_peel = (int)v[10];
   R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the seal CSV"));
   char from[1200];
   R2I2_CALL(r2i2_csv_resume(S->csv, r2i2_scene_restart_path(scene, "seal.csv", from, sizeof from), (long)off));

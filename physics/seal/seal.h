@@ -56,6 +56,13 @@ typedef struct {
 int r2i2_seal_point_step(const r2i2_seal_params *p, r2i2_seal_point *s, double T0, double T1,
                          double dt, int contact, int loaded);
 
+/* A point whose release the membrane decides (a cohesive seal in a loaded stage where the
+ * membrane runs, docs/scene.md "The coupled release"): no peel-load rule; the point takes
+ * the damage d_pair of its membrane pair (if larger: irreversible) and releases (bond
+ * gone, as r2i2_seal_point_step's release) once d_pair >= 1; set is updated at T.
+ * Returns 1 if the point released now. */
+int r2i2_seal_point_follow(const r2i2_seal_params *p, r2i2_seal_point *s, double T, double d_pair);
+
 /* Bilinear traction-separation with irreversible damage and viscous regularisation.
  * delta: effective opening (m), K: penalty stiffness (Pa/m), sigma_max (Pa) and G_c
  * (J/m^2) at the point's temperature, eta: viscosity (s, 0 for none). Updates

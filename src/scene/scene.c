@@ -45,6 +45,7 @@ struct r2i2_scene {
   int in_poll;
   double macro_t0;           /* start of the advance call in progress */
   int skip_noted;            /* said once why no stage-boundary checkpoint is written */
+  int event_by;              /* the physics whose event ended the stage (-1: none) */
   char restart_dir[1100];    /* the failed run's folder a restart continues ("" if none) */
 };
 
@@ -58,6 +59,8 @@ int r2i2_scene_stage(const r2i2_scene *s) { return s->stage; }
 double r2i2_scene_stage_start(const r2i2_scene *s) { return s->stage_start; }
 
 int r2i2_scene_in_poll(const r2i2_scene *s) { return s->in_poll; }
+
+int r2i2_scene_event_physics(const r2i2_scene *s) { return s->event_by; }
 
 int r2i2_scene_runs(const r2i2_scene *s, int stage, int id)
 {
@@ -243,6 +246,7 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
   double tc = t_from;
   s->stage = st;
   s->stage_start = t0;
+  s->event_by = -1;
   while (tc < t_final) {
     R2I2_CHECK(!(o->stop && *o->stop), R2I2_INTERRUPT, "interrupted in stage '%s' at t = %.6g s", stage->name, tc);
     char where[160];
@@ -253,7 +257,7 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
     if (t1 > t_final - 1e-12 * stage->duration)
       t1 = t_final;
     double t_stop = t1;
-    int event = 0;
+    int event = 0, by = -1;
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
       if (p->run[k]) {
         double tk = t1, w0 = r2i2_wall_time();
@@ -263,14 +267,19 @@ static int advance_stage(r2i2_scene *s, const r2i2_run_opts *o, int st, double t
           r2i2_error_prefix(rc, "%s in stage '%s' (t = %.6g to %.6g s): ", table[k].name, stage->name, tc, t1);
         R2I2_CALL(rc);
         if (rc > 0 || tk < t1) {
+          if (!event || tk < t_stop)
+            by = k;
           event = 1;
           t_stop = fmin(t_stop, tk);
         }
       }
     tc = t_stop;
     r2i2_progress_update(prog, tc - t0);
-    if (event)
-      break; /* an event ended the stage */
+    if (event) { /* an event ended the stage */
+      s->event_by = by;
+      r2i2_log_info(s->log, "stage '%s' ends at t = %.6g s on the event of %s", stage->name, tc, table[by].name);
+      break;
+    }
   }
   *t_end = tc;
   return 0;
@@ -732,6 +741,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     snprintf(where, sizeof where, "before stage '%s'", stage->name);
     s->stage = st;
     s->stage_start = t;
+    s->event_by = -1;
     if (!resume_mid)
       R2I2_CALL(checkpoint_write(s, 0)); /* at the stage boundary (also when stopping here) */
     R2I2_CALL(check_stop(o, where));

@@ -53,6 +53,9 @@ double r2i2_scene_stage_start(const r2i2_scene *s);
 /* 1 if the plan runs physics id in stage (so a physics can leave an event to the one
  * that owns it: `until: set` belongs to the seal when it runs). */
 int r2i2_scene_runs(const r2i2_scene *s, int stage, int id);
+/* The physics whose event ended the stage being run (its id; -1 while the stage runs
+ * or when it ran for its duration): valid in the stage_end calls. */
+int r2i2_scene_event_physics(const r2i2_scene *s);
 /* Path of a file in the results being written (CSV, PNG). */
 const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n);
 /* Make t the current field output time (a new step in fields.h5 unless t is already
