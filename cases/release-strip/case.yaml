@@ -31,15 +31,16 @@ materials:
         x: [23 degC, 180 degC, 200 degC]
         y: [0.7 N/mm, 0.1 N/mm, 0.001 N/mm]
         source: "assumed: the card's 7:1 table, then weakened to 1 N/m at 200 degC so that the small pillow's membrane opens the hot seal"
+      cohesive_strength: 20 MPa   # assumed: ten times the card's, so that delta_f = 2 G_c / sigma_max = 0.14 mm lies below the 1 mm elements
 mesh:
-  size_max: 1.5 mm
-  size_min: 0.75 mm
+  size_max: 2 mm
+  size_min: 1 mm
   grading: 3 mm
 stages:
   - name: form
     pressure: -80 kPa
-    heaters: {strip: 0.4 W}
-    duration: 6 s
+    heaters: {strip: 1.0 W}
+    duration: 4 s
   - name: cool
     pressure: -80 kPa
     until: set
@@ -50,7 +51,7 @@ stages:
     duration: 0.1 s
   - name: release
     pressure: 7 kPa
-    heaters: {strip: 0.6 W}
+    heaters: {strip: 1.0 W}
     until: released
     duration: 20 s
 outputs: [seal_map, volume, transition_times]
@@ -58,5 +59,6 @@ solver:
   seal: {mode: cohesive, load_radius: 3 mm}
   membrane:
     ramp_time: 1 ms
+    mass_scaling: 1e-6 s
     residual_tol: 1e-4
     energy_tol: 1e-6
