@@ -80,9 +80,13 @@ void r2i2_mem_destroy(r2i2_mem **m);
  * the sheets are kept apart by a penalty on z_top - z_bot < 0 at each unfused node
  * (paired-node contact, valid while the sheets lie nearly flat on each other). */
 int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st);
-/* Quasi-static coupling (off by default): a relaxation towards the pressure the state
- * already has (p equal to the current pressure) has no ramp, so it may converge as soon
- * as the tolerances hold instead of after set.ramp_time of pseudo-time. */
+/* Quasi-static coupling (off by default; the membrane physics turns it on in coupled
+ * stages with cohesive seals): a relaxation towards the pressure the state already has
+ * (p equal to the current pressure) has no ramp, so it may converge as soon as the
+ * tolerances hold instead of after set.ramp_time of pseudo-time; and with cohesive
+ * pairs the rigid-body part of the velocities (the free device's drift under the small
+ * net force of a not yet closed pressurised surface) is removed every step, its kinetic
+ * energy counted as dissipated. Without it the solver is bit for bit as before. */
 void r2i2_mem_set_quasi_static(r2i2_mem *m, int on);
 
 double r2i2_mem_stable_step(const r2i2_mem *m);      /* without mass scaling, s */
@@ -121,8 +125,9 @@ int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet);
 /* Cohesive seals: the strength of every planar node (G_c J/m^2, sigma_max Pa; nodes
  * without a cohesive pair are ignored), to be changed between relaxations as the
  * temperature changes (a changed value marks the damage as moving, so the next
- * relaxation takes at least one damage step before it may converge); the damage per planar node (-1 where there is no pair); the
- * number of cohesive pairs and of opened cohesive triangles. */
+ * relaxation takes at least one damage step before it may converge); the damage per
+ * planar node (-1 where there is no pair); the number of cohesive pairs and of opened
+ * cohesive triangles. */
 int r2i2_mem_cohesive_strength(r2i2_mem *m, const double *gc, const double *smax);
 void r2i2_mem_cohesive_damage(const r2i2_mem *m, double *d);
 int r2i2_mem_cohesive_pairs(const r2i2_mem *m);
