@@ -28,10 +28,12 @@ import json
 import os
 import re
 import subprocess
+import sys
 
 import h5py
 
-from r2i2test import R2I2, check, copy_case, finish
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 
 tmp, case = copy_case("release-strip")
 text = open(os.path.join(case, "case.yaml")).read()
