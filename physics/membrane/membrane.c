@@ -419,6 +419,7 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0) {
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle_signed"), bm.twist_signed, "deg"));
   }
   return 0;
 }
@@ -621,8 +622,13 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                   "included: angle between the two end arms (180 straight); deflection = 180 - "
                                   "included (0 straight)"));
     R2I2_CALL(r2i2_summary_number(s, "membrane.twist_angle", bm.twist, "deg"));
-    r2i2_log_info(r2i2_scene_log(scene), "membrane: bend angle %.2f deg included (%.2f deg deflection), twist %.2f deg",
-                  bm.included, bm.deflection, bm.twist);
+    R2I2_CALL(r2i2_summary_number(s, "membrane.twist_angle_signed", bm.twist_signed, "deg"));
+    R2I2_CALL(r2i2_summary_string(s, "membrane.twist_angle_meaning",
+                                  "twist_angle: angle between the transverse directions of the end arms (0 untwisted); "
+                                  "twist_angle_signed: the same, > 0 right-handed about the axis from the end at the "
+                                  "smallest planar x to the other"));
+    r2i2_log_info(r2i2_scene_log(scene), "membrane: bend angle %.2f deg included (%.2f deg deflection), twist %+.2f deg "
+                  "(right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
   }
   double *s1 = mb->cell;
   double smax = -INFINITY, smin = INFINITY;
