@@ -169,4 +169,80 @@ static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
   return theta;
 }
 
+/* The hinge of r2i2_mem_hinge_angle for R2I2_MEM_HL hinges at once, lane-wise: x[a][d][l]
+ * is coordinate d of node a of hinge l; returns theta[l] and g[a][d][l]. Every lane does
+ * exactly the operations of r2i2_mem_hinge_angle, in the same order, so the results are
+ * bit-identical to it (test_membrane_kernels); the lanes are independent, so their
+ * latency chains (the divisions and the atan2 series) overlap and the loops vectorise.
+ * The series runs on every lane; lanes outside its range, or with a degenerate wing,
+ * are fixed up one by one afterwards. */
+enum { R2I2_MEM_HL = 4 };
+
+static inline void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
+                                              double g[4][3][R2I2_MEM_HL])
+{
+  enum { L = R2I2_MEM_HL };
+  double e[3][L], a1[3][L], b1[3][L], a2[3][L], b2[3][L], n1[3][L], n2[3][L], m[3][L];
+  double le[L], il[L], q1[L], q2[L], ys[L], xs[L];
+  for (int d = 0; d < 3; ++d)
+    for (int l = 0; l < L; ++l) {
+      e[d][l] = x[3][d][l] - x[2][d][l];
+      a1[d][l] = x[0][d][l] - x[2][d][l];
+      b1[d][l] = x[0][d][l] - x[3][d][l];
+      a2[d][l] = x[1][d][l] - x[3][d][l];
+      b2[d][l] = x[1][d][l] - x[2][d][l];
+    }
+  for (int l = 0; l < L; ++l) {
+    n1[0][l] = a1[1][l] * b1[2][l] - a1[2][l] * b1[1][l];
+    n1[1][l] = a1[2][l] * b1[0][l] - a1[0][l] * b1[2][l];
+    n1[2][l] = a1[0][l] * b1[1][l] - a1[1][l] * b1[0][l];
+    n2[0][l] = a2[1][l] * b2[2][l] - a2[2][l] * b2[1][l];
+    n2[1][l] = a2[2][l] * b2[0][l] - a2[0][l] * b2[2][l];
+    n2[2][l] = a2[0][l] * b2[1][l] - a2[1][l] * b2[0][l];
+    double l2 = e[0][l] * e[0][l] + e[1][l] * e[1][l] + e[2][l] * e[2][l];
+    le[l] = sqrt(l2);
+    il[l] = 1.0 / le[l];
+    q1[l] = n1[0][l] * n1[0][l] + n1[1][l] * n1[1][l] + n1[2][l] * n1[2][l];
+    q2[l] = n2[0][l] * n2[0][l] + n2[1][l] * n2[1][l] + n2[2][l] * n2[2][l];
+    m[0][l] = n1[1][l] * n2[2][l] - n1[2][l] * n2[1][l];
+    m[1][l] = n1[2][l] * n2[0][l] - n1[0][l] * n2[2][l];
+    m[2][l] = n1[0][l] * n2[1][l] - n1[1][l] * n2[0][l];
+    ys[l] = (m[0][l] * e[0][l] + m[1][l] * e[1][l] + m[2][l] * e[2][l]) * il[l];
+    xs[l] = n1[0][l] * n2[0][l] + n1[1][l] * n2[1][l] + n1[2][l] * n2[2][l];
+  }
+  for (int l = 0; l < L; ++l) { /* the series of r2i2_mem_atan2 */
+    double t = ys[l] / xs[l], t2 = t * t;
+    double s = 1.0 / 17 - t2 / 19;
+    s = 1.0 / 15 - t2 * s;
+    s = 1.0 / 13 - t2 * s;
+    s = 1.0 / 11 - t2 * s;
+    s = 1.0 / 9 - t2 * s;
+    s = 1.0 / 7 - t2 * s;
+    s = 1.0 / 5 - t2 * s;
+    s = 1.0 / 3 - t2 * s;
+    theta[l] = t * (1.0 - t2 * s);
+  }
+  for (int l = 0; l < L; ++l) {
+    double i1 = 1.0 / q1[l], i2 = 1.0 / q2[l];
+    double t1 = (a1[0][l] * e[0][l] + a1[1][l] * e[1][l] + a1[2][l] * e[2][l]) * il[l];
+    double t2 = (b2[0][l] * e[0][l] + b2[1][l] * e[1][l] + b2[2][l] * e[2][l]) * il[l];
+    double s1 = (b1[0][l] * e[0][l] + b1[1][l] * e[1][l] + b1[2][l] * e[2][l]) * il[l];
+    double s2 = (a2[0][l] * e[0][l] + a2[1][l] * e[1][l] + a2[2][l] * e[2][l]) * il[l];
+    for (int d = 0; d < 3; ++d) {
+      g[0][d][l] = -le[l] * n1[d][l] * i1;
+      g[1][d][l] = -le[l] * n2[d][l] * i2;
+      g[2][d][l] = -(s1 * n1[d][l] * i1 + s2 * n2[d][l] * i2);
+      g[3][d][l] = t1 * n1[d][l] * i1 + t2 * n2[d][l] * i2;
+    }
+  }
+  for (int l = 0; l < L; ++l) {
+    if (!(q1[l] > 0) || !(q2[l] > 0) || !(le[l] > 0)) {
+      theta[l] = NAN;
+      for (int a = 0; a < 4; ++a)
+        g[a][0][l] = g[a][1][l] = g[a][2][l] = 0.0;
+    } else if (!(xs[l] > 0 && fabs(ys[l]) <= 0.25 * xs[l]))
+      theta[l] = atan2(ys[l], xs[l]);
+  }
+}
+
 #endif

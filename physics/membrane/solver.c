@@ -76,6 +76,7 @@ struct r2i2_mem {
   double *sf;                      /* 9 per element, then 12 per hinge */
   int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
   double *pk;                      /* PK doubles per dof: x y z . (one 32-byte line part) */
+  double *pf;                      /* PK doubles per dof: force sums of a one-thread pass */
   mem_elem *pe;                    /* packed element data */
   mem_hinge *ph;                   /* packed hinge data */
   double k;                        /* E/(1-nu^2) */
@@ -114,7 +115,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
                     m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
-                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
+                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pf, m->pe, m->ph,
                     m->ech, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
@@ -289,9 +290,14 @@ static void element_forces(r2i2_mem *m, double p)
 {
   chamber_pressures(m, p);
   const r2i2_mem_law law = m->law;
-  const int nd = m->ndof, ne = m->ne, nh = m->nh;
+  const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads;
+  /* one thread: every item adds its forces straight into pf, elements then hinges in
+   * ascending order, which is the order of each dof's slot list, so the sums are
+   * bit-identical to the slot sums of several threads (test_membrane_threads) and the
+   * slots (216 B per element, written and read back every step) are not needed */
+  const int direct = nt == 1;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
-  double *restrict pk = m->pk, *restrict sf = m->sf;
+  double *restrict pk = m->pk, *restrict pf = m->pf, *restrict sf = m->sf;
   const int *restrict sp = m->sp, *restrict si = m->si;
   const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
   const mem_elem *restrict pe = m->pe;
@@ -299,7 +305,9 @@ static void element_forces(r2i2_mem *m, double p)
   double *restrict eu = m->eu, *restrict ev = m->evol, *restrict hu = m->hu;
   const double *restrict cp = m->cp;
   const int *restrict ech = m->ech;
-#pragma omp parallel num_threads(m->p.set.threads)
+  enum { L = R2I2_MEM_HL };
+  const int nhb = (nh + L - 1) / L; /* hinge blocks of L lanes, the last one padded */
+#pragma omp parallel num_threads(nt)
   {
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
@@ -307,6 +315,10 @@ static void element_forces(r2i2_mem *m, double p)
       q[0] = xs[d];
       q[1] = ys[d];
       q[2] = zs[d];
+      if (direct) {
+        double *o = &pf[PK * d];
+        o[0] = o[1] = o[2] = 0.0;
+      }
     }
 #pragma omp for schedule(static) nowait
     for (int e = 0; e < ne; ++e) {
@@ -322,37 +334,67 @@ static void element_forces(r2i2_mem *m, double p)
       }
       eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
       ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, f) : 0.0; /* -1: opened cohesive */
-      memcpy(&sf[9 * (size_t)e], f, sizeof f);
+      if (direct)
+        for (int a = 0; a < 3; ++a) {
+          double *o = &pf[PK * el->n[a]];
+          o[0] += f[a][0];
+          o[1] += f[a][1];
+          o[2] += f[a][2];
+        }
+      else
+        memcpy(&sf[9 * (size_t)e], f, sizeof f);
     }
 #pragma omp for schedule(static)
-    for (int h = 0; h < nh; ++h) {
-      const mem_hinge *hg = &ph[h];
-      double x[4][3], g[4][3];
-      for (int a = 0; a < 4; ++a) {
-        const double *q = &pk[PK * hg->n[a]];
-        x[a][0] = q[0];
-        x[a][1] = q[1];
-        x[a][2] = q[2];
+    for (int hb = 0; hb < nhb; ++hb) {
+      const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
+      double x[4][3][L], g[4][3][L], th[L];
+      for (int l = 0; l < L; ++l) {
+        const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
+        for (int a = 0; a < 4; ++a) {
+          const double *q = &pk[PK * hg->n[a]];
+          x[a][0][l] = q[0];
+          x[a][1][l] = q[1];
+          x[a][2][l] = q[2];
+        }
       }
-      double th = r2i2_mem_hinge_angle(x, g);
-      double cf = -hg->k * th;
-      hu[h] = 0.5 * hg->k * th * th;
-      double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
-      for (int a = 0; a < 4; ++a) {
-        o[3 * a] = cf * g[a][0];
-        o[3 * a + 1] = cf * g[a][1];
-        o[3 * a + 2] = cf * g[a][2];
+      r2i2_mem_hinge_angle_lanes(x, th, g);
+      for (int l = 0; l < cnt; ++l) {
+        const int h = h0 + l;
+        const mem_hinge *hg = &ph[h];
+        double cf = -hg->k * th[l];
+        hu[h] = 0.5 * hg->k * th[l] * th[l];
+        if (direct)
+          for (int a = 0; a < 4; ++a) {
+            double *o = &pf[PK * hg->n[a]];
+            o[0] += cf * g[a][0][l];
+            o[1] += cf * g[a][1][l];
+            o[2] += cf * g[a][2][l];
+          }
+        else {
+          double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
+          for (int a = 0; a < 4; ++a) {
+            o[3 * a] = cf * g[a][0][l];
+            o[3 * a + 1] = cf * g[a][1][l];
+            o[3 * a + 2] = cf * g[a][2][l];
+          }
+        }
       }
     }
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
       double sx = 0, sy = 0, sz = 0;
-      for (int j = sp[d]; j < sp[d + 1]; ++j) {
-        const double *o = &sf[si[j]];
-        sx += o[0];
-        sy += o[1];
-        sz += o[2];
-      }
+      if (direct) {
+        const double *o = &pf[PK * d];
+        sx = o[0];
+        sy = o[1];
+        sz = o[2];
+      } else
+        for (int j = sp[d]; j < sp[d + 1]; ++j) {
+          const double *o = &sf[si[j]];
+          sx += o[0];
+          sy += o[1];
+          sz += o[2];
+        }
       fx[d] = sx;
       fy[d] = sy;
       fz[d] = sz;
@@ -429,14 +471,16 @@ static int pack_items(r2i2_mem *m)
   const int nd = m->ndof, ne = m->ne, nh = m->nh;
   size_t nslot = 3 * (size_t)ne + 4 * (size_t)nh;
   m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
+  m->pf = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
   m->pe = malloc(sizeof(mem_elem) * (size_t)(ne + 1));
   m->ph = malloc(sizeof(mem_hinge) * (size_t)(nh + 1));
   m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
   m->sp = calloc((size_t)nd + 2, sizeof(int));
   m->si = malloc(sizeof(int) * (nslot + 1));
-  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
+  R2I2_CHECK(m->pk && m->pf && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
              "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
   memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
+  memset(m->pf, 0, sizeof(double) * PK * (size_t)nd);
   for (int e = 0; e < ne; ++e) {
     mem_elem *el = &m->pe[e];
     memcpy(el->b, &m->eb[6 * e], sizeof el->b);
