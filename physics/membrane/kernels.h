@@ -245,4 +245,60 @@ static inline void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL],
   }
 }
 
+/* r2i2_mem_triangle without the tension field (taut law, strain/stress not returned)
+ * plus the follower pressure of r2i2_mem_pressure, for R2I2_MEM_HL triangles at once:
+ * x[a][d][l], b[a][k][l], w[l]; c[l] = p/6 of lane l (0 and no pressure where pres[l] is
+ * 0). Same operations in the same order as the two scalar kernels, lane by lane, so
+ * bit-identical to them: f gets the membrane force, then the pressure force where
+ * pres[l]; u[l] the strain energy, v[l] the volume contribution (0 where !pres[l]). */
+static inline void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
+                                           const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
+                                           const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
+                                           double f[3][3][R2I2_MEM_HL], double u[R2I2_MEM_HL],
+                                           double v[R2I2_MEM_HL])
+{
+  enum { L = R2I2_MEM_HL };
+  double g1[3][L], g2[3][L], s11[L], s22[L], s12[L];
+  for (int d = 0; d < 3; ++d)
+    for (int l = 0; l < L; ++l) {
+      g1[d][l] = x[0][d][l] * b[0][0][l] + x[1][d][l] * b[1][0][l] + x[2][d][l] * b[2][0][l];
+      g2[d][l] = x[0][d][l] * b[0][1][l] + x[1][d][l] * b[1][1][l] + x[2][d][l] * b[2][1][l];
+    }
+  for (int l = 0; l < L; ++l) {
+    double e11 = 0.5 * (g1[0][l] * g1[0][l] + g1[1][l] * g1[1][l] + g1[2][l] * g1[2][l] - 1.0);
+    double e22 = 0.5 * (g2[0][l] * g2[0][l] + g2[1][l] * g2[1][l] + g2[2][l] * g2[2][l] - 1.0);
+    double e12 = 0.5 * (g1[0][l] * g2[0][l] + g1[1][l] * g2[1][l] + g1[2][l] * g2[2][l]);
+    s11[l] = e11 + nu * e22;
+    s22[l] = e22 + nu * e11;
+    s12[l] = (1.0 - nu) * e12;
+    u[l] = 0.5 * w[l] * (s11[l] * e11 + s22[l] * e22 + 2.0 * s12[l] * e12);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int l = 0; l < L; ++l) {
+      double p1 = s11[l] * b[a][0][l] + s12[l] * b[a][1][l];
+      double p2 = s12[l] * b[a][0][l] + s22[l] * b[a][1][l];
+      for (int d = 0; d < 3; ++d)
+        f[a][d][l] = 0.0 - w[l] * (g1[d][l] * p1 + g2[d][l] * p2);
+    }
+  double n[3][L];
+  for (int l = 0; l < L; ++l) {
+    double uu[3] = {x[1][0][l] - x[0][0][l], x[1][1][l] - x[0][1][l], x[1][2][l] - x[0][2][l]};
+    double vv[3] = {x[2][0][l] - x[0][0][l], x[2][1][l] - x[0][1][l], x[2][2][l] - x[0][2][l]};
+    n[0][l] = uu[1] * vv[2] - uu[2] * vv[1];
+    n[1][l] = uu[2] * vv[0] - uu[0] * vv[2];
+    n[2][l] = uu[0] * vv[1] - uu[1] * vv[0];
+    double c0 = x[1][1][l] * x[2][2][l] - x[1][2][l] * x[2][1][l];
+    double c1 = x[1][2][l] * x[2][0][l] - x[1][0][l] * x[2][2][l];
+    double c2 = x[1][0][l] * x[2][1][l] - x[1][1][l] * x[2][0][l];
+    v[l] = (x[0][0][l] * c0 + x[0][1][l] * c1 + x[0][2][l] * c2) / 6.0;
+  }
+  for (int l = 0; l < L; ++l)
+    if (pres[l])
+      for (int a = 0; a < 3; ++a)
+        for (int d = 0; d < 3; ++d)
+          f[a][d][l] += c[l] * n[d][l];
+    else
+      v[l] = 0.0;
+}
+
 #endif

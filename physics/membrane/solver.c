@@ -306,7 +306,7 @@ static void element_forces(r2i2_mem *m, double p)
   const double *restrict cp = m->cp;
   const int *restrict ech = m->ech;
   enum { L = R2I2_MEM_HL };
-  const int nhb = (nh + L - 1) / L; /* hinge blocks of L lanes, the last one padded */
+  const int nhb = (nh + L - 1) / L, neb = (ne + L - 1) / L; /* blocks of L lanes, the last one padded */
 #pragma omp parallel num_threads(nt)
   {
 #pragma omp for schedule(static)
@@ -321,28 +321,69 @@ static void element_forces(r2i2_mem *m, double p)
       }
     }
 #pragma omp for schedule(static) nowait
-    for (int e = 0; e < ne; ++e) {
-      const mem_elem *el = &pe[e];
-      double x[3][3], f[3][3] = {{0}}, b[3][2];
-      for (int a = 0; a < 3; ++a) {
-        const double *q = &pk[PK * el->n[a]];
-        x[a][0] = q[0];
-        x[a][1] = q[1];
-        x[a][2] = q[2];
-        b[a][0] = el->b[2 * a];
-        b[a][1] = el->b[2 * a + 1];
-      }
-      eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, f, NULL, NULL, NULL);
-      ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, f) : 0.0; /* -1: opened cohesive */
-      if (direct)
-        for (int a = 0; a < 3; ++a) {
-          double *o = &pf[PK * el->n[a]];
-          o[0] += f[a][0];
-          o[1] += f[a][1];
-          o[2] += f[a][2];
+    for (int eb = 0; eb < neb; ++eb) {
+      const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
+      double f[3][3][L];
+      if (!law.tension_field) { /* the taut law: L elements at once */
+        double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
+        int pres[L];
+        for (int l = 0; l < L; ++l) {
+          const int e = e0 + (l < cnt ? l : 0); /* padding lanes repeat the first */
+          const mem_elem *el = &pe[e];
+          for (int a = 0; a < 3; ++a) {
+            const double *q = &pk[PK * el->n[a]];
+            x[a][0][l] = q[0];
+            x[a][1][l] = q[1];
+            x[a][2][l] = q[2];
+            b[a][0][l] = el->b[2 * a];
+            b[a][1][l] = el->b[2 * a + 1];
+          }
+          w[l] = el->w;
+          pres[l] = el->pres;
+          c[l] = (ech[e] >= 0 ? cp[ech[e]] : p) / 6.0; /* -1: opened cohesive */
         }
-      else
-        memcpy(&sf[9 * (size_t)e], f, sizeof f);
+        r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
+        for (int l = 0; l < cnt; ++l) {
+          eu[e0 + l] = u[l];
+          ev[e0 + l] = v[l];
+        }
+      } else
+        for (int l = 0; l < cnt; ++l) {
+          const int e = e0 + l;
+          const mem_elem *el = &pe[e];
+          double x[3][3], fe[3][3] = {{0}}, b[3][2];
+          for (int a = 0; a < 3; ++a) {
+            const double *q = &pk[PK * el->n[a]];
+            x[a][0] = q[0];
+            x[a][1] = q[1];
+            x[a][2] = q[2];
+            b[a][0] = el->b[2 * a];
+            b[a][1] = el->b[2 * a + 1];
+          }
+          eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
+          ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+          for (int a = 0; a < 3; ++a)
+            for (int d = 0; d < 3; ++d)
+              f[a][d][l] = fe[a][d];
+        }
+      for (int l = 0; l < cnt; ++l) {
+        const mem_elem *el = &pe[e0 + l];
+        if (direct)
+          for (int a = 0; a < 3; ++a) {
+            double *o = &pf[PK * el->n[a]];
+            o[0] += f[a][0][l];
+            o[1] += f[a][1][l];
+            o[2] += f[a][2][l];
+          }
+        else {
+          double *o = &sf[9 * (size_t)(e0 + l)];
+          for (int a = 0; a < 3; ++a) {
+            o[3 * a] = f[a][0][l];
+            o[3 * a + 1] = f[a][1][l];
+            o[3 * a + 2] = f[a][2][l];
+          }
+        }
+      }
     }
 #pragma omp for schedule(static)
     for (int hb = 0; hb < nhb; ++hb) {
