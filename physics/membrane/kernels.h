@@ -177,8 +177,14 @@ static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
  * The series runs on every lane; lanes outside its range, or with a degenerate wing,
  * are fixed up one by one afterwards. */
 enum { R2I2_MEM_HL = 4 };
+/* the lane kernels are inlined into each instruction-set variant of the force pass */
+#if defined(__GNUC__) || defined(__clang__)
+#define R2I2_MEM_LANES_INLINE static inline __attribute__((always_inline))
+#else
+#define R2I2_MEM_LANES_INLINE static inline
+#endif
 
-static inline void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
+R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
                                               double g[4][3][R2I2_MEM_HL])
 {
   enum { L = R2I2_MEM_HL };
@@ -251,7 +257,7 @@ static inline void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL],
  * 0). Same operations in the same order as the two scalar kernels, lane by lane, so
  * bit-identical to them: f gets the membrane force, then the pressure force where
  * pres[l]; u[l] the strain energy, v[l] the volume contribution (0 where !pres[l]). */
-static inline void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
+R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
                                            const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
                                            const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
                                            double f[3][3][R2I2_MEM_HL], double u[R2I2_MEM_HL],

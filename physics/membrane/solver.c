@@ -77,6 +77,7 @@ struct r2i2_mem {
   int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
   double *pk;                      /* PK doubles per dof: x y z . (one 32-byte line part) */
   double *pf;                      /* PK doubles per dof: force sums of a one-thread pass */
+  int avx2;                        /* the item loops use AVX2 (r2i2_mem_simd) */
   mem_elem *pe;                    /* packed element data */
   mem_hinge *ph;                   /* packed hinge data */
   double k;                        /* E/(1-nu^2) */
@@ -279,6 +280,175 @@ static void chamber_pressures(r2i2_mem *m, double p)
       m->cp[c] = r2i2_chamber_gauge(m->cgas[c], v[c], m->p.p_atm);
 }
 
+/* What the item loops of the force pass read and write (element_forces). */
+typedef struct {
+  const double *pk;
+  double *pf, *sf, *eu, *ev, *hu;
+  const mem_elem *pe;
+  const mem_hinge *ph;
+  const double *cp;
+  const int *ech;
+  r2i2_mem_law law;
+  double p;
+  int ne, nh, direct;
+} force_ctx;
+
+enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops */
+
+/* Elements of blocks b0..b1-1 (L elements a block, the last one padded) */
+static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
+{
+  const double *restrict pk = cx->pk, *restrict cp = cx->cp;
+  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict eu = cx->eu, *restrict ev = cx->ev;
+  const mem_elem *restrict pe = cx->pe;
+  const int *restrict ech = cx->ech;
+  const r2i2_mem_law law = cx->law;
+  const double p = cx->p;
+  const int ne = cx->ne, direct = cx->direct;
+  for (int eb = b0; eb < b1; ++eb) {
+    const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
+    double f[3][3][L];
+    if (!law.tension_field) { /* the taut law: L elements at once */
+      double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
+      int pres[L];
+      for (int l = 0; l < L; ++l) {
+        const int e = e0 + (l < cnt ? l : 0); /* padding lanes repeat the first */
+        const mem_elem *el = &pe[e];
+        for (int a = 0; a < 3; ++a) {
+          const double *q = &pk[PK * el->n[a]];
+          x[a][0][l] = q[0];
+          x[a][1][l] = q[1];
+          x[a][2][l] = q[2];
+          b[a][0][l] = el->b[2 * a];
+          b[a][1][l] = el->b[2 * a + 1];
+        }
+        w[l] = el->w;
+        pres[l] = el->pres;
+        c[l] = (ech[e] >= 0 ? cp[ech[e]] : p) / 6.0; /* -1: opened cohesive */
+      }
+      r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
+      for (int l = 0; l < cnt; ++l) {
+        eu[e0 + l] = u[l];
+        ev[e0 + l] = v[l];
+      }
+    } else
+      for (int l = 0; l < cnt; ++l) {
+        const int e = e0 + l;
+        const mem_elem *el = &pe[e];
+        double x[3][3], fe[3][3] = {{0}}, b[3][2];
+        for (int a = 0; a < 3; ++a) {
+          const double *q = &pk[PK * el->n[a]];
+          x[a][0] = q[0];
+          x[a][1] = q[1];
+          x[a][2] = q[2];
+          b[a][0] = el->b[2 * a];
+          b[a][1] = el->b[2 * a + 1];
+        }
+        eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
+        ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+        for (int a = 0; a < 3; ++a)
+          for (int d = 0; d < 3; ++d)
+            f[a][d][l] = fe[a][d];
+      }
+    for (int l = 0; l < cnt; ++l) {
+      const mem_elem *el = &pe[e0 + l];
+      if (direct)
+        for (int a = 0; a < 3; ++a) {
+          double *o = &pf[PK * el->n[a]];
+          o[0] += f[a][0][l];
+          o[1] += f[a][1][l];
+          o[2] += f[a][2][l];
+        }
+      else {
+        double *o = &sf[9 * (size_t)(e0 + l)];
+        for (int a = 0; a < 3; ++a) {
+          o[3 * a] = f[a][0][l];
+          o[3 * a + 1] = f[a][1][l];
+          o[3 * a + 2] = f[a][2][l];
+        }
+      }
+    }
+  }
+}
+
+/* Hinges of blocks b0..b1-1 (L hinges a block, the last one padded) */
+static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *cx, int b0, int b1)
+{
+  const double *restrict pk = cx->pk;
+  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict hu = cx->hu;
+  const mem_hinge *restrict ph = cx->ph;
+  const int ne = cx->ne, nh = cx->nh, direct = cx->direct;
+  for (int hb = b0; hb < b1; ++hb) {
+    const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
+    double x[4][3][L], g[4][3][L], th[L];
+    for (int l = 0; l < L; ++l) {
+      const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
+      for (int a = 0; a < 4; ++a) {
+        const double *q = &pk[PK * hg->n[a]];
+        x[a][0][l] = q[0];
+        x[a][1][l] = q[1];
+        x[a][2][l] = q[2];
+      }
+    }
+    r2i2_mem_hinge_angle_lanes(x, th, g);
+    for (int l = 0; l < cnt; ++l) {
+      const int h = h0 + l;
+      const mem_hinge *hg = &ph[h];
+      double cf = -hg->k * th[l];
+      hu[h] = 0.5 * hg->k * th[l] * th[l];
+      if (direct)
+        for (int a = 0; a < 4; ++a) {
+          double *o = &pf[PK * hg->n[a]];
+          o[0] += cf * g[a][0][l];
+          o[1] += cf * g[a][1][l];
+          o[2] += cf * g[a][2][l];
+        }
+      else {
+        double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
+        for (int a = 0; a < 4; ++a) {
+          o[3 * a] = cf * g[a][0][l];
+          o[3 * a + 1] = cf * g[a][1][l];
+          o[3 * a + 2] = cf * g[a][2][l];
+        }
+      }
+    }
+  }
+}
+
+/* The item loops for the baseline instruction set and, on x86-64 with GCC or clang, for
+ * AVX2 (4 lanes in one register), chosen at run time (r2i2_mem_simd). Both do the same
+ * IEEE operations in the same order (AVX2 without FMA; C17 mode does not contract), so
+ * they give the same bits (test_membrane_lanes): the speed depends on the CPU, the
+ * results do not. */
+typedef void (*blocks_fn)(const force_ctx *, int, int);
+static void elem_blocks_base(const force_ctx *cx, int b0, int b1) { elem_blocks(cx, b0, b1); }
+static void hinge_blocks_base(const force_ctx *cx, int b0, int b1) { hinge_blocks(cx, b0, b1); }
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define R2I2_MEM_AVX2 1
+__attribute__((target("avx2"))) static void elem_blocks_avx2(const force_ctx *cx, int b0, int b1)
+{
+  elem_blocks(cx, b0, b1);
+}
+__attribute__((target("avx2"))) static void hinge_blocks_avx2(const force_ctx *cx, int b0, int b1)
+{
+  hinge_blocks(cx, b0, b1);
+}
+#endif
+
+int r2i2_mem_simd(r2i2_mem *m, int mode)
+{
+  m->avx2 = 0;
+#ifdef R2I2_MEM_AVX2
+  if (mode != 0) {
+    __builtin_cpu_init();
+    m->avx2 = __builtin_cpu_supports("avx2") ? 1 : 0;
+  }
+#else
+  (void)mode;
+#endif
+  return m->avx2;
+}
+
 /* Element and hinge forces into fx, fy, fz at applied pressure p (chamber
  * pressures from chamber_pressures); per-element energies/volumes
  * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
@@ -289,7 +459,6 @@ static void chamber_pressures(r2i2_mem *m, double p)
 static void element_forces(r2i2_mem *m, double p)
 {
   chamber_pressures(m, p);
-  const r2i2_mem_law law = m->law;
   const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads;
   /* one thread: every item adds its forces straight into pf, elements then hinges in
    * ascending order, which is the order of each dof's slot list, so the sums are
@@ -297,16 +466,23 @@ static void element_forces(r2i2_mem *m, double p)
    * slots (216 B per element, written and read back every step) are not needed */
   const int direct = nt == 1;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
-  double *restrict pk = m->pk, *restrict pf = m->pf, *restrict sf = m->sf;
+  double *restrict pk = m->pk, *restrict pf = m->pf;
+  const double *restrict sf = m->sf;
   const int *restrict sp = m->sp, *restrict si = m->si;
   const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
   const mem_elem *restrict pe = m->pe;
-  const mem_hinge *restrict ph = m->ph;
-  double *restrict eu = m->eu, *restrict ev = m->evol, *restrict hu = m->hu;
-  const double *restrict cp = m->cp;
+  const double *restrict cp = m->cp, *restrict ev = m->evol;
   const int *restrict ech = m->ech;
-  enum { L = R2I2_MEM_HL };
-  const int nhb = (nh + L - 1) / L, neb = (ne + L - 1) / L; /* blocks of L lanes, the last one padded */
+  const force_ctx cx = {pk, pf, m->sf, m->eu, m->evol, m->hu, m->pe, m->ph, m->cp, m->ech, m->law, p, ne, nh, direct};
+  blocks_fn efn = elem_blocks_base, hfn = hinge_blocks_base;
+#ifdef R2I2_MEM_AVX2
+  if (m->avx2) {
+    efn = elem_blocks_avx2;
+    hfn = hinge_blocks_avx2;
+  }
+#endif
+  const int nhb = (nh + L - 1) / L, neb = (ne + L - 1) / L; /* blocks of L items */
+  const int nhc = (nhb + FBLK - 1) / FBLK, nec = (neb + FBLK - 1) / FBLK; /* calls of FBLK blocks */
 #pragma omp parallel num_threads(nt)
   {
 #pragma omp for schedule(static)
@@ -321,106 +497,11 @@ static void element_forces(r2i2_mem *m, double p)
       }
     }
 #pragma omp for schedule(static) nowait
-    for (int eb = 0; eb < neb; ++eb) {
-      const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
-      double f[3][3][L];
-      if (!law.tension_field) { /* the taut law: L elements at once */
-        double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
-        int pres[L];
-        for (int l = 0; l < L; ++l) {
-          const int e = e0 + (l < cnt ? l : 0); /* padding lanes repeat the first */
-          const mem_elem *el = &pe[e];
-          for (int a = 0; a < 3; ++a) {
-            const double *q = &pk[PK * el->n[a]];
-            x[a][0][l] = q[0];
-            x[a][1][l] = q[1];
-            x[a][2][l] = q[2];
-            b[a][0][l] = el->b[2 * a];
-            b[a][1][l] = el->b[2 * a + 1];
-          }
-          w[l] = el->w;
-          pres[l] = el->pres;
-          c[l] = (ech[e] >= 0 ? cp[ech[e]] : p) / 6.0; /* -1: opened cohesive */
-        }
-        r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
-        for (int l = 0; l < cnt; ++l) {
-          eu[e0 + l] = u[l];
-          ev[e0 + l] = v[l];
-        }
-      } else
-        for (int l = 0; l < cnt; ++l) {
-          const int e = e0 + l;
-          const mem_elem *el = &pe[e];
-          double x[3][3], fe[3][3] = {{0}}, b[3][2];
-          for (int a = 0; a < 3; ++a) {
-            const double *q = &pk[PK * el->n[a]];
-            x[a][0] = q[0];
-            x[a][1] = q[1];
-            x[a][2] = q[2];
-            b[a][0] = el->b[2 * a];
-            b[a][1] = el->b[2 * a + 1];
-          }
-          eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
-          ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
-          for (int a = 0; a < 3; ++a)
-            for (int d = 0; d < 3; ++d)
-              f[a][d][l] = fe[a][d];
-        }
-      for (int l = 0; l < cnt; ++l) {
-        const mem_elem *el = &pe[e0 + l];
-        if (direct)
-          for (int a = 0; a < 3; ++a) {
-            double *o = &pf[PK * el->n[a]];
-            o[0] += f[a][0][l];
-            o[1] += f[a][1][l];
-            o[2] += f[a][2][l];
-          }
-        else {
-          double *o = &sf[9 * (size_t)(e0 + l)];
-          for (int a = 0; a < 3; ++a) {
-            o[3 * a] = f[a][0][l];
-            o[3 * a + 1] = f[a][1][l];
-            o[3 * a + 2] = f[a][2][l];
-          }
-        }
-      }
-    }
+    for (int c = 0; c < nec; ++c)
+      efn(&cx, FBLK * c, FBLK * (c + 1) < neb ? FBLK * (c + 1) : neb);
 #pragma omp for schedule(static)
-    for (int hb = 0; hb < nhb; ++hb) {
-      const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
-      double x[4][3][L], g[4][3][L], th[L];
-      for (int l = 0; l < L; ++l) {
-        const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
-        for (int a = 0; a < 4; ++a) {
-          const double *q = &pk[PK * hg->n[a]];
-          x[a][0][l] = q[0];
-          x[a][1][l] = q[1];
-          x[a][2][l] = q[2];
-        }
-      }
-      r2i2_mem_hinge_angle_lanes(x, th, g);
-      for (int l = 0; l < cnt; ++l) {
-        const int h = h0 + l;
-        const mem_hinge *hg = &ph[h];
-        double cf = -hg->k * th[l];
-        hu[h] = 0.5 * hg->k * th[l] * th[l];
-        if (direct)
-          for (int a = 0; a < 4; ++a) {
-            double *o = &pf[PK * hg->n[a]];
-            o[0] += cf * g[a][0][l];
-            o[1] += cf * g[a][1][l];
-            o[2] += cf * g[a][2][l];
-          }
-        else {
-          double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
-          for (int a = 0; a < 4; ++a) {
-            o[3 * a] = cf * g[a][0][l];
-            o[3 * a + 1] = cf * g[a][1][l];
-            o[3 * a + 2] = cf * g[a][2][l];
-          }
-        }
-      }
-    }
+    for (int c = 0; c < nhc; ++c)
+      hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
       double sx = 0, sy = 0, sz = 0;
@@ -966,6 +1047,7 @@ int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
   m->p = *p;
   if (m->p.set.threads < 1)
     m->p.set.threads = 1;
+  r2i2_mem_simd(m, 1);
   int rc = build(m);
   m->p.inlet = NULL; /* read by build only; the caller's array need not outlive create */
   if (rc < 0) {

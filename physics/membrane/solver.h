@@ -82,6 +82,9 @@ void r2i2_mem_destroy(r2i2_mem **m);
 int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st);
 
 double r2i2_mem_stable_step(const r2i2_mem *m);      /* without mass scaling, s */
+/* Instruction set of the force pass: mode 0 the baseline, else AVX2 where the CPU has it
+ * (the default). Returns 1 when AVX2 is used. The results are the same bits either way. */
+int r2i2_mem_simd(r2i2_mem *m, int mode);
 double r2i2_mem_step(const r2i2_mem *m);             /* the step used, s */
 double r2i2_mem_added_mass(const r2i2_mem *m);       /* mass scaling: added / physical */
 double r2i2_mem_pressure_area(const r2i2_mem *m);    /* reference area under pressure, m^2 */

@@ -4,11 +4,16 @@
  * force pass moved to lanes: docs/performance.md). Checked on random hinges over every
  * branch (flat to folded by 179 degrees, both signs, the series range and beyond it,
  * obtuse x < 0, degenerate wings) and random triangles (stretched, compressed, with and
- * without pressure). Any difference is a failure: the tolerance is zero. */
+ * without pressure). Any difference is a failure: the tolerance is zero. Then the
+ * solver itself: 120 steps of a sudden inflation of the pillow with bending on the
+ * baseline and the AVX2 force pass (where the CPU has AVX2), 1 thread each, must give
+ * the same positions bit for bit. */
 #include <string.h>
 
 #include "check.h"
+#include "meshes.h"
 #include "physics/membrane/kernels.h"
+#include "physics/membrane/solver.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 static double urand(void) /* xorshift64, uniform in [0, 1) */
@@ -20,6 +25,35 @@ static double urand(void) /* xorshift64, uniform in [0, 1) */
 }
 
 static int same(double a, double b) { return (isnan(a) && isnan(b)) || memcmp(&a, &b, sizeof a) == 0; }
+
+/* Positions after 120 steps of the pillow (bending on) with force-pass variant simd. */
+static int pillow(int simd, double *xyz, const test_mesh *rm)
+{
+  r2i2_mem_problem pb;
+  r2i2_mem_problem_default(&pb);
+  pb.nnodes = rm->nnodes;
+  pb.xy = rm->xy;
+  pb.ntri = rm->ntri;
+  pb.tri = rm->tri;
+  pb.fused = rm->boundary;
+  pb.E = 510e6;
+  pb.nu = 0.38;
+  pb.thickness = 1.5e-4;
+  pb.density = 1100;
+  pb.set.threads = 1;
+  pb.set.ramp_time = 0;
+  r2i2_mem *m = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  if (!m)
+    return -1;
+  int used = r2i2_mem_simd(m, simd);
+  r2i2_mem_status st;
+  CHECK_OK(r2i2_mem_relax(m, 8e3, 0, 120, &st));
+  r2i2_mem_positions(m, 0, xyz);
+  r2i2_mem_positions(m, 1, xyz + 3 * rm->nnodes);
+  r2i2_mem_destroy(&m);
+  return used;
+}
 
 int main(void)
 {
@@ -107,5 +141,25 @@ int main(void)
   }
   fprintf(stderr, "triangles: %d lanes, %ld differ\n", NB * L, tbad);
   CHECK(tbad == 0);
+
+  test_mesh rm = test_rect(0.04, 0.02, 24, 12);
+  size_t n = (size_t)rm.nnodes * 6;
+  double *a = calloc(n, sizeof(double)), *b = calloc(n, sizeof(double));
+  CHECK(pillow(0, a, &rm) == 0);
+  int avx2 = pillow(1, b, &rm);
+  long ndiff = 0;
+  double zmax = 0;
+  for (size_t i = 0; i < n; ++i) {
+    ndiff += !same(a[i], b[i]);
+    if (i % 3 == 2)
+      zmax = fmax(zmax, fabs(a[i]));
+  }
+  fprintf(stderr, "solver: baseline against %s force pass: %ld of %zu coordinates differ (max |z| %.3g m)\n",
+          avx2 ? "AVX2" : "baseline (no AVX2 on this CPU)", ndiff, n, zmax);
+  CHECK(zmax > 1e-5);
+  CHECK(ndiff == 0);
+  free(a);
+  free(b);
+  test_mesh_free(&rm);
   return check_result("test_membrane_lanes");
 }
