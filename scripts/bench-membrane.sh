@@ -3,8 +3,10 @@
 #
 #   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|designs|sweep|all]
 #
-# bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator meshed
-#           uniformly at 1 mm and 0.5 mm (1000 steps each, no convergence needed)
+# bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator on the case
+#           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
+#           no convergence needed); BENCH_REPEAT runs each (default 3), medians;
+#           BENCH_BASE=OTHER_BUILD_DIR runs that build's r2i2 interleaved (comparisons)
 # converge: the converged 28x28 bend angle (case settings) at five meshes: the band
 #           size (size_min) refined at size_max 3 mm, then both sizes
 # designs:  bend angles of the three designs (14x28, 28x28, 42x28)
@@ -48,17 +50,51 @@ run() { # case [--set ...]
 }
 
 bench() {
+  # BENCH_REPEAT runs (default 3) of every configuration; BENCH_BASE=DIR: the r2i2 of that
+  # build is run too, interleaved run by run with this one (both see the same load);
+  # medians. Wall time is what the machine gave; CPU time (process, all threads) is the
+  # measure of cost on a shared machine.
+  rep=${BENCH_REPEAT:-3}
+  base=${BENCH_BASE:-}
+  bins="$r2i2"
+  [ -n "$base" ] && { [ -x "$base/r2i2" ] || { echo "bench-membrane: no r2i2 in BENCH_BASE=$base" >&2; exit 66; }; bins="$base/r2i2 $r2i2"; }
   make_case b28 28x28-sealed
-  echo "## triangle-steps per second (28x28, 1000 steps)"
-  echo "| mesh size | elements | hinges | threads | wall s | CPU s | triangle-steps per wall s | per CPU s |"
-  echo "|---|---|---|---|---|---|---|---|"
-  for h in 1 0.5; do
+  raw=$work/bench.txt
+  : > "$raw"
+  echo "## triangle-steps per second (28x28: case mesh 3000 steps, uniform 1 mm and 0.5 mm 1000 steps; medians of $rep)"
+  echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
+  for h in case 1 0.5; do
+    if [ "$h" = case ]; then set -- --set solver.membrane.max_steps=3000
+    else set -- --set "mesh.size_max=$h mm" --set "mesh.size_min=$h mm" --set solver.membrane.max_steps=1000; fi
     for th in 1 2; do
-      run b28 --set "mesh.size_max=$h mm" --set "mesh.size_min=$h mm" --set solver.membrane.max_steps=1000 \
-          --set solver.membrane.threads=$th
-      echo "| $h mm | $(value b28 membrane.elements) | $(value b28 membrane.hinges) | $th | $(value b28 membrane.wall_time) | $(value b28 membrane.cpu_time) | $(value b28 membrane.triangle_steps_per_second) | $(value b28 membrane.triangle_steps_per_cpu_second) |"
+      i=0
+      while [ $i -lt "$rep" ]; do
+        for b in $bins; do
+          self=$r2i2
+          r2i2=$b
+          run b28 "$@" --set solver.membrane.threads=$th
+          r2i2=$self
+          echo "$h $th $b $(value b28 membrane.elements) $(value b28 membrane.hinges) $(value b28 membrane.wall_time) $(value b28 membrane.cpu_time) $(value b28 membrane.triangle_steps_per_second) $(value b28 membrane.triangle_steps_per_cpu_second) $(value b28 membrane.bend_angle.included)" >> "$raw"
+        done
+        i=$((i + 1))
+      done
     done
   done
+  echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+  $py - "$raw" <<'PY'
+import statistics, sys
+rows = {}
+for line in open(sys.argv[1]):
+    h, th, b, ne, nh, wall, cpu, rw, rc, ang = line.split()
+    rows.setdefault((h, th, b), []).append((int(ne), int(nh), float(wall), float(cpu), float(rw), float(rc), ang))
+print("| mesh | elements | hinges | threads | binary | runs | wall s | CPU s | triangle-steps / wall s | / CPU s | included deg |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for (h, th, b), r in rows.items():
+    med = lambda k: statistics.median(x[k] for x in r)
+    angs = sorted(set(x[6] for x in r))
+    print(f"| {h if h == 'case' else h + ' mm'} | {r[0][0]} | {r[0][1]} | {th} | {b} | {len(r)} | {med(2):.3g} | {med(3):.3g} "
+          f"| {med(4):.3g} | {med(5):.3g} | {' / '.join(angs)} |")
+PY
 }
 
 converge() {

@@ -15,7 +15,7 @@
 #include "physics/membrane/cohesive.h"
 #include "physics/membrane/kernels.h"
 
-enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 4 };
+enum { HIST_COLS = 5, HIST_CAP = 4096, PK = 8 };
 /* chamber states: follows the applied pressure, isolated with its gas, empty pocket */
 enum { CH_FED = 0, CH_GAS = 1, CH_EMPTY = 2 };
 
@@ -75,8 +75,10 @@ struct r2i2_mem {
   double *fx, *fy, *fz;
   double *sf;                      /* 9 per element, then 12 per hinge */
   int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
-  double *pk;                      /* PK doubles per dof: x y z . (one 32-byte line part) */
-  double *pf;                      /* PK doubles per dof: force sums of a one-thread pass */
+  /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force sums
+   * of a one-thread pass fx fy fz . (so that an item's gather and its scatter touch the
+   * same line) */
+  double *pk;
   int avx2;                        /* the item loops use AVX2 (r2i2_mem_simd) */
   mem_elem *pe;                    /* packed element data */
   mem_hinge *ph;                   /* packed hinge data */
@@ -116,7 +118,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
                     m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
-                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pf, m->pe, m->ph,
+                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
                     m->ech, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
@@ -466,7 +468,7 @@ static void element_forces(r2i2_mem *m, double p)
    * slots (216 B per element, written and read back every step) are not needed */
   const int direct = nt == 1;
   double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
-  double *restrict pk = m->pk, *restrict pf = m->pf;
+  double *restrict pk = m->pk, *restrict pf = m->pk + 4; /* the force half of each line */
   const double *restrict sf = m->sf;
   const int *restrict sp = m->sp, *restrict si = m->si;
   const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
@@ -593,16 +595,14 @@ static int pack_items(r2i2_mem *m)
   const int nd = m->ndof, ne = m->ne, nh = m->nh;
   size_t nslot = 3 * (size_t)ne + 4 * (size_t)nh;
   m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
-  m->pf = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
   m->pe = malloc(sizeof(mem_elem) * (size_t)(ne + 1));
   m->ph = malloc(sizeof(mem_hinge) * (size_t)(nh + 1));
   m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
   m->sp = calloc((size_t)nd + 2, sizeof(int));
   m->si = malloc(sizeof(int) * (nslot + 1));
-  R2I2_CHECK(m->pk && m->pf && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
+  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
              "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
   memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
-  memset(m->pf, 0, sizeof(double) * PK * (size_t)nd);
   for (int e = 0; e < ne; ++e) {
     mem_elem *el = &m->pe[e];
     memcpy(el->b, &m->eb[6 * e], sizeof el->b);
