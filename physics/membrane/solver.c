@@ -3,7 +3,8 @@
  * Data are structures of arrays allocated once in create. A step is three loops with
  * no allocation: elements and hinges write their nodal forces into private slots, then
  * each node gathers its slots in a fixed order (so the result does not depend on the
- * number of OpenMP threads) and is advanced by central differences. */
+ * number of OpenMP threads; one thread adds into the sums directly, in the same order)
+ * and is advanced by central differences. */
 #include "physics/membrane/solver.h"
 
 #include <math.h>
@@ -454,10 +455,12 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
 /* Element and hinge forces into fx, fy, fz at applied pressure p (chamber
  * pressures from chamber_pressures); per-element energies/volumes
  * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
- * positions in pk (x y z . per dof), element and hinge data in pe, ph, items in their
- * natural (mesh) order so that neighbours are visited together. Each item writes its
- * nodal forces into its own slots; each dof then sums its slots in a fixed order. The
- * energy sums are left to sum_energy (the relaxation needs them only near convergence). */
+ * positions in pk (x y z . fx fy fz . per dof), element and hinge data in pe, ph, items in
+ * their natural (mesh) order so that neighbours are visited together, L items at a time
+ * (elem_blocks, hinge_blocks). With several threads each item writes its nodal forces
+ * into its own slots and each dof then sums its slots in a fixed order; one thread adds
+ * them straight into the sums in that same order. The energy sums are left to
+ * sum_energy (the relaxation needs them only near convergence). */
 static void element_forces(r2i2_mem *m, double p)
 {
   chamber_pressures(m, p);
