@@ -1135,7 +1135,7 @@ static double remove_rigid(r2i2_mem *m)
   }
   if (!(M > 0))
     return 0.0;
-  double V[3], L[3] = {0, 0, 0}, I[3][3] = {{0}};
+  double V[3], Lm[3] = {0, 0, 0}, I[3][3] = {{0}};
   for (int a = 0; a < 3; ++a) {
     c[a] /= M;
     V[a] = P[a] / M;
@@ -1145,9 +1145,9 @@ static double remove_rigid(r2i2_mem *m)
       continue;
     double w = m->mass[d], r[3] = {m->x[d] - c[0], m->y[d] - c[1], m->z[d] - c[2]};
     double u[3] = {m->vx[d] - V[0], m->vy[d] - V[1], m->vz[d] - V[2]};
-    L[0] += w * (r[1] * u[2] - r[2] * u[1]);
-    L[1] += w * (r[2] * u[0] - r[0] * u[2]);
-    L[2] += w * (r[0] * u[1] - r[1] * u[0]);
+    Lm[0] += w * (r[1] * u[2] - r[2] * u[1]);
+    Lm[1] += w * (r[2] * u[0] - r[0] * u[2]);
+    Lm[2] += w * (r[0] * u[1] - r[1] * u[0]);
     double rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
@@ -1165,7 +1165,7 @@ static double remove_rigid(r2i2_mem *m)
                         {I[1][0] * I[2][1] - I[1][1] * I[2][0], I[0][1] * I[2][0] - I[0][0] * I[2][1],
                          I[0][0] * I[1][1] - I[0][1] * I[1][0]}};
     for (int a = 0; a < 3; ++a)
-      om[a] = (inv[a][0] * L[0] + inv[a][1] * L[1] + inv[a][2] * L[2]) / det;
+      om[a] = (inv[a][0] * Lm[0] + inv[a][1] * Lm[1] + inv[a][2] * Lm[2]) / det;
   }
   double ke0 = 0, ke1 = 0;
   for (int d = 0; d < nd; ++d) {
