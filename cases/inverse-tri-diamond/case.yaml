@@ -24,10 +24,10 @@ geometry:
       span: [28 mm, 28 mm]
       width: 3 mm
       electrodes:             # the east and west leads move with the span (ties below)
-        - {name: east,  segment: [[14, 0], [11.5, 0]]}
-        - {name: north, segment: [[0, 14], [0, 11.5]]}
-        - {name: west,  segment: [[-14, 0], [-11.5, 0]]}
-        - {name: south, segment: [[0, -14], [0, -11.5]]}
+        - {name: east,  segment: [[14, 0], [13.6, 0]]}
+        - {name: north, segment: [[0, 14], [0, 13.6]]}
+        - {name: west,  segment: [[-14, 0], [-13.6, 0]]}
+        - {name: south, segment: [[0, -14], [0, -13.6]]}
 materials:
   sheet: nylon-200d-tpu
   heater: copper-taffeta
@@ -42,9 +42,11 @@ solver:
     ramp_time: 2 ms
     mass_scaling: 1 us
     imperfection: 0.2 mm
-    residual_tol: 1e-4
-    energy_tol: 1e-6
-    max_steps: 200000
+    residual_tol: 1e-6        # as cases/bend-diamond-*: 1e-4 can stop on the unbuckled branch
+    energy_tol: 1e-8
+    max_steps: 400000
+    increments: 10            # load continuation (docs/membrane.md, "Load continuation and
+                              # the bend angle"): the angle becomes a smooth function of a
 stages:
   - name: inflate
     pressure: 15 kPa
@@ -61,9 +63,9 @@ inverse:
       start: 42 mm
       resolution: 0.1 mm      # designs closer than this are one design (cache key)
     - {name: east_outer, key: "geometry.heaters[0].electrodes[0].segment[0][0]", equals: a, scale: 0.5}
-    - {name: east_inner, key: "geometry.heaters[0].electrodes[0].segment[1][0]", equals: a, scale: 0.5, offset: -2.5 mm}
+    - {name: east_inner, key: "geometry.heaters[0].electrodes[0].segment[1][0]", equals: a, scale: 0.5, offset: -0.4 mm}
     - {name: west_outer, key: "geometry.heaters[0].electrodes[2].segment[0][0]", equals: a, scale: -0.5}
-    - {name: west_inner, key: "geometry.heaters[0].electrodes[2].segment[1][0]", equals: a, scale: -0.5, offset: 2.5 mm}
+    - {name: west_inner, key: "geometry.heaters[0].electrodes[2].segment[1][0]", equals: a, scale: -0.5, offset: 0.4 mm}
   targets:
     - {name: theta90,  angle: 90 deg}
     - {name: theta110, angle: 110 deg}

@@ -22,6 +22,7 @@
 #include "io/summary.h"
 #include "io/tree.h"
 #include "opt/basinhop.h"
+#include "opt/surface.h"
 #include "plot/plot.h"
 #include "scene/scene.h"
 
@@ -40,8 +41,15 @@ typedef struct {
 
 typedef struct {
   char name[64];
-  double angle;             /* deg */
+  double angle;             /* deg (objective angle) */
+  int cylinder;             /* objective surface: 1 analytic cylinder, 0 a run's fields.h5 */
+  double radius, axis_x;    /* cylinder: signed radius, axis position (m) */
+  char fields[1024];        /* fields.h5 path (relative paths: to the case folder) */
+  int own_start;            /* 1: start below, else the variables' start */
+  double start[R2I2_OPT_MAX_VARS]; /* per free variable, SI */
 } inv_target;
+
+enum { INV_OBJ_ANGLE, INV_OBJ_SURFACE };
 
 typedef struct {
   int nvars;
@@ -51,6 +59,12 @@ typedef struct {
   int ntargets;
   inv_target targets[INV_MAX_TARGETS];
   char measure[160];
+  int objective;            /* INV_OBJ_ANGLE, INV_OBJ_SURFACE */
+  int align;                /* surface: 1 best rotation before comparing */
+  int grid[2];              /* surface: sample grid over the outline's bounding box */
+  int npts;                 /* surface: sample points inside the outline */
+  double *pts;              /* 2 npts, m */
+  double *target_normals;   /* 3 npts, of target 0 */
   double tolerance;         /* deg */
   int jobs;
   r2i2_opt_settings opt;
@@ -203,6 +217,74 @@ static int read_variable(r2i2_tree *tree, r2i2_node *v, const char *path, inv_sp
   return 0;
 }
 
+/* targets[i].start: {VARIABLE: value, ...} for free variables (a warm start, e.g. from a
+ * scan); the others start at their variable's start. */
+static int read_target_start(r2i2_node *t, const char *path, const inv_spec *sp, inv_target *tg)
+{
+  for (int k = 0; k < sp->nfree; ++k)
+    tg->start[k] = sp->vars[sp->free_var[k]].start;
+  char sub[120];
+  snprintf(sub, sizeof sub, "%s.start", path);
+  r2i2_node *s = r2i2_node_get(t, "start");
+  if (!s)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_map(s, sub));
+  for (int i = 0; i < s->n; ++i) {
+    char k[300];
+    snprintf(k, sizeof k, "%s.%s", sub, s->keys[i]);
+    int j = find_var(sp, s->keys[i]), f = -1;
+    for (int q = 0; q < sp->nfree; ++q)
+      if (sp->free_var[q] == j)
+        f = q;
+    if (f < 0)
+      return r2i2_reader_fail(s->items[i], k, "'%s' is not a free variable (a start is given for variables with "
+                              "bounds)", s->keys[i]);
+    const inv_var *v = &sp->vars[j];
+    double x = 0;
+    r2i2_dim d;
+    char u[32];
+    R2I2_CALL(read_value(s, s->keys[i], k, R2I2_REQUIRED, &x, &d, u, sizeof u, NULL, NULL, NULL));
+    if (!same_dim(d, v->dim) || x < v->lower || x > v->upper)
+      return r2i2_reader_fail(s->items[i], k, "expected a value between the bounds of '%s' (%.6g to %.6g %s)",
+                              v->name, (v->lower - v->unit_offset) / v->unit_scale,
+                              (v->upper - v->unit_offset) / v->unit_scale, v->unit);
+    tg->start[f] = x;
+  }
+  tg->own_start = 1;
+  return 0;
+}
+
+/* targets[i].surface: {fields: PATH} or {cylinder: RADIUS, axis_x: X} */
+static int read_target_surface(r2i2_reader *rd, r2i2_node *t, const char *path, inv_target *tg)
+{
+  char sub[120];
+  snprintf(sub, sizeof sub, "%s.surface", path);
+  r2i2_node *s = r2i2_node_get(t, "surface");
+  if (!s)
+    return r2i2_reader_fail(t, sub, "missing; objective surface needs a target surface: {fields: run/fields.h5} "
+                            "or {cylinder: 80 mm}");
+  R2I2_CALL(r2i2_reader_expect_map(s, sub));
+  int hf = 0, hc = 0;
+  char k[160];
+  snprintf(k, sizeof k, "%s.fields", sub);
+  R2I2_CALL(r2i2_read_string(s, "fields", k, R2I2_OPTIONAL, tg->fields, sizeof tg->fields, &hf));
+  snprintf(k, sizeof k, "%s.cylinder", sub);
+  R2I2_CALL(r2i2_read_quantity(rd, s, "cylinder", k, R2I2_Q_LENGTH, R2I2_ANY, R2I2_OPTIONAL, &tg->radius, &hc));
+  if (hf == hc)
+    return r2i2_reader_fail(s, sub, "expected exactly one of fields (a run's fields.h5) and cylinder (a signed "
+                            "radius, e.g. 80 mm)");
+  if (hc && !(fabs(tg->radius) > 0))
+    return r2i2_reader_fail(r2i2_node_get(s, "cylinder"), k, "a radius must not be 0 (a flat target is a large radius)");
+  tg->cylinder = hc;
+  snprintf(k, sizeof k, "%s.axis_x", sub);
+  int ha = 0;
+  R2I2_CALL(r2i2_read_quantity(rd, s, "axis_x", k, R2I2_Q_LENGTH, R2I2_ANY, R2I2_OPTIONAL, &tg->axis_x, &ha));
+  if (ha && !hc)
+    return r2i2_reader_fail(r2i2_node_get(s, "axis_x"), k, "only with cylinder");
+  R2I2_CALL(r2i2_reader_close_map(s, sub, (const char *const[]){"fields", "cylinder", "axis_x", NULL}));
+  return 0;
+}
+
 static int read_spec(r2i2_tree *tree, inv_spec *sp)
 {
   memset(sp, 0, sizeof *sp);
@@ -213,6 +295,35 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
                             "optimizer; see docs/inverse.md)");
   R2I2_CALL(r2i2_reader_expect_map(inv, "inverse"));
   r2i2_reader rd = {tree, NULL};
+  int found = 0;
+  R2I2_CALL(r2i2_read_enum(inv, "objective", "inverse.objective", R2I2_OPTIONAL,
+                           (const char *const[]){"angle", "surface", NULL}, &sp->objective, &found));
+  sp->align = 1;
+  sp->grid[0] = 24;
+  sp->grid[1] = 8;
+  r2i2_node *sf = r2i2_node_get(inv, "surface");
+  if (sf && sp->objective != INV_OBJ_SURFACE)
+    return r2i2_reader_fail(sf, "inverse.surface", "only with objective: surface");
+  if (sf) {
+    R2I2_CALL(r2i2_reader_expect_map(sf, "inverse.surface"));
+    int al = 0;
+    R2I2_CALL(r2i2_read_enum(sf, "align", "inverse.surface.align", R2I2_OPTIONAL,
+                             (const char *const[]){"rotation", "none", NULL}, &al, &found));
+    sp->align = al == 0;
+    r2i2_node *g = r2i2_node_get(sf, "grid");
+    if (g) {
+      int ok = g->kind == R2I2_NODE_SEQ && g->n == 2;
+      for (int k = 0; ok && k < 2; ++k) {
+        char *end = NULL;
+        long v = g->items[k]->kind == R2I2_NODE_SCALAR ? strtol(g->items[k]->text, &end, 10) : 0;
+        ok = end && *end == 0 && v >= 2 && v <= 1000;
+        sp->grid[k] = (int)v;
+      }
+      if (!ok)
+        return r2i2_reader_fail(g, "inverse.surface.grid", "expected [nx, ny], two integers from 2 to 1000");
+    }
+    R2I2_CALL(r2i2_reader_close_map(sf, "inverse.surface", (const char *const[]){"grid", "align", NULL}));
+  }
 
   r2i2_node *vars = r2i2_node_get(inv, "variables");
   if (!vars)
@@ -248,17 +359,31 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
     for (int j = 0; j < sp->ntargets; ++j)
       if (!strcmp(sp->targets[j].name, t->name))
         return r2i2_reader_fail(r2i2_node_get(tg->items[i], "name"), sub, "target name '%s' is used twice", t->name);
-    snprintf(sub, sizeof sub, "%s.angle", path);
-    double rad = 0;
-    R2I2_CALL(r2i2_read_quantity(&rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
-                                 R2I2_REQUIRED, &rad, NULL));
-    t->angle = rad * 180 / M_PI;
-    R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "angle", NULL}));
+    R2I2_CALL(read_target_start(tg->items[i], path, sp, t));
+    if (sp->objective == INV_OBJ_ANGLE) {
+      snprintf(sub, sizeof sub, "%s.angle", path);
+      double rad = 0;
+      R2I2_CALL(r2i2_read_quantity(&rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
+                                   R2I2_REQUIRED, &rad, NULL));
+      t->angle = rad * 180 / M_PI;
+      R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "angle", "start", NULL}));
+    } else {
+      R2I2_CALL(read_target_surface(&rd, tg->items[i], path, t));
+      R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "surface", "start", NULL}));
+    }
     sp->ntargets++;
   }
+  if (sp->objective == INV_OBJ_SURFACE && sp->ntargets != 1)
+    return r2i2_reader_fail(tg, "inverse.targets",
+                            "objective surface takes one target (the evaluation cache holds one misfit per "
+                            "design), got %d; design each target surface in its own case", sp->ntargets);
   snprintf(sp->measure, sizeof sp->measure, "membrane.bend_angle.included");
-  int found = 0;
   R2I2_CALL(r2i2_read_string(inv, "measure", "inverse.measure", R2I2_OPTIONAL, sp->measure, sizeof sp->measure, &found));
+  if (found && sp->objective == INV_OBJ_SURFACE)
+    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
+                            "objective surface measures the normal misfit; measure is for objective angle");
+  if (sp->objective == INV_OBJ_SURFACE)
+    snprintf(sp->measure, sizeof sp->measure, "surface.normal_misfit");
   if (found && strcmp(sp->measure, "membrane.bend_angle.included") && strcmp(sp->measure, "membrane.bend_angle.deflection"))
     return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
                             "'%s': expected membrane.bend_angle.included or membrane.bend_angle.deflection", sp->measure);
@@ -307,7 +432,8 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
   }
   s->ftol = sp->tolerance * sp->tolerance;
   R2I2_CALL(r2i2_reader_close_map(inv, "inverse",
-                                  (const char *const[]){"variables", "targets", "measure", "optimizer", NULL}));
+                                  (const char *const[]){"variables", "targets", "measure", "objective", "surface", "optimizer",
+                                                        NULL}));
   return 0;
 }
 
@@ -386,6 +512,8 @@ static pid_t start_run(const inv_ctx *ic, const double *xf, const char *run_dir)
     rc = mkdir_p(run_dir);
   if (rc == 0)
     rc = r2i2_case_load(ic->case_dir, s.n, s.sets, log, &c);
+  if (rc == 0 && ic->spec->objective == INV_OBJ_SURFACE)
+    c->outputs[R2I2_OUT_SHAPE] = 1; /* the mid-surface, in fields.h5 */
   if (rc == 0) {
     r2i2_run_opts ro = {.stop = ic->o->stop, .results_parent = run_dir};
     r2i2_run_report rr;
@@ -414,7 +542,23 @@ static int finish_run(const inv_ctx *ic, const char *run_dir, int status, double
   r2i2_scalar_list l = {0, NULL};
   if (status == 0 && r2i2_summary_read_scalars(path, &l) == 0) {
     const r2i2_scalar *s = r2i2_scalar_find(&l, ic->spec->measure);
-    if (s && isfinite(s->value) && !strcmp(s->unit, "deg"))
+    if (ic->spec->objective == INV_OBJ_SURFACE) {
+      char h5[1400];
+      snprintf(h5, sizeof h5, "%s/results/fields.h5", run_dir);
+      r2i2_opt_midsurface m;
+      int rc = r2i2_opt_midsurface_read(h5, &m);
+      double *n = rc == 0 ? malloc((size_t)ic->spec->npts * 3 * sizeof *n) : NULL;
+      if (rc == 0 && n)
+        rc = r2i2_opt_midsurface_normals(&m, ic->spec->npts, ic->spec->pts, n, h5);
+      if (rc == 0 && n)
+        *angle = r2i2_opt_normal_misfit(ic->spec->npts, n, ic->spec->target_normals, ic->spec->align, NULL);
+      if (rc < 0) {
+        fprintf(stderr, "r2i2: inverse evaluation (%s): ", run_dir);
+        r2i2_error_print(stderr, 0);
+      }
+      free(n);
+      r2i2_opt_midsurface_free(&m);
+    } else if (s && isfinite(s->value) && !strcmp(s->unit, "deg"))
       *angle = s->value;
     rename(path, keep);
   }
@@ -687,7 +831,8 @@ static int evaluate_start(const inv_ctx *ic, r2i2_log *log)
         running--;
         R2I2_CALL_GOTO(rc, done, finish_run(ic, dirs[j], status, &angle));
         R2I2_CALL_GOTO(rc, done, r2i2_opt_cache_store(cache, keys[j], xs[j], angle));
-        r2i2_log_info(log, "inverse: start simplex vertex %d: %s = %.4g deg", j + 1, sp->measure, angle);
+        r2i2_log_info(log, "inverse: start simplex vertex %d: %s = %.4g %s", j + 1, sp->measure, angle,
+                      sp->objective == INV_OBJ_SURFACE ? "deg^2" : "deg");
         break;
       }
   }
@@ -752,11 +897,15 @@ static void run_target(const inv_ctx *ic, int t)
   const inv_spec *sp = ic->spec;
   r2i2_opt_space s;
   space_of(sp, &s);
+  for (int k = 0; k < sp->nfree; ++k)
+    s.start[k] = sp->targets[t].start[k];
   r2i2_opt_settings set = sp->opt;
   set.progress = stderr;
   set.name = sp->targets[t].name;
   set.seed = sp->opt.seed + (unsigned long)t;
-  r2i2_opt_objective obj = {sp->targets[t].angle, 1};
+  /* angle: f = (theta - theta*)^2; surface: the response is the misfit itself */
+  r2i2_opt_objective obj = {sp->objective == INV_OBJ_SURFACE ? 0 : sp->targets[t].angle,
+                            sp->objective == INV_OBJ_SURFACE ? 0 : 1};
   inv_eval_ctx e = {ic, sp->targets[t].name, 0, NULL};
   char file[1500];
   snprintf(file, sizeof file, "%s/cache/%s.csv", ic->out, sp->targets[t].name);
@@ -853,7 +1002,7 @@ static int read_target(const inv_ctx *ic, int t, inv_outcome *oc, FILE *history)
       const inv_var *v = &sp->vars[sp->free_var[k]];
       fprintf(history, ",%.10g", (vals[3 + k] - v->unit_offset) / v->unit_scale);
     }
-    fprintf(history, isfinite(vals[3 + sp->nfree]) ? ",%.6f,%.6g\n" : ",,%.6g\n",
+    fprintf(history, !isfinite(vals[3 + sp->nfree]) ? ",,%.6g\n" : sp->objective == INV_OBJ_SURFACE ? ",%.6g,%.6g\n" : ",%.6f,%.6g\n",
             isfinite(vals[3 + sp->nfree]) ? vals[3 + sp->nfree] : vals[4 + sp->nfree], vals[4 + sp->nfree]);
   }
 done:
@@ -983,19 +1132,27 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
   snprintf(path, sizeof path, "%s/designs.csv", ic->out);
   FILE *f = fopen(path, "w");
   R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(f, "target,target_angle [deg]");
+  int surf = sp->objective == INV_OBJ_SURFACE;
+  fprintf(f, surf ? "target" : "target,target_angle [deg]");
   for (int k = 0; k < sp->nfree; ++k)
     fprintf(f, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
             sp->vars[sp->free_var[k]].unit);
-  fprintf(f, ",%s [deg],error [deg],within_tolerance,designs_evaluated,cache_hits,accepted_hops,stop\n", sp->measure);
-  printf("%-12s %10s", "target", "angle*");
+  fprintf(f, surf ? ",%s [deg^2],rms_normal_angle [deg]" : ",%s [deg],error [deg]", sp->measure);
+  fprintf(f, ",within_tolerance,designs_evaluated,cache_hits,accepted_hops,stop\n");
+  printf("%-12s %10s", "target", surf ? "" : "angle*");
   for (int k = 0; k < sp->nfree; ++k)
     printf(" %14s", sp->vars[sp->free_var[k]].name);
-  printf(" %10s %9s  %s\n", "reached", "error", "designs (hits), stop");
+  printf(" %10s %9s  %s\n", surf ? "misfit" : "reached", surf ? "RMS" : "error", "designs (hits), stop");
   for (int t = 0; t < sp->ntargets; ++t) {
-    double err = oc[t].angle - sp->targets[t].angle;
-    fprintf(f, "%s,%.6g", sp->targets[t].name, sp->targets[t].angle);
-    printf("%-12s %8.2f d", sp->targets[t].name, sp->targets[t].angle);
+    /* surface: the RMS normal angle sqrt(E) is the error, compared with the tolerance */
+    double err = surf ? sqrt(oc[t].angle) : oc[t].angle - sp->targets[t].angle;
+    if (surf) {
+      fprintf(f, "%s", sp->targets[t].name);
+      printf("%-12s %10s", sp->targets[t].name, "");
+    } else {
+      fprintf(f, "%s,%.6g", sp->targets[t].name, sp->targets[t].angle);
+      printf("%-12s %8.2f d", sp->targets[t].name, sp->targets[t].angle);
+    }
     for (int k = 0; k < sp->nfree; ++k) {
       const inv_var *v = &sp->vars[sp->free_var[k]];
       double u = (oc[t].x[k] - v->unit_offset) / v->unit_scale;
@@ -1008,7 +1165,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     else
       fprintf(f, ",,");
     fprintf(f, ",%d,%d,%d,%d,%s\n", within, oc[t].evaluations, oc[t].hits, oc[t].accepted, oc[t].stop);
-    printf(" %8.2f d %+8.2f d  %d (%d), %s%s\n", oc[t].angle, err, oc[t].evaluations, oc[t].hits, oc[t].stop,
+    printf(surf ? " %8.4g d2 %8.4g d  %d (%d), %s%s\n" : " %8.2f d %+8.2f d  %d (%d), %s%s\n", oc[t].angle, err, oc[t].evaluations, oc[t].hits, oc[t].stop,
            within ? "" : "  NOT within tolerance");
   }
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
@@ -1033,7 +1190,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     ns++;
     tx[t][0] = 1;
     tx[t][1] = oc[t].call[m - 1] > 1 ? oc[t].call[m - 1] : 2;
-    ty[t][0] = ty[t][1] = sp->targets[t].angle;
+    ty[t][0] = ty[t][1] = surf ? 0 : sp->targets[t].angle;
     snprintf(labels[ns], sizeof labels[ns], "%s target", sp->targets[t].name);
     ser[ns] = (r2i2_series){2, tx[t], ty[t], labels[ns], 0};
     ns++;
@@ -1041,7 +1198,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
   if (ns > 0) {
     char yl[200];
     snprintf(path, sizeof path, "%s/history.png", ic->out);
-    snprintf(yl, sizeof yl, "%s [deg]", sp->measure);
+    snprintf(yl, sizeof yl, "%s [%s]", sp->measure, surf ? "deg^2" : "deg");
     r2i2_plot_opts po = {"r2i2 inverse: every design the search asked for", "call [-]", yl, 0, 0, 0, 0};
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   }
@@ -1084,6 +1241,57 @@ static int commit(const inv_ctx *ic)
   return 0;
 }
 
+/* The surface objective's sample points: the cell centres of a grid[0] x grid[1] grid
+ * over the outline's bounding box that lie inside the outline (the reference plane is the
+ * same for every design: only heaters move). */
+static int sample_points(const r2i2_case *c, inv_spec *sp)
+{
+  double lo[2], hi[2];
+  r2i2_region_bbox(&c->layout.outline, lo, hi);
+  int n = sp->grid[0] * sp->grid[1];
+  double *g = malloc((size_t)n * 2 * sizeof *g);
+  R2I2_CHECK(g, R2I2_MEMORY, "cannot allocate the surface sample points");
+  r2i2_opt_grid_points(sp->grid[0], sp->grid[1], lo, hi, g);
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (r2i2_point_in_region((r2i2_point){g[2 * i], g[2 * i + 1]}, &c->layout.outline)) {
+      g[2 * m] = g[2 * i];
+      g[2 * m + 1] = g[2 * i + 1];
+      m++;
+    }
+  free(sp->pts);
+  sp->pts = g;
+  sp->npts = m;
+  R2I2_CHECK(m >= 3, R2I2_CASE, "inverse.surface.grid: only %d of the %d x %d sample points lie inside the outline; "
+             "use a finer grid", m, sp->grid[0], sp->grid[1]);
+  return 0;
+}
+
+/* The target's normals at the sample points: a cylinder, or a run's fields.h5. */
+static int target_normals(const inv_ctx *ic, inv_spec *sp)
+{
+  const inv_target *t = &sp->targets[0];
+  sp->target_normals = malloc((size_t)sp->npts * 3 * sizeof *sp->target_normals);
+  R2I2_CHECK(sp->target_normals, R2I2_MEMORY, "cannot allocate the target normals");
+  if (t->cylinder) {
+    r2i2_opt_cylinder_normals(sp->npts, sp->pts, t->radius, t->axis_x, sp->target_normals);
+    return 0;
+  }
+  char path[2100];
+  if (t->fields[0] == '/')
+    snprintf(path, sizeof path, "%s", t->fields);
+  else
+    snprintf(path, sizeof path, "%s/%s", ic->case_dir, t->fields);
+  r2i2_opt_midsurface m;
+  int rc = r2i2_opt_midsurface_read(path, &m);
+  if (rc == 0)
+    rc = r2i2_opt_midsurface_normals(&m, sp->npts, sp->pts, sp->target_normals, path);
+  r2i2_opt_midsurface_free(&m);
+  if (rc < 0)
+    r2i2_error_prefix(rc, "inverse.targets[0].surface.fields: ");
+  return rc;
+}
+
 int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log *log)
 {
   struct timespec t0, t1;
@@ -1117,7 +1325,9 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
     design_sets(&ic, xf, &ds);
     r2i2_case *c = NULL;
     rc = r2i2_case_load(case_dir, ds.n, ds.sets, NULL, &c);
-    if (rc == 0 && !c->outputs[R2I2_OUT_BEND_ANGLE])
+    if (rc == 0 && corner == 0 && sp->objective == INV_OBJ_SURFACE)
+      rc = sample_points(c, sp);
+    if (rc == 0 && sp->objective == INV_OBJ_ANGLE && !c->outputs[R2I2_OUT_BEND_ANGLE])
       rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
                           "%s: key 'outputs': the design is measured by its bend angle; add bend_angle", c->file);
     r2i2_case_destroy(&c);
@@ -1134,6 +1344,8 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
       goto done;
     }
   }
+  if (sp->objective == INV_OBJ_SURFACE)
+    R2I2_CALL_GOTO(rc, done, target_normals(&ic, sp));
   /* the output folder; an interrupted run's partial folder is kept and resumed */
   R2I2_CALL_GOTO(rc, done, mkdir_p(ic.out));
   snprintf(path, sizeof path, "%s/runs", ic.out);
@@ -1144,7 +1356,13 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   remove_claims(&ic);
   r2i2_log_info(log, "inverse: %d target(s), %d free variable(s), budget %d design(s) per target", sp->ntargets,
                 sp->nfree, sp->opt.budget);
-  R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
+  /* the shared start simplex, run side by side first; targets with their own start
+   * begin at once (their runs share the slots) */
+  int own = 0;
+  for (int t = 0; t < sp->ntargets; ++t)
+    own += sp->targets[t].own_start;
+  if (own == 0)
+    R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
 
   int jobs = sp->ntargets; /* every target at once; the runs share `jobs` slots */
   pid_t pids[INV_MAX_TARGETS] = {0};
@@ -1188,7 +1406,8 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   for (int k = 0; k < sp->nfree; ++k)
     fprintf(hist, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
             sp->vars[sp->free_var[k]].unit);
-  fprintf(hist, ",%s [deg],objective [deg^2]\n", sp->measure);
+  fprintf(hist, sp->objective == INV_OBJ_SURFACE ? ",%s [deg^2],objective [deg^2]\n" : ",%s [deg],objective [deg^2]\n",
+          sp->measure);
   for (int t = 0; t < sp->ntargets && rc == 0; ++t)
     rc = read_target(&ic, t, &oc[t], hist);
   if (fclose(hist) != 0 && rc == 0)
@@ -1206,6 +1425,10 @@ done:
     free(oc[t].resp);
   }
   free(oc);
+  if (sp) {
+    free(sp->pts);
+    free(sp->target_normals);
+  }
   free(sp);
   r2i2_tree_destroy(&tree);
   return rc;
