@@ -34,6 +34,7 @@ typedef struct {
   int tied;                 /* index (into vars) of the free variable it equals; -1: free */
   double scale, offset;     /* tied: x = scale * x_tied + offset (SI) */
   double lower, upper, start, resolution; /* free: SI */
+  int shared;               /* free: one value for every target's design (a joint search) */
   char unit[32];            /* how the value is written into the case ("mm", "" bare) */
   double unit_scale, unit_offset;
   r2i2_dim dim;
@@ -56,6 +57,7 @@ typedef struct {
   inv_var vars[INV_MAX_VARS];
   int nfree;
   int free_var[R2I2_OPT_MAX_VARS]; /* vars index of free variable k */
+  int nshared;              /* free variables with shared: true; > 0 makes the search joint */
   int ntargets;
   inv_target targets[INV_MAX_TARGETS];
   char measure[160];
@@ -209,8 +211,11 @@ static int read_variable(r2i2_tree *tree, r2i2_node *v, const char *path, inv_sp
     if (found && (!same_dim(d, x->dim) || !(x->resolution > 0) || x->resolution > 0.5 * (x->upper - x->lower)))
       return r2i2_reader_fail(r2i2_node_get(v, "resolution"), sub,
                               "expected a positive value in the unit of lower, at most half of upper - lower");
+    snprintf(sub, sizeof sub, "%s.shared", path);
+    R2I2_CALL(r2i2_read_bool(v, "shared", sub, R2I2_OPTIONAL, &x->shared, NULL));
+    sp->nshared += x->shared;
     R2I2_CALL(r2i2_reader_close_map(v, path, (const char *const[]){"name", "key", "lower", "upper", "start",
-                                                                    "resolution", NULL}));
+                                                                    "resolution", "shared", NULL}));
     sp->free_var[sp->nfree++] = sp->nvars;
   }
   sp->nvars++;
@@ -240,6 +245,9 @@ static int read_target_start(r2i2_node *t, const char *path, const inv_spec *sp,
       return r2i2_reader_fail(s->items[i], k, "'%s' is not a free variable (a start is given for variables with "
                               "bounds)", s->keys[i]);
     const inv_var *v = &sp->vars[j];
+    if (v->shared)
+      return r2i2_reader_fail(s->items[i], k, "'%s' is shared by every target: its start is the variable's start",
+                              s->keys[i]);
     double x = 0;
     r2i2_dim d;
     char u[32];
@@ -372,6 +380,17 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
       R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "surface", "start", NULL}));
     }
     sp->ntargets++;
+  }
+  if (sp->nshared > 0) {
+    int n = sp->nshared + sp->ntargets * (sp->nfree - sp->nshared);
+    if (n > R2I2_OPT_MAX_VARS)
+      return r2i2_reader_fail(vars, "inverse.variables",
+                              "the joint search (shared variables) has %d shared + %d targets x %d own = %d "
+                              "variables; at most %d", sp->nshared, sp->ntargets, sp->nfree - sp->nshared, n,
+                              R2I2_OPT_MAX_VARS);
+    if (sp->objective == INV_OBJ_SURFACE)
+      return r2i2_reader_fail(vars, "inverse.variables", "shared variables are for objective angle (several "
+                              "targets); the surface objective has one target");
   }
   if (sp->objective == INV_OBJ_SURFACE && sp->ntargets != 1)
     return r2i2_reader_fail(tg, "inverse.targets",
@@ -1292,6 +1311,209 @@ static int target_normals(const inv_ctx *ic, inv_spec *sp)
   return rc;
 }
 
+static void history_header(const inv_spec *sp, FILE *hist)
+{
+  fprintf(hist, "target,call,hop,design,cached");
+  for (int k = 0; k < sp->nfree; ++k)
+    fprintf(hist, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
+            sp->vars[sp->free_var[k]].unit);
+  fprintf(hist, sp->objective == INV_OBJ_SURFACE ? ",%s [deg^2],objective [deg^2]\n" : ",%s [deg],objective [deg^2]\n",
+          sp->measure);
+}
+
+/* ---- the joint search: variables shared by every target's design ----
+ * One basin-hopping search over x = [shared free variables, then for each target its own
+ * free variables], minimising sum_s (theta_s - theta*_s)^2: an evaluation runs every
+ * target's design (jobs at once), each design cached on its own (cache/evaluations.csv),
+ * the joint objective in joint.csv. */
+typedef struct {
+  const inv_ctx *ic;
+  r2i2_opt_cache *designs;
+  int count;
+} inv_joint;
+
+static void joint_design(const inv_spec *sp, const double *xj, int t, double *xf)
+{
+  int js = 0, jp = sp->nshared + t * (sp->nfree - sp->nshared);
+  for (int k = 0; k < sp->nfree; ++k)
+    xf[k] = sp->vars[sp->free_var[k]].shared ? xj[js++] : xj[jp++];
+}
+
+static void joint_space(const inv_spec *sp, r2i2_opt_space *s)
+{
+  memset(s, 0, sizeof *s);
+  int nper = sp->nfree - sp->nshared;
+  s->n = sp->nshared + sp->ntargets * nper;
+  int js = 0;
+  for (int k = 0; k < sp->nfree; ++k) {
+    const inv_var *v = &sp->vars[sp->free_var[k]];
+    int idx[INV_MAX_TARGETS], m = 0;
+    if (v->shared)
+      idx[m++] = js++;
+    else
+      for (int t = 0; t < sp->ntargets; ++t) {
+        int before = 0; /* own variables before k */
+        for (int q = 0; q < k; ++q)
+          before += !sp->vars[sp->free_var[q]].shared;
+        idx[m++] = sp->nshared + t * nper + before;
+      }
+    for (int i = 0; i < m; ++i) {
+      s->lower[idx[i]] = v->lower;
+      s->upper[idx[i]] = v->upper;
+      s->resolution[idx[i]] = v->resolution;
+      /* shared: the first target's start (all agree unless given per target) */
+      s->start[idx[i]] = v->shared ? sp->targets[0].start[k] : sp->targets[i].start[k];
+    }
+  }
+}
+
+static void design_key(const inv_spec *sp, const double *xf, long *key)
+{
+  for (int k = 0; k < sp->nfree; ++k) {
+    const inv_var *v = &sp->vars[sp->free_var[k]];
+    key[k] = lround((xf[k] - v->lower) / v->resolution);
+  }
+}
+
+static int eval_joint(void *p, int n, const double *xj, double *response)
+{
+  (void)n;
+  inv_joint *J = p;
+  const inv_ctx *ic = J->ic;
+  const inv_spec *sp = ic->spec;
+  int T = sp->ntargets, jobs = ic->o->jobs > 0 ? ic->o->jobs : sp->jobs, rc = 0;
+  double xf[INV_MAX_TARGETS][R2I2_OPT_MAX_VARS], ang[INV_MAX_TARGETS];
+  long key[INV_MAX_TARGETS][R2I2_OPT_MAX_VARS];
+  pid_t pid[INV_MAX_TARGETS] = {0};
+  int need[INV_MAX_TARGETS] = {0}, running = 0;
+  char (*dirs)[1400] = calloc(INV_MAX_TARGETS, sizeof *dirs);
+  R2I2_CHECK(dirs, R2I2_MEMORY, "cannot allocate the joint evaluation");
+  for (int t = 0; t < T; ++t) {
+    joint_design(sp, xj, t, xf[t]);
+    design_key(sp, xf[t], key[t]);
+    int hit = r2i2_opt_cache_lookup(J->designs, key[t], &ang[t]);
+    R2I2_CALL_GOTO(rc, done, hit);
+    need[t] = !hit;
+    for (int q = 0; q < t && need[t]; ++q)
+      if (!memcmp(key[q], key[t], sizeof key[t]))
+        need[t] = 2 + q; /* the same design as target q: its run */
+  }
+  for (int next = 0; next < T || running > 0;) {
+    while (running < jobs && next < T) {
+      int t = next++;
+      if (need[t] != 1)
+        continue;
+      snprintf(dirs[t], sizeof dirs[t], "%s/runs/joint-%03d-%s-%d", ic->out, ++J->count, sp->targets[t].name,
+               (int)getpid());
+      pid[t] = start_run(ic, xf[t], dirs[t]);
+      R2I2_CHECK_GOTO(rc, done, pid[t] > 0, R2I2_INTERNAL, "cannot start an evaluation: %s", strerror(errno));
+      running++;
+    }
+    if (running == 0)
+      break;
+    int ws = 0;
+    pid_t w = waitpid(-1, &ws, 0);
+    if (w < 0 && errno == EINTR)
+      continue;
+    R2I2_CHECK_GOTO(rc, done, w > 0, R2I2_INTERNAL, "waiting for an evaluation: %s", strerror(errno));
+    for (int t = 0; t < T; ++t)
+      if (pid[t] == w) {
+        pid[t] = 0;
+        running--;
+        int status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        R2I2_CALL_GOTO(rc, done, finish_run(ic, dirs[t], status, &ang[t]));
+        R2I2_CALL_GOTO(rc, done, r2i2_opt_cache_store(J->designs, key[t], xf[t], ang[t]));
+      }
+  }
+  double sum = 0;
+  for (int t = 0; t < T; ++t) {
+    if (need[t] >= 2)
+      ang[t] = ang[need[t] - 2];
+    double e = ang[t] - sp->targets[t].angle;
+    sum += e * e;
+  }
+  *response = sum; /* NAN when a run failed: the objective is then R2I2_OPT_FAILED */
+done:
+  for (int t = 0; t < T; ++t)
+    if (pid[t] > 0) {
+      int st;
+      wait_status(pid[t], &st);
+    }
+  free(dirs);
+  return rc;
+}
+
+static int run_joint(const inv_ctx *ic, inv_outcome *oc, FILE *hist)
+{
+  const inv_spec *sp = ic->spec;
+  r2i2_opt_space s;
+  joint_space(sp, &s);
+  r2i2_opt_settings set = sp->opt;
+  set.progress = stderr;
+  set.name = "joint";
+  r2i2_opt_objective obj = {0, 0};
+  char file[1500];
+  snprintf(file, sizeof file, "%s/cache/evaluations.csv", ic->out);
+  inv_joint J = {ic, NULL, 0};
+  r2i2_opt_cache *jc = NULL;
+  r2i2_opt_result res;
+  memset(&res, 0, sizeof res);
+  int rc = r2i2_opt_cache_create(sp->nfree, file, &J.designs);
+  snprintf(file, sizeof file, "%s/joint.csv", ic->out);
+  if (rc == 0)
+    rc = r2i2_opt_cache_create(s.n, file, &jc);
+  if (rc == 0)
+    rc = r2i2_opt_basinhop(&s, &set, &obj, eval_joint, &J, jc, &res);
+  for (int t = 0; rc == 0 && t < sp->ntargets; ++t) {
+    inv_outcome *o = &oc[t];
+    memset(o, 0, sizeof *o);
+    o->evaluations = res.evaluations;
+    o->hits = res.cache_hits;
+    o->accepted = res.accepted;
+    snprintf(o->stop, sizeof o->stop, "%s", r2i2_opt_stop_name(res.stop));
+    o->f = res.best_f;
+    joint_design(sp, res.best_x, t, o->x);
+    long key[R2I2_OPT_MAX_VARS];
+    design_key(sp, o->x, key);
+    o->angle = NAN;
+    if (r2i2_opt_cache_lookup(J.designs, key, &o->angle) != 1)
+      o->angle = NAN;
+    o->call = malloc((size_t)(res.nrecords + 1) * sizeof *o->call);
+    o->resp = malloc((size_t)(res.nrecords + 1) * sizeof *o->resp);
+    if (!o->call || !o->resp) {
+      rc = r2i2_error_set(R2I2_MEMORY, __FILE__, __LINE__, __func__, "cannot keep the joint history");
+      break;
+    }
+    for (int r = 0; r < res.nrecords; ++r) {
+      const r2i2_opt_record *rec = &res.records[r];
+      double xf[R2I2_OPT_MAX_VARS], a = NAN;
+      joint_design(sp, rec->x, t, xf);
+      design_key(sp, xf, key);
+      if (r2i2_opt_cache_lookup(J.designs, key, &a) != 1)
+        a = NAN;
+      o->call[o->nrec] = r + 1;
+      o->resp[o->nrec++] = a;
+      fprintf(hist, "%s,%d,%d,%d,%d", sp->targets[t].name, r + 1, rec->hop, rec->evaluation, rec->cached);
+      for (int k = 0; k < sp->nfree; ++k) {
+        const inv_var *v = &sp->vars[sp->free_var[k]];
+        fprintf(hist, ",%.10g", (xf[k] - v->unit_offset) / v->unit_scale);
+      }
+      if (isfinite(a))
+        fprintf(hist, ",%.6f,%.6g\n", a, rec->f);
+      else
+        fprintf(hist, ",,%.6g\n", rec->f);
+    }
+  }
+  if (rc < 0) {
+    fprintf(stderr, "r2i2: inverse joint search: ");
+    r2i2_error_print(stderr, 0);
+  }
+  r2i2_opt_result_free(&res);
+  r2i2_opt_cache_destroy(&jc);
+  r2i2_opt_cache_destroy(&J.designs);
+  return rc;
+}
+
 int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log *log)
 {
   struct timespec t0, t1;
@@ -1361,13 +1583,13 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   int own = 0;
   for (int t = 0; t < sp->ntargets; ++t)
     own += sp->targets[t].own_start;
-  if (own == 0)
+  if (own == 0 && sp->nshared == 0)
     R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
 
-  int jobs = sp->ntargets; /* every target at once; the runs share `jobs` slots */
+  int jobs = sp->nshared > 0 ? 0 : sp->ntargets; /* every target at once; the runs share `jobs` slots */
   pid_t pids[INV_MAX_TARGETS] = {0};
   int status[INV_MAX_TARGETS] = {0}, running = 0, next = 0, failed = 0;
-  while (next < sp->ntargets || running > 0) {
+  while (jobs > 0 && (next < sp->ntargets || running > 0)) {
     while (running < jobs && next < sp->ntargets && !(o->stop && *o->stop)) {
       int t = next++;
       fflush(NULL);
@@ -1393,26 +1615,33 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
         failed += status[t] != 0;
       }
   }
+  snprintf(path, sizeof path, "%s/history.csv", ic.out);
+  FILE *hist = NULL;
+  if (sp->nshared > 0) {
+    hist = fopen(path, "w");
+    R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+    history_header(sp, hist);
+    rc = run_joint(&ic, oc, hist);
+    if (fclose(hist) != 0 && rc == 0)
+      rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
+    R2I2_CALL_GOTO(rc, done, rc);
+  }
   R2I2_CALL_GOTO(rc, done, merge_cache(&ic, sp->nfree));
   remove_claims(&ic);
   R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
                   "inverse design interrupted: evaluations done are kept in %s/cache; a rerun reuses them", ic.out);
   R2I2_CHECK_GOTO(rc, done, failed == 0, R2I2_NUMERIC, "%d of %d target(s) failed (messages above); evaluations done "
                   "are kept in %s/cache and a rerun reuses them", failed, sp->ntargets, ic.out);
-  snprintf(path, sizeof path, "%s/history.csv", ic.out);
-  FILE *hist = fopen(path, "w");
-  R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(hist, "target,call,hop,design,cached");
-  for (int k = 0; k < sp->nfree; ++k)
-    fprintf(hist, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
-            sp->vars[sp->free_var[k]].unit);
-  fprintf(hist, sp->objective == INV_OBJ_SURFACE ? ",%s [deg^2],objective [deg^2]\n" : ",%s [deg],objective [deg^2]\n",
-          sp->measure);
-  for (int t = 0; t < sp->ntargets && rc == 0; ++t)
-    rc = read_target(&ic, t, &oc[t], hist);
-  if (fclose(hist) != 0 && rc == 0)
-    rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
-  R2I2_CALL_GOTO(rc, done, rc);
+  if (sp->nshared == 0) {
+    hist = fopen(path, "w");
+    R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+    history_header(sp, hist);
+    for (int t = 0; t < sp->ntargets && rc == 0; ++t)
+      rc = read_target(&ic, t, &oc[t], hist);
+    if (fclose(hist) != 0 && rc == 0)
+      rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
+    R2I2_CALL_GOTO(rc, done, rc);
+  }
   clock_gettime(CLOCK_MONOTONIC, &t1);
   R2I2_CALL_GOTO(rc, done, write_outputs(&ic, oc, (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec)));
   snprintf(path, sizeof path, "%s/targets", ic.out);

@@ -7,3 +7,5 @@ r2i2_script_test(test_cli_inverse LABEL cli TIMEOUT 400
 r2i2_test(test_opt_surface LABEL verification SOURCES test_surface.c)
 r2i2_script_test(test_cli_inverse_surface LABEL cli TIMEOUT 400
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_inverse_surface.py)
+r2i2_script_test(test_cli_inverse_joint LABEL cli TIMEOUT 400
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_inverse_joint.py)
