@@ -58,25 +58,25 @@ inverse:
   variables:
     - name: a                 # the diamond's span along the actuator
       key: geometry.heaters[0].span[0]
-      lower: 10 mm
-      upper: 84 mm
-      start: 42 mm
+      lower: 14 mm            # the scan (docs/inverse.md): the angle rises monotonically with a
+      upper: 56 mm            # from 83.7 deg (14 mm) to 136.0 deg (56 mm); 10 mm bends back to 88.3
+      start: 32.3 mm
       resolution: 0.1 mm      # designs closer than this are one design (cache key)
     - {name: east_outer, key: "geometry.heaters[0].electrodes[0].segment[0][0]", equals: a, scale: 0.5}
     - {name: east_inner, key: "geometry.heaters[0].electrodes[0].segment[1][0]", equals: a, scale: 0.5, offset: -0.4 mm}
     - {name: west_outer, key: "geometry.heaters[0].electrodes[2].segment[0][0]", equals: a, scale: -0.5}
     - {name: west_inner, key: "geometry.heaters[0].electrodes[2].segment[1][0]", equals: a, scale: -0.5, offset: 0.4 mm}
-  targets:
-    - {name: theta90,  angle: 90 deg}
-    - {name: theta110, angle: 110 deg}
-    - {name: theta130, angle: 130 deg}
+  targets:                    # warm starts: the scan interpolated linearly between its neighbours
+    - {name: theta90,  angle: 90 deg,  start: {a: 19.0 mm}}   # 14 mm: 83.70, 21 mm: 92.57 deg
+    - {name: theta110, angle: 110 deg, start: {a: 32.3 mm}}   # 28 mm: 99.6, 35 mm: 116.67 deg
+    - {name: theta130, angle: 130 deg, start: {a: 50.0 mm}}   # 42 mm: 122.03, 56 mm: 136.00 deg
   measure: membrane.bend_angle.included
   optimizer:
     seed: 7
-    hops: 4
-    step: 0.2                 # of the range (upper - lower)
+    hops: 2
+    step: 0.05                # of the range: about 1 mm, 1-2.5 deg near the starts
     temperature: 25           # deg^2, the objective's unit
-    budget: 12                # distinct designs per target
-    local_iterations: 3       # short local searches: the angle is noisy in a, hops matter more
+    budget: 6                 # distinct designs per target (one run: ~80 s CPU)
+    local_iterations: 5
     tolerance: 1 deg
     jobs: 2
