@@ -1538,11 +1538,18 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   R2I2_CALL_GOTO(rc, done, read_spec(tree, sp));
   r2i2_opt_space s;
   space_of(sp, &s);
-  /* every corner of the design space and the start must be a valid case */
-  for (int corner = 0; corner < (1 << (sp->nfree < 4 ? sp->nfree : 4)) + 1; ++corner) {
+  /* every corner of the design space, the start and the targets' own starts must be
+   * valid cases */
+  int ncorners = (1 << (sp->nfree < 4 ? sp->nfree : 4)) + 1;
+  for (int corner = 0; corner < ncorners + sp->ntargets; ++corner) {
     double xf[R2I2_OPT_MAX_VARS];
+    if (corner >= ncorners && !sp->targets[corner - ncorners].own_start)
+      continue;
     for (int k = 0; k < sp->nfree; ++k)
-      xf[k] = corner == 0 ? s.start[k] : (((corner - 1) >> k) & 1) ? s.upper[k] : s.lower[k];
+      xf[k] = corner >= ncorners ? sp->targets[corner - ncorners].start[k]
+              : corner == 0      ? s.start[k]
+              : (((corner - 1) >> k) & 1) ? s.upper[k]
+                                          : s.lower[k];
     inv_sets ds;
     design_sets(&ic, xf, &ds);
     r2i2_case *c = NULL;
@@ -1561,8 +1568,9 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
         len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %.6g %s", k ? ", " : "", v->name,
                                 (xf[k] - v->unit_offset) / v->unit_scale, v->unit);
       }
-      r2i2_error_prefix(rc, "inverse: the design at the %s (%s) is not a valid case: ",
-                        corner ? "corner of the bounds" : "start", at);
+      r2i2_error_prefix(rc, "inverse: the design at the %s%s (%s) is not a valid case: ",
+                        corner >= ncorners ? "start of target " : corner ? "corner of the bounds" : "start",
+                        corner >= ncorners ? sp->targets[corner - ncorners].name : "", at);
       goto done;
     }
   }
