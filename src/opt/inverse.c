@@ -22,6 +22,7 @@
 #include "io/summary.h"
 #include "io/tree.h"
 #include "opt/basinhop.h"
+#include "opt/surface.h"
 #include "plot/plot.h"
 #include "scene/scene.h"
 
@@ -33,6 +34,7 @@ typedef struct {
   int tied;                 /* index (into vars) of the free variable it equals; -1: free */
   double scale, offset;     /* tied: x = scale * x_tied + offset (SI) */
   double lower, upper, start, resolution; /* free: SI */
+  int shared;               /* free: one value for every target's design (a joint search) */
   char unit[32];            /* how the value is written into the case ("mm", "" bare) */
   double unit_scale, unit_offset;
   r2i2_dim dim;
@@ -40,17 +42,31 @@ typedef struct {
 
 typedef struct {
   char name[64];
-  double angle;             /* deg */
+  double angle;             /* deg (objective angle) */
+  int cylinder;             /* objective surface: 1 analytic cylinder, 0 a run's fields.h5 */
+  double radius, axis_x;    /* cylinder: signed radius, axis position (m) */
+  char fields[1024];        /* fields.h5 path (relative paths: to the case folder) */
+  int own_start;            /* 1: start below, else the variables' start */
+  double start[R2I2_OPT_MAX_VARS]; /* per free variable, SI */
 } inv_target;
+
+enum { INV_OBJ_ANGLE, INV_OBJ_SURFACE };
 
 typedef struct {
   int nvars;
   inv_var vars[INV_MAX_VARS];
   int nfree;
   int free_var[R2I2_OPT_MAX_VARS]; /* vars index of free variable k */
+  int nshared;              /* free variables with shared: true; > 0 makes the search joint */
   int ntargets;
   inv_target targets[INV_MAX_TARGETS];
   char measure[160];
+  int objective;            /* INV_OBJ_ANGLE, INV_OBJ_SURFACE */
+  int align;                /* surface: 1 best rotation before comparing */
+  int grid[2];              /* surface: sample grid over the outline's bounding box */
+  int npts;                 /* surface: sample points inside the outline */
+  double *pts;              /* 2 npts, m */
+  double *target_normals;   /* 3 npts, of target 0 */
   double tolerance;         /* deg */
   int jobs;
   r2i2_opt_settings opt;
@@ -195,11 +211,85 @@ static int read_variable(r2i2_tree *tree, r2i2_node *v, const char *path, inv_sp
     if (found && (!same_dim(d, x->dim) || !(x->resolution > 0) || x->resolution > 0.5 * (x->upper - x->lower)))
       return r2i2_reader_fail(r2i2_node_get(v, "resolution"), sub,
                               "expected a positive value in the unit of lower, at most half of upper - lower");
+    snprintf(sub, sizeof sub, "%s.shared", path);
+    R2I2_CALL(r2i2_read_bool(v, "shared", sub, R2I2_OPTIONAL, &x->shared, NULL));
+    sp->nshared += x->shared;
     R2I2_CALL(r2i2_reader_close_map(v, path, (const char *const[]){"name", "key", "lower", "upper", "start",
-                                                                    "resolution", NULL}));
+                                                                    "resolution", "shared", NULL}));
     sp->free_var[sp->nfree++] = sp->nvars;
   }
   sp->nvars++;
+  return 0;
+}
+
+/* targets[i].start: {VARIABLE: value, ...} for free variables (a warm start, e.g. from a
+ * scan); the others start at their variable's start. */
+static int read_target_start(r2i2_node *t, const char *path, const inv_spec *sp, inv_target *tg)
+{
+  for (int k = 0; k < sp->nfree; ++k)
+    tg->start[k] = sp->vars[sp->free_var[k]].start;
+  char sub[120];
+  snprintf(sub, sizeof sub, "%s.start", path);
+  r2i2_node *s = r2i2_node_get(t, "start");
+  if (!s)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_map(s, sub));
+  for (int i = 0; i < s->n; ++i) {
+    char k[300];
+    snprintf(k, sizeof k, "%s.%s", sub, s->keys[i]);
+    int j = find_var(sp, s->keys[i]), f = -1;
+    for (int q = 0; q < sp->nfree; ++q)
+      if (sp->free_var[q] == j)
+        f = q;
+    if (f < 0)
+      return r2i2_reader_fail(s->items[i], k, "'%s' is not a free variable (a start is given for variables with "
+                              "bounds)", s->keys[i]);
+    const inv_var *v = &sp->vars[j];
+    if (v->shared)
+      return r2i2_reader_fail(s->items[i], k, "'%s' is shared by every target: its start is the variable's start",
+                              s->keys[i]);
+    double x = 0;
+    r2i2_dim d;
+    char u[32];
+    R2I2_CALL(read_value(s, s->keys[i], k, R2I2_REQUIRED, &x, &d, u, sizeof u, NULL, NULL, NULL));
+    if (!same_dim(d, v->dim) || x < v->lower || x > v->upper)
+      return r2i2_reader_fail(s->items[i], k, "expected a value between the bounds of '%s' (%.6g to %.6g %s)",
+                              v->name, (v->lower - v->unit_offset) / v->unit_scale,
+                              (v->upper - v->unit_offset) / v->unit_scale, v->unit);
+    tg->start[f] = x;
+  }
+  tg->own_start = 1;
+  return 0;
+}
+
+/* targets[i].surface: {fields: PATH} or {cylinder: RADIUS, axis_x: X} */
+static int read_target_surface(r2i2_reader *rd, r2i2_node *t, const char *path, inv_target *tg)
+{
+  char sub[120];
+  snprintf(sub, sizeof sub, "%s.surface", path);
+  r2i2_node *s = r2i2_node_get(t, "surface");
+  if (!s)
+    return r2i2_reader_fail(t, sub, "missing; objective surface needs a target surface: {fields: run/fields.h5} "
+                            "or {cylinder: 80 mm}");
+  R2I2_CALL(r2i2_reader_expect_map(s, sub));
+  int hf = 0, hc = 0;
+  char k[160];
+  snprintf(k, sizeof k, "%s.fields", sub);
+  R2I2_CALL(r2i2_read_string(s, "fields", k, R2I2_OPTIONAL, tg->fields, sizeof tg->fields, &hf));
+  snprintf(k, sizeof k, "%s.cylinder", sub);
+  R2I2_CALL(r2i2_read_quantity(rd, s, "cylinder", k, R2I2_Q_LENGTH, R2I2_ANY, R2I2_OPTIONAL, &tg->radius, &hc));
+  if (hf == hc)
+    return r2i2_reader_fail(s, sub, "expected exactly one of fields (a run's fields.h5) and cylinder (a signed "
+                            "radius, e.g. 80 mm)");
+  if (hc && !(fabs(tg->radius) > 0))
+    return r2i2_reader_fail(r2i2_node_get(s, "cylinder"), k, "a radius must not be 0 (a flat target is a large radius)");
+  tg->cylinder = hc;
+  snprintf(k, sizeof k, "%s.axis_x", sub);
+  int ha = 0;
+  R2I2_CALL(r2i2_read_quantity(rd, s, "axis_x", k, R2I2_Q_LENGTH, R2I2_ANY, R2I2_OPTIONAL, &tg->axis_x, &ha));
+  if (ha && !hc)
+    return r2i2_reader_fail(r2i2_node_get(s, "axis_x"), k, "only with cylinder");
+  R2I2_CALL(r2i2_reader_close_map(s, sub, (const char *const[]){"fields", "cylinder", "axis_x", NULL}));
   return 0;
 }
 
@@ -213,6 +303,35 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
                             "optimizer; see docs/inverse.md)");
   R2I2_CALL(r2i2_reader_expect_map(inv, "inverse"));
   r2i2_reader rd = {tree, NULL};
+  int found = 0;
+  R2I2_CALL(r2i2_read_enum(inv, "objective", "inverse.objective", R2I2_OPTIONAL,
+                           (const char *const[]){"angle", "surface", NULL}, &sp->objective, &found));
+  sp->align = 1;
+  sp->grid[0] = 24;
+  sp->grid[1] = 8;
+  r2i2_node *sf = r2i2_node_get(inv, "surface");
+  if (sf && sp->objective != INV_OBJ_SURFACE)
+    return r2i2_reader_fail(sf, "inverse.surface", "only with objective: surface");
+  if (sf) {
+    R2I2_CALL(r2i2_reader_expect_map(sf, "inverse.surface"));
+    int al = 0;
+    R2I2_CALL(r2i2_read_enum(sf, "align", "inverse.surface.align", R2I2_OPTIONAL,
+                             (const char *const[]){"rotation", "none", NULL}, &al, &found));
+    sp->align = al == 0;
+    r2i2_node *g = r2i2_node_get(sf, "grid");
+    if (g) {
+      int ok = g->kind == R2I2_NODE_SEQ && g->n == 2;
+      for (int k = 0; ok && k < 2; ++k) {
+        char *end = NULL;
+        long v = g->items[k]->kind == R2I2_NODE_SCALAR ? strtol(g->items[k]->text, &end, 10) : 0;
+        ok = end && *end == 0 && v >= 2 && v <= 1000;
+        sp->grid[k] = (int)v;
+      }
+      if (!ok)
+        return r2i2_reader_fail(g, "inverse.surface.grid", "expected [nx, ny], two integers from 2 to 1000");
+    }
+    R2I2_CALL(r2i2_reader_close_map(sf, "inverse.surface", (const char *const[]){"grid", "align", NULL}));
+  }
 
   r2i2_node *vars = r2i2_node_get(inv, "variables");
   if (!vars)
@@ -248,17 +367,42 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
     for (int j = 0; j < sp->ntargets; ++j)
       if (!strcmp(sp->targets[j].name, t->name))
         return r2i2_reader_fail(r2i2_node_get(tg->items[i], "name"), sub, "target name '%s' is used twice", t->name);
-    snprintf(sub, sizeof sub, "%s.angle", path);
-    double rad = 0;
-    R2I2_CALL(r2i2_read_quantity(&rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
-                                 R2I2_REQUIRED, &rad, NULL));
-    t->angle = rad * 180 / M_PI;
-    R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "angle", NULL}));
+    R2I2_CALL(read_target_start(tg->items[i], path, sp, t));
+    if (sp->objective == INV_OBJ_ANGLE) {
+      snprintf(sub, sizeof sub, "%s.angle", path);
+      double rad = 0;
+      R2I2_CALL(r2i2_read_quantity(&rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
+                                   R2I2_REQUIRED, &rad, NULL));
+      t->angle = rad * 180 / M_PI;
+      R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "angle", "start", NULL}));
+    } else {
+      R2I2_CALL(read_target_surface(&rd, tg->items[i], path, t));
+      R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "surface", "start", NULL}));
+    }
     sp->ntargets++;
   }
+  if (sp->nshared > 0) {
+    int n = sp->nshared + sp->ntargets * (sp->nfree - sp->nshared);
+    if (n > R2I2_OPT_MAX_VARS)
+      return r2i2_reader_fail(vars, "inverse.variables",
+                              "the joint search (shared variables) has %d shared + %d targets x %d own = %d "
+                              "variables; at most %d", sp->nshared, sp->ntargets, sp->nfree - sp->nshared, n,
+                              R2I2_OPT_MAX_VARS);
+    if (sp->objective == INV_OBJ_SURFACE)
+      return r2i2_reader_fail(vars, "inverse.variables", "shared variables are for objective angle (several "
+                              "targets); the surface objective has one target");
+  }
+  if (sp->objective == INV_OBJ_SURFACE && sp->ntargets != 1)
+    return r2i2_reader_fail(tg, "inverse.targets",
+                            "objective surface takes one target (the evaluation cache holds one misfit per "
+                            "design), got %d; design each target surface in its own case", sp->ntargets);
   snprintf(sp->measure, sizeof sp->measure, "membrane.bend_angle.included");
-  int found = 0;
   R2I2_CALL(r2i2_read_string(inv, "measure", "inverse.measure", R2I2_OPTIONAL, sp->measure, sizeof sp->measure, &found));
+  if (found && sp->objective == INV_OBJ_SURFACE)
+    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
+                            "objective surface measures the normal misfit; measure is for objective angle");
+  if (sp->objective == INV_OBJ_SURFACE)
+    snprintf(sp->measure, sizeof sp->measure, "surface.normal_misfit");
   if (found && strcmp(sp->measure, "membrane.bend_angle.included") && strcmp(sp->measure, "membrane.bend_angle.deflection"))
     return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
                             "'%s': expected membrane.bend_angle.included or membrane.bend_angle.deflection", sp->measure);
@@ -307,7 +451,8 @@ static int read_spec(r2i2_tree *tree, inv_spec *sp)
   }
   s->ftol = sp->tolerance * sp->tolerance;
   R2I2_CALL(r2i2_reader_close_map(inv, "inverse",
-                                  (const char *const[]){"variables", "targets", "measure", "optimizer", NULL}));
+                                  (const char *const[]){"variables", "targets", "measure", "objective", "surface", "optimizer",
+                                                        NULL}));
   return 0;
 }
 
@@ -386,6 +531,8 @@ static pid_t start_run(const inv_ctx *ic, const double *xf, const char *run_dir)
     rc = mkdir_p(run_dir);
   if (rc == 0)
     rc = r2i2_case_load(ic->case_dir, s.n, s.sets, log, &c);
+  if (rc == 0 && ic->spec->objective == INV_OBJ_SURFACE)
+    c->outputs[R2I2_OUT_SHAPE] = 1; /* the mid-surface, in fields.h5 */
   if (rc == 0) {
     r2i2_run_opts ro = {.stop = ic->o->stop, .results_parent = run_dir};
     r2i2_run_report rr;
@@ -414,7 +561,23 @@ static int finish_run(const inv_ctx *ic, const char *run_dir, int status, double
   r2i2_scalar_list l = {0, NULL};
   if (status == 0 && r2i2_summary_read_scalars(path, &l) == 0) {
     const r2i2_scalar *s = r2i2_scalar_find(&l, ic->spec->measure);
-    if (s && isfinite(s->value) && !strcmp(s->unit, "deg"))
+    if (ic->spec->objective == INV_OBJ_SURFACE) {
+      char h5[1400];
+      snprintf(h5, sizeof h5, "%s/results/fields.h5", run_dir);
+      r2i2_opt_midsurface m;
+      int rc = r2i2_opt_midsurface_read(h5, &m);
+      double *n = rc == 0 ? malloc((size_t)ic->spec->npts * 3 * sizeof *n) : NULL;
+      if (rc == 0 && n)
+        rc = r2i2_opt_midsurface_normals(&m, ic->spec->npts, ic->spec->pts, n, h5);
+      if (rc == 0 && n)
+        *angle = r2i2_opt_normal_misfit(ic->spec->npts, n, ic->spec->target_normals, ic->spec->align, NULL);
+      if (rc < 0) {
+        fprintf(stderr, "r2i2: inverse evaluation (%s): ", run_dir);
+        r2i2_error_print(stderr, 0);
+      }
+      free(n);
+      r2i2_opt_midsurface_free(&m);
+    } else if (s && isfinite(s->value) && !strcmp(s->unit, "deg"))
       *angle = s->value;
     rename(path, keep);
   }
@@ -687,7 +850,8 @@ static int evaluate_start(const inv_ctx *ic, r2i2_log *log)
         running--;
         R2I2_CALL_GOTO(rc, done, finish_run(ic, dirs[j], status, &angle));
         R2I2_CALL_GOTO(rc, done, r2i2_opt_cache_store(cache, keys[j], xs[j], angle));
-        r2i2_log_info(log, "inverse: start simplex vertex %d: %s = %.4g deg", j + 1, sp->measure, angle);
+        r2i2_log_info(log, "inverse: start simplex vertex %d: %s = %.4g %s", j + 1, sp->measure, angle,
+                      sp->objective == INV_OBJ_SURFACE ? "deg^2" : "deg");
         break;
       }
   }
@@ -752,11 +916,15 @@ static void run_target(const inv_ctx *ic, int t)
   const inv_spec *sp = ic->spec;
   r2i2_opt_space s;
   space_of(sp, &s);
+  for (int k = 0; k < sp->nfree; ++k)
+    s.start[k] = sp->targets[t].start[k];
   r2i2_opt_settings set = sp->opt;
   set.progress = stderr;
   set.name = sp->targets[t].name;
   set.seed = sp->opt.seed + (unsigned long)t;
-  r2i2_opt_objective obj = {sp->targets[t].angle, 1};
+  /* angle: f = (theta - theta*)^2; surface: the response is the misfit itself */
+  r2i2_opt_objective obj = {sp->objective == INV_OBJ_SURFACE ? 0 : sp->targets[t].angle,
+                            sp->objective == INV_OBJ_SURFACE ? 0 : 1};
   inv_eval_ctx e = {ic, sp->targets[t].name, 0, NULL};
   char file[1500];
   snprintf(file, sizeof file, "%s/cache/%s.csv", ic->out, sp->targets[t].name);
@@ -853,7 +1021,7 @@ static int read_target(const inv_ctx *ic, int t, inv_outcome *oc, FILE *history)
       const inv_var *v = &sp->vars[sp->free_var[k]];
       fprintf(history, ",%.10g", (vals[3 + k] - v->unit_offset) / v->unit_scale);
     }
-    fprintf(history, isfinite(vals[3 + sp->nfree]) ? ",%.6f,%.6g\n" : ",,%.6g\n",
+    fprintf(history, !isfinite(vals[3 + sp->nfree]) ? ",,%.6g\n" : sp->objective == INV_OBJ_SURFACE ? ",%.6g,%.6g\n" : ",%.6f,%.6g\n",
             isfinite(vals[3 + sp->nfree]) ? vals[3 + sp->nfree] : vals[4 + sp->nfree], vals[4 + sp->nfree]);
   }
 done:
@@ -983,19 +1151,27 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
   snprintf(path, sizeof path, "%s/designs.csv", ic->out);
   FILE *f = fopen(path, "w");
   R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(f, "target,target_angle [deg]");
+  int surf = sp->objective == INV_OBJ_SURFACE;
+  fprintf(f, surf ? "target" : "target,target_angle [deg]");
   for (int k = 0; k < sp->nfree; ++k)
     fprintf(f, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
             sp->vars[sp->free_var[k]].unit);
-  fprintf(f, ",%s [deg],error [deg],within_tolerance,designs_evaluated,cache_hits,accepted_hops,stop\n", sp->measure);
-  printf("%-12s %10s", "target", "angle*");
+  fprintf(f, surf ? ",%s [deg^2],rms_normal_angle [deg]" : ",%s [deg],error [deg]", sp->measure);
+  fprintf(f, ",within_tolerance,designs_evaluated,cache_hits,accepted_hops,stop\n");
+  printf("%-12s %10s", "target", surf ? "" : "angle*");
   for (int k = 0; k < sp->nfree; ++k)
     printf(" %14s", sp->vars[sp->free_var[k]].name);
-  printf(" %10s %9s  %s\n", "reached", "error", "designs (hits), stop");
+  printf(" %10s %9s  %s\n", surf ? "misfit" : "reached", surf ? "RMS" : "error", "designs (hits), stop");
   for (int t = 0; t < sp->ntargets; ++t) {
-    double err = oc[t].angle - sp->targets[t].angle;
-    fprintf(f, "%s,%.6g", sp->targets[t].name, sp->targets[t].angle);
-    printf("%-12s %8.2f d", sp->targets[t].name, sp->targets[t].angle);
+    /* surface: the RMS normal angle sqrt(E) is the error, compared with the tolerance */
+    double err = surf ? sqrt(oc[t].angle) : oc[t].angle - sp->targets[t].angle;
+    if (surf) {
+      fprintf(f, "%s", sp->targets[t].name);
+      printf("%-12s %10s", sp->targets[t].name, "");
+    } else {
+      fprintf(f, "%s,%.6g", sp->targets[t].name, sp->targets[t].angle);
+      printf("%-12s %8.2f d", sp->targets[t].name, sp->targets[t].angle);
+    }
     for (int k = 0; k < sp->nfree; ++k) {
       const inv_var *v = &sp->vars[sp->free_var[k]];
       double u = (oc[t].x[k] - v->unit_offset) / v->unit_scale;
@@ -1008,7 +1184,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     else
       fprintf(f, ",,");
     fprintf(f, ",%d,%d,%d,%d,%s\n", within, oc[t].evaluations, oc[t].hits, oc[t].accepted, oc[t].stop);
-    printf(" %8.2f d %+8.2f d  %d (%d), %s%s\n", oc[t].angle, err, oc[t].evaluations, oc[t].hits, oc[t].stop,
+    printf(surf ? " %8.4g d2 %8.4g d  %d (%d), %s%s\n" : " %8.2f d %+8.2f d  %d (%d), %s%s\n", oc[t].angle, err, oc[t].evaluations, oc[t].hits, oc[t].stop,
            within ? "" : "  NOT within tolerance");
   }
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
@@ -1033,7 +1209,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     ns++;
     tx[t][0] = 1;
     tx[t][1] = oc[t].call[m - 1] > 1 ? oc[t].call[m - 1] : 2;
-    ty[t][0] = ty[t][1] = sp->targets[t].angle;
+    ty[t][0] = ty[t][1] = surf ? 0 : sp->targets[t].angle;
     snprintf(labels[ns], sizeof labels[ns], "%s target", sp->targets[t].name);
     ser[ns] = (r2i2_series){2, tx[t], ty[t], labels[ns], 0};
     ns++;
@@ -1041,7 +1217,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
   if (ns > 0) {
     char yl[200];
     snprintf(path, sizeof path, "%s/history.png", ic->out);
-    snprintf(yl, sizeof yl, "%s [deg]", sp->measure);
+    snprintf(yl, sizeof yl, "%s [%s]", sp->measure, surf ? "deg^2" : "deg");
     r2i2_plot_opts po = {"r2i2 inverse: every design the search asked for", "call [-]", yl, 0, 0, 0, 0};
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   }
@@ -1084,6 +1260,260 @@ static int commit(const inv_ctx *ic)
   return 0;
 }
 
+/* The surface objective's sample points: the cell centres of a grid[0] x grid[1] grid
+ * over the outline's bounding box that lie inside the outline (the reference plane is the
+ * same for every design: only heaters move). */
+static int sample_points(const r2i2_case *c, inv_spec *sp)
+{
+  double lo[2], hi[2];
+  r2i2_region_bbox(&c->layout.outline, lo, hi);
+  int n = sp->grid[0] * sp->grid[1];
+  double *g = malloc((size_t)n * 2 * sizeof *g);
+  R2I2_CHECK(g, R2I2_MEMORY, "cannot allocate the surface sample points");
+  r2i2_opt_grid_points(sp->grid[0], sp->grid[1], lo, hi, g);
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (r2i2_point_in_region((r2i2_point){g[2 * i], g[2 * i + 1]}, &c->layout.outline)) {
+      g[2 * m] = g[2 * i];
+      g[2 * m + 1] = g[2 * i + 1];
+      m++;
+    }
+  free(sp->pts);
+  sp->pts = g;
+  sp->npts = m;
+  R2I2_CHECK(m >= 3, R2I2_CASE, "inverse.surface.grid: only %d of the %d x %d sample points lie inside the outline; "
+             "use a finer grid", m, sp->grid[0], sp->grid[1]);
+  return 0;
+}
+
+/* The target's normals at the sample points: a cylinder, or a run's fields.h5. */
+static int target_normals(const inv_ctx *ic, inv_spec *sp)
+{
+  const inv_target *t = &sp->targets[0];
+  sp->target_normals = malloc((size_t)sp->npts * 3 * sizeof *sp->target_normals);
+  R2I2_CHECK(sp->target_normals, R2I2_MEMORY, "cannot allocate the target normals");
+  if (t->cylinder) {
+    r2i2_opt_cylinder_normals(sp->npts, sp->pts, t->radius, t->axis_x, sp->target_normals);
+    return 0;
+  }
+  char path[2100];
+  if (t->fields[0] == '/')
+    snprintf(path, sizeof path, "%s", t->fields);
+  else
+    snprintf(path, sizeof path, "%s/%s", ic->case_dir, t->fields);
+  r2i2_opt_midsurface m;
+  int rc = r2i2_opt_midsurface_read(path, &m);
+  if (rc == 0)
+    rc = r2i2_opt_midsurface_normals(&m, sp->npts, sp->pts, sp->target_normals, path);
+  r2i2_opt_midsurface_free(&m);
+  if (rc < 0)
+    r2i2_error_prefix(rc, "inverse.targets[0].surface.fields: ");
+  return rc;
+}
+
+static void history_header(const inv_spec *sp, FILE *hist)
+{
+  fprintf(hist, "target,call,hop,design,cached");
+  for (int k = 0; k < sp->nfree; ++k)
+    fprintf(hist, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
+            sp->vars[sp->free_var[k]].unit);
+  fprintf(hist, sp->objective == INV_OBJ_SURFACE ? ",%s [deg^2],objective [deg^2]\n" : ",%s [deg],objective [deg^2]\n",
+          sp->measure);
+}
+
+/* ---- the joint search: variables shared by every target's design ----
+ * One basin-hopping search over x = [shared free variables, then for each target its own
+ * free variables], minimising sum_s (theta_s - theta*_s)^2: an evaluation runs every
+ * target's design (jobs at once), each design cached on its own (cache/evaluations.csv),
+ * the joint objective in joint.csv. */
+typedef struct {
+  const inv_ctx *ic;
+  r2i2_opt_cache *designs;
+  int count;
+} inv_joint;
+
+static void joint_design(const inv_spec *sp, const double *xj, int t, double *xf)
+{
+  int js = 0, jp = sp->nshared + t * (sp->nfree - sp->nshared);
+  for (int k = 0; k < sp->nfree; ++k)
+    xf[k] = sp->vars[sp->free_var[k]].shared ? xj[js++] : xj[jp++];
+}
+
+static void joint_space(const inv_spec *sp, r2i2_opt_space *s)
+{
+  memset(s, 0, sizeof *s);
+  int nper = sp->nfree - sp->nshared;
+  s->n = sp->nshared + sp->ntargets * nper;
+  int js = 0;
+  for (int k = 0; k < sp->nfree; ++k) {
+    const inv_var *v = &sp->vars[sp->free_var[k]];
+    int idx[INV_MAX_TARGETS], m = 0;
+    if (v->shared)
+      idx[m++] = js++;
+    else
+      for (int t = 0; t < sp->ntargets; ++t) {
+        int before = 0; /* own variables before k */
+        for (int q = 0; q < k; ++q)
+          before += !sp->vars[sp->free_var[q]].shared;
+        idx[m++] = sp->nshared + t * nper + before;
+      }
+    for (int i = 0; i < m; ++i) {
+      s->lower[idx[i]] = v->lower;
+      s->upper[idx[i]] = v->upper;
+      s->resolution[idx[i]] = v->resolution;
+      /* shared: the first target's start (all agree unless given per target) */
+      s->start[idx[i]] = v->shared ? sp->targets[0].start[k] : sp->targets[i].start[k];
+    }
+  }
+}
+
+static void design_key(const inv_spec *sp, const double *xf, long *key)
+{
+  for (int k = 0; k < sp->nfree; ++k) {
+    const inv_var *v = &sp->vars[sp->free_var[k]];
+    key[k] = lround((xf[k] - v->lower) / v->resolution);
+  }
+}
+
+static int eval_joint(void *p, int n, const double *xj, double *response)
+{
+  (void)n;
+  inv_joint *J = p;
+  const inv_ctx *ic = J->ic;
+  const inv_spec *sp = ic->spec;
+  int T = sp->ntargets, jobs = ic->o->jobs > 0 ? ic->o->jobs : sp->jobs, rc = 0;
+  double xf[INV_MAX_TARGETS][R2I2_OPT_MAX_VARS], ang[INV_MAX_TARGETS];
+  long key[INV_MAX_TARGETS][R2I2_OPT_MAX_VARS];
+  pid_t pid[INV_MAX_TARGETS] = {0};
+  int need[INV_MAX_TARGETS] = {0}, running = 0;
+  char (*dirs)[1400] = calloc(INV_MAX_TARGETS, sizeof *dirs);
+  R2I2_CHECK(dirs, R2I2_MEMORY, "cannot allocate the joint evaluation");
+  for (int t = 0; t < T; ++t) {
+    joint_design(sp, xj, t, xf[t]);
+    design_key(sp, xf[t], key[t]);
+    int hit = r2i2_opt_cache_lookup(J->designs, key[t], &ang[t]);
+    R2I2_CALL_GOTO(rc, done, hit);
+    need[t] = !hit;
+    for (int q = 0; q < t && need[t]; ++q)
+      if (!memcmp(key[q], key[t], sizeof key[t]))
+        need[t] = 2 + q; /* the same design as target q: its run */
+  }
+  for (int next = 0; next < T || running > 0;) {
+    while (running < jobs && next < T) {
+      int t = next++;
+      if (need[t] != 1)
+        continue;
+      snprintf(dirs[t], sizeof dirs[t], "%s/runs/joint-%03d-%s-%d", ic->out, ++J->count, sp->targets[t].name,
+               (int)getpid());
+      pid[t] = start_run(ic, xf[t], dirs[t]);
+      R2I2_CHECK_GOTO(rc, done, pid[t] > 0, R2I2_INTERNAL, "cannot start an evaluation: %s", strerror(errno));
+      running++;
+    }
+    if (running == 0)
+      break;
+    int ws = 0;
+    pid_t w = waitpid(-1, &ws, 0);
+    if (w < 0 && errno == EINTR)
+      continue;
+    R2I2_CHECK_GOTO(rc, done, w > 0, R2I2_INTERNAL, "waiting for an evaluation: %s", strerror(errno));
+    for (int t = 0; t < T; ++t)
+      if (pid[t] == w) {
+        pid[t] = 0;
+        running--;
+        int status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        R2I2_CALL_GOTO(rc, done, finish_run(ic, dirs[t], status, &ang[t]));
+        R2I2_CALL_GOTO(rc, done, r2i2_opt_cache_store(J->designs, key[t], xf[t], ang[t]));
+      }
+  }
+  double sum = 0;
+  for (int t = 0; t < T; ++t) {
+    if (need[t] >= 2)
+      ang[t] = ang[need[t] - 2];
+    double e = ang[t] - sp->targets[t].angle;
+    sum += e * e;
+  }
+  *response = sum; /* NAN when a run failed: the objective is then R2I2_OPT_FAILED */
+done:
+  for (int t = 0; t < T; ++t)
+    if (pid[t] > 0) {
+      int st;
+      wait_status(pid[t], &st);
+    }
+  free(dirs);
+  return rc;
+}
+
+static int run_joint(const inv_ctx *ic, inv_outcome *oc, FILE *hist)
+{
+  const inv_spec *sp = ic->spec;
+  r2i2_opt_space s;
+  joint_space(sp, &s);
+  r2i2_opt_settings set = sp->opt;
+  set.progress = stderr;
+  set.name = "joint";
+  r2i2_opt_objective obj = {0, 0};
+  char file[1500];
+  snprintf(file, sizeof file, "%s/cache/evaluations.csv", ic->out);
+  inv_joint J = {ic, NULL, 0};
+  r2i2_opt_cache *jc = NULL;
+  r2i2_opt_result res;
+  memset(&res, 0, sizeof res);
+  int rc = r2i2_opt_cache_create(sp->nfree, file, &J.designs);
+  snprintf(file, sizeof file, "%s/joint.csv", ic->out);
+  if (rc == 0)
+    rc = r2i2_opt_cache_create(s.n, file, &jc);
+  if (rc == 0)
+    rc = r2i2_opt_basinhop(&s, &set, &obj, eval_joint, &J, jc, &res);
+  for (int t = 0; rc == 0 && t < sp->ntargets; ++t) {
+    inv_outcome *o = &oc[t];
+    memset(o, 0, sizeof *o);
+    o->evaluations = res.evaluations;
+    o->hits = res.cache_hits;
+    o->accepted = res.accepted;
+    snprintf(o->stop, sizeof o->stop, "%s", r2i2_opt_stop_name(res.stop));
+    o->f = res.best_f;
+    joint_design(sp, res.best_x, t, o->x);
+    long key[R2I2_OPT_MAX_VARS];
+    design_key(sp, o->x, key);
+    o->angle = NAN;
+    if (r2i2_opt_cache_lookup(J.designs, key, &o->angle) != 1)
+      o->angle = NAN;
+    o->call = malloc((size_t)(res.nrecords + 1) * sizeof *o->call);
+    o->resp = malloc((size_t)(res.nrecords + 1) * sizeof *o->resp);
+    if (!o->call || !o->resp) {
+      rc = r2i2_error_set(R2I2_MEMORY, __FILE__, __LINE__, __func__, "cannot keep the joint history");
+      break;
+    }
+    for (int r = 0; r < res.nrecords; ++r) {
+      const r2i2_opt_record *rec = &res.records[r];
+      double xf[R2I2_OPT_MAX_VARS], a = NAN;
+      joint_design(sp, rec->x, t, xf);
+      design_key(sp, xf, key);
+      if (r2i2_opt_cache_lookup(J.designs, key, &a) != 1)
+        a = NAN;
+      o->call[o->nrec] = r + 1;
+      o->resp[o->nrec++] = a;
+      fprintf(hist, "%s,%d,%d,%d,%d", sp->targets[t].name, r + 1, rec->hop, rec->evaluation, rec->cached);
+      for (int k = 0; k < sp->nfree; ++k) {
+        const inv_var *v = &sp->vars[sp->free_var[k]];
+        fprintf(hist, ",%.10g", (xf[k] - v->unit_offset) / v->unit_scale);
+      }
+      if (isfinite(a))
+        fprintf(hist, ",%.6f,%.6g\n", a, rec->f);
+      else
+        fprintf(hist, ",,%.6g\n", rec->f);
+    }
+  }
+  if (rc < 0) {
+    fprintf(stderr, "r2i2: inverse joint search: ");
+    r2i2_error_print(stderr, 0);
+  }
+  r2i2_opt_result_free(&res);
+  r2i2_opt_cache_destroy(&jc);
+  r2i2_opt_cache_destroy(&J.designs);
+  return rc;
+}
+
 int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log *log)
 {
   struct timespec t0, t1;
@@ -1108,16 +1538,25 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   R2I2_CALL_GOTO(rc, done, read_spec(tree, sp));
   r2i2_opt_space s;
   space_of(sp, &s);
-  /* every corner of the design space and the start must be a valid case */
-  for (int corner = 0; corner < (1 << (sp->nfree < 4 ? sp->nfree : 4)) + 1; ++corner) {
+  /* every corner of the design space, the start and the targets' own starts must be
+   * valid cases */
+  int ncorners = (1 << (sp->nfree < 4 ? sp->nfree : 4)) + 1;
+  for (int corner = 0; corner < ncorners + sp->ntargets; ++corner) {
     double xf[R2I2_OPT_MAX_VARS];
+    if (corner >= ncorners && !sp->targets[corner - ncorners].own_start)
+      continue;
     for (int k = 0; k < sp->nfree; ++k)
-      xf[k] = corner == 0 ? s.start[k] : (((corner - 1) >> k) & 1) ? s.upper[k] : s.lower[k];
+      xf[k] = corner >= ncorners ? sp->targets[corner - ncorners].start[k]
+              : corner == 0      ? s.start[k]
+              : (((corner - 1) >> k) & 1) ? s.upper[k]
+                                          : s.lower[k];
     inv_sets ds;
     design_sets(&ic, xf, &ds);
     r2i2_case *c = NULL;
     rc = r2i2_case_load(case_dir, ds.n, ds.sets, NULL, &c);
-    if (rc == 0 && !c->outputs[R2I2_OUT_BEND_ANGLE])
+    if (rc == 0 && corner == 0 && sp->objective == INV_OBJ_SURFACE)
+      rc = sample_points(c, sp);
+    if (rc == 0 && sp->objective == INV_OBJ_ANGLE && !c->outputs[R2I2_OUT_BEND_ANGLE])
       rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
                           "%s: key 'outputs': the design is measured by its bend angle; add bend_angle", c->file);
     r2i2_case_destroy(&c);
@@ -1129,11 +1568,14 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
         len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %.6g %s", k ? ", " : "", v->name,
                                 (xf[k] - v->unit_offset) / v->unit_scale, v->unit);
       }
-      r2i2_error_prefix(rc, "inverse: the design at the %s (%s) is not a valid case: ",
-                        corner ? "corner of the bounds" : "start", at);
+      r2i2_error_prefix(rc, "inverse: the design at the %s%s (%s) is not a valid case: ",
+                        corner >= ncorners ? "start of target " : corner ? "corner of the bounds" : "start",
+                        corner >= ncorners ? sp->targets[corner - ncorners].name : "", at);
       goto done;
     }
   }
+  if (sp->objective == INV_OBJ_SURFACE)
+    R2I2_CALL_GOTO(rc, done, target_normals(&ic, sp));
   /* the output folder; an interrupted run's partial folder is kept and resumed */
   R2I2_CALL_GOTO(rc, done, mkdir_p(ic.out));
   snprintf(path, sizeof path, "%s/runs", ic.out);
@@ -1144,12 +1586,18 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
   remove_claims(&ic);
   r2i2_log_info(log, "inverse: %d target(s), %d free variable(s), budget %d design(s) per target", sp->ntargets,
                 sp->nfree, sp->opt.budget);
-  R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
+  /* the shared start simplex, run side by side first; targets with their own start
+   * begin at once (their runs share the slots) */
+  int own = 0;
+  for (int t = 0; t < sp->ntargets; ++t)
+    own += sp->targets[t].own_start;
+  if (own == 0 && sp->nshared == 0)
+    R2I2_CALL_GOTO(rc, done, evaluate_start(&ic, log));
 
-  int jobs = sp->ntargets; /* every target at once; the runs share `jobs` slots */
+  int jobs = sp->nshared > 0 ? 0 : sp->ntargets; /* every target at once; the runs share `jobs` slots */
   pid_t pids[INV_MAX_TARGETS] = {0};
   int status[INV_MAX_TARGETS] = {0}, running = 0, next = 0, failed = 0;
-  while (next < sp->ntargets || running > 0) {
+  while (jobs > 0 && (next < sp->ntargets || running > 0)) {
     while (running < jobs && next < sp->ntargets && !(o->stop && *o->stop)) {
       int t = next++;
       fflush(NULL);
@@ -1175,25 +1623,33 @@ int r2i2_inverse_run(const char *case_dir, const r2i2_inverse_opts *o, r2i2_log 
         failed += status[t] != 0;
       }
   }
+  snprintf(path, sizeof path, "%s/history.csv", ic.out);
+  FILE *hist = NULL;
+  if (sp->nshared > 0) {
+    hist = fopen(path, "w");
+    R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+    history_header(sp, hist);
+    rc = run_joint(&ic, oc, hist);
+    if (fclose(hist) != 0 && rc == 0)
+      rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
+    R2I2_CALL_GOTO(rc, done, rc);
+  }
   R2I2_CALL_GOTO(rc, done, merge_cache(&ic, sp->nfree));
   remove_claims(&ic);
   R2I2_CHECK_GOTO(rc, done, !(o->stop && *o->stop), R2I2_INTERRUPT,
                   "inverse design interrupted: evaluations done are kept in %s/cache; a rerun reuses them", ic.out);
   R2I2_CHECK_GOTO(rc, done, failed == 0, R2I2_NUMERIC, "%d of %d target(s) failed (messages above); evaluations done "
                   "are kept in %s/cache and a rerun reuses them", failed, sp->ntargets, ic.out);
-  snprintf(path, sizeof path, "%s/history.csv", ic.out);
-  FILE *hist = fopen(path, "w");
-  R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(hist, "target,call,hop,design,cached");
-  for (int k = 0; k < sp->nfree; ++k)
-    fprintf(hist, *sp->vars[sp->free_var[k]].unit ? ",%s [%s]" : ",%s", sp->vars[sp->free_var[k]].name,
-            sp->vars[sp->free_var[k]].unit);
-  fprintf(hist, ",%s [deg],objective [deg^2]\n", sp->measure);
-  for (int t = 0; t < sp->ntargets && rc == 0; ++t)
-    rc = read_target(&ic, t, &oc[t], hist);
-  if (fclose(hist) != 0 && rc == 0)
-    rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
-  R2I2_CALL_GOTO(rc, done, rc);
+  if (sp->nshared == 0) {
+    hist = fopen(path, "w");
+    R2I2_CHECK_GOTO(rc, done, hist, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+    history_header(sp, hist);
+    for (int t = 0; t < sp->ntargets && rc == 0; ++t)
+      rc = read_target(&ic, t, &oc[t], hist);
+    if (fclose(hist) != 0 && rc == 0)
+      rc = r2i2_error_set(R2I2_IO, __FILE__, __LINE__, __func__, "cannot write '%s'", path);
+    R2I2_CALL_GOTO(rc, done, rc);
+  }
   clock_gettime(CLOCK_MONOTONIC, &t1);
   R2I2_CALL_GOTO(rc, done, write_outputs(&ic, oc, (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec)));
   snprintf(path, sizeof path, "%s/targets", ic.out);
@@ -1206,6 +1662,10 @@ done:
     free(oc[t].resp);
   }
   free(oc);
+  if (sp) {
+    free(sp->pts);
+    free(sp->target_normals);
+  }
   free(sp);
   r2i2_tree_destroy(&tree);
   return rc;
