@@ -108,7 +108,15 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     /* membrane */
     int mb = 0;
     int cohesive = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE;
-    if (inflated && (wants_shape(c) || st->until == R2I2_UNTIL_CONVERGED || (sl && cohesive))) {
+    if (inflated && sl && hot && !cohesive && st->until != R2I2_UNTIL_CONVERGED) {
+      /* a fused seal reheated while inflated: the seal's peel-load rule releases it point
+       * by point; each partial release would restart the membrane from flat, and the
+       * shape is not needed for the rule. The released shape is relaxed by the next
+       * inflation stage that runs the membrane. */
+      snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "%s",
+               "fused seals reheated while inflated release by the peel load 2 p R, which needs no shape; a later "
+               "inflation stage relaxes the released shape (solver.seal.mode cohesive couples them)");
+    } else if (inflated && (wants_shape(c) || st->until == R2I2_UNTIL_CONVERGED || (sl && cohesive))) {
       mb = 1;
       snprintf(p->why[R2I2_PHYS_MEMBRANE], 256, "the stage inflates to %.6g Pa%s", st->pressure,
                sl && cohesive ? " and cohesive seals open under the inflated shape" : "");

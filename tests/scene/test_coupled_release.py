@@ -20,8 +20,11 @@ cohesive damage, with G_c(T) and sigma_max(T) of every macro-step, decides the r
 (e) the membrane's energy balance (pressure work = strain + bending + contact + kinetic
     + dissipated + cohesive + cohesive dissipated) within 1 %, over the run and at the
     end of the release stage;
-(f) fused mode (the same case, solver.seal.mode fused) keeps the old path: the seal's
-    peel-load rule releases, the membrane restarts from flat, no seal.release.converged.
+(f) fused mode (the same case, solver.seal.mode fused, and an inflation stage after the
+    release): the seal's peel-load rule releases, the planner does not run the membrane
+    in the release stage (each partial release would restart it from flat), no
+    seal.release.converged; the later inflation relaxes the released shape, whose volume
+    is the plain pillow's within 0.5 % (as (b)).
 """
 import csv
 import json
@@ -61,7 +64,10 @@ open(os.path.join(ref, "case.yaml"), "w").write(
 # fused mode
 fused = os.path.join(tmp, "fused")
 os.makedirs(fused)
-open(os.path.join(fused, "case.yaml"), "w").write(text.replace("mode: cohesive", "mode: fused"))
+ftext = text.replace("mode: cohesive", "mode: fused")
+k = ftext.index("outputs:")
+open(os.path.join(fused, "case.yaml"), "w").write(
+    ftext[:k] + "  - name: reinflate\n    pressure: 7 kPa\n    until: converged\n    duration: 0.1 s\n" + ftext[k:])
 
 s, log, res = run(case)
 r_s, _, _ = run(ref)
@@ -116,6 +122,10 @@ check(abs(b) < 0.01 and abs(bs) < 0.01, "membrane energy balance within 1 %")
 f_s, f_log, _ = run(fused)
 print(f"fused: released {val(f_s, 'seal.release.released'):.4g} s, volume {val(f_s, 'membrane.volume'):.6e} m^3")
 check("converged" not in f_s["seal"]["release"], "fused: no seal.release.converged")
-check("restart from flat" in f_log, "fused: the old path rebuilds the membrane from flat")
+check(not val(f_s, "stages.release.physics.membrane.run"), "fused: the membrane does not run in the release stage")
+check("restart from flat" in f_log, "fused: the reinflation rebuilds the membrane on the released pattern")
 check("on the event of seal" in f_log, "fused: the seal's peel-load rule ends the release stage")
+fv = val(f_s, "stages.reinflate.membrane.volume")
+print(f"fused: reinflated volume {fv:.6e} m^3 ({100 * (fv / v_ref - 1):+.3f} % of the plain pillow)")
+check(abs(fv / v_ref - 1) < 0.005, "fused: the reinflated released shape = the plain pillow's volume within 0.5 %")
 finish(tmp)

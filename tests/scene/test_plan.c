@@ -95,11 +95,30 @@ int main(void)
     CHECK(p.stages[0].run[ET] && p.stages[0].run[SEAL] && !p.stages[0].run[MB]);
     CHECK(p.stages[1].run[ET] && p.stages[1].run[SEAL] && !p.stages[1].run[MB]);
     CHECK(p.stages[2].run[MB]);
-    CHECK(p.stages[3].run[ET] && p.stages[3].run[SEAL] && p.stages[3].run[MB]);
+    /* fused seals (the default mode): the reheat releases by the peel-load rule, no shape */
+    CHECK(p.stages[3].run[ET] && p.stages[3].run[SEAL] && !p.stages[3].run[MB]);
     CHECK(strstr(p.stages[3].why[SEAL], "release") != NULL);
+    CHECK(strstr(p.stages[3].why[MB], "peel load") != NULL);
     /* no physics is built yet: every used one is reported missing */
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
       CHECK(p.missing[k] == (p.used[k] && !r2i2_physics_table()[k].ops));
+    r2i2_plan_free(&p);
+    r2i2_case_destroy(&c);
+  }
+
+  /* the same chain with cohesive seals: the membrane runs in the reheat and decides */
+  CHECK_OK(load("stages:\n"
+                "  - {name: form, pressure: -80 kPa, heaters: {h: 3 W}, duration: 20 s}\n"
+                "  - {name: cool, pressure: -80 kPa, until: set, duration: 60 s}\n"
+                "  - {name: inflate, pressure: 7 kPa, until: converged, duration: 2 s}\n"
+                "  - {name: release, pressure: 7 kPa, heaters: {h: 3 W}, until: released, duration: 30 s}\n"
+                "outputs: [seal_width, bend_angle]\n"
+                "solver:\n  seal: {mode: cohesive}\n",
+                &c));
+  if (c) {
+    CHECK_OK(r2i2_plan_make(c, &p));
+    CHECK(p.stages[3].run[ET] && p.stages[3].run[SEAL] && p.stages[3].run[MB]);
+    CHECK(strstr(p.stages[3].why[MB], "cohesive") != NULL);
     r2i2_plan_free(&p);
     r2i2_case_destroy(&c);
   }
