@@ -119,3 +119,78 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
   free(all);
   return rc;
 }
+
+/* Area-weighted slope d(mid)/dX over reference x in [lo, hi], unit, oriented towards
+ * increasing |X - xm| (outward). Returns 0, or -1 without area or axial extent. */
+static int arm_slope(int nnodes, const double *xy, const double *w, const double *mid, double lo, double hi,
+                     double xm, double g[3])
+{
+  double sw = 0, sx = 0, sm[3] = {0};
+  for (int i = 0; i < nnodes; ++i) {
+    double x = xy[2 * i];
+    if (x < lo || x > hi || !(w[i] > 0))
+      continue;
+    sw += w[i];
+    sx += w[i] * x;
+    for (int d = 0; d < 3; ++d)
+      sm[d] += w[i] * mid[3 * i + d];
+  }
+  if (!(sw > 0))
+    return -1;
+  double xb = sx / sw, sxx = 0;
+  g[0] = g[1] = g[2] = 0;
+  for (int i = 0; i < nnodes; ++i) {
+    double x = xy[2 * i];
+    if (x < lo || x > hi || !(w[i] > 0))
+      continue;
+    sxx += w[i] * (x - xb) * (x - xb);
+    for (int d = 0; d < 3; ++d)
+      g[d] += w[i] * (x - xb) * (mid[3 * i + d] - sm[d] / sw);
+  }
+  double n = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (!(sxx > 0) || !(n > 0))
+    return -1;
+  double s = xb < xm ? -1.0 : 1.0; /* the left arm points to -x */
+  for (int d = 0; d < 3; ++d)
+    g[d] *= s / n;
+  return 0;
+}
+
+int r2i2_mem_bend_axis(int nnodes, const double *xy, int ntri, const int *tri, const double *mid, r2i2_bend_axis *b)
+{
+  memset(b, 0, sizeof *b);
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (int i = 0; i < nnodes; ++i) {
+    x0 = fmin(x0, xy[2 * i]);
+    x1 = fmax(x1, xy[2 * i]);
+  }
+  double L = x1 - x0, xm = 0.5 * (x0 + x1);
+  double *w = calloc((size_t)nnodes, sizeof(double));
+  if (!w)
+    return -1;
+  for (int t = 0; t < ntri; ++t) {
+    const int *v = &tri[3 * t];
+    double A = 0.5 * fabs((xy[2 * v[1]] - xy[2 * v[0]]) * (xy[2 * v[2] + 1] - xy[2 * v[0] + 1]) -
+                          (xy[2 * v[2]] - xy[2 * v[0]]) * (xy[2 * v[1] + 1] - xy[2 * v[0] + 1]));
+    for (int k = 0; k < 3; ++k)
+      w[v[k]] += A / 3;
+  }
+  /* bands as fractions of L from each end: whole arm, outer half, inner half */
+  static const double band[3][2] = {{0.06, 0.30}, {0.06, 0.18}, {0.18, 0.30}};
+  double g[3][2][3];
+  int rc = 0;
+  for (int k = 0; k < 3 && rc == 0; ++k)
+    for (int side = 0; side < 2 && rc == 0; ++side) {
+      double lo = side == 0 ? x0 + band[k][0] * L : x1 - band[k][1] * L;
+      double hi = side == 0 ? x0 + band[k][1] * L : x1 - band[k][0] * L;
+      rc = arm_slope(nnodes, xy, w, mid, lo, hi, xm, g[k][side]);
+    }
+  if (rc == 0) {
+    b->included = angle_deg(g[0][0], g[0][1]);
+    b->deflection = 180.0 - b->included;
+    for (int side = 0; side < 2; ++side)
+      b->arm_turn[side] = angle_deg(g[1][side], g[2][side]);
+  }
+  free(w);
+  return rc;
+}

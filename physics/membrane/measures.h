@@ -16,6 +16,25 @@ typedef struct {
  * Returns 0, or -1 when an arm has fewer than 3 centreline nodes. */
 int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_bend_measure *b);
 
+/* The arm-axis bend measure (an additional, wrinkle-robust definition of the same
+ * angle; docs/membrane.md, "Mesh convergence, session 3"). Each arm's direction is the
+ * area-weighted least-squares slope of the mid-surface position with respect to the
+ * reference axial coordinate over the whole width of the same bands as above,
+ *   a = sum_i w_i (X_i - Xbar) (m_i - mbar) / |...|,
+ * w_i = a third of the reference area of each triangle at node i: the mean axial tangent
+ * of the arm. No centreline strip, no principal-axis choice; waves across the width
+ * average out. arm_turn[s] = angle between the slopes of the outer (0.06-0.18 L) and
+ * inner (0.18-0.30 L) halves of arm s (0 for straight arms). */
+typedef struct {
+  double included;    /* deg: 180 when straight */
+  double deflection;  /* 180 - included */
+  double arm_turn[2]; /* deg: left and right arm, outer half against inner half */
+} r2i2_bend_axis;
+
+/* xy: nnodes reference points; tri: 3*ntri node indices; mid: 3*nnodes mid-surface points.
+ * Returns 0, or -1 when a band (or half band) holds no area or no axial extent. */
+int r2i2_mem_bend_axis(int nnodes, const double *xy, int ntri, const int *tri, const double *mid, r2i2_bend_axis *b);
+
 /* Dominant unit direction (largest principal axis) of n points p[3*i] (weights none)
  * and the second one; the centroid into c. Used by the bend measure; exposed for tests. */
 void r2i2_mem_principal_axes(int n, const double *p, double c[3], double d1[3], double d2[3]);

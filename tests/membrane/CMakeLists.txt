@@ -2,6 +2,7 @@
 # timeout for sanitizer builds (-O0 with ASan is about 10 times slower).
 r2i2_test(test_membrane_kernels LABEL unit SOURCES test_kernels.c)
 r2i2_test(test_membrane_measures LABEL unit SOURCES test_measures.c)
+r2i2_test(test_membrane_measures_axis LABEL unit SOURCES test_measures_axis.c)
 r2i2_test(test_membrane_threads LABEL unit SOURCES test_threads.c)
 r2i2_test(test_membrane_hencky LABEL verification SOURCES test_hencky.c TIMEOUT 300)
 r2i2_test(test_membrane_continuation LABEL verification SOURCES test_continuation.c TIMEOUT 300)
