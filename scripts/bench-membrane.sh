@@ -1,7 +1,7 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|designs|sweep|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|designs|sweep|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator meshed
 #           uniformly at 1 mm and 0.5 mm (1000 steps each, no convergence needed)
@@ -11,6 +11,10 @@
 # continuation: the 28x28 bend angle with and without load continuation
 #           (solver.membrane.increments 1 / 10) at three meshes, then the imperfection
 #           and mass scaling with continuation
+# session3: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence,
+#           session 3"): increments 20 against 10, mass scaling off, the finest mesh
+#           1/0.5 mm, uniform meshes, and the alternative bend measures of each final state
+#           (scripts/bend-measures.py; several CPU hours in all)
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
 #           `r2i2 sweep` (CSV and PNG copied to the current folder)
 #
@@ -88,6 +92,23 @@ continuation() {
   done
 }
 
+session3() {
+  make_case v28 28x28-sealed
+  echo "## 28x28 bend-angle convergence, session 3 (1 thread; continuation N = 10 unless N says)"
+  echo "| size_max / size_min | N | mass scaling | elements | steps | added mass | membrane CPU s | converged | included deg | deflection deg | twist deg | volume m3 | energy balance | arm-axis included deg |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  for s in "3 1 10 1" "3 1 20 1" "3 1 10 0" "2 0.75 10 1" "2 0.75 20 1" "1.5 0.5 10 1" "1 0.5 10 1" \
+           "2 2 10 1" "1.5 1.5 10 1"; do
+    set -- $s
+    run v28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
+        --set "solver.membrane.mass_scaling=$4 us" --set solver.membrane.max_steps=1000000 \
+        --set solver.membrane.threads=1 || continue
+    axis=$($py "$here/scripts/bend-measures.py" "$work/v28" | sed 's/^[^{]*//' | \
+           $py -c "import json,sys; print(json.load(sys.stdin)['axis_regression_area'])")
+    echo "| $1 / $2 mm | $3 | $4 us | $(value v28 membrane.elements) | $(value v28 membrane.steps) | $(value v28 membrane.added_mass) | $(value v28 membrane.cpu_time) | $(value v28 stages.inflate.membrane.converged) | $(value v28 membrane.bend_angle.included) | $(value v28 membrane.bend_angle.deflection) | $(value v28 membrane.twist_angle) | $(value v28 membrane.volume) | $(value v28 membrane.energy.balance_error) | $axis |"
+  done
+}
+
 designs() {
   echo "## the three designs (case settings)"
   echo "| design | a x b | converged | steps | CPU s | included deg | deflection deg | twist deg |"
@@ -117,7 +138,8 @@ case $what in
   converge) converge ;;
   continuation) continuation ;;
   designs) designs ;;
+  session3) session3 ;;
   sweep) sweep ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|designs|sweep|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|designs|sweep|all]" >&2; exit 64 ;;
 esac
