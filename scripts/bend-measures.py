@@ -145,5 +145,7 @@ def main(f):
 if __name__ == "__main__":
     for d in sys.argv[1:]:
         f = d if d.endswith(".h5") else os.path.join(d, "results", "fields.h5")
+        if not os.path.exists(f):
+            sys.exit("bend-measures: %s: no such file (expected a run folder with results/fields.h5, or a .h5 file)" % f)
         r = main(f)
         print(os.path.basename(d.rstrip("/")), json.dumps(r))
