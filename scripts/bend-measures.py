@@ -29,7 +29,7 @@ prints one JSON line per run. Keys (angles in deg, included: 180 when straight):
 import math, re, subprocess, sys, json, os
 
 def dset(f, path):
-    out = subprocess.run(["h5dump", "-y", "-w", "0", "-d", path, f], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(["h5dump", "-m", "%.17g", "-y", "-w", "0", "-d", path, f], capture_output=True, text=True, check=True).stdout
     body = out[out.index("DATA {") + 6:]
     return [float(v) for v in re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body.split("}")[0])]
 
