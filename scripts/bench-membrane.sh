@@ -12,7 +12,7 @@
 #           (solver.membrane.increments 1 / 10) at three meshes, then the imperfection
 #           and mass scaling with continuation
 # session3: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence,
-#           session 3"): increments 20 against 10, mass scaling off, the finest mesh
+#           session 3"): increments 5 and 20 against 10, mass scaling off, the finest mesh
 #           1/0.5 mm, uniform meshes, and the alternative bend measures of each final state
 #           (scripts/bend-measures.py; several CPU hours in all)
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
@@ -97,7 +97,7 @@ session3() {
   echo "## 28x28 bend-angle convergence, session 3 (1 thread; continuation N = 10 unless N says)"
   echo "| size_max / size_min | N | mass scaling | elements | steps | added mass | membrane CPU s | converged | included deg | deflection deg | twist deg | volume m3 | energy balance | arm-axis included deg |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  for s in "3 1 10 1" "3 1 20 1" "3 1 10 0" "2 0.75 10 1" "2 0.75 20 1" "1.5 0.5 10 1" "1 0.5 10 1" \
+  for s in "3 1 10 1" "3 1 5 1" "3 1 20 1" "3 1 10 0" "2 0.75 10 1" "2 0.75 20 1" "1.5 0.5 10 1" "1 0.5 10 1" \
            "2 2 10 1" "1.5 1.5 10 1"; do
     set -- $s
     run v28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
