@@ -98,7 +98,7 @@ session3() {
   echo "| size_max / size_min | N | mass scaling | elements | steps | added mass | membrane CPU s | converged | included deg | deflection deg | twist deg | volume m3 | energy balance | arm-axis included deg |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for s in "3 1 10 1" "3 1 5 1" "3 1 20 1" "3 1 10 0" "2 0.75 10 1" "2 0.75 20 1" "1.5 0.5 10 1" "1 0.5 10 1" \
-           "2 2 10 1" "1.5 1.5 10 1"; do
+           "1.5 1.5 10 1" "2 0.75 40 1" "1.5 0.5 20 1" "2 2 10 1"; do
     set -- $s
     run v28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
         --set "solver.membrane.mass_scaling=$4 us" --set solver.membrane.max_steps=1000000 \
