@@ -33,7 +33,7 @@ materials:
   environment: still-air
 mesh:
   size_max: 3 mm            # the cheap demonstration mesh: 99.6 deg, not converged; a
-  size_min: 1 mm            # converged angle needs 1.5 / 0.5 mm (97.0 deg, docs/membrane.md,
+  size_min: 1 mm            # mesh-converged angle needs 1.5 / 0.5 mm (97.0 deg, docs/membrane.md,
                             # "Mesh convergence, session 3")
   grading: 6 mm
 solver:
