@@ -630,6 +630,12 @@ static int membrane_write(r2i2_scene *scene, void *content)
     r2i2_log_info(r2i2_scene_log(scene), "membrane: bend angle %.2f deg included (%.2f deg deflection), twist %+.2f deg "
                   "(right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
   }
+  r2i2_bend_axis ba;
+  if (r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba) == 0) {
+    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_included", ba.included, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_deflection", ba.deflection, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.arm_turn", fmax(ba.arm_turn[0], ba.arm_turn[1]), "deg"));
+  }
   double *s1 = mb->cell;
   double smax = -INFINITY, smin = INFINITY;
   r2i2_mem_stresses(mb->m, 0, s1, NULL, NULL);
