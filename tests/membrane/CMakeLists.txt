@@ -11,7 +11,11 @@ r2i2_test(test_membrane_balloon LABEL verification SOURCES test_balloon.c TIMEOU
 r2i2_test(test_membrane_tube LABEL verification SOURCES test_tube.c TIMEOUT 300)
 r2i2_test(test_membrane_energy LABEL verification SOURCES test_energy.c TIMEOUT 300)
 r2i2_test(test_membrane_stability LABEL stability SOURCES test_stability.c TIMEOUT 300)
-r2i2_test(test_membrane_fine_mesh LABEL stability SOURCES test_fine_mesh.c TIMEOUT 600)
+# the very fine mesh (18 432 elements): 15 s CPU in a release build, 123 s under ASan at -O1,
+# so not in sanitizer builds (its memory paths are those of the smaller stability meshes)
+if(NOT R2I2_SANITIZE)
+  r2i2_test(test_membrane_fine_mesh LABEL stability SOURCES test_fine_mesh.c TIMEOUT 600)
+endif()
 r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
 r2i2_test(test_membrane_curvature LABEL verification SOURCES test_curvature.c)
