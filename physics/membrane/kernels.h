@@ -115,18 +115,25 @@ static inline double r2i2_mem_dot(const double a[3], const double b[3])
 
 /* atan2(y, x), with a series for the common case of a nearly flat hinge (x > 0,
  * |y| <= 0.25 x: truncation below x^19/19 < 4e-13) and the library otherwise. */
+/* The odd series of atan(t) = t (1 - t^2 s(t^2)) to t^19 for |t| <= 1/4, as s(t^2):
+ * shared by the scalar and the lane kernels so that both do the same operations. */
+static inline double r2i2_mem_atan_series(double t2)
+{
+  double s = 1.0 / 17 - t2 / 19;
+  s = 1.0 / 15 - t2 * s;
+  s = 1.0 / 13 - t2 * s;
+  s = 1.0 / 11 - t2 * s;
+  s = 1.0 / 9 - t2 * s;
+  s = 1.0 / 7 - t2 * s;
+  s = 1.0 / 5 - t2 * s;
+  return 1.0 / 3 - t2 * s;
+}
+
 static inline double r2i2_mem_atan2(double y, double x)
 {
   if (x > 0 && fabs(y) <= 0.25 * x) {
     double t = y / x, t2 = t * t;
-    double s = 1.0 / 17 - t2 / 19;
-    s = 1.0 / 15 - t2 * s;
-    s = 1.0 / 13 - t2 * s;
-    s = 1.0 / 11 - t2 * s;
-    s = 1.0 / 9 - t2 * s;
-    s = 1.0 / 7 - t2 * s;
-    s = 1.0 / 5 - t2 * s;
-    s = 1.0 / 3 - t2 * s;
+    double s = r2i2_mem_atan_series(t2);
     return t * (1.0 - t2 * s);
   }
   return atan2(y, x);
@@ -218,14 +225,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   }
   for (int l = 0; l < L; ++l) { /* the series of r2i2_mem_atan2 */
     double t = ys[l] / xs[l], t2 = t * t;
-    double s = 1.0 / 17 - t2 / 19;
-    s = 1.0 / 15 - t2 * s;
-    s = 1.0 / 13 - t2 * s;
-    s = 1.0 / 11 - t2 * s;
-    s = 1.0 / 9 - t2 * s;
-    s = 1.0 / 7 - t2 * s;
-    s = 1.0 / 5 - t2 * s;
-    s = 1.0 / 3 - t2 * s;
+    double s = r2i2_mem_atan_series(t2);
     theta[l] = t * (1.0 - t2 * s);
   }
   for (int l = 0; l < L; ++l) {

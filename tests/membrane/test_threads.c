@@ -7,21 +7,13 @@
  * slice. */
 #include "check.h"
 #include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 static void run(int threads, double *xyz, const test_mesh *rm)
 {
   r2i2_mem_problem pb;
-  r2i2_mem_problem_default(&pb);
-  pb.nnodes = rm->nnodes;
-  pb.xy = rm->xy;
-  pb.ntri = rm->ntri;
-  pb.tri = rm->tri;
-  pb.fused = rm->boundary;
-  pb.E = 510e6;
-  pb.nu = 0.38;
-  pb.thickness = 1.5e-4;
-  pb.density = 1100;
+  test_sheet_problem(&pb, rm);
   pb.set.threads = threads;
   pb.set.ramp_time = 0;
   r2i2_mem *m = NULL;
