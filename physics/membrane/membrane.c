@@ -25,6 +25,7 @@ typedef struct {
   double *top, *bot, *mid;        /* 3*nnodes positions */
   double *cell;                   /* ntri scratch */
   double *curv;                   /* nnodes: Gaussian curvature of the mid-surface */
+  double *gc, *sm;                /* nnodes scratch: cohesive G_c and sigma_max per node */
   r2i2_curvature_stats kstat;
   double *disp;                   /* the store's "displacement" */
   double *coh_dmg;                /* cohesive mode: the store's "cohesive_damage" (per node the
@@ -69,6 +70,8 @@ static void membrane_destroy(void **content)
   free(mb->mid);
   free(mb->cell);
   free(mb->curv);
+  free(mb->gc);
+  free(mb->sm);
   free(mb);
   *content = NULL;
 }
@@ -86,7 +89,9 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   mb->mid = calloc(3 * nn, sizeof(double));
   mb->cell = calloc(nt, sizeof(double));
   mb->curv = calloc(nn, sizeof(double));
-  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell || !mb->curv) {
+  mb->gc = calloc(nn, sizeof(double));
+  mb->sm = calloc(nn, sizeof(double));
+  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell || !mb->curv || !mb->gc || !mb->sm) {
     void *c = mb;
     membrane_destroy(&c);
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
@@ -273,30 +278,25 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   for (int t = 0; t < mesh->ntri; ++t)
     ncoh += mb->want[t] == 2;
   unsigned char *fused = NULL, *coh = NULL;
-  double *gc = NULL, *sm = NULL;
   if (ncoh > 0) {
     fused = malloc((size_t)mesh->ntri);
     coh = malloc((size_t)mesh->ntri);
-    gc = malloc((size_t)mesh->nnodes * sizeof(double));
-    sm = malloc((size_t)mesh->nnodes * sizeof(double));
-    int rc = fused && coh && gc && sm ? 0 : R2I2_MEMORY;
+    int rc = fused && coh ? 0 : R2I2_MEMORY;
     for (int t = 0; rc == 0 && t < mesh->ntri; ++t) {
       fused[t] = mb->want[t] == 1;
       coh[t] = mb->want[t] == 2;
     }
     if (rc == 0)
-      rc = cohesive_strength(scene, mb, gc, sm);
+      rc = cohesive_strength(scene, mb, mb->gc, mb->sm);
     p.sealed = fused;
     p.cohesive = coh;
-    p.coh_gc = gc;
-    p.coh_smax = sm;
+    p.coh_gc = mb->gc;
+    p.coh_smax = mb->sm;
     p.coh_viscosity = c->solver.seal.viscosity;
     if (rc == 0)
       rc = r2i2_mem_create(&p, &mb->m);
     free(fused);
     free(coh);
-    free(gc);
-    free(sm);
     R2I2_CHECK(rc != R2I2_MEMORY || mb->m, R2I2_MEMORY, "cannot allocate the cohesive seal arrays");
     R2I2_CALL(rc);
     r2i2_log_info(r2i2_scene_log(scene),
@@ -478,14 +478,8 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   long budget = c->solver.membrane.max_steps - mb->steps;
   R2I2_CHECK(budget > 0, R2I2_NUMERIC, "membrane: the step budget solver.membrane.max_steps = %ld is spent",
              c->solver.membrane.max_steps);
-  if (r2i2_mem_cohesive_pairs(mb->m) > 0) { /* G_c(T) of this macro-step */
-    double *gc = malloc((size_t)mesh->nnodes * sizeof(double)), *sm = malloc((size_t)mesh->nnodes * sizeof(double));
-    int rc = gc && sm ? cohesive_strength(scene, mb, gc, sm) : R2I2_MEMORY;
-    free(gc);
-    free(sm);
-    R2I2_CHECK(rc != R2I2_MEMORY, R2I2_MEMORY, "cannot allocate the cohesive strengths");
-    R2I2_CALL(rc);
-  }
+  if (r2i2_mem_cohesive_pairs(mb->m) > 0) /* G_c(T) of this macro-step */
+    R2I2_CALL(cohesive_strength(scene, mb, mb->gc, mb->sm));
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
   mb->in_relax = 1;

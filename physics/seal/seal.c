@@ -165,6 +165,15 @@ static void note_released(r2i2_scene *scene, seal_content *S, double t)
                 t, t - S->t_release_on, decided_by(S));
 }
 
+/* The published node fields of point i at interface temperature T. */
+static void publish_point(seal_content *S, int i, double T)
+{
+  const r2i2_seal_point *p = &S->pt[i];
+  S->degree[i] = p->degree;
+  S->strength[i] = r2i2_seal_fracture_energy(&S->par, T, p->degree, p->damage);
+  S->set_node[i] = p->set;
+}
+
 /* The cell field seal_set from the node flags: a triangle is set when its three nodes are. */
 static void cells_set(const r2i2_mesh *m, seal_content *S)
 {
@@ -230,9 +239,7 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
       nreleased += r && was_set;
       nrel_peel += r && dmg;
     }
-    S->degree[i] = p->degree;
-    S->strength[i] = r2i2_seal_fracture_energy(&S->par, T[i], p->degree, p->damage);
-    S->set_node[i] = p->set;
+    publish_point(S, i, T[i]);
     nbonded += p->degree >= 0.5;
     nset += p->degree >= 0.5 && p->set;
     if (p->degree >= 0.5 && !p->set)
@@ -285,9 +292,7 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
       if (dmg[i] >= 0 && T) {
         ++npair;
         nrel += r2i2_seal_point_follow(&S->par, p, T[i], dmg[i]);
-        S->degree[i] = p->degree;
-        S->strength[i] = r2i2_seal_fracture_energy(&S->par, T[i], p->degree, p->damage);
-        S->set_node[i] = p->set;
+        publish_point(S, i, T[i]);
       }
       nbonded += p->degree >= 0.5;
     }
