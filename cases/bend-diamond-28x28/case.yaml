@@ -4,7 +4,9 @@ description: >
   The paper's bending actuator, design 2: a 120 x 60 mm inflatable with a diamond
   heater of spans a x b = 28 x 28 mm and trace width 3 mm at its centre. The diamond
   is sealed under vacuum, left to cool until the seal sets, then the actuator is
-  inflated to 15 kPa and bends.
+  inflated to 15 kPa and bends. Reheating the diamond while inflated releases the seal
+  (the peel load of the inflated chamber opens it once the bond is hot enough), and the
+  actuator inflates straight again: the whole form / inflate / release cycle.
 geometry:
   units: mm                   # bare numbers in coordinate lists below are millimetres
   outline:
@@ -53,6 +55,15 @@ stages:
     until: set
     duration: 60 s
   - name: inflate
+    pressure: 15 kPa
+    until: converged
+    duration: 5 s
+  - name: release             # reheat while inflated: the seal opens
+    pressure: 15 kPa
+    heaters: {diamond: 3 W}
+    until: released
+    duration: 30 s
+  - name: reinflate           # the released actuator takes its unsealed shape
     pressure: 15 kPa
     until: converged
     duration: 5 s

@@ -363,6 +363,43 @@ static int read_stages(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   return 0;
 }
 
+/* `stop_after: NAME`: the schedule ends with that stage; the later ones are read and
+ * checked as usual, then dropped (a study that needs the seal and the inflation only,
+ * or a user who wants the first half of a long schedule, runs no more than that). */
+static int read_stop_after(r2i2_node *root, r2i2_case *c)
+{
+  char name[sizeof c->stages[0].name];
+  int found = 0;
+  R2I2_CALL(r2i2_read_string(root, "stop_after", "stop_after", R2I2_OPTIONAL, name, sizeof name, &found));
+  if (!found)
+    return 0;
+  int last = -1;
+  for (int i = 0; i < c->nstages && last < 0; ++i)
+    if (strcmp(c->stages[i].name, name) == 0)
+      last = i;
+  if (last < 0) {
+    char names[512] = "";
+    size_t len = 0;
+    for (int i = 0; i < c->nstages && len + 4 < sizeof names; ++i) {
+      int w = snprintf(names + len, sizeof names - len, "%s'%s'", i ? ", " : "", c->stages[i].name);
+      if (w < 0 || (size_t)w >= sizeof names - len) {
+        snprintf(names + len, sizeof names - len, "...");
+        break;
+      }
+      len += (size_t)w;
+    }
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(root, "stop_after"), "stop_after",
+                               "no stage is named '%s'; expected one of the schedule's stages: %s", name, names));
+  }
+  for (int i = last + 1; i < c->nstages; ++i) {
+    free(c->stages[i].drive);
+    free(c->stages[i].prescribed);
+  }
+  c->dropped_stages = c->nstages - (last + 1);
+  c->nstages = last + 1;
+  return 0;
+}
+
 /* ---- outputs ---- */
 static int read_outputs(r2i2_node *root, r2i2_case *c)
 {
@@ -539,12 +576,13 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(read_mesh(&rd, root, c));
   R2I2_CALL(read_limits(&rd, root, c));
   R2I2_CALL(read_stages(&rd, root, c));
+  R2I2_CALL(read_stop_after(root, c));
   R2I2_CALL(read_outputs(root, c));
   R2I2_CALL(read_solver(&rd, root, c));
   (void)r2i2_node_get(root, "inverse"); /* read and checked by src/opt (`r2i2 inverse`) */
   R2I2_CALL(r2i2_reader_close_map(root, "", (const char *const[]){"schema", "name", "description", "geometry", "materials",
-                                                                   "mesh", "limits", "stages", "outputs", "solver",
-                                                                   "inverse", NULL}));
+                                                                   "mesh", "limits", "stages", "stop_after", "outputs",
+                                                                   "solver", "inverse", NULL}));
   return 0;
 }
 
@@ -571,6 +609,9 @@ int r2i2_case_load(const char *case_dir, int nsets, const char *const *sets, r2i
   R2I2_CALL_GOTO(rc, fail, read_case(c, log));
   r2i2_log_debug(log, "case '%s' read from %s: %d heater(s), %d seal(s), %d stage(s)", c->name, c->file,
                  c->layout.nheaters, c->layout.nseals, c->nstages);
+  if (c->dropped_stages > 0)
+    r2i2_log_info(log, "%s: stop_after '%s': the schedule ends there, %d later stage(s) not run", c->file,
+                  c->stages[c->nstages - 1].name, c->dropped_stages);
   *out = c;
   return 0;
 fail:

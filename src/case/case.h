@@ -141,6 +141,7 @@ typedef struct {
   r2i2_limits limits;
   int nstages;
   r2i2_stage *stages;
+  int dropped_stages;          /* stages after `stop_after`, read, checked and not run */
   int outputs[R2I2_OUT_COUNT]; /* 1 if wanted */
   r2i2_solver_settings solver;
   r2i2_tree *tree;          /* the case as read, quantities rewritten to SI */

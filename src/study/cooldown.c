@@ -11,6 +11,7 @@
 #include "core/units.h"
 #include "io/summary.h"
 #include "plot/plot.h"
+#include "study/study.h"
 
 enum { MAX_POWERS = 64, NQ = 4 };
 
@@ -85,10 +86,15 @@ int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_swe
     r2i2_case_destroy(&c);
     return rc;
   }
-  char hs[64], cs[64], hn[64];
+  char hs[64], cs[64], hn[64], stop[96] = "";
   snprintf(hs, sizeof hs, "%s", c->stages[heat].name);
   snprintf(cs, sizeof cs, "%s", c->stages[heat + 1].name);
   snprintf(hn, sizeof hn, "%s", c->layout.heaters[heater].name);
+  /* the transition times are over once the laminate has cooled under vacuum: the points
+   * stop before the first inflation after the heating (no membrane is built for them) */
+  for (int s = heat + 2; s < c->nstages && !stop[0]; ++s)
+    if (c->stages[s].pressure > 0)
+      snprintf(stop, sizeof stop, "stop_after=%s", c->stages[s - 1].name);
   r2i2_case_destroy(&c);
 
   char values[2048], param[2200];
@@ -104,6 +110,18 @@ int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_swe
   static const char *const labels[NQ] = {"heat-up (to the flow onset)", "cool-down (below the flow onset)",
                                          "set after power off", "total: power on to set"};
   r2i2_sweep_opts so = *o;
+  const char *sets[R2I2_STUDY_MAX_SETS];
+  if (stop[0]) {
+    R2I2_CHECK(o->nsets < R2I2_STUDY_MAX_SETS, R2I2_USAGE, "study cooldown: too many --set options (at most %d)",
+               R2I2_STUDY_MAX_SETS - 1);
+    for (int i = 0; i < o->nsets; ++i)
+      sets[i] = o->sets[i];
+    sets[o->nsets] = stop;
+    so.nsets = o->nsets + 1;
+    so.sets = sets;
+    r2i2_log_info(log, "study cooldown: every point runs with %s (the later stages do not change the transition "
+                  "times)", stop);
+  }
   so.nreport = NQ;
   for (int q = 0; q < NQ; ++q)
     so.report[q] = keys[q];

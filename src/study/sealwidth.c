@@ -106,20 +106,22 @@ int r2i2_study_seal_width(const char *case_dir, const r2i2_study_args *a, const 
     T[0] = w.time;
   int ngrid = np * nt, npoints = ngrid + (w.bend ? 1 : 0), rc = 0;
   r2i2_sweep_point *pts = calloc((size_t)npoints, sizeof *pts);
-  char (*text)[1024] = calloc((size_t)npoints * 2, sizeof *text);
+  char (*text)[1024] = calloc((size_t)npoints * 3, sizeof *text);
   int *status = calloc((size_t)npoints, sizeof *status);
   double *y = calloc((size_t)ngrid * 6, sizeof *y);
   R2I2_CHECK_GOTO(rc, done, pts && text && status && y, R2I2_MEMORY, "cannot allocate the study");
   for (int i = 0; i < np; ++i)
     for (int j = 0; j < nt; ++j) {
       int k = i * nt + j;
-      snprintf(text[2 * k], 1024, "stages[%d].heaters.%s=%.10g W", w.heat, w.heater_name, P[i]);
-      snprintf(text[2 * k + 1], 1024, "stages[%d].duration=%.10g s", w.heat, T[j]);
-      pts[k] = (r2i2_sweep_point){2, {text[2 * k], text[2 * k + 1]}};
+      snprintf(text[3 * k], 1024, "stages[%d].heaters.%s=%.10g W", w.heat, w.heater_name, P[i]);
+      snprintf(text[3 * k + 1], 1024, "stages[%d].duration=%.10g s", w.heat, T[j]);
+      /* nothing after the stage the study reads (the inflation, else the width) is run */
+      snprintf(text[3 * k + 2], 1024, "stop_after=%s", w.bend ? istage : wstage);
+      pts[k] = (r2i2_sweep_point){3, {text[3 * k], text[3 * k + 1], text[3 * k + 2]}};
     }
   if (w.bend) {
-    snprintf(text[2 * ngrid], 1024, "%s", nominal);
-    pts[ngrid] = (r2i2_sweep_point){1, {text[2 * ngrid]}};
+    snprintf(text[3 * ngrid], 1024, "%s", nominal);
+    pts[ngrid] = (r2i2_sweep_point){1, {text[3 * ngrid]}};
   }
   r2i2_sweep_opts so = *o;
   so.folder = "study-seal-width";

@@ -23,7 +23,7 @@ int r2i2_study_check_args(const char *study, const char *power, const char *time
 int r2i2_study_run(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);
 
 /* "1,3,5 W": values of quantity q in SI (a value without a unit takes the last one's). */
-enum { R2I2_STUDY_MAX_VALUES = 64 };
+enum { R2I2_STUDY_MAX_VALUES = 64, R2I2_STUDY_MAX_SETS = 160 };
 int r2i2_study_values(const char *option, const char *text, r2i2_quantity q, double *si, int *count);
 
 int r2i2_study_seal_width(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);

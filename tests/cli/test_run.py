@@ -27,9 +27,10 @@ code, out, err = run(["--version"])
 check(code == 0 and all(k in out for k in ["SUNDIALS", "KLU", "CHOLMOD", "GSL", "HDF5", "gmsh", "GEOS",
                                            "libyaml", "cJSON", "cairo"]), "--version names every library")
 
-# the inflation is cut to 0.5 ms of pseudo-time (a few hundred explicit steps): this test
-# is about the run and its files, not the membrane's converged shape (tests/membrane)
-code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration=0.0005 s"])
+# both inflations are cut to 0.5 ms of pseudo-time (a few hundred explicit steps): this
+# test is about the run and its files, not the membrane's converged shape (tests/membrane)
+code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration=0.0005 s",
+                      "--set", "stages[4].duration=0.0005 s"])
 check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
 res = os.path.join(case, "results")
 for f in ["run.log", "resolved.yaml", "summary.json", "fields.h5", "fields.xdmf", "mesh.png"]:
@@ -46,6 +47,25 @@ inflate = s["stages"]["inflate"]["physics"]
 check(not inflate["electrothermal"]["run"], "plan: inflation after cooling does not run electrothermal")
 check(inflate["membrane"]["run"], "plan: inflation runs the membrane")
 check(not s["stages"]["seal"]["physics"]["membrane"]["run"], "plan: sealing under vacuum does not run the membrane")
+
+# the default case is the whole chain: form, set, inflate, release while inflated, reinflate
+check(list(s["stages"]) == ["seal", "cool", "inflate", "release", "reinflate"], f"five stages ({list(s['stages'])})")
+check(s["complete"] and s["stages_simulated"] == 5, "all five stages simulated")
+rel = s["stages"]["release"]["physics"]
+check(rel["electrothermal"]["run"] and rel["seal"]["run"] and not rel["membrane"]["run"],
+      "plan: the fused release reheats (electrothermal + seal) and leaves the shape to the next inflation")
+form, release = s["seal"]["formation"], s["seal"]["release"]
+t_inflate = s["stages"]["inflate"]["start"]["value"]
+check(form["power_on"]["value"] == 0 and form["power_off"]["value"] == 30 and
+      30 < form["set"]["value"] <= t_inflate + 1e-9, f"formation: power on 0, off 30 s, set {form['set']['value']:.4g} s "
+      "before the inflation")
+check(release["power_on"]["value"] >= t_inflate and release["released"]["value"] > release["power_on"]["value"]
+      and abs(release["total"]["value"] - (release["released"]["value"] - release["power_on"]["value"])) < 1e-9,
+      f"release: power on {release['power_on']['value']:.4g} s, released {release['released']['value']:.4g} s")
+check(s["stages"]["release"]["end"]["value"] == release["released"]["value"], "the release stage ends when released")
+sw = s["seal_width"]["diamond"]
+check(sw["cool"]["set"]["mean"]["value"] > 0 and sw["release"]["set"]["mean"]["value"] == 0,
+      "the diamond is set after cooling and open after the release")
 
 # the fields round-trip through meshio, and match the summary
 with meshio.xdmf.TimeSeriesReader(os.path.join(res, "fields.xdmf")) as r:
