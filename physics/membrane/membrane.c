@@ -420,6 +420,9 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle_signed"), bm.twist_signed, "deg"));
+    r2i2_log_info(r2i2_scene_log(scene), "membrane: stage '%s': bend angle %.2f deg included (%.2f deg deflection), "
+                  "twist %+.2f deg, volume %.4g cm^3", stage, bm.included, bm.deflection, bm.twist_signed,
+                  e.volume * 1e6);
   }
   return 0;
 }
@@ -621,8 +624,8 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                   "twist_angle: angle between the transverse directions of the end arms (0 untwisted); "
                                   "twist_angle_signed: the same, > 0 right-handed about the axis from the end at the "
                                   "smallest planar x to the other"));
-    r2i2_log_info(r2i2_scene_log(scene), "membrane: bend angle %.2f deg included (%.2f deg deflection), twist %+.2f deg "
-                  "(right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
+    r2i2_log_info(r2i2_scene_log(scene), "membrane: final shape: bend angle %.2f deg included (%.2f deg deflection), "
+                  "twist %+.2f deg (right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
   }
   r2i2_bend_axis ba;
   if (r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba) == 0) {

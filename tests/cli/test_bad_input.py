@@ -129,6 +129,8 @@ bad("no stages", "stages:\n  - name: heat\n    pressure: -80 kPa\n    heaters: {
     "", 65, [r"key 'stages': missing"])
 bad("no duration", "    duration: 30 s\n", "", 65, [r"stages\[0\]\.duration': missing"])
 # references (65)
+bad("stop_after names no stage", "stages:", "stop_after: heta\nstages:", 65,
+    [r"case\.yaml:\d+: key 'stop_after': no stage is named 'heta'; expected one of the schedule's stages: 'heat'"])
 bad("unknown heater in stage", "{strip: 2 W}", "{strap: 2 W}", 65, [r"no heater named 'strap'; heaters are: strip"])
 bad("unknown output", "stages:", "outputs: [temprature]\nstages:", 65, [r"\"temprature\" is not an output"])
 bad("unknown override property", "stages:", "materials:\n  overrides:\n    sheet: {youngs: 1 GPa}\nstages:", 65,

@@ -3,7 +3,8 @@
 shortened to 12 s): a row per power in cooldown.csv and a plot; the heat-up time to the
 flow onset falls as the power rises (the heater's temperature rise grows with the power
 at every instant, so the onset is reached sooner: strictly decreasing); the seal sets
-after power off in every point; a bad power list is refused."""
+after power off in every point; the points stop after the cool-down (no membrane); a bad
+power list is refused."""
 import csv
 import os
 import subprocess
@@ -24,6 +25,15 @@ check(heat[0] > heat[1] > heat[2] > 0, f"heat-up falls with power ({heat})")
 setaf = [r["set_after_power_off [s]"] for r in rows]
 check(all(v != "" and float(v) > 0 for v in setaf), f"the seal sets after power off at every power ({setaf})")
 check(os.path.isfile(os.path.join(case, "sweep", "cooldown.png")), "the figure")
+# the case goes on to inflate and release; the points stop after the cool-down under
+# vacuum (stop_after), so no point builds the membrane
+import json  # noqa: E402
+for k in range(3):
+    s = json.load(open(os.path.join(case, "sweep", f"{k:03d}", "results", "summary.json")))
+    check(s["complete"] and s["stages_total"] == 2 and list(s["stages"]) == ["form", "cool"],
+          f"point {k} runs form and cool only ({list(s['stages'])}, {s['stages_total']} stages)")
+    check(not s["physics"]["membrane"]["built"], f"point {k} never builds the membrane")
+check("every point runs with stop_after=cool" in p.stderr, "the study says why the points stop early")
 check("heat-up [s]" in p.stdout, "the table on stdout")
 q = subprocess.run([R2I2, "study", "cooldown", case, "--power", "1,2,3"], capture_output=True, text=True, timeout=60)
 check(q.returncode == 65 and "no unit" in q.stderr, f"powers without a unit are refused ({q.returncode})")
