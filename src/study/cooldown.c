@@ -154,19 +154,30 @@ int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_swe
   fprintf(f, "power [W],heat_up [s],cool_down [s],set_after_power_off [s],total [s]\n");
   printf("\ncool-down study of heater '%s' (stage '%s' heats, '%s' cools)\n", hn, hs, cs);
   printf("%10s %14s %14s %14s %14s\n", "power [W]", "heat-up [s]", "cool-down [s]", "set after [s]", "total [s]");
+  int missing[NQ] = {0};
   for (int k = 0; k < np; ++k) {
     fprintf(f, "%.10g", P[k]);
     printf("%10.4g", P[k]);
     for (int q = 0; q < NQ; ++q) {
-      if (isfinite(y[q][k]))
+      if (isfinite(y[q][k])) {
         fprintf(f, ",%.10g", y[q][k]);
-      else
+        printf(" %14.4g", y[q][k]);
+      } else {
         fprintf(f, ",");
-      printf(" %14.4g", y[q][k]);
+        printf(" %14s", "-");
+        missing[q] = 1;
+      }
     }
     fputc('\n', f);
     printf("\n");
   }
+  /* why a time is missing: say it once under the table */
+  if (missing[0])
+    printf("heat-up -: the heater never reached the flow onset in stage '%s'\n", hs);
+  if (missing[1])
+    printf("cool-down -: stage '%s' ended (e.g. on until: set) before the laminate cooled below the flow onset\n", cs);
+  if (missing[2] || missing[3])
+    printf("set -: the seal did not set (or the case does not ask for seal outputs)\n");
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
   r2i2_series ser[NQ];
   int ns = 0;
