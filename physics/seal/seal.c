@@ -336,6 +336,15 @@ static int seal_write(r2i2_scene *scene, void *content)
                                   "inflated, released = the membrane state in which the last bonded point's pair "
                                   "was fully open, converged = the membrane at rest on that shape (the stage's "
                                   "end), total = converged - power_on; all resolved to solver.coupling_step"));
+  } else if (isfinite(S->t_released)) {
+    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
+    R2I2_CALL(r2i2_summary_string(sm, "seal.release.decided_by", decided_by(S)));
+    R2I2_CALL(r2i2_summary_string(sm, "seal.release.meaning",
+                                  "fused seals: power_on = heaters on while inflated, released = the last bonded "
+                                  "point's strength fell below the peel load 2 p R (resolved to "
+                                  "solver.coupling_step), total = released - power_on; the released shape is "
+                                  "relaxed by the next inflation stage (quasi-static, no physical time: its "
+                                  "stages.NAME.membrane.converged says whether it converged)"));
   } else
     R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
   R2I2_CALL(r2i2_seal_width_write(S->width, scene));

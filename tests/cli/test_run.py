@@ -63,6 +63,7 @@ check(release["power_on"]["value"] >= t_inflate and release["released"]["value"]
       and abs(release["total"]["value"] - (release["released"]["value"] - release["power_on"]["value"])) < 1e-9,
       f"release: power on {release['power_on']['value']:.4g} s, released {release['released']['value']:.4g} s")
 check(s["stages"]["release"]["end"]["value"] == release["released"]["value"], "the release stage ends when released")
+check(release["decided_by"] == "seal (peel-load rule)", f"fused seals: the peel-load rule decides ({release['decided_by']})")
 sw = s["seal_width"]["diamond"]
 check(sw["cool"]["set"]["mean"]["value"] > 0 and sw["release"]["set"]["mean"]["value"] == 0,
       "the diamond is set after cooling and open after the release")
