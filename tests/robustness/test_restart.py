@@ -196,7 +196,10 @@ def main():
         # electrothermal and seal physics (cases/bend-diamond-28x28, coarse mesh)
         bend = os.path.join(tmp, "bend")
         shutil.copytree(os.path.join(SRC, "cases", "bend-diamond-28x28"), bend, ignore=shutil.ignore_patterns("results*"))
-        coarse = ["--set", "mesh.size_min=1.5 mm", "--set", "mesh.size_max=6 mm", "--set", "solver.checkpoint_steps=200"]
+        # the restart continues through the release and into the reinflation (cut to 0.5 ms:
+        # the restart, not the released shape, is under test)
+        coarse = ["--set", "mesh.size_min=1.5 mm", "--set", "mesh.size_max=6 mm", "--set", "solver.checkpoint_steps=200",
+                  "--set", "stages[4].duration=0.5 ms"]
         r = run(bend, *coarse)
         check(r.returncode == 0, f"bend reference: exit {r.returncode}: {r.stderr}")
         want4 = json.load(open(os.path.join(bend, "results/summary.json")))
