@@ -7,6 +7,8 @@
 #           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
 #           no convergence needed); BENCH_REPEAT runs each (default 3), medians;
 #           BENCH_BASE=OTHER_BUILD_DIR runs that build's r2i2 interleaved (comparisons)
+#           BENCH_THREADS: the thread counts (default "1 2"); BENCH_MESHES: the meshes
+#           (default "case 1 0.5", sizes in mm)
 # converge: the converged 28x28 bend angle (case settings) at five meshes: the band
 #           size (size_min) refined at size_max 3 mm, then both sizes
 # designs:  bend angles of the three designs (14x28, 28x28, 42x28)
@@ -67,10 +69,10 @@ bench() {
   : > "$raw"
   echo "## triangle-steps per second (28x28: case mesh 3000 steps, uniform 1 mm and 0.5 mm 1000 steps; medians of $rep)"
   echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
-  for h in case 1 0.5; do
+  for h in ${BENCH_MESHES:-case 1 0.5}; do
     if [ "$h" = case ]; then set -- --set solver.membrane.max_steps=3000
     else set -- --set "mesh.size_max=$h mm" --set "mesh.size_min=$h mm" --set solver.membrane.max_steps=1000; fi
-    for th in 1 2; do
+    for th in ${BENCH_THREADS:-1 2}; do
       i=0
       while [ $i -lt "$rep" ]; do
         for b in $bins; do
@@ -78,7 +80,7 @@ bench() {
           r2i2=$b
           run b28 "$@" --set solver.membrane.threads=$th
           r2i2=$self
-          echo "$h $th $b $(value b28 membrane.elements) $(value b28 membrane.hinges) $(value b28 membrane.wall_time) $(value b28 membrane.cpu_time) $(value b28 membrane.triangle_steps_per_second) $(value b28 membrane.triangle_steps_per_cpu_second) $(value b28 membrane.bend_angle.included)" >> "$raw"
+          echo "$h $th $b $(cut -d' ' -f1 /proc/loadavg) $(value b28 membrane.elements) $(value b28 membrane.hinges) $(value b28 membrane.wall_time) $(value b28 membrane.cpu_time) $(value b28 membrane.triangle_steps_per_second) $(value b28 membrane.triangle_steps_per_cpu_second) $(value b28 membrane.bend_angle.included)" >> "$raw"
         done
         i=$((i + 1))
       done
@@ -89,15 +91,17 @@ bench() {
 import statistics, sys
 rows = {}
 for line in open(sys.argv[1]):
-    h, th, b, ne, nh, wall, cpu, rw, rc, ang = line.split()
-    rows.setdefault((h, th, b), []).append((int(ne), int(nh), float(wall), float(cpu), float(rw), float(rc), ang))
-print("| mesh | elements | hinges | threads | binary | runs | wall s | CPU s | triangle-steps / wall s | / CPU s | included deg |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+    h, th, b, load, ne, nh, wall, cpu, rw, rc, ang = line.split()
+    rows.setdefault((h, th, b), []).append((int(ne), int(nh), float(wall), float(cpu), float(rw), float(rc), ang, float(load)))
+print("| mesh | elements | hinges | threads | binary | runs | load (1 min) | wall s | CPU s | triangle-steps / wall s | / CPU s | runs / CPU s | included deg |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (h, th, b), r in rows.items():
     med = lambda k: statistics.median(x[k] for x in r)
     angs = sorted(set(x[6] for x in r))
-    print(f"| {h if h == 'case' else h + ' mm'} | {r[0][0]} | {r[0][1]} | {th} | {b} | {len(r)} | {med(2):.3g} | {med(3):.3g} "
-          f"| {med(4):.3g} | {med(5):.3g} | {' / '.join(angs)} |")
+    loads = [x[7] for x in r]
+    each = ' '.join(f"{x[5]:.3g}" for x in r)
+    print(f"| {h if h == 'case' else h + ' mm'} | {r[0][0]} | {r[0][1]} | {th} | {b} | {len(r)} | {min(loads):.2f}-{max(loads):.2f} "
+          f"| {med(2):.3g} | {med(3):.3g} | {med(4):.3g} | {med(5):.3g} | {each} | {' / '.join(angs)} |")
 PY
 }
 

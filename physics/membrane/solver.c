@@ -8,6 +8,7 @@
 #include "physics/membrane/solver.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,7 +54,13 @@ struct r2i2_mem {
   unsigned char *ciso;              /* per chamber: CH_FED, CH_GAS or CH_EMPTY */
   double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
   int any_iso;
-  double *eu, *evol;               /* per element: strain energy, volume contribution */
+  /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, evol, the
+   * slots) run along a Hilbert curve over the flat sheet, packed item k being element
+   * eo[k] (ek: element -> packed); the dofs and the hinges are numbered along the same
+   * curve; dcan: dof -> its index in the plain numbering (top sheet in planar order,
+   * then the bottom sheet's own nodes), the order of the checkpoint state */
+  int *eo, *ek, *pech, *dcan;
+  double *eu, *evol;               /* per packed element: strain energy, volume contribution */
   /* hinges */
   int nh;
   int *hn;                         /* 4*nh dofs: wing, wing, edge start, edge end */
@@ -121,7 +128,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
                     m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
                     m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
-                    m->ech, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
+                    m->ech, m->eo, m->ek, m->pech, m->dcan, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
   r2i2_chambers_free(&m->ch);
@@ -209,6 +216,73 @@ static int find_hinges(const r2i2_mem_problem *p, int **quad, int **tris)
   *quad = q;
   *tris = tt;
   return n;
+}
+
+/* Cache-aware numbering. The force pass gathers the positions of each item's nodes and
+ * scatters its forces back; with the nodes and items in mesh-generator order those
+ * accesses jump over the whole node array, which leaves the cache on fine meshes. Sorting
+ * nodes and items along a Hilbert curve over the flat sheet keeps an item's nodes close
+ * to each other in memory and to the previous item's. */
+enum { CURVE_BITS = 16 };
+
+/* Index of cell (x, y) along the Hilbert curve over a 2^CURVE_BITS square grid */
+static uint64_t hilbert_index(uint32_t x, uint32_t y)
+{
+  const uint32_t n = 1u << CURVE_BITS;
+  uint64_t d = 0;
+  for (uint32_t s = n / 2; s > 0; s /= 2) {
+    uint32_t rx = (x & s) > 0, ry = (y & s) > 0;
+    d += (uint64_t)s * s * ((3u * rx) ^ ry);
+    if (ry == 0) { /* rotate the quadrant */
+      if (rx == 1) {
+        x = n - 1 - x;
+        y = n - 1 - y;
+      }
+      uint32_t t = x;
+      x = y;
+      y = t;
+    }
+  }
+  return d;
+}
+
+typedef struct {
+  uint64_t key;
+  int id;
+} curve_item;
+
+static int curve_item_cmp(const void *pa, const void *pb)
+{
+  const curve_item *a = pa, *b = pb;
+  if (a->key != b->key)
+    return a->key < b->key ? -1 : 1;
+  return a->id < b->id ? -1 : (a->id > b->id); /* ties: the plain order */
+}
+
+/* The order along the curve of n points given by the mean of cnt planar nodes each
+ * (pts[cnt*i..], stride ld): order[k] = the k-th point. box: xmin, ymin, 1/size. */
+static int curve_order(const double *xy, const double box[3], int n, const int *pts, int cnt, int ld, int *order)
+{
+  curve_item *it = malloc((size_t)(n > 0 ? n : 1) * sizeof *it);
+  R2I2_CHECK(it, R2I2_MEMORY, "cannot allocate the curve order of %d items", n);
+  const double top = (double)((1u << CURVE_BITS) - 1);
+  for (int i = 0; i < n; ++i) {
+    double cx = 0, cy = 0;
+    for (int a = 0; a < cnt; ++a) {
+      int v = pts ? pts[(size_t)ld * i + a] : i;
+      cx += xy[2 * v];
+      cy += xy[2 * v + 1];
+    }
+    double u = (cx / cnt - box[0]) * box[2] * top, w = (cy / cnt - box[1]) * box[2] * top;
+    u = u > 0 ? (u < top ? u : top) : 0; /* also a NaN coordinate: 0 */
+    w = w > 0 ? (w < top ? w : top) : 0;
+    it[i] = (curve_item){hilbert_index((uint32_t)u, (uint32_t)w), i};
+  }
+  qsort(it, (size_t)n, sizeof *it, curve_item_cmp);
+  for (int k = 0; k < n; ++k)
+    order[k] = it[k].id;
+  free(it);
+  return 0;
 }
 
 static int alloc_all(r2i2_mem *m, int nh_max)
@@ -456,8 +530,9 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
 /* Element and hinge forces into fx, fy, fz at applied pressure p (chamber
  * pressures from chamber_pressures); per-element energies/volumes
  * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
- * positions in pk (x y z . fx fy fz . per dof), element and hinge data in pe, ph, items in
- * their natural (mesh) order so that neighbours are visited together, L items at a time
+ * positions in pk (x y z . fx fy fz . per dof), element and hinge data in pe, ph, dofs and
+ * items along one Hilbert curve (curve_order) so that neighbours are visited together and
+ * lie close in memory, L items at a time
  * (elem_blocks, hinge_blocks). With several threads each item writes its nodal forces
  * into its own slots and each dof then sums its slots in a fixed order; one thread adds
  * them straight into the sums in that same order. The energy sums are left to
@@ -478,8 +553,8 @@ static void element_forces(r2i2_mem *m, double p)
   const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
   const mem_elem *restrict pe = m->pe;
   const double *restrict cp = m->cp, *restrict ev = m->evol;
-  const int *restrict ech = m->ech;
-  const force_ctx cx = {pk, pf, m->sf, m->eu, m->evol, m->hu, m->pe, m->ph, m->cp, m->ech, m->law, p, ne, nh, direct};
+  const int *restrict ech = m->pech; /* packed order, as ev */
+  const force_ctx cx = {pk, pf, m->sf, m->eu, m->evol, m->hu, m->pe, m->ph, m->cp, ech, m->law, p, ne, nh, direct};
   blocks_fn efn = elem_blocks_base, hfn = hinge_blocks_base;
 #ifdef R2I2_MEM_AVX2
   if (m->avx2) {
@@ -566,8 +641,8 @@ static void element_forces(r2i2_mem *m, double p)
     m->cv[c] = 0;
   for (int e = 0; e < ne; ++e) {
     v += ev[e];
-    if (m->ech[e] >= 0)
-      m->cv[m->ech[e]] += ev[e];
+    if (ech[e] >= 0)
+      m->cv[ech[e]] += ev[e];
   }
   m->vol = v;
 }
@@ -604,16 +679,19 @@ static int pack_items(r2i2_mem *m)
   m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
   m->sp = calloc((size_t)nd + 2, sizeof(int));
   m->si = malloc(sizeof(int) * (nslot + 1));
-  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si, R2I2_MEMORY,
+  m->pech = malloc(sizeof(int) * (size_t)(ne + 1));
+  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si && m->pech, R2I2_MEMORY,
              "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
   memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
-  for (int e = 0; e < ne; ++e) {
-    mem_elem *el = &m->pe[e];
+  for (int k = 0; k < ne; ++k) { /* in the curve order */
+    const int e = m->eo[k];
+    mem_elem *el = &m->pe[k];
     memcpy(el->b, &m->eb[6 * e], sizeof el->b);
     el->w = m->ew[e];
     for (int a = 0; a < 3; ++a)
       el->n[a] = m->en[3 * e + a];
     el->pres = m->ep[e];
+    m->pech[k] = m->ech[e];
   }
   for (int h = 0; h < nh; ++h) {
     mem_hinge *hg = &m->ph[h];
@@ -621,10 +699,10 @@ static int pack_items(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       hg->n[a] = m->hn[4 * h + a];
   }
-  /* CSR of slots per dof: count, prefix sum, fill in item order */
+  /* CSR of slots per dof: count, prefix sum, fill in packed item order */
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 3; ++a)
-      m->sp[m->en[3 * e + a] + 1]++;
+      m->sp[m->pe[e].n[a] + 1]++;
   for (int h = 0; h < nh; ++h)
     for (int a = 0; a < 4; ++a)
       m->sp[m->hn[4 * h + a] + 1]++;
@@ -634,7 +712,7 @@ static int pack_items(r2i2_mem *m)
   R2I2_CHECK(fill, R2I2_MEMORY, "cannot allocate %d slot counters", nd);
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 3; ++a) {
-      int d = m->en[3 * e + a];
+      int d = m->pe[e].n[a];
       m->si[m->sp[d] + fill[d]++] = 9 * e + 3 * a;
     }
   for (int h = 0; h < nh; ++h)
@@ -739,7 +817,7 @@ static void cohesive_step(r2i2_mem *m, double dt)
     int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
     for (int s2 = 0; s2 < 2; ++s2) {
       int e = es[s2];
-      m->ep[e] = m->pe[e].pres = 1;
+      m->ep[e] = m->pe[m->ek[e]].pres = 1;
       m->vol += element_volume(m, e);
     }
   }
@@ -818,13 +896,40 @@ static int build(r2i2_mem *m)
       for (int a = 0; a < 3; ++a)
         fz[p->tri[3 * t + a]] = 1;
     }
+  /* dofs along the curve, the bottom copy of a node right after its top copy */
+  double box[3] = {INFINITY, INFINITY, 0}, bx1 = -INFINITY, by1 = -INFINITY;
+  for (int i = 0; i < nn; ++i) {
+    box[0] = fmin(box[0], p->xy[2 * i]);
+    box[1] = fmin(box[1], p->xy[2 * i + 1]);
+    bx1 = fmax(bx1, p->xy[2 * i]);
+    by1 = fmax(by1, p->xy[2 * i + 1]);
+  }
+  box[2] = fmax(bx1 - box[0], by1 - box[1]) > 0 ? 1.0 / fmax(bx1 - box[0], by1 - box[1]) : 0.0;
+  int *order = malloc((size_t)(nn > nt ? nn : nt) * sizeof *order);
+  int rco = order ? curve_order(p->xy, box, nn, NULL, 1, 1, order) : R2I2_MEMORY;
+  if (rco < 0) {
+    free(fz);
+    free(order);
+    R2I2_FAIL(rco, "cannot order the %d membrane nodes", nn);
+  }
   int nd = 0;
-  for (int i = 0; i < nn; ++i)
+  for (int k = 0; k < nn; ++k) {
+    int i = order[k];
     m->top[i] = nd++;
-  for (int i = 0; i < nn; ++i)
     m->bot[i] = (m->single || fz[i]) ? m->top[i] : nd++;
+  }
   free(fz);
   m->ndof = nd;
+  m->dcan = malloc((size_t)nd * sizeof(int));
+  if (!m->dcan) {
+    free(order);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d dof maps", nd);
+  }
+  for (int i = 0, c = nn; i < nn; ++i) {
+    m->dcan[m->top[i]] = i;
+    if (m->bot[i] != m->top[i])
+      m->dcan[m->bot[i]] = c++;
+  }
   m->ne = m->single ? nt : 2 * nt - nsealed;
   int *quad = NULL, *qtri = NULL;
   int nq = 0;
@@ -832,10 +937,15 @@ static int build(r2i2_mem *m)
     nq = find_hinges(p, &quad, &qtri);
     R2I2_CALL(nq);
   }
-  int rc = alloc_all(m, 2 * nq);
+  int *horder = malloc((size_t)(nq > 0 ? nq : 1) * sizeof *horder);
+  int rc = horder ? curve_order(p->xy, box, nq, quad ? quad + 2 : NULL, 2, 4, horder) : R2I2_MEMORY; /* edge midpoints */
+  if (rc >= 0)
+    rc = alloc_all(m, 2 * nq);
   if (rc < 0) {
     free(quad);
     free(qtri);
+    free(horder);
+    free(order);
     return rc;
   }
   /* elements */
@@ -849,6 +959,8 @@ static int build(r2i2_mem *m)
     if (!(area > 0) || !isfinite(area)) {
       free(quad);
       free(qtri);
+      free(horder);
+      free(order);
       R2I2_FAIL(R2I2_GEOMETRY, "membrane: triangle %d (nodes %d, %d, %d) has zero area; remesh", t, tn[0], tn[1],
                 tn[2]);
     }
@@ -884,10 +996,11 @@ static int build(r2i2_mem *m)
       m->ebot[t] = e;
       ++e;
     }
-  /* hinges: per sheet, laminate-laminate hinges once */
+  /* hinges along the curve: per sheet, laminate-laminate hinges once */
   double d1 = p->bending_scale * p->E * h * h * h / (12.0 * (1.0 - p->nu * p->nu));
   int nh = 0;
-  for (int q = 0; q < nq; ++q) {
+  for (int j = 0; j < nq; ++j) {
+    const int q = horder[j];
     const int *c = &quad[4 * q];
     int s1 = p->sealed && p->sealed[qtri[2 * q]], s2 = p->sealed && p->sealed[qtri[2 * q + 1]];
     double dx = p->xy[2 * c[3]] - p->xy[2 * c[2]], dy = p->xy[2 * c[3] + 1] - p->xy[2 * c[2] + 1];
@@ -910,6 +1023,25 @@ static int build(r2i2_mem *m)
   m->nh = nh;
   free(quad);
   free(qtri);
+  free(horder);
+  /* the packed order of the elements: planar triangles along the curve (centroids), the
+   * bottom element of a triangle right after its top one */
+  m->eo = malloc((size_t)(m->ne + 1) * sizeof(int));
+  m->ek = malloc((size_t)(m->ne + 1) * sizeof(int));
+  rc = m->eo && m->ek ? curve_order(p->xy, box, nt, p->tri, 3, 3, order) : R2I2_MEMORY;
+  if (rc < 0) {
+    free(order);
+    R2I2_FAIL(rc, "cannot order the %d membrane elements", m->ne);
+  }
+  for (int j = 0, k = 0; j < nt; ++j) {
+    int t = order[j];
+    m->eo[k++] = t;
+    if (m->ebot[t] >= 0)
+      m->eo[k++] = m->ebot[t];
+  }
+  free(order);
+  for (int k = 0; k < m->ne; ++k)
+    m->ek[m->eo[k]] = k;
   /* positions at rest plus the seeded imperfection (both sheets alike) */
   double xmin = INFINITY, xmax = -INFINITY;
   for (int i = 0; i < nn; ++i) {
@@ -1097,11 +1229,11 @@ static int worst_element(const r2i2_mem *m, double *dens)
 {
   int w = -1;
   double best = -1;
-  for (int e = 0; e < m->ne; ++e) {
-    double d = m->eu[e] / m->ew[e];
+  for (int k = 0; k < m->ne; ++k) { /* packed order: eu[k] is element eo[k]'s */
+    double d = m->eu[k] / m->pe[k].w;
     if (!isfinite(d) || d > best) {
       best = d;
-      w = e;
+      w = m->eo[k];
       if (!isfinite(d))
         break;
     }
@@ -1481,8 +1613,9 @@ void r2i2_mem_state_get(const r2i2_mem *m, int in_relax, double *b)
   memcpy(b, head, sizeof head);
   size_t nd = (size_t)m->ndof;
   const double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
-  for (int k = 0; k < 6; ++k)
-    memcpy(b + STATE_HEAD + k * nd, arr[k], nd * sizeof(double));
+  for (int k = 0; k < 6; ++k) /* in the plain dof order (dcan): the curve order stays inside */
+    for (size_t d = 0; d < nd; ++d)
+      b[STATE_HEAD + k * nd + (size_t)m->dcan[d]] = arr[k][d];
   memcpy(b + STATE_HEAD + 6 * nd, m->hist, HIST_COLS * (size_t)m->nhist * sizeof(double));
   double *cb = b + STATE_HEAD + 6 * nd + HIST_COLS * (size_t)m->nhist;
   for (int c = 0; c < m->ch.n; ++c) {
@@ -1537,7 +1670,8 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
   size_t nd = (size_t)m->ndof;
   double *arr[6] = {m->x, m->y, m->z, m->vx, m->vy, m->vz};
   for (int k = 0; k < 6; ++k)
-    memcpy(arr[k], b + STATE_HEAD + k * nd, nd * sizeof(double));
+    for (size_t d = 0; d < nd; ++d)
+      arr[k][d] = b[STATE_HEAD + k * nd + (size_t)m->dcan[d]];
   memcpy(m->hist, b + STATE_HEAD + 6 * nd, HIST_COLS * (size_t)m->nhist * sizeof(double));
   const double *cb = b + STATE_HEAD + 6 * nd + HIST_COLS * (size_t)m->nhist;
   for (int c = 0; c < m->ch.n; ++c) /* empty pockets are fixed when the solver is built */
@@ -1567,13 +1701,13 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
         m->coh.open[j] = 0;
         int es[2] = {m->coh.etop[j], m->coh.ebot[j]};
         for (int s2 = 0; s2 < 2; ++s2)
-          m->ep[es[s2]] = m->pe[es[s2]].pres = 0;
+          m->ep[es[s2]] = m->pe[m->ek[es[s2]]].pres = 0;
       }
     int k = r2i2_coh_open(&m->coh, m->p.tri, m->coh_new);
     for (int i = 0; i < k; ++i) {
       int j = m->coh_new[i], es[2] = {m->coh.etop[j], m->coh.ebot[j]};
       for (int s2 = 0; s2 < 2; ++s2)
-        m->ep[es[s2]] = m->pe[es[s2]].pres = 1;
+        m->ep[es[s2]] = m->pe[m->ek[es[s2]]].pres = 1;
     }
   }
   element_forces(m, m->pres); /* energies and volume of the restored positions */

@@ -147,7 +147,11 @@ static void peel(int nx)
           area += a / 3 * d[v[j]];
     }
   fprintf(stderr, "  D_coh / (G_c x damaged pair area %.4g m^2) = %.4f\n", area, e.cohesive_dissipated / (Gc * area));
-  CHECK(e.cohesive_dissipated >= 0.99 * Gc * area && e.cohesive_dissipated <= 1.2 * Gc * area);
+  /* at least G_c per damaged area; the viscous excess depends on the dynamic path of the
+   * opening, which round-off alone moves: the same run with the elements summed in four
+   * different orders (the plain and the cache-aware numbering, each also reversed) gave
+   * 1.152, 1.155, 1.204 and 1.219 (docs/performance.md, session 4), hence the bound 1.25 */
+  CHECK(e.cohesive_dissipated >= 0.99 * Gc * area && e.cohesive_dissipated <= 1.25 * Gc * area);
   free(d);
   free(gc);
   free(sm);
