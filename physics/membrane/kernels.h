@@ -113,20 +113,22 @@ static inline double r2i2_mem_dot(const double a[3], const double b[3])
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* atan2(y, x), with a series for the common case of a nearly flat hinge (x > 0,
- * |y| <= 0.25 x: truncation below x^19/19 < 4e-13) and the library otherwise. */
-/* The odd series of atan(t) = t (1 - t^2 s(t^2)) to t^19 for |t| <= 1/4, as s(t^2):
- * shared by the scalar and the lane kernels so that both do the same operations. */
+/* atan2(y, x), with a polynomial for the common case of a nearly flat hinge (x > 0,
+ * |y| <= 0.25 x) and the library otherwise. */
+/* atan(t) = t (1 - t^2 s(t^2)) for |t| <= 1/4, s a degree-6 polynomial in t^2 fitted to
+ * the minimax relative error of atan (scripts/atan-fit.py: 1.0e-15 at most over [0, 1/4],
+ * against 4.2e-14 for the Taylor series to t^19 used before session 4, which took 8
+ * steps and a division): shared by the scalar and the lane kernels so that both do the
+ * same operations. */
 static inline double r2i2_mem_atan_series(double t2)
 {
-  double s = 1.0 / 17 - t2 / 19;
-  s = 1.0 / 15 - t2 * s;
-  s = 1.0 / 13 - t2 * s;
-  s = 1.0 / 11 - t2 * s;
-  s = 1.0 / 9 - t2 * s;
-  s = 1.0 / 7 - t2 * s;
-  s = 1.0 / 5 - t2 * s;
-  return 1.0 / 3 - t2 * s;
+  double s = 0.05347030355923112;
+  s = -0.07560945237655677 + t2 * s;
+  s = 0.09083934113034758 + t2 * s;
+  s = -0.11110904266733018 + t2 * s;
+  s = 0.1428571096360252 + t2 * s;
+  s = -0.19999999974345312 + t2 * s;
+  return 0.33333333333263604 + t2 * s;
 }
 
 static inline double r2i2_mem_atan2(double y, double x)
