@@ -139,6 +139,80 @@ static void strip_and_traces(void)
   r2i2_region_free(&r);
 }
 
+/* Area of a variable-width trace from closed forms: the trapezoids L_i (w_i + w_i+1)/2,
+ * and at each turning vertex p (turn theta, width w there) minus the inner overlap of
+ * the two trapezoids, the quadrilateral p, a, X, b (a, b the trapezoid corners at p on
+ * the inner side, X where the two inner edges meet), plus the bevel triangle
+ * (w/2)^2 sin(theta) / 2 that closes the outer side. Exact while every X lies within
+ * both of its segments and no other pieces touch (long legs, corners far apart). */
+static double trace_area_closed_form(int n, const r2i2_point *p, const double *w)
+{
+  double A = 0;
+  for (int i = 0; i + 1 < n; ++i)
+    A += hypot(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y) * 0.5 * (w[i] + w[i + 1]);
+  for (int i = 1; i + 1 < n; ++i) {
+    double d0x = p[i].x - p[i - 1].x, d0y = p[i].y - p[i - 1].y;
+    double d1x = p[i + 1].x - p[i].x, d1y = p[i + 1].y - p[i].y;
+    double l0 = hypot(d0x, d0y), l1 = hypot(d1x, d1y), sn = (d0x * d1y - d0y * d1x) / (l0 * l1);
+    if (fabs(sn) < 1e-12)
+      continue;
+    double s = sn > 0 ? 1 : -1; /* the inner side: left of a left turn */
+    double n0x = -d0y / l0 * s, n0y = d0x / l0 * s, n1x = -d1y / l1 * s, n1y = d1x / l1 * s;
+    /* inner edges a0 -> a1 (segment i-1) and b0 -> b1 (segment i) */
+    double a0x = p[i - 1].x + 0.5 * w[i - 1] * n0x, a0y = p[i - 1].y + 0.5 * w[i - 1] * n0y;
+    double a1x = p[i].x + 0.5 * w[i] * n0x, a1y = p[i].y + 0.5 * w[i] * n0y;
+    double b0x = p[i].x + 0.5 * w[i] * n1x, b0y = p[i].y + 0.5 * w[i] * n1y;
+    double b1x = p[i + 1].x + 0.5 * w[i + 1] * n1x, b1y = p[i + 1].y + 0.5 * w[i + 1] * n1y;
+    double ux = a1x - a0x, uy = a1y - a0y, vx = b1x - b0x, vy = b1y - b0y;
+    double t = ((b0x - a0x) * vy - (b0y - a0y) * vx) / (ux * vy - uy * vx);
+    double X = a0x + t * ux, Y = a0y + t * uy;
+    const double q[4][2] = {{p[i].x, p[i].y}, {a1x, a1y}, {X, Y}, {b0x, b0y}};
+    double kite = 0;
+    for (int k = 0; k < 4; ++k)
+      kite += q[k][0] * q[(k + 1) % 4][1] - q[(k + 1) % 4][0] * q[k][1];
+    A += 0.125 * w[i] * w[i] * fabs(sn) - 0.5 * fabs(kite);
+  }
+  return A;
+}
+
+static void zigzag_traces(void)
+{
+  /* the +-20 mm-leg variant of cases/twist-actuator: 2 mm legs at 45 deg, tapers to 8 mm
+   * returns, turns of 45 and 90 deg; the closed form is 1188.568106 mm^2 (an independent
+   * scan-line union of the pieces in Python gives the same to 3e-10 relative) */
+  const r2i2_point z[12] = {{-100, -20}, {-92, -20}, {-52, 20}, {-42, 20}, {-42, -20}, {-32, -20},
+                            {8, 20},     {18, 20},   {18, -20}, {28, -20}, {68, 20},   {76, 20}};
+  const double zw[12] = {2, 2, 2, 8, 8, 2, 2, 8, 8, 2, 2, 2};
+  r2i2_point pz[12];
+  double wz[12];
+  for (int i = 0; i < 12; ++i) {
+    pz[i] = (r2i2_point){1e-3 * z[i].x, 1e-3 * z[i].y};
+    wz[i] = 1e-3 * zw[i];
+  }
+  r2i2_polyline zl = {12, pz};
+  r2i2_region r;
+  CHECK_OK(r2i2_shape_variable_trace(&zl, wz, &r));
+  /* one simple polygon without holes: the zig-zag neither fills in nor closes a loop */
+  CHECK(r.n == 1 && r.polys[0].nholes == 0);
+  double A = trace_area_closed_form(12, pz, wz);
+  CHECK_REL(A, 1188.568106e-6, 1e-9);
+  CHECK_REL(r2i2_region_area(&r), A, 1e-12);
+  printf("zig-zag variable trace: area %.9g mm^2 (closed form %.9g)\n", 1e6 * r2i2_region_area(&r), 1e6 * A);
+  r2i2_region_free(&r);
+
+  /* sharp turns of 150 and 120 deg, a different width at every vertex */
+  const double c30 = cos(pi / 6);
+  const r2i2_point v[4] = {{0, 0}, {0.03, 0}, {0.03 - 0.03 * c30, 0.015}, {0.03, 0.03}};
+  const double wv[4] = {1e-3, 3e-3, 2e-3, 1.5e-3};
+  r2i2_polyline vl = {4, (r2i2_point *)v};
+  CHECK_OK(r2i2_shape_variable_trace(&vl, wv, &r));
+  CHECK(r.n == 1 && r.polys[0].nholes == 0);
+  CHECK_REL(r2i2_region_area(&r), trace_area_closed_form(4, v, wv), 1e-12);
+  printf("sharp V trace: area %.9g mm^2 (closed form %.9g)\n", 1e6 * r2i2_region_area(&r),
+         1e6 * trace_area_closed_form(4, v, wv));
+  r2i2_region_free(&r);
+}
+
 int main(void)
 {
   rectangle_area();
@@ -146,5 +220,6 @@ int main(void)
   disc_area();
   band_area();
   strip_and_traces();
+  zigzag_traces();
   return check_result("test_geom_areas");
 }
