@@ -62,24 +62,34 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     y1 = fmax(y1, xy[2 * i + 1]);
   }
   double L = x1 - x0, W = y1 - y0, yc = 0.5 * (y0 + y1), xm = 0.5 * (x0 + x1);
-  double *pts = malloc((size_t)nnodes * 3 * sizeof(double)), *all = malloc((size_t)nnodes * 3 * sizeof(double));
-  if (!pts || !all) {
-    free(pts);
-    free(all);
+  double *pts = malloc((size_t)nnodes * 3 * sizeof(double));
+  if (!pts)
     return -1;
-  }
   double dir[2][3], trans[2][3], centre[2][3];
   int rc = 0;
   for (int side = 0; side < 2; ++side) {
     double lo = side == 0 ? x0 + 0.06 * L : x1 - 0.30 * L, hi = side == 0 ? x0 + 0.30 * L : x1 - 0.06 * L;
-    int n = 0, na = 0;
+    int n = 0;
     double inner[3] = {0}, outer[3] = {0};
     int ni = 0, no = 0;
+    /* sums for the least-squares fit mid = c + gx (X - Xbar) + gy (Y - Ybar) over the band */
+    double s1 = 0, sX = 0, sY = 0, sXX = 0, sXY = 0, sYY = 0, sm[3] = {0}, sXm[3] = {0}, sYm[3] = {0};
     for (int i = 0; i < nnodes; ++i) {
       double x = xy[2 * i];
       if (x < lo || x > hi)
         continue;
-      memcpy(&all[3 * na++], &mid[3 * i], 3 * sizeof(double));
+      double X = x - xm, Y = xy[2 * i + 1] - yc;
+      s1 += 1;
+      sX += X;
+      sY += Y;
+      sXX += X * X;
+      sXY += X * Y;
+      sYY += Y * Y;
+      for (int d = 0; d < 3; ++d) {
+        sm[d] += mid[3 * i + d];
+        sXm[d] += X * mid[3 * i + d];
+        sYm[d] += Y * mid[3 * i + d];
+      }
       if (fabs(xy[2 * i + 1] - yc) > 0.15 * W)
         continue;
       memcpy(&pts[3 * n++], &mid[3 * i], 3 * sizeof(double));
@@ -103,28 +113,44 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
       s += d1[d] * (outer[d] / no - inner[d] / ni);
     for (int d = 0; d < 3; ++d)
       dir[side][d] = s < 0 ? -d1[d] : d1[d];
-    /* transverse direction: the arm's principal axis closest to y, pointing to +y */
-    double ca[3], e1[3], e2[3];
-    r2i2_mem_principal_axes(na, all, ca, e1, e2);
-    memcpy(centre[side], ca, sizeof ca);
-    const double *t = fabs(e1[1]) > fabs(e2[1]) ? e1 : e2;
-    for (int d = 0; d < 3; ++d)
-      trans[side][d] = t[1] < 0 ? -t[d] : t[d];
+    /* transverse direction: the least-squares slope d(mid)/dY of the whole band (the
+     * mean transverse tangent; exact for an affine map whatever the node density, and
+     * (0, 1, 0) on the flat sheet) */
+    double cXX = sXX - sX * sX / s1, cXY = sXY - sX * sY / s1, cYY = sYY - sY * sY / s1;
+    double det = cXX * cYY - cXY * cXY;
+    if (!(det > 0)) {
+      rc = -1;
+      break;
+    }
+    for (int d = 0; d < 3; ++d) {
+      double cXm = sXm[d] - sX * sm[d] / s1, cYm = sYm[d] - sY * sm[d] / s1;
+      trans[side][d] = (cXX * cYm - cXY * cXm) / det;
+      centre[side][d] = sm[d] / s1;
+    }
   }
   if (rc == 0) {
     b->included = angle_deg(dir[0], dir[1]);
     b->deflection = 180.0 - b->included;
-    b->twist = angle_deg(trans[0], trans[1]);
-    /* its sense: right-handed about the axis from the left arm's centre to the right's */
-    double ax[3], cr[3] = {trans[0][1] * trans[1][2] - trans[0][2] * trans[1][1],
-                           trans[0][2] * trans[1][0] - trans[0][0] * trans[1][2],
-                           trans[0][0] * trans[1][1] - trans[0][1] * trans[1][0]};
-    for (int d = 0; d < 3; ++d)
+    /* the rotation of the transverse tangent about the axis from the left arm's centre
+     * to the right's: both tangents projected on the plane normal to that axis (an
+     * in-plane turn of the arms, from shear or a bend about z, is not a twist), signed
+     * right-handed about the axis */
+    double ax[3], u[2][3], na2 = 0;
+    for (int d = 0; d < 3; ++d) {
       ax[d] = centre[1][d] - centre[0][d];
+      na2 += ax[d] * ax[d];
+    }
+    for (int k = 0; k < 2; ++k) {
+      double ta = (trans[k][0] * ax[0] + trans[k][1] * ax[1] + trans[k][2] * ax[2]) / na2;
+      for (int d = 0; d < 3; ++d)
+        u[k][d] = trans[k][d] - ta * ax[d];
+    }
+    double cr[3] = {u[0][1] * u[1][2] - u[0][2] * u[1][1], u[0][2] * u[1][0] - u[0][0] * u[1][2],
+                    u[0][0] * u[1][1] - u[0][1] * u[1][0]};
+    b->twist = angle_deg(u[0], u[1]);
     b->twist_signed = cr[0] * ax[0] + cr[1] * ax[1] + cr[2] * ax[2] < 0 ? -b->twist : b->twist;
   }
   free(pts);
-  free(all);
   return rc;
 }
 
