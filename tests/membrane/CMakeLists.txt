@@ -36,3 +36,5 @@ r2i2_test(test_membrane_cohesive_stability LABEL stability SOURCES test_cohesive
 if(NOT R2I2_SANITIZE)
   r2i2_test(test_membrane_cohesive_peel LABEL verification SOURCES test_cohesive.c ARGS a TIMEOUT 300)
 endif()
+# mirror-image seals on the mirrored mesh: the opposite twist (two inflations, about 12 s CPU)
+r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c TIMEOUT 300)
