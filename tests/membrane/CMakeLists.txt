@@ -36,5 +36,11 @@ r2i2_test(test_membrane_cohesive_stability LABEL stability SOURCES test_cohesive
 if(NOT R2I2_SANITIZE)
   r2i2_test(test_membrane_cohesive_peel LABEL verification SOURCES test_cohesive.c ARGS a TIMEOUT 300)
 endif()
-# mirror-image seals on the mirrored mesh: the opposite twist (two inflations, about 12 s CPU)
-r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c TIMEOUT 300)
+# mirror-image seals on the mirrored mesh: the opposite twist (two inflations, about 10 s CPU;
+# over 300 s under the sanitizers, so there both stop after 3000 steps, still mirror images)
+if(R2I2_SANITIZE)
+  r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c ARGS --steps 3000
+    TIMEOUT 300)
+else()
+  r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c TIMEOUT 300)
+endif()

@@ -17,8 +17,10 @@
  * mesh can make: re-meshed at size_min 1.3 / 1.4 / 1.5 / 1.6 mm the +45 and -45 deg pouches
  * twist +4.5 / -4.4, +5.0 / +1.7, +9.7 / -9.9, +11.6 / -11.5 deg.
  *
- * Usage: test_membrane_twist_mirror [CASE_DIR [HEATER ...]] (default: the data case, all its
- * heaters sealed). */
+ * Usage: test_membrane_twist_mirror [--steps N] [CASE_DIR [HEATER ...]] (default: the data
+ * case, all its heaters sealed). --steps N stops both relaxations after N steps (sanitizer
+ * builds, where the full run takes minutes): the mirror symmetry holds at every step, so the
+ * two states must still be mirror images; only the twisted-and-converged checks are skipped. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,6 +77,13 @@ static twist_run inflate(const r2i2_case *c, int nn, const double *xy, int nt, c
 
 int main(int argc, char **argv)
 {
+  long steps = 0;
+  if (argc > 2 && strcmp(argv[1], "--steps") == 0) {
+    steps = atol(argv[2]);
+    argv[2] = argv[0];
+    argv += 2;
+    argc -= 2;
+  }
   char dir[1200];
   const char *src = getenv("R2I2_SOURCE_DIR");
   if (argc > 1)
@@ -90,6 +99,8 @@ int main(int argc, char **argv)
     r2i2_case_destroy(&c);
     return check_result("test_membrane_twist_mirror");
   }
+  if (steps > 0)
+    c->solver.membrane.max_steps = steps;
   int nn = mesh->nnodes, nt = mesh->ntri;
   unsigned char *sealed = malloc((size_t)nt);
   double *xy2 = malloc((size_t)nn * 2 * sizeof(double));
@@ -119,8 +130,12 @@ int main(int argc, char **argv)
   printf("%s: %d triangles\n  mesh M:          twist %+.12f deg, included %.9f deg, %ld steps, converged %d\n"
          "  mirror image:    twist %+.12f deg, included %.9f deg, %ld steps, converged %d\n",
          dir, nt, r0.twist, r0.included, r0.steps, r0.converged, r1.twist, r1.included, r1.steps, r1.converged);
-  CHECK(r0.converged && r1.converged);
-  CHECK(fabs(r0.twist) > 1.0);
+  if (steps == 0) {
+    CHECK(r0.converged && r1.converged);
+    CHECK(fabs(r0.twist) > 1.0);
+  } else {
+    CHECK(isfinite(r0.twist) && r0.twist != 0);
+  }
   CHECK_REL(r1.twist, -r0.twist, 1e-6);
   CHECK_REL(r1.included, r0.included, 1e-6);
   CHECK(labs(r1.steps - r0.steps) <= r0.steps / 100);
