@@ -60,6 +60,10 @@ stages:
     heaters: {right: 7 W}
     until: released
     duration: 30 s
+  - name: untwist             # the released actuator inflates out of plane again
+    pressure: 7 kPa
+    until: converged
+    duration: 1 s
 outputs: [seal_map, seal_width, twist_angle, bend_angle]
 solver:
   seal: {load_radius: 16 mm}   # W/pi for the 50 mm wide chamber
