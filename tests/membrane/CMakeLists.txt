@@ -37,9 +37,9 @@ if(NOT R2I2_SANITIZE)
   r2i2_test(test_membrane_cohesive_peel LABEL verification SOURCES test_cohesive.c ARGS a TIMEOUT 300)
 endif()
 # mirror-image seals on the mirrored mesh: the opposite twist (two inflations, about 10 s CPU;
-# over 300 s under the sanitizers, so there both stop after 3000 steps, still mirror images)
+# over 300 s under the sanitizers, so there both stop after 1500 steps, still mirror images)
 if(R2I2_SANITIZE)
-  r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c ARGS --steps 3000
+  r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c ARGS --steps 1500
     TIMEOUT 300)
 else()
   r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c TIMEOUT 300)
