@@ -327,26 +327,25 @@ static int seal_write(r2i2_scene *scene, void *content)
   R2I2_CALL(r2i2_summary_number(sm, "seal.formation.total", S->t_set - S->t_form_on, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.release.power_on", S->t_release_on, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.release.released", S->t_released, "s"));
-  if (S->coupled_release && S->rel_by_membrane > 0) { /* the membrane decided: power on -> released -> converged */
+  /* the membrane decided: power on -> released -> converged; else the peel-load rule */
+  int coupled = S->coupled_release && S->rel_by_membrane > 0;
+  double end = coupled ? S->t_rel_converged : S->t_released;
+  if (coupled)
     R2I2_CALL(r2i2_summary_number(sm, "seal.release.converged", S->t_rel_converged, "s"));
-    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_rel_converged - S->t_release_on, "s"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", end - S->t_release_on, "s"));
+  if (isfinite(S->t_released)) {
     R2I2_CALL(r2i2_summary_string(sm, "seal.release.decided_by", decided_by(S)));
-    R2I2_CALL(r2i2_summary_string(sm, "seal.release.meaning",
-                                  "coupled release (solver.seal.mode cohesive): power_on = heaters on while "
-                                  "inflated, released = the membrane state in which the last bonded point's pair "
-                                  "was fully open, converged = the membrane at rest on that shape (the stage's "
-                                  "end), total = converged - power_on; all resolved to solver.coupling_step"));
-  } else if (isfinite(S->t_released)) {
-    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
-    R2I2_CALL(r2i2_summary_string(sm, "seal.release.decided_by", decided_by(S)));
-    R2I2_CALL(r2i2_summary_string(sm, "seal.release.meaning",
-                                  "fused seals: power_on = heaters on while inflated, released = the last bonded "
-                                  "point's strength fell below the peel load 2 p R (resolved to "
-                                  "solver.coupling_step), total = released - power_on; the released shape is "
-                                  "relaxed by the next inflation stage (quasi-static, no physical time: its "
-                                  "stages.NAME.membrane.converged says whether it converged)"));
-  } else
-    R2I2_CALL(r2i2_summary_number(sm, "seal.release.total", S->t_released - S->t_release_on, "s"));
+    R2I2_CALL(r2i2_summary_string(
+        sm, "seal.release.meaning",
+        coupled ? "coupled release (solver.seal.mode cohesive): power_on = heaters on while inflated, released = the "
+                  "membrane state in which the last bonded point's pair was fully open, converged = the membrane at "
+                  "rest on that shape (the stage's end), total = converged - power_on; all resolved to "
+                  "solver.coupling_step"
+                : "fused seals: power_on = heaters on while inflated, released = the last bonded point's strength "
+                  "fell below the peel load 2 p R (resolved to solver.coupling_step), total = released - power_on; "
+                  "the released shape is relaxed by the next inflation stage (quasi-static, no physical time: its "
+                  "stages.NAME.membrane.converged says whether it converged)"));
+  }
   R2I2_CALL(r2i2_seal_width_write(S->width, scene));
   return 0;
 }
