@@ -1,7 +1,7 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|designs|sweep|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator on the case
 #           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
@@ -17,6 +17,10 @@
 #           session 3"): increments 5 and 20 against 10, mass scaling off, the finest mesh
 #           1/0.5 mm, uniform meshes, and the alternative bend measures of each final state
 #           (scripts/bend-measures.py; several CPU hours in all)
+# session4: why the 28x28 angle depends on the increments (docs/membrane.md, "Convergence,
+#           session 4"): tighter tolerances at N = 10, N = 40, and the ramp time per
+#           increment at N = 1, 5, 10, 20 on four meshes; prints the potential energy
+#           U + U_b - p V of each final state (about an hour of CPU in all)
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
 #           `r2i2 sweep` (CSV and PNG copied to the current folder)
 #
@@ -145,6 +149,30 @@ session3() {
   done
 }
 
+session4() {
+  make_case w28 28x28-sealed
+  echo "## 28x28 bend angle: tolerance, increments and ramp time, session 4 (1 thread)"
+  echo "| size_max / size_min | N | residual_tol / energy_tol | ramp_time | steps | membrane CPU s | converged | included deg | arm-axis included deg | twist deg | volume m3 | U J | U_b J | U + U_b - p V J |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  # mesh S / s, N, residual_tol, energy_tol, ramp_time (ms); the potential uses p = 15 kPa
+  for s in "3 1 10 1e-7 1e-9 2" "3 1 10 1e-6 1e-8 16" "3 1 10 1e-6 1e-8 32" "3 1 5 1e-6 1e-8 32" \
+           "3 1 20 1e-6 1e-8 16" "2 0.75 10 1e-8 1e-10 2" "2 0.75 40 1e-6 1e-8 2" "2 0.75 10 1e-6 1e-8 8" \
+           "2 0.75 10 1e-6 1e-8 16" "2 0.75 5 1e-6 1e-8 32" "2 0.75 1 1e-6 1e-8 80" \
+           "1.5 0.5 10 1e-6 1e-8 16" "1.5 0.5 5 1e-6 1e-8 32" "1.5 0.5 1 1e-6 1e-8 40" \
+           "1.5 0.5 1 1e-6 1e-8 80" "1.5 0.5 1 1e-6 1e-8 160" "1 0.5 5 1e-6 1e-8 32" "1 0.5 1 1e-6 1e-8 80"; do
+    set -- $s
+    run w28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
+        --set solver.membrane.residual_tol=$4 --set solver.membrane.energy_tol=$5 \
+        --set "solver.membrane.ramp_time=$6 ms" --set solver.membrane.max_steps=2000000 \
+        --set solver.membrane.threads=1 || continue
+    pot=$($py -c "import json; d=json.load(open('$work/w28/results/summary.json'))
+v=lambda k: d['membrane'][k]['value'] if isinstance(d['membrane'][k], dict) else d['membrane'][k]
+e=d['membrane']['energy']; g=lambda k: e[k]['value'] if isinstance(e[k], dict) else e[k]
+print('%.6e | %.6e | %.7e' % (g('strain'), g('bending'), g('strain') + g('bending') - 15e3 * v('volume')))")
+    echo "| $1 / $2 mm | $3 | $4 / $5 | $6 ms | $(value w28 membrane.steps) | $(value w28 membrane.cpu_time) | $(value w28 stages.inflate.membrane.converged) | $(value w28 membrane.bend_angle.included) | $(value w28 membrane.bend_angle.axis_included) | $(value w28 membrane.twist_angle) | $(value w28 membrane.volume) | $pot |"
+  done
+}
+
 designs() {
   echo "## the three designs (case settings)"
   echo "| design | a x b | converged | steps | CPU s | included deg | deflection deg | twist deg |"
@@ -175,7 +203,8 @@ case $what in
   continuation) continuation ;;
   designs) designs ;;
   session3) session3 ;;
+  session4) session4 ;;
   sweep) sweep ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|designs|sweep|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|all]" >&2; exit 64 ;;
 esac
