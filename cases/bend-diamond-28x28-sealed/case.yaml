@@ -32,16 +32,18 @@ materials:
   bond: tpu-bond
   environment: still-air
 mesh:
-  size_max: 3 mm            # the cheap demonstration mesh: 99.6 deg, not converged; a
-  size_min: 1 mm            # mesh-converged angle needs 1.5 / 0.5 mm (97.0 deg, docs/membrane.md,
-                            # "Mesh convergence, session 3")
+  size_max: 3 mm            # the cheap demonstration mesh: 99.6 deg, not converged; the
+  size_min: 1 mm            # finest mesh 1 / 0.5 mm gives 96.8 deg on every load path tried
+                            # (cheapest: increments 1, ramp_time 80 ms, ~200 s; docs/membrane.md,
+                            # "Convergence, session 4")
   grading: 6 mm
 solver:
   membrane:
     ramp_time: 2 ms           # pseudo-time of the smooth load ramp
     mass_scaling: 1 us        # target step (docs/membrane.md: what this buys and costs)
     imperfection: 0.2 mm      # seeded bow that picks the buckling direction
-    residual_tol: 1e-6        # 1e-4 can stop on the unbuckled branch (docs/membrane.md)
+    residual_tol: 1e-6        # 1e-4 can stop on the unbuckled branch; 1e-8 changes the
+                              # angle by < 0.01 deg (docs/membrane.md)
     energy_tol: 1e-8
     max_steps: 400000
     increments: 10            # load continuation: 10 relaxed increments (docs/membrane.md,
