@@ -159,7 +159,8 @@ session4() {
            "3 1 20 1e-6 1e-8 16" "2 0.75 10 1e-8 1e-10 2" "2 0.75 40 1e-6 1e-8 2" "2 0.75 10 1e-6 1e-8 8" \
            "2 0.75 10 1e-6 1e-8 16" "2 0.75 5 1e-6 1e-8 32" "2 0.75 1 1e-6 1e-8 80" \
            "1.5 0.5 10 1e-6 1e-8 16" "1.5 0.5 5 1e-6 1e-8 32" "1.5 0.5 1 1e-6 1e-8 40" \
-           "1.5 0.5 1 1e-6 1e-8 80" "1.5 0.5 1 1e-6 1e-8 160" "1 0.5 5 1e-6 1e-8 32" "1 0.5 1 1e-6 1e-8 80"; do
+           "1.5 0.5 1 1e-6 1e-8 80" "1.5 0.5 1 1e-6 1e-8 160" "1 0.5 5 1e-6 1e-8 32" "1 0.5 1 1e-6 1e-8 80" \
+           "1 0.5 1 1e-6 1e-8 160"; do
     set -- $s
     run w28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
         --set solver.membrane.residual_tol=$4 --set solver.membrane.energy_tol=$5 \
