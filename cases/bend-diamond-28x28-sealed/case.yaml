@@ -34,7 +34,7 @@ materials:
 mesh:
   size_max: 3 mm            # the cheap demonstration mesh: 99.6 deg, not converged; the
   size_min: 1 mm            # finest mesh 1 / 0.5 mm gives 96.8 deg on every load path tried
-                            # (cheapest: increments 1, ramp_time 80 ms, ~200 s; docs/membrane.md,
+                            # (cheapest: increments 1, ramp_time 40 ms, ~100 s; docs/membrane.md,
                             # "Convergence, session 4")
   grading: 6 mm
 solver:
