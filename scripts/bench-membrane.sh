@@ -161,7 +161,8 @@ session4() {
            "2 0.75 1 1e-6 1e-8 160" \
            "1.5 0.5 10 1e-6 1e-8 16" "1.5 0.5 5 1e-6 1e-8 32" "1.5 0.5 1 1e-6 1e-8 40" \
            "1.5 0.5 1 1e-6 1e-8 80" "1.5 0.5 1 1e-6 1e-8 160" "1 0.5 5 1e-6 1e-8 32" "1 0.5 1 1e-6 1e-8 80" \
-           "1 0.5 1 1e-6 1e-8 160" "1 0.5 1 1e-6 1e-8 40" "1 0.5 1 1e-6 1e-8 20" "1 0.5 1 1e-6 1e-8 10"; do
+           "1 0.5 1 1e-6 1e-8 160" "1 0.5 1 1e-6 1e-8 40" "1 0.5 1 1e-6 1e-8 20" "1 0.5 1 1e-6 1e-8 10" \
+           "1 0.5 1 1e-6 1e-8 2"; do
     set -- $s
     run w28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=$3 \
         --set solver.membrane.residual_tol=$4 --set solver.membrane.energy_tol=$5 \
