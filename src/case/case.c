@@ -254,8 +254,8 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
       if (h < 0) {
         char names[512] = "";
         size_t len = 0;
-        for (int k = 0; k < nh && len < sizeof names; ++k)
-          len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k ? ", " : "", c->layout.heaters[k].name);
+        for (int k = 0; k < nh; ++k)
+          r2i2_reader_list_add(names, sizeof names, &len, c->layout.heaters[k].name);
         R2I2_CALL(r2i2_reader_fail(heat->items[i], hp, "no heater named '%s'; heaters are: %s",
                                    heat->keys[i], nh ? names : "(none)"));
       }
@@ -378,15 +378,11 @@ static int read_stop_after(r2i2_node *root, r2i2_case *c)
     if (strcmp(c->stages[i].name, name) == 0)
       last = i;
   if (last < 0) {
-    char names[512] = "";
+    char names[512] = "", quoted[sizeof c->stages[0].name + 2];
     size_t len = 0;
-    for (int i = 0; i < c->nstages && len + 4 < sizeof names; ++i) {
-      int w = snprintf(names + len, sizeof names - len, "%s'%s'", i ? ", " : "", c->stages[i].name);
-      if (w < 0 || (size_t)w >= sizeof names - len) {
-        snprintf(names + len, sizeof names - len, "...");
-        break;
-      }
-      len += (size_t)w;
+    for (int i = 0; i < c->nstages; ++i) {
+      snprintf(quoted, sizeof quoted, "'%s'", c->stages[i].name);
+      r2i2_reader_list_add(names, sizeof names, &len, quoted);
     }
     R2I2_CALL(r2i2_reader_fail(r2i2_node_get(root, "stop_after"), "stop_after",
                                "no stage is named '%s'; expected one of the schedule's stages: %s", name, names));

@@ -35,6 +35,20 @@ int r2i2_reader_fail(const r2i2_node *node, const char *path, const char *fmt, .
   R2I2_FAIL(R2I2_CASE, "%skey '%s': %s", where, path, what);
 }
 
+void r2i2_reader_list_add(char *buf, size_t n, size_t *len, const char *item)
+{
+  if (*len >= n)
+    return; /* full: already ends in "..." */
+  int w = snprintf(buf + *len, n - *len, "%s%s", *len ? ", " : "", item);
+  if (w >= 0 && (size_t)w < n - *len) {
+    *len += (size_t)w;
+    return;
+  }
+  if (n >= 4)
+    memcpy(buf + n - 4, "...", 4);
+  *len = n;
+}
+
 int r2i2_reader_context(const r2i2_node *node, const char *path, int code)
 {
   char where[1024];
@@ -258,8 +272,7 @@ int r2i2_read_enum(r2i2_node *map, const char *key, const char *path, int requir
       *index = k;
       return 0;
     }
-    len += (size_t)snprintf(list + len, len < sizeof list ? sizeof list - len : 0, "%s%s",
-                            k ? ", " : "", choices[k]);
+    r2i2_reader_list_add(list, sizeof list, &len, choices[k]);
   }
   R2I2_CALL(r2i2_reader_fail(node, path, "value \"%s\" is not one of: %s", node->text, list));
   return 0;

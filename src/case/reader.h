@@ -24,6 +24,10 @@ const char *r2i2_reader_where(const r2i2_node *node, char *buf, size_t n);
 int r2i2_reader_fail(const r2i2_node *node, const char *path, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Append item to the comma-separated list in buf (n bytes, *len used): "a, b, c" for the
+ * messages that name what was allowed; a list that does not fit ends in "...". */
+void r2i2_reader_list_add(char *buf, size_t n, size_t *len, const char *item);
+
 /* The current error happened reading node: put "FILE:LINE: key 'path': " in front of
  * its message (a unit or SVG failure that does not know where it was written). */
 int r2i2_reader_context(const r2i2_node *node, const char *path, int code);
