@@ -24,6 +24,9 @@ properties:
   sheet_conductance:
     value: 1.46e-4 W/K
     source: "Wiedemann-Franz law, L0 T / R_s = 2.44e-8 W ohm/K^2 x 300 K / 0.05 ohm"
+  youngs_modulus:
+    value: 500 MPa
+    source: "assumed (woven polyester taffeta at small strain along the yarns, 0.3-1 GPa; the Silpoxy bond layer adds little); read only with solver.membrane.heater_laminate: on"
   emissivity:
     value: 0.1
     source: "tables: oxidised/plated copper 0.05-0.2"

@@ -71,8 +71,10 @@ solver:
     ramp_time: 2 ms           # the bend cases' settings (docs/membrane.md)
     mass_scaling: 1 us
     imperfection: 2 mm        # the seeded bow (both sheets up) is the model's only top/bottom
-                              # asymmetry, so it picks the twist's sense; 0.2 mm loses to the
-                              # mesh's own asymmetry on these meshes (README)
+                              # asymmetry while heater_laminate is off (the default), so it
+                              # picks the twist's sense; 0.2 mm loses to the mesh's own
+                              # asymmetry on these meshes. With heater_laminate: on both
+                              # heaters twist the same way, as the layout's symmetry demands (README)
     residual_tol: 1e-6
     energy_tol: 1e-8
     max_steps: 400000

@@ -22,6 +22,7 @@ typedef struct {
   r2i2_mem *m;
   unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for
                                    * (1 fused laminate, 2 cohesive heater seal) */
+  unsigned char *cover;           /* ntri: heater fabric bonded on the top (1) / bottom (2) sheet */
   double *top, *bot, *mid;        /* 3*nnodes positions */
   double *cell;                   /* ntri scratch */
   double *curv;                   /* nnodes: Gaussian curvature of the mid-surface */
@@ -65,6 +66,7 @@ static void membrane_destroy(void **content)
   r2i2_mem_destroy(&mb->m);
   free(mb->sealed);
   free(mb->want);
+  free(mb->cover);
   free(mb->top);
   free(mb->bot);
   free(mb->mid);
@@ -84,6 +86,7 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   size_t nn = (size_t)mesh->nnodes, nt = (size_t)mesh->ntri;
   mb->sealed = calloc(nt, 1);
   mb->want = calloc(nt, 1);
+  mb->cover = calloc(nt, 1);
   mb->top = calloc(3 * nn, sizeof(double));
   mb->bot = calloc(3 * nn, sizeof(double));
   mb->mid = calloc(3 * nn, sizeof(double));
@@ -91,7 +94,7 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   mb->curv = calloc(nn, sizeof(double));
   mb->gc = calloc(nn, sizeof(double));
   mb->sm = calloc(nn, sizeof(double));
-  if (!mb->sealed || !mb->want || !mb->top || !mb->bot || !mb->mid || !mb->cell || !mb->curv || !mb->gc || !mb->sm) {
+  if (!mb->sealed || !mb->want || !mb->cover || !mb->top || !mb->bot || !mb->mid || !mb->cell || !mb->curv || !mb->gc || !mb->sm) {
     void *c = mb;
     membrane_destroy(&c);
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
@@ -253,6 +256,27 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   p.density = r2i2_material_value(sheet, "density");
   p.set = c->solver.membrane;
   p.rayleigh_alpha = 0;
+  if (p.set.heater_laminate) { /* the heater fabric bonded to its sheet: mb->cover, bit 1 top, 2 bottom */
+    const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
+    p.lam_E = r2i2_material_value(ht, "youngs_modulus");
+    p.lam_h = r2i2_material_value(ht, "thickness");
+    p.lam_areal_mass = r2i2_material_value(ht, "areal_mass");
+    R2I2_CHECK(isfinite(p.lam_E), R2I2_INTERNAL, "heater card '%s' has no youngs_modulus (the case reader checks it)",
+               ht->card);
+    int ntop = 0, nbot = 0;
+    for (int t = 0; t < mesh->ntri; ++t) {
+      mb->cover[t] = (unsigned char)((mesh->heater_top[t] >= 0 ? 1 : 0) | (mesh->heater_bottom[t] >= 0 ? 2 : 0));
+      ntop += mesh->heater_top[t] >= 0;
+      nbot += mesh->heater_bottom[t] >= 0;
+    }
+    p.cover = mb->cover;
+    double eh = p.lam_E * p.lam_h, es = p.E * p.thickness;
+    r2i2_log_info(r2i2_scene_log(scene),
+                  "membrane: heater laminate on %d top and %d bottom triangles: heater E h = %.4g N/m (the sheet's "
+                  "%.4g N/m, +%.1f %%), bending stiffness %.4g N m (sheet %.4g N m), %.4g kg/m^2",
+                  ntop, nbot, eh, es, 100.0 * eh / es, r2i2_mem_laminate_bending(&p, 1, 1, 0),
+                  r2i2_mem_laminate_bending(&p, 1, 0, 0), p.lam_areal_mass);
+  }
   double inlet[2];
   if (p.set.chambers == R2I2_CHAMBERS_INLET) {
     R2I2_CHECK(c->layout.has_inlet, R2I2_CASE,

@@ -117,7 +117,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->bending_scale = 1.0;
   p->p_atm = R2I2_P_ATM;
   p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                    R2I2_CHAMBERS_CONNECTED, 1};
+                                    R2I2_CHAMBERS_CONNECTED, 1, 0};
 }
 
 void r2i2_mem_destroy(r2i2_mem **mp)
@@ -837,6 +837,29 @@ static double pressure_power(const r2i2_mem *m, double dt)
   return w * dt;
 }
 
+double r2i2_mem_laminate_bending(const r2i2_mem_problem *p, int nsheets, int top, int bottom)
+{
+  /* layers from the bottom face up: [heater] sheet (sheet) [heater]; E t and E t z sums */
+  double E[4], t[4], z[4], zc = 0, a = 0, b = 0, d = 0;
+  int n = 0;
+  if (bottom)
+    E[n] = p->lam_E, t[n++] = p->lam_h;
+  for (int k = 0; k < nsheets; ++k)
+    E[n] = p->E, t[n++] = p->thickness;
+  if (top)
+    E[n] = p->lam_E, t[n++] = p->lam_h;
+  for (int k = 0; k < n; ++k) {
+    z[k] = zc + 0.5 * t[k];
+    zc += t[k];
+    a += E[k] * t[k];
+    b += E[k] * t[k] * z[k];
+  }
+  const double zn = b / a;
+  for (int k = 0; k < n; ++k)
+    d += E[k] * (t[k] * t[k] * t[k] / 12.0 + t[k] * (z[k] - zn) * (z[k] - zn));
+  return d / (1.0 - p->nu * p->nu);
+}
+
 static int build(r2i2_mem *m)
 {
   const r2i2_mem_problem *p = &m->p;
@@ -948,8 +971,10 @@ static int build(r2i2_mem *m)
     free(order);
     return rc;
   }
-  /* elements */
+  /* elements; a bonded heater adds its equivalent sheet thickness hl (same E) and mass */
   double h = p->thickness, rho = p->density;
+  const unsigned char *cov = p->cover;
+  const double hl = cov ? p->lam_E * p->lam_h / p->E : 0.0, ml = cov ? p->lam_areal_mass : 0.0;
   int e = 0;
   m->area_p = 0;
   for (int t = 0; t < nt; ++t) {
@@ -965,15 +990,16 @@ static int build(r2i2_mem *m)
                 tn[2]);
     }
     double he = sealed && !m->single ? 2 * h : h;
+    int nlam = cov ? ((cov[t] & 1) != 0) + (sealed && !m->single && (cov[t] & 2) != 0) : 0; /* faces covered */
     for (int a = 0; a < 3; ++a)
       m->en[3 * e + a] = m->top[tn[a]];
-    m->ew[e] = area * he * m->k;
+    m->ew[e] = area * (he + nlam * hl) * m->k;
     m->ech[e] = m->ch.of_tri[t];
     m->ep[e] = !sealed && m->ech[e] >= 0 && m->ciso[m->ech[e]] != CH_EMPTY;
     if (m->ep[e])
       m->area_p += area;
     for (int a = 0; a < 3; ++a)
-      m->mass[m->en[3 * e + a]] += rho * he * area / 3.0;
+      m->mass[m->en[3 * e + a]] += (rho * he + nlam * ml) * area / 3.0;
     m->ebot[t] = -1;
     ++e;
   }
@@ -984,15 +1010,16 @@ static int build(r2i2_mem *m)
       const int *tn = &p->tri[3 * t];
       int rev[3] = {tn[0], tn[2], tn[1]};
       double area = fabs(ref_gradients(p->xy, rev[0], rev[1], rev[2], &m->eb[6 * e]));
+      int nlam = cov && (cov[t] & 2) != 0;
       for (int a = 0; a < 3; ++a)
         m->en[3 * e + a] = m->bot[rev[a]];
-      m->ew[e] = area * h * m->k;
+      m->ew[e] = area * (h + nlam * hl) * m->k;
       m->ech[e] = m->ch.of_tri[t];
       m->ep[e] = m->ech[e] >= 0 && m->ciso[m->ech[e]] != CH_EMPTY;
       if (m->ep[e])
         m->area_p += area;
       for (int a = 0; a < 3; ++a)
-        m->mass[m->en[3 * e + a]] += rho * h * area / 3.0;
+        m->mass[m->en[3 * e + a]] += (rho * h + nlam * ml) * area / 3.0;
       m->ebot[t] = e;
       ++e;
     }
@@ -1009,6 +1036,7 @@ static int build(r2i2_mem *m)
     double kq = 2.0 * (dx * dx + dy * dy) / (a1 + a2);
     int both = s1 && s2 && !m->single;
     int nsheets = (m->single || both) ? 1 : 2;
+    const int c1 = cov ? cov[qtri[2 * q]] : 0, c2 = cov ? cov[qtri[2 * q + 1]] : 0;
     for (int s = 0; s < nsheets; ++s) {
       const int *map = s == 0 ? m->top : m->bot;
       int *hq = &m->hn[4 * nh];
@@ -1016,7 +1044,14 @@ static int build(r2i2_mem *m)
       hq[1] = map[c[1]];
       hq[2] = map[s == 0 ? c[2] : c[3]];
       hq[3] = map[s == 0 ? c[3] : c[2]];
-      m->hk[nh] = kq * (both ? 8.0 * d1 : d1);
+      double dh = both ? 8.0 * d1 : d1;
+      if (c1 | c2) { /* a heater on either side: the mean of the two triangles' stacks */
+        int top1 = s == 0 || both ? c1 & 1 : 0, bot1 = s == 1 || both ? c1 & 2 : 0;
+        int top2 = s == 0 || both ? c2 & 1 : 0, bot2 = s == 1 || both ? c2 & 2 : 0;
+        dh = 0.5 * p->bending_scale *
+             (r2i2_mem_laminate_bending(p, both ? 2 : 1, top1, bot1) + r2i2_mem_laminate_bending(p, both ? 2 : 1, top2, bot2));
+      }
+      m->hk[nh] = kq * dh;
       ++nh;
     }
   }
@@ -1050,7 +1085,7 @@ static int build(r2i2_mem *m)
   }
   for (int i = 0; i < nn; ++i) {
     double zi = 0;
-    if (p->set.imperfection > 0 && xmax > xmin && !(p->clamped && p->clamped[i]))
+    if (p->set.imperfection != 0 && xmax > xmin && !(p->clamped && p->clamped[i]))
       zi = p->set.imperfection * cos(M_PI * (p->xy[2 * i] - 0.5 * (xmin + xmax)) / (xmax - xmin));
     int ids[2] = {m->top[i], m->bot[i]};
     for (int s = 0; s < 2; ++s) {
@@ -1178,6 +1213,10 @@ int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
              "membrane: sheet needs E > 0, thickness > 0, density > 0 and 0 <= nu < 0.5 (got E = %g Pa, h = %g m, "
              "rho = %g kg/m^3, nu = %g)",
              p->E, p->thickness, p->density, p->nu);
+  R2I2_CHECK(!p->cover || (p->lam_E > 0 && p->lam_h > 0 && p->lam_areal_mass >= 0), R2I2_CASE,
+             "membrane: a bonded heater needs E > 0, thickness > 0 and areal mass >= 0 (got E = %g Pa, h = %g m, "
+             "%g kg/m^2)",
+             p->lam_E, p->lam_h, p->lam_areal_mass);
   r2i2_mem *m = calloc(1, sizeof *m);
   R2I2_CHECK(m, R2I2_MEMORY, "cannot allocate the membrane solver");
   m->p = *p;
@@ -1185,7 +1224,8 @@ int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
     m->p.set.threads = 1;
   r2i2_mem_simd(m, 1);
   int rc = build(m);
-  m->p.inlet = NULL; /* read by build only; the caller's array need not outlive create */
+  m->p.inlet = NULL; /* read by build only; the caller's arrays need not outlive create */
+  m->p.cover = NULL;
   if (rc < 0) {
     r2i2_mem_destroy(&m);
     return rc;

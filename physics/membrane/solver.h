@@ -41,7 +41,22 @@ typedef struct {
   const double *coh_gc, *coh_smax; /* nnodes (or NULL: 0, no bond): G_c (J/m^2), sigma_max (Pa) */
   double coh_penalty;            /* law penalty K, Pa/m (0: 1/4 of the pair's stiffness bound per area) */
   double coh_viscosity;          /* s: viscous regularisation of the damage (pseudo-time) */
+  /* Bonded heater fabric (docs/membrane.md, "Heater laminate"): per planar triangle (or
+   * NULL) bit 1 = a heater is bonded to the outer face of the top sheet there, bit 2 = of
+   * the bottom sheet. A covered element is a laminate of the sheet(s) and the heater
+   * fabric(s): its membrane stiffness gains lam_E lam_h (the sheet's Poisson ratio), its
+   * bending stiffness is the laminate's about its own neutral axis
+   * (r2i2_mem_laminate_bending), its mass gains lam_areal_mass per covered face. */
+  const unsigned char *cover;
+  double lam_E, lam_h, lam_areal_mass; /* Pa, m, kg/m^2 */
 } r2i2_mem_problem;
+
+/* Bending stiffness D (N m) about its neutral axis of a stack of nsheets (1 or 2) sheets
+ * of p->E, p->thickness with a heater fabric of p->lam_E, p->lam_h bonded on the top
+ * and/or the bottom face: sum E_i/(1-nu^2) (t_i^3/12 + t_i (z_i - z_n)^2), z_n the
+ * stiffness-weighted centre (the membrane-bending coupling of an unsymmetric stack is
+ * left out). Without heaters: E (n h)^3 / 12(1-nu^2). */
+double r2i2_mem_laminate_bending(const r2i2_mem_problem *p, int nsheets, int top, int bottom);
 
 /* Defaults: settings as case.c's defaults, bending on with scale 1, no clamps. */
 void r2i2_mem_problem_default(r2i2_mem_problem *p);

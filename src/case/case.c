@@ -436,7 +436,7 @@ static void solver_defaults(r2i2_solver_settings *s)
                                        1e-3, 1e-6, 1e-3, 0.5, 4};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                          R2I2_CHAMBERS_CONNECTED, 1};
+                                          R2I2_CHAMBERS_CONNECTED, 1, 0};
 }
 
 /* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map
@@ -534,7 +534,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_quantity(rd, m, "ramp_time", "solver.membrane.ramp_time", R2I2_Q_TIME, R2I2_NONNEG, R2I2_OPTIONAL, &ms->ramp_time, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, m, "residual_tol", "solver.membrane.residual_tol", R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-12, 1, 0, 0}, R2I2_OPTIONAL, &ms->residual_tol, NULL));
     R2I2_CALL(r2i2_read_quantity(rd, m, "energy_tol", "solver.membrane.energy_tol", R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-14, 1, 0, 0}, R2I2_OPTIONAL, &ms->energy_tol, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, m, "imperfection", "solver.membrane.imperfection", R2I2_Q_LENGTH, R2I2_NONNEG, R2I2_OPTIONAL, &ms->imperfection, NULL));
+    R2I2_CALL(r2i2_read_quantity(rd, m, "imperfection", "solver.membrane.imperfection", R2I2_Q_LENGTH, (r2i2_range){-0.1, 0.1, 0, 0}, R2I2_OPTIONAL, &ms->imperfection, NULL));
     R2I2_CALL(r2i2_read_int(m, "max_steps", "solver.membrane.max_steps", R2I2_OPTIONAL, 1, 1000000000L, &steps, NULL));
     R2I2_CALL(r2i2_read_int(m, "threads", "solver.membrane.threads", R2I2_OPTIONAL, 1, 256, &th, NULL));
     ms->max_steps = steps;
@@ -544,10 +544,17 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     ms->chambers = (r2i2_chamber_mode)v;
     R2I2_CALL(r2i2_read_int(m, "increments", "solver.membrane.increments", R2I2_OPTIONAL, 1, 10000, &inc, NULL));
     ms->increments = (int)inc;
+    R2I2_CALL(r2i2_read_bool(m, "heater_laminate", "solver.membrane.heater_laminate", R2I2_OPTIONAL, &ms->heater_laminate, NULL));
+    const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
+    if (ms->heater_laminate && !isfinite(r2i2_material_value(ht, "youngs_modulus")))
+      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(m, "heater_laminate"), "solver.membrane.heater_laminate",
+                                 "'on' needs the heater card's youngs_modulus, which card '%s' (%s) does not give; add "
+                                 "it to the card, set it under materials.overrides.heater, or set heater_laminate: off",
+                                 ht->card, ht->file));
     R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
                                                           "energy_tol", "imperfection", "max_steps", "threads", "chambers", "increments",
-                                                          NULL}));
+                                                          "heater_laminate", NULL}));
   }
   R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "checkpoint_interval", "checkpoint_steps", "electrothermal", "seal", "membrane", NULL}));
   return 0;

@@ -102,13 +102,15 @@ typedef struct {
   double ramp_time;         /* load ramp, s */
   double residual_tol;      /* residual force / (p * area) */
   double energy_tol;        /* kinetic / internal energy */
-  double imperfection;      /* seeded out-of-plane imperfection amplitude, m */
+  double imperfection;      /* seeded out-of-plane bow amplitude, m (< 0: bowed down) */
   long max_steps;
   int threads;
   r2i2_chamber_mode chambers;
   int increments;           /* load continuation: each relaxation raises the pressure in
                              * this many equal increments, each relaxed to the tolerances
                              * (1: one ramp, the default) */
+  int heater_laminate;      /* 1: the bonded heater fabric stiffens and weighs its sheet
+                             * (docs/membrane.md, "Heater laminate"); 0: heaters massless */
 } r2i2_membrane_settings;
 
 typedef struct {

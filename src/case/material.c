@@ -31,6 +31,7 @@ static const r2i2_prop_def heater_props[] = {
     {"specific_heat", R2I2_Q_SPECIFIC_HEAT, SCALAR, 1.0, 1e5, 1, "specific heat capacity"},
     {"sheet_conductance", R2I2_Q_THERMAL_CONDUCTANCE, SCALAR, 0.0, 1.0, 1, "in-plane thermal sheet conductance k*t"},
     {"emissivity", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 1.0, 1, "thermal emissivity of the face"},
+    {"youngs_modulus", R2I2_Q_PRESSURE, SCALAR, 1e3, 1e12, 0, "in-plane Young's modulus of the bonded fabric (solver.membrane.heater_laminate)"},
     {NULL, 0, 0, 0, 0, 0, NULL}};
 
 static const r2i2_prop_def bond_props[] = {

@@ -162,6 +162,14 @@ bad("card: value without source", "stages:", "materials: {sheet: mine}\nstages:"
 bad("card: unknown property", "stages:", "materials: {sheet: mine}\nstages:", 65,
     [r"mine\.yaml:\d+: unknown property 'stiffness' for a sheet card"],
     files={"materials/mine.yaml": card_ok + "  stiffness: {value: 1 Pa, source: x}\n"})
+taffeta = open(os.path.join(SRC, "materials", "copper-taffeta.yaml")).read()
+i = taffeta.index("  youngs_modulus:")
+j = taffeta.index("  emissivity:")
+bad("heater laminate without the heater's modulus", "stages:",
+    "materials: {heater: mytaffeta}\nsolver:\n  membrane: {heater_laminate: on}\nstages:", 65,
+    [r"case\.yaml:\d+: key 'solver\.membrane\.heater_laminate': 'on' needs the heater card's youngs_modulus, which "
+     r"card 'mytaffeta' \(.*mytaffeta\.yaml\) does not give"],
+    files={"materials/mytaffeta.yaml": (taffeta[:i] + taffeta[j:]).replace("name: copper-taffeta", "name: mytaffeta")})
 bad("card: wrong kind", "stages:", "materials: {heater: nylon-200d-tpu}\nstages:", 65,
     [r"is of kind 'sheet', but it is used as a heater card"])
 

@@ -38,8 +38,11 @@ typedef struct {
   int converged;
 } twist_run;
 
+/* Inflate on (xy, tri) with the seals given; cover (or NULL): the heater fabric bonded on
+ * the top (1) / bottom (2) sheet per triangle, with the heater card's values; bow: the
+ * seeded imperfection, m (< 0: bowed down). */
 static twist_run inflate(const r2i2_case *c, int nn, const double *xy, int nt, const int *tri,
-                         const unsigned char *sealed)
+                         const unsigned char *sealed, const unsigned char *cover, double bow)
 {
   twist_run out = {NAN, NAN, 0, 0};
   const r2i2_material *sheet = &c->materials[R2I2_CARD_SHEET];
@@ -55,6 +58,14 @@ static twist_run inflate(const r2i2_case *c, int nn, const double *xy, int nt, c
   p.thickness = r2i2_material_value(sheet, "thickness");
   p.density = r2i2_material_value(sheet, "density");
   p.set = c->solver.membrane;
+  p.set.imperfection = bow;
+  if (cover) {
+    const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
+    p.cover = cover;
+    p.lam_E = r2i2_material_value(ht, "youngs_modulus");
+    p.lam_h = r2i2_material_value(ht, "thickness");
+    p.lam_areal_mass = r2i2_material_value(ht, "areal_mass");
+  }
   r2i2_mem *m = NULL;
   CHECK_OK(r2i2_mem_create(&p, &m));
   if (!m)
@@ -125,8 +136,9 @@ int main(int argc, char **argv)
         sealed[t] = 1;
     }
   }
-  twist_run r0 = inflate(c, nn, mesh->xy, nt, mesh->tri, sealed);
-  twist_run r1 = inflate(c, nn, xy2, nt, tri2, sealed);
+  const double bow = c->solver.membrane.imperfection;
+  twist_run r0 = inflate(c, nn, mesh->xy, nt, mesh->tri, sealed, NULL, bow);
+  twist_run r1 = inflate(c, nn, xy2, nt, tri2, sealed, NULL, bow);
   printf("%s: %d triangles\n  mesh M:          twist %+.12f deg, included %.9f deg, %ld steps, converged %d\n"
          "  mirror image:    twist %+.12f deg, included %.9f deg, %ld steps, converged %d\n",
          dir, nt, r0.twist, r0.included, r0.steps, r0.converged, r1.twist, r1.included, r1.steps, r1.converged);
@@ -139,6 +151,42 @@ int main(int argc, char **argv)
   CHECK_REL(r1.twist, -r0.twist, 1e-6);
   CHECK_REL(r1.included, r0.included, 1e-6);
   CHECK(labs(r1.steps - r0.steps) <= r0.steps / 100);
+
+  /* The heater fabric bonded on one face is what breaks the up/down symmetry (docs/membrane.md,
+   * "Heater laminate"). Without a bow: (a) seals alone keep the symmetry, no twist; (b) the
+   * heaters bonded on the top sheet twist the pouch; (c) the same heaters on the bottom sheet
+   * are the mirror image through the sheet's plane: the opposite twist; (d) those bottom
+   * heaters on the plan-mirror mesh M' are (b) turned half a turn about the long axis, a
+   * rotation: the same twist. (d) is why a layout whose bottom heater is the plan mirror of
+   * the top one cannot twist two ways by the heaters alone. Tolerances as above (1e-6: the
+   * runs differ by rounding only) for (c) and (d); (a) is bounded by 1 % of (b): measured
+   * 0.00 deg against about 17 deg. */
+  unsigned char *cov = malloc((size_t)nt), *cov2 = malloc((size_t)nt);
+  for (int t = 0; t < nt; ++t) {
+    cov[t] = (unsigned char)((mesh->heater_top[t] >= 0 ? 1 : 0) | (mesh->heater_bottom[t] >= 0 ? 2 : 0));
+    cov2[t] = (unsigned char)(((cov[t] & 1) << 1) | ((cov[t] & 2) >> 1));
+  }
+  twist_run ra = inflate(c, nn, mesh->xy, nt, mesh->tri, sealed, NULL, 0.0);
+  twist_run rb = inflate(c, nn, mesh->xy, nt, mesh->tri, sealed, cov, 0.0);
+  twist_run rc = inflate(c, nn, mesh->xy, nt, mesh->tri, sealed, cov2, 0.0);
+  twist_run rd = inflate(c, nn, xy2, nt, tri2, sealed, cov2, 0.0);
+  printf("  no bow: seals alone    twist %+.12f deg, included %.9f deg, %ld steps\n"
+         "          heaters top    twist %+.12f deg, included %.9f deg, %ld steps\n"
+         "          heaters bottom twist %+.12f deg, included %.9f deg, %ld steps\n"
+         "          bottom on M'   twist %+.12f deg, included %.9f deg, %ld steps\n",
+         ra.twist, ra.included, ra.steps, rb.twist, rb.included, rb.steps, rc.twist, rc.included, rc.steps, rd.twist,
+         rd.included, rd.steps);
+  if (steps == 0) {
+    CHECK(ra.converged && rb.converged && rc.converged && rd.converged);
+    CHECK(fabs(rb.twist) > 5.0);
+    CHECK(fabs(ra.twist) < 0.01 * fabs(rb.twist));
+  }
+  CHECK_REL(rc.twist, -rb.twist, 1e-6);
+  CHECK_REL(rd.twist, rb.twist, 1e-6);
+  CHECK_REL(rc.included, rb.included, 1e-6);
+  CHECK_REL(rd.included, rb.included, 1e-6);
+  free(cov);
+  free(cov2);
   free(sealed);
   free(xy2);
   free(tri2);
