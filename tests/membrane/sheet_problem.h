@@ -7,18 +7,38 @@
 #include "meshes.h"
 #include "physics/membrane/solver.h"
 
-static inline void test_sheet_problem(r2i2_mem_problem *pb, const test_mesh *m)
+static inline void test_problem_mesh(r2i2_mem_problem *pb, const test_mesh *m)
 {
-  r2i2_mem_problem_default(pb);
   pb->nnodes = m->nnodes;
   pb->xy = m->xy;
   pb->ntri = m->ntri;
   pb->tri = m->tri;
+}
+
+static inline void test_sheet_problem(r2i2_mem_problem *pb, const test_mesh *m)
+{
+  r2i2_mem_problem_default(pb);
+  test_problem_mesh(pb, m);
   pb->fused = m->boundary;
   pb->E = 510e6;
   pb->nu = 0.38;
   pb->thickness = 1.5e-4;
   pb->density = 1100;
+}
+
+/* Hencky's problem on the disc dm (test_disc): one sheet, the rim clamped, bending off
+ * (the theory is a membrane theory), no imperfection, a 2 ms ramp and tolerances 1e-5 /
+ * 1e-7; the caller sets the material (and a heater cover). */
+static inline void test_clamped_disc_problem(r2i2_mem_problem *pb, const test_mesh *dm)
+{
+  test_problem_mesh(pb, dm);
+  pb->clamped = dm->boundary;
+  pb->single_sheet = 1;
+  pb->bending = 0;
+  pb->set.ramp_time = 2e-3;
+  pb->set.imperfection = 0;
+  pb->set.residual_tol = 1e-5;
+  pb->set.energy_tol = 1e-7;
 }
 
 /* A relaxation hook (r2i2_mem_set_hook) that takes the solver state at its at-th call, as

@@ -26,21 +26,11 @@ static const double A = 0.05, E = 510e6, H = 1.5e-4, NU = 0.38, Q = 0.003;
 static void problem(const test_mesh *dm, int increments, r2i2_mem_problem *pb)
 {
   r2i2_mem_problem_default(pb);
-  pb->nnodes = dm->nnodes;
-  pb->xy = dm->xy;
-  pb->ntri = dm->ntri;
-  pb->tri = dm->tri;
-  pb->clamped = dm->boundary;
-  pb->single_sheet = 1;
+  test_clamped_disc_problem(pb, dm);
   pb->E = E;
   pb->nu = NU;
   pb->thickness = H;
   pb->density = 1100;
-  pb->bending = 0;
-  pb->set.ramp_time = 2e-3;
-  pb->set.imperfection = 0;
-  pb->set.residual_tol = 1e-5;
-  pb->set.energy_tol = 1e-7;
   pb->set.increments = increments;
 }
 

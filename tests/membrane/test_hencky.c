@@ -5,6 +5,7 @@
  * rings (h = a/16) the discretisation error is well below the 2 % tolerance. */
 #include "check.h"
 #include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 int main(void)
@@ -14,21 +15,11 @@ int main(void)
   test_mesh dm = test_disc(a, 16);
   r2i2_mem_problem pb;
   r2i2_mem_problem_default(&pb);
-  pb.nnodes = dm.nnodes;
-  pb.xy = dm.xy;
-  pb.ntri = dm.ntri;
-  pb.tri = dm.tri;
-  pb.clamped = dm.boundary;
-  pb.single_sheet = 1;
+  test_clamped_disc_problem(&pb, &dm);
   pb.E = E;
   pb.nu = nu;
   pb.thickness = h;
   pb.density = 1100;
-  pb.bending = 0;
-  pb.set.ramp_time = 2e-3;
-  pb.set.imperfection = 0;
-  pb.set.residual_tol = 1e-5;
-  pb.set.energy_tol = 1e-7;
   r2i2_mem *m = NULL;
   CHECK_OK(r2i2_mem_create(&pb, &m));
   if (!m)

@@ -18,23 +18,14 @@
 
 #include "check.h"
 #include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 static double disc_w0(const test_mesh *dm, double p, const unsigned char *cover, const r2i2_mem_problem *base)
 {
   r2i2_mem_problem pb = *base;
-  pb.nnodes = dm->nnodes;
-  pb.xy = dm->xy;
-  pb.ntri = dm->ntri;
-  pb.tri = dm->tri;
-  pb.clamped = dm->boundary;
-  pb.single_sheet = 1;
-  pb.bending = 0;
+  test_clamped_disc_problem(&pb, dm);
   pb.cover = cover;
-  pb.set.ramp_time = 2e-3;
-  pb.set.imperfection = 0;
-  pb.set.residual_tol = 1e-5;
-  pb.set.energy_tol = 1e-7;
   r2i2_mem *m = NULL;
   CHECK_OK(r2i2_mem_create(&pb, &m));
   if (!m)
