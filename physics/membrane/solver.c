@@ -54,13 +54,20 @@ struct r2i2_mem {
   unsigned char *ciso;              /* per chamber: CH_FED, CH_GAS or CH_EMPTY */
   double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
   int any_iso;
-  /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, evol, the
+  /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, the
    * slots) run along a Hilbert curve over the flat sheet, packed item k being element
    * eo[k] (ek: element -> packed); the dofs and the hinges are numbered along the same
    * curve; dcan: dof -> its index in the plain numbering (top sheet in planar order,
    * then the bottom sheet's own nodes), the order of the checkpoint state */
   int *eo, *ek, *pech, *dcan;
-  double *eu, *evol;               /* per packed element: strain energy, volume contribution */
+  double *eu;                      /* per packed element: strain energy */
+  /* the enclosed volume, summed in the element loop chunk by chunk (FBLK blocks of L
+   * elements, the unit of work of a thread, so the sums do not depend on the number of
+   * threads): cvol per chunk; per chunk its runs of consecutive elements of one chamber,
+   * runs crun[c]..crun[c+1]-1, run r of chamber rch[r] (-1: none) summing to rv[r] */
+  double *cvol, *rv;
+  int *crun, *rch;
+  double *cp6;                     /* per chamber: its pressure / 6 (the pressure kernel's factor) */
   /* hinges */
   int nh;
   int *hn;                         /* 4*nh dofs: wing, wing, edge start, edge end */
@@ -80,12 +87,12 @@ struct r2i2_mem {
   /* nodal forces: every element and hinge writes its nodal forces into its own slots
    * (sf), then each dof sums its slots in a fixed order (the CSR list sp/si), so there
    * are no atomics and the sums do not depend on the number of threads */
-  double *fx, *fy, *fz;
   double *sf;                      /* 9 per element, then 12 per hinge */
   int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
-  /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force sums
-   * of a one-thread pass fx fy fz . (so that an item's gather and its scatter touch the
-   * same line) */
+  /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force
+   * sums fx fy fz . (added into directly by a one-thread pass, so that an item's gather
+   * and its scatter touch the same line; the slot sums of several threads; the contact
+   * and cohesive forces), which the velocity update reads */
   double *pk;
   int avx2;                        /* the item loops use AVX2 (r2i2_mem_simd) */
   mem_elem *pe;                    /* packed element data */
@@ -126,7 +133,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
     return;
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
-                    m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
+                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->sf, m->sp, m->si,
                     m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
                     m->ech, m->eo, m->ek, m->pech, m->dcan, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
@@ -302,20 +309,16 @@ static int alloc_all(r2i2_mem *m, int nh_max)
   m->ep = calloc(ne, 1);
   m->ebot = calloc((size_t)m->p.ntri, sizeof(int));
   m->eu = calloc(ne, sizeof(double));
-  m->evol = calloc(ne, sizeof(double));
   m->hn = calloc(4 * nh + 4, sizeof(int));
   m->hk = calloc(nh + 1, sizeof(double));
   m->hu = calloc(nh + 1, sizeof(double));
-  m->fx = calloc(nd, sizeof(double));
-  m->fy = calloc(nd, sizeof(double));
-  m->fz = calloc(nd, sizeof(double));
   m->ct = calloc((size_t)m->nn + 1, sizeof(int));
   m->cb = calloc((size_t)m->nn + 1, sizeof(int));
   m->ck = calloc((size_t)m->nn + 1, sizeof(double));
   m->cu = calloc((size_t)m->nn + 1, sizeof(double));
   m->ech = calloc(ne + 1, sizeof(int));
   R2I2_CHECK(m->x && m->ech && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
-                 m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
+                 m->ep && m->ebot && m->eu && m->hn && m->hk && m->hu &&
                  m->ct && m->cb && m->ck && m->cu,
              R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
   return 0;
@@ -361,11 +364,11 @@ static void chamber_pressures(r2i2_mem *m, double p)
 /* What the item loops of the force pass read and write (element_forces). */
 typedef struct {
   const double *pk;
-  double *pf, *sf, *eu, *ev, *hu;
+  double *pf, *sf, *eu, *hu, *cvol, *rv;
   const mem_elem *pe;
   const mem_hinge *ph;
-  const double *cp;
-  const int *ech;
+  const double *cp, *cp6;
+  const int *ech, *crun;
   r2i2_mem_law law;
   double p;
   int ne, nh, direct;
@@ -373,16 +376,20 @@ typedef struct {
 
 enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops */
 
-/* Elements of blocks b0..b1-1 (L elements a block, the last one padded) */
+/* Elements of blocks b0..b1-1 (L elements a block, the last one padded): chunk
+ * b0 / FBLK (b1 - b0 <= FBLK), whose volume sums it writes (cvol, rv) */
 static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
 {
-  const double *restrict pk = cx->pk, *restrict cp = cx->cp;
-  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict eu = cx->eu, *restrict ev = cx->ev;
+  const double *restrict pk = cx->pk, *restrict cp = cx->cp, *restrict cp6 = cx->cp6;
+  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict eu = cx->eu, *restrict rv = cx->rv;
   const mem_elem *restrict pe = cx->pe;
   const int *restrict ech = cx->ech;
   const r2i2_mem_law law = cx->law;
-  const double p = cx->p;
+  const double p = cx->p, p6 = p / 6.0;
   const int ne = cx->ne, direct = cx->direct;
+  /* the chunk's volume and its runs of one chamber, added up element by element */
+  int r = cx->crun[b0 / FBLK], cur = ech[L * b0];
+  double vs = 0, acc = 0;
   for (int eb = b0; eb < b1; ++eb) {
     const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
     double f[3][3][L];
@@ -402,12 +409,18 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
         }
         w[l] = el->w;
         pres[l] = el->pres;
-        c[l] = (ech[e] >= 0 ? cp[ech[e]] : p) / 6.0; /* -1: opened cohesive */
+        c[l] = ech[e] >= 0 ? cp6[ech[e]] : p6; /* -1: opened cohesive */
       }
       r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
       for (int l = 0; l < cnt; ++l) {
         eu[e0 + l] = u[l];
-        ev[e0 + l] = v[l];
+        vs += v[l];
+        if (ech[e0 + l] != cur) {
+          rv[r++] = acc;
+          cur = ech[e0 + l];
+          acc = 0;
+        }
+        acc += v[l];
       }
     } else
       for (int l = 0; l < cnt; ++l) {
@@ -423,7 +436,14 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           b[a][1] = el->b[2 * a + 1];
         }
         eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
-        ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+        double ve = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+        vs += ve;
+        if (ech[e] != cur) {
+          rv[r++] = acc;
+          cur = ech[e];
+          acc = 0;
+        }
+        acc += ve;
         for (int a = 0; a < 3; ++a)
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
@@ -447,6 +467,8 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
       }
     }
   }
+  rv[r] = acc;
+  cx->cvol[b0 / FBLK] = vs;
 }
 
 /* Hinges of blocks b0..b1-1 (L hinges a block, the last one padded) */
@@ -527,34 +549,39 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
   return m->avx2;
 }
 
-/* Element and hinge forces into fx, fy, fz at applied pressure p (chamber
- * pressures from chamber_pressures); per-element energies/volumes
- * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
- * positions in pk (x y z . fx fy fz . per dof), element and hinge data in pe, ph, dofs and
- * items along one Hilbert curve (curve_order) so that neighbours are visited together and
- * lie close in memory, L items at a time
+/* Element and hinge forces into the force half of pk (pf: fx fy fz of dof d at
+ * pf[PK d]) at applied pressure p (chamber pressures from chamber_pressures); per-item
+ * energies (eu, hu, cu) and the enclosed volume. With advance, the positions first move
+ * by dt v (the position update of the step, in the same pass as their packing). The hot
+ * loop works on packed copies: node positions in pk (x y z . fx fy fz . per dof), element
+ * and hinge data in pe, ph, dofs and items along one Hilbert curve (curve_order) so that
+ * neighbours are visited together and lie close in memory, L items at a time
  * (elem_blocks, hinge_blocks). With several threads each item writes its nodal forces
  * into its own slots and each dof then sums its slots in a fixed order; one thread adds
- * them straight into the sums in that same order. The energy sums are left to
- * sum_energy (the relaxation needs them only near convergence). */
-static void element_forces(r2i2_mem *m, double p)
+ * them straight into the sums in that same order. The volume is summed per chunk of
+ * elements in the element loop (cvol, rv), the energy sums are left to sum_energy (the
+ * relaxation needs them only near convergence). */
+static void element_forces(r2i2_mem *m, double p, int advance, double dt)
 {
   chamber_pressures(m, p);
-  const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads;
+  const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads, nch = m->ch.n;
   /* one thread: every item adds its forces straight into pf, elements then hinges in
    * ascending order, which is the order of each dof's slot list, so the sums are
    * bit-identical to the slot sums of several threads (test_membrane_threads) and the
    * slots (216 B per element, written and read back every step) are not needed */
   const int direct = nt == 1;
-  double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
   double *restrict pk = m->pk, *restrict pf = m->pk + 4; /* the force half of each line */
   const double *restrict sf = m->sf;
   const int *restrict sp = m->sp, *restrict si = m->si;
-  const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+  double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+  const double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
   const mem_elem *restrict pe = m->pe;
-  const double *restrict cp = m->cp, *restrict ev = m->evol;
-  const int *restrict ech = m->pech; /* packed order, as ev */
-  const force_ctx cx = {pk, pf, m->sf, m->eu, m->evol, m->hu, m->pe, m->ph, m->cp, ech, m->law, p, ne, nh, direct};
+  const double *restrict cp = m->cp;
+  const int *restrict ech = m->pech; /* packed order */
+  for (int c = 0; c < nch; ++c)
+    m->cp6[c] = m->cp[c] / 6.0;
+  const force_ctx cx = {pk,      pf,      m->sf,   m->eu,  m->hu, m->cvol, m->rv, m->pe, m->ph, m->cp,
+                        m->cp6,  ech,     m->crun, m->law, p,     ne,      nh,    direct};
   blocks_fn efn = elem_blocks_base, hfn = hinge_blocks_base;
 #ifdef R2I2_MEM_AVX2
   if (m->avx2) {
@@ -569,6 +596,11 @@ static void element_forces(r2i2_mem *m, double p)
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
       double *q = &pk[PK * d];
+      if (advance) { /* the position update x += dt v of r2i2_mem_relax */
+        xs[d] += dt * vx[d];
+        ys[d] += dt * vy[d];
+        zs[d] += dt * vz[d];
+      }
       q[0] = xs[d];
       q[1] = ys[d];
       q[2] = zs[d];
@@ -583,33 +615,30 @@ static void element_forces(r2i2_mem *m, double p)
 #pragma omp for schedule(static)
     for (int c = 0; c < nhc; ++c)
       hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
+    if (!direct) {
 #pragma omp for schedule(static)
-    for (int d = 0; d < nd; ++d) {
-      double sx = 0, sy = 0, sz = 0;
-      if (direct) {
-        const double *o = &pf[PK * d];
-        sx = o[0];
-        sy = o[1];
-        sz = o[2];
-      } else
+      for (int d = 0; d < nd; ++d) {
+        double sx = 0, sy = 0, sz = 0;
         for (int j = sp[d]; j < sp[d + 1]; ++j) {
           const double *o = &sf[si[j]];
           sx += o[0];
           sy += o[1];
           sz += o[2];
         }
-      fx[d] = sx;
-      fy[d] = sy;
-      fz[d] = sz;
+        double *o = &pf[PK * d];
+        o[0] = sx;
+        o[1] = sy;
+        o[2] = sz;
+      }
     }
-    if (m->contact) {
+    if (m->contact) { /* every pair its own two dofs */
 #pragma omp for schedule(static)
       for (int q = 0; q < m->nc; ++q) {
         double g = zs[m->ct[q]] - zs[m->cb[q]];
         double fc = g < 0 ? -m->ck[q] * g : 0.0;
         m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
-        fz[m->ct[q]] += fc;
-        fz[m->cb[q]] -= fc;
+        pf[PK * m->ct[q] + 2] += fc;
+        pf[PK * m->cb[q] + 2] -= fc;
       }
     }
   }
@@ -629,21 +658,20 @@ static void element_forces(r2i2_mem *m, double p)
     int t = m->coh.dt[q], b = m->coh.db[q];
     double d[3] = {xs[t] - xs[b], ys[t] - ys[b], zs[t] - zs[b]}, f[3];
     m->coh.u[q] = r2i2_coh_pair_force(&m->coh, q, d, f);
-    fx[t] += f[0];
-    fy[t] += f[1];
-    fz[t] += f[2];
-    fx[b] -= f[0];
-    fy[b] -= f[1];
-    fz[b] -= f[2];
+    for (int k = 0; k < 3; ++k) {
+      pf[PK * t + k] += f[k];
+      pf[PK * b + k] -= f[k];
+    }
   }
+  /* the volume: the chunks' sums in chunk order, and the runs into their chambers */
   double v = 0;
-  for (int c = 0; c < m->ch.n; ++c)
+  for (int c = 0; c < nec; ++c)
+    v += m->cvol[c];
+  for (int c = 0; c < nch; ++c)
     m->cv[c] = 0;
-  for (int e = 0; e < ne; ++e) {
-    v += ev[e];
-    if (ech[e] >= 0)
-      m->cv[ech[e]] += ev[e];
-  }
+  for (int r = 0; r < m->crun[nec]; ++r)
+    if (m->rch[r] >= 0)
+      m->cv[m->rch[r]] += m->rv[r];
   m->vol = v;
 }
 
@@ -721,6 +749,26 @@ static int pack_items(r2i2_mem *m)
       m->si[m->sp[d] + fill[d]++] = 9 * ne + 12 * h + 3 * a;
     }
   free(fill);
+  /* the volume sums of elem_blocks: per chunk of FBLK blocks its runs of one chamber */
+  const int nec = ((ne + L - 1) / L + FBLK - 1) / FBLK;
+  int nrun = 0;
+  for (int e = 0; e < ne; ++e)
+    nrun += e % (L * FBLK) == 0 || m->pech[e] != m->pech[e - 1];
+  m->cvol = calloc((size_t)nec + 1, sizeof(double));
+  m->crun = calloc((size_t)nec + 2, sizeof(int));
+  m->rch = calloc((size_t)nrun + 1, sizeof(int));
+  m->rv = calloc((size_t)nrun + 1, sizeof(double));
+  m->cp6 = calloc((size_t)m->ch.n + 1, sizeof(double));
+  R2I2_CHECK(m->cvol && m->crun && m->rch && m->rv && m->cp6, R2I2_MEMORY,
+             "cannot allocate the volume sums of %d elements", ne);
+  nrun = 0;
+  for (int e = 0; e < ne; ++e) {
+    if (e % (L * FBLK) == 0)
+      m->crun[e / (L * FBLK)] = nrun;
+    if (e % (L * FBLK) == 0 || m->pech[e] != m->pech[e - 1])
+      m->rch[nrun++] = m->pech[e];
+  }
+  m->crun[nec] = nrun;
   return 0;
 }
 
@@ -1130,7 +1178,7 @@ static int build(r2i2_mem *m)
         m->minv[m->top[i]] = m->minv[m->bot[i]] = 0.0;
   R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
   m->hist_every = 10;
-  element_forces(m, 0.0);
+  element_forces(m, 0.0, 0, 0.0);
   for (int c = 0; c < m->ch.n; ++c)
     if (m->ciso[c] == CH_EMPTY)
       m->cp[c] = -p->p_atm;
@@ -1154,7 +1202,7 @@ int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
     m->ciso[c] = iso ? CH_GAS : CH_FED;
     m->any_iso |= iso;
   }
-  element_forces(m, m->pres);
+  element_forces(m, m->pres, 0, 0.0);
   return 0;
 }
 
@@ -1339,7 +1387,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   double pscale = fmax(fabs(pk), fabs(p0)) * m->area_p;
   /* tau: pseudo-time in the increment (the ramp); el: in this call (max_time) */
   double tau = m->resume ? m->rx_tau : 0, el = m->resume ? m->rx_el : 0, pn = ramp(p0, pk, tau, T);
-  element_forces(m, pn);
+  element_forces(m, pn, 0, 0.0);
   double ke_prev = m->resume ? m->rx_ke_prev : m->ke, res = INFINITY, ratio = INFINITY;
   long n = m->resume ? m->rx_n : 0;
   const long n_start = n;
@@ -1357,10 +1405,10 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     }
     /* gather, residual, velocity update */
     double r2 = 0, ke = 0, dis = 0;
-    const double *restrict fxa = m->fx, *restrict fya = m->fy, *restrict fza = m->fz;
+    const double *restrict pf = m->pk + 4; /* the force sums (element_forces) */
 #pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke, dis)
     for (int d = 0; d < nd; ++d) {
-      double fx = fxa[d], fy = fya[d], fz = fza[d];
+      double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
       double mi = m->minv[d];
       if (mi == 0)
         continue;
@@ -1431,10 +1479,18 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     }
     ke_prev = ke;
     m->ke = ke;
-    for (int d = 0; d < nd; ++d) {
-      m->x[d] += dt * m->vx[d];
-      m->y[d] += dt * m->vy[d];
-      m->z[d] += dt * m->vz[d];
+    /* x += dt v: in the force pass's packing loop, unless something reads the positions
+     * before it (the cohesive damage update, the isolated chambers' volumes) */
+    const int fuse = m->coh.n == 0 && !m->any_iso;
+    if (!fuse) {
+      double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+      const double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
+#pragma omp parallel for schedule(static) num_threads(set->threads)
+      for (int d = 0; d < nd; ++d) {
+        xs[d] += dt * vx[d];
+        ys[d] += dt * vy[d];
+        zs[d] += dt * vz[d];
+      }
     }
     tau += dt;
     el += dt;
@@ -1449,7 +1505,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     double pn1 = ramp(p0, pk, tau, T), v0 = m->vol;
     memcpy(m->cp0, m->cp, (size_t)m->ch.n * sizeof(double));
     memcpy(m->cv0, m->cv, (size_t)m->ch.n * sizeof(double));
-    element_forces(m, pn1);
+    element_forces(m, pn1, fuse, dt);
     if (m->coh.n > 0)
       wf += 0.5 * pressure_power(m, dt);
     double dw = 0;
@@ -1710,6 +1766,6 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
         m->ep[es[s2]] = m->pe[m->ek[es[s2]]].pres = 1;
     }
   }
-  element_forces(m, m->pres); /* energies and volume of the restored positions */
+  element_forces(m, m->pres, 0, 0.0); /* energies and volume of the restored positions */
   return 0;
 }
