@@ -243,6 +243,13 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
       g[3][d][l] = t1 * n1[d][l] * i1 + t2 * n2[d][l] * i2;
     }
   }
+  /* which lanes need fixing up: one test over the lanes (it vectorises), then the lanes
+   * one by one only if some lane does (rare: a hinge bent beyond 14 degrees) */
+  int fix = 0;
+  for (int l = 0; l < L; ++l)
+    fix |= !(q1[l] > 0) | !(q2[l] > 0) | !(le[l] > 0) | !(xs[l] > 0) | !(fabs(ys[l]) <= 0.25 * xs[l]);
+  if (!fix)
+    return;
   for (int l = 0; l < L; ++l) {
     if (!(q1[l] > 0) || !(q2[l] > 0) || !(le[l] > 0)) {
       theta[l] = NAN;

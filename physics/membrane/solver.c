@@ -376,6 +376,77 @@ typedef struct {
 
 enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops */
 
+/* The moves between the dofs' lines in pk and the lanes of the kernels: gather_lanes
+ * x[d][l] = pk[PK idx[l] + d] (d < 3), scatter_lanes pf[PK idx[a][l] + d] += y[a][d][l]
+ * lane after lane (l < cnt; a lane's own dofs are distinct, so the sums of every dof
+ * are in item order as in the scalar loops). With GCC >= 12 or clang they are whole
+ * 32-byte lines and 4 x 4 transposes in registers (vector extensions: the same moves in
+ * any instruction set, two 16-byte halves without AVX), where GCC's scalar loops stored
+ * the lanes one double at a time and the kernels' vector loads could not take them from
+ * the store buffer; the fourth double of a line is not used (its sum adds 0). Moves
+ * only: the same bits either way. */
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+typedef double v4d __attribute__((vector_size(32)));
+_Static_assert(L == 4, "the transposes are written for 4 lanes");
+static inline __attribute__((always_inline)) void gather_lanes(const double *restrict pk, const int idx[L],
+                                                               double x[3][L])
+{
+  v4d r0, r1, r2, r3;
+  memcpy(&r0, &pk[PK * idx[0]], sizeof r0);
+  memcpy(&r1, &pk[PK * idx[1]], sizeof r1);
+  memcpy(&r2, &pk[PK * idx[2]], sizeof r2);
+  memcpy(&r3, &pk[PK * idx[3]], sizeof r3);
+  v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+  v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+  v4d cx = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), cy = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  v4d cz = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  memcpy(x[0], &cx, sizeof cx);
+  memcpy(x[1], &cy, sizeof cy);
+  memcpy(x[2], &cz, sizeof cz);
+}
+
+static inline __attribute__((always_inline)) void scatter_lanes(double *restrict pf, int na, const int idx[][L],
+                                                                const double y[][3][L], int cnt)
+{
+  v4d r[4][L], zero = {0, 0, 0, 0};
+  for (int a = 0; a < na; ++a) {
+    v4d cx, cy, cz;
+    memcpy(&cx, y[a][0], sizeof cx);
+    memcpy(&cy, y[a][1], sizeof cy);
+    memcpy(&cz, y[a][2], sizeof cz);
+    v4d t0 = __builtin_shufflevector(cx, cy, 0, 4, 2, 6), t1 = __builtin_shufflevector(cx, cy, 1, 5, 3, 7);
+    v4d t2 = __builtin_shufflevector(cz, zero, 0, 4, 2, 6), t3 = __builtin_shufflevector(cz, zero, 1, 5, 3, 7);
+    r[a][0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    r[a][1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    r[a][2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    r[a][3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+  }
+  for (int l = 0; l < cnt; ++l)
+    for (int a = 0; a < na; ++a) {
+      double *o = &pf[PK * idx[a][l]];
+      v4d s;
+      memcpy(&s, o, sizeof s);
+      s += r[a][l];
+      memcpy(o, &s, sizeof s);
+    }
+}
+#else
+static inline void gather_lanes(const double *restrict pk, const int idx[L], double x[3][L])
+{
+  for (int l = 0; l < L; ++l)
+    for (int d = 0; d < 3; ++d)
+      x[d][l] = pk[PK * idx[l] + d];
+}
+
+static inline void scatter_lanes(double *restrict pf, int na, const int idx[][L], const double y[][3][L], int cnt)
+{
+  for (int l = 0; l < cnt; ++l)
+    for (int a = 0; a < na; ++a)
+      for (int d = 0; d < 3; ++d)
+        pf[PK * idx[a][l] + d] += y[a][d][l];
+}
+#endif
+
 /* Elements of blocks b0..b1-1 (L elements a block, the last one padded): chunk
  * b0 / FBLK (b1 - b0 <= FBLK), whose volume sums it writes (cvol, rv) */
 static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
@@ -393,17 +464,21 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
   for (int eb = b0; eb < b1; ++eb) {
     const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
     double f[3][3][L];
+    int idx[3][L];
+    for (int l = 0; l < L; ++l) {
+      const mem_elem *el = &pe[e0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
+      for (int a = 0; a < 3; ++a)
+        idx[a][l] = el->n[a];
+    }
     if (!law.tension_field) { /* the taut law: L elements at once */
       double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
       int pres[L];
+      for (int a = 0; a < 3; ++a)
+        gather_lanes(pk, idx[a], x[a]);
       for (int l = 0; l < L; ++l) {
-        const int e = e0 + (l < cnt ? l : 0); /* padding lanes repeat the first */
+        const int e = e0 + (l < cnt ? l : 0);
         const mem_elem *el = &pe[e];
         for (int a = 0; a < 3; ++a) {
-          const double *q = &pk[PK * el->n[a]];
-          x[a][0][l] = q[0];
-          x[a][1][l] = q[1];
-          x[a][2][l] = q[2];
           b[a][0][l] = el->b[2 * a];
           b[a][1][l] = el->b[2 * a + 1];
         }
@@ -448,16 +523,10 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
       }
-    for (int l = 0; l < cnt; ++l) {
-      const mem_elem *el = &pe[e0 + l];
-      if (direct)
-        for (int a = 0; a < 3; ++a) {
-          double *o = &pf[PK * el->n[a]];
-          o[0] += f[a][0][l];
-          o[1] += f[a][1][l];
-          o[2] += f[a][2][l];
-        }
-      else {
+    if (direct)
+      scatter_lanes(pf, 3, idx, f, cnt);
+    else
+      for (int l = 0; l < cnt; ++l) {
         double *o = &sf[9 * (size_t)(e0 + l)];
         for (int a = 0; a < 3; ++a) {
           o[3 * a] = f[a][0][l];
@@ -465,7 +534,6 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           o[3 * a + 2] = f[a][2][l];
         }
       }
-    }
   }
   rv[r] = acc;
   cx->cvol[b0 / FBLK] = vs;
@@ -480,38 +548,36 @@ static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *
   const int ne = cx->ne, nh = cx->nh, direct = cx->direct;
   for (int hb = b0; hb < b1; ++hb) {
     const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
-    double x[4][3][L], g[4][3][L], th[L];
+    double x[4][3][L], g[4][3][L], y[4][3][L], th[L], k[L], cf[L];
+    int idx[4][L];
     for (int l = 0; l < L; ++l) {
       const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
-      for (int a = 0; a < 4; ++a) {
-        const double *q = &pk[PK * hg->n[a]];
-        x[a][0][l] = q[0];
-        x[a][1][l] = q[1];
-        x[a][2][l] = q[2];
-      }
+      k[l] = hg->k;
+      for (int a = 0; a < 4; ++a)
+        idx[a][l] = hg->n[a];
     }
+    for (int a = 0; a < 4; ++a)
+      gather_lanes(pk, idx[a], x[a]);
     r2i2_mem_hinge_angle_lanes(x, th, g);
-    for (int l = 0; l < cnt; ++l) {
-      const int h = h0 + l;
-      const mem_hinge *hg = &ph[h];
-      double cf = -hg->k * th[l];
-      hu[h] = 0.5 * hg->k * th[l] * th[l];
-      if (direct)
+    for (int l = 0; l < L; ++l)
+      cf[l] = -k[l] * th[l];
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+        for (int l = 0; l < L; ++l)
+          y[a][d][l] = cf[l] * g[a][d][l];
+    for (int l = 0; l < cnt; ++l)
+      hu[h0 + l] = 0.5 * k[l] * th[l] * th[l];
+    if (direct)
+      scatter_lanes(pf, 4, idx, y, cnt);
+    else
+      for (int l = 0; l < cnt; ++l) {
+        double *o = &sf[9 * (size_t)ne + 12 * (size_t)(h0 + l)];
         for (int a = 0; a < 4; ++a) {
-          double *o = &pf[PK * hg->n[a]];
-          o[0] += cf * g[a][0][l];
-          o[1] += cf * g[a][1][l];
-          o[2] += cf * g[a][2][l];
-        }
-      else {
-        double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
-        for (int a = 0; a < 4; ++a) {
-          o[3 * a] = cf * g[a][0][l];
-          o[3 * a + 1] = cf * g[a][1][l];
-          o[3 * a + 2] = cf * g[a][2][l];
+          o[3 * a] = y[a][0][l];
+          o[3 * a + 1] = y[a][1][l];
+          o[3 * a + 2] = y[a][2][l];
         }
       }
-    }
   }
 }
 
@@ -1406,24 +1472,42 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     /* gather, residual, velocity update */
     double r2 = 0, ke = 0, dis = 0;
     const double *restrict pf = m->pk + 4; /* the force sums (element_forces) */
+    if (!rayleigh) { /* cr = 0: the update below without its factors 1 and 0 (the same bits) */
+      double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
+      const double *restrict minv = m->minv, *restrict mass = m->mass;
+#pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke)
+      for (int d = 0; d < nd; ++d) {
+        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
+        double mi = minv[d];
+        if (mi == 0)
+          continue;
+        r2 += fx * fx + fy * fy + fz * fz;
+        double wx = vx[d] + dt * mi * fx, wy = vy[d] + dt * mi * fy, wz = vz[d] + dt * mi * fz;
+        vx[d] = wx;
+        vy[d] = wy;
+        vz[d] = wz;
+        ke += 0.5 * mass[d] * (wx * wx + wy * wy + wz * wz);
+      }
+    } else {
 #pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke, dis)
-    for (int d = 0; d < nd; ++d) {
-      double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
-      double mi = m->minv[d];
-      if (mi == 0)
-        continue;
-      r2 += fx * fx + fy * fy + fz * fz;
-      double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
-      double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
-      double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
-      double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
-      m->vx[d] = wx;
-      m->vy[d] = wy;
-      m->vz[d] = wz;
-      double ms = m->mass[d];
-      ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
-      double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
-      dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+      for (int d = 0; d < nd; ++d) {
+        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
+        double mi = m->minv[d];
+        if (mi == 0)
+          continue;
+        r2 += fx * fx + fy * fy + fz * fz;
+        double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
+        double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
+        double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
+        double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
+        m->vx[d] = wx;
+        m->vy[d] = wy;
+        m->vz[d] = wz;
+        double ms = m->mass[d];
+        ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
+        double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
+        dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+      }
     }
     if (m->quasi_static && m->coh.n > 0) { /* the free device's rigid drift (cohesive seals) */
       double rig = remove_rigid(m);
