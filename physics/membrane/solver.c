@@ -1,10 +1,11 @@
 /* r2i2 membrane — the explicit two-sheet solver (see solver.h and docs/membrane.md).
  *
- * Data are structures of arrays allocated once in create. A step is three loops with
- * no allocation: elements and hinges write their nodal forces into private slots, then
- * each node gathers its slots in a fixed order (so the result does not depend on the
- * number of OpenMP threads; one thread adds into the sums directly, in the same order)
- * and is advanced by central differences. */
+ * Data are structures of arrays allocated once in create. A step is a few loops with
+ * no allocation: the positions advance and are packed, elements and hinges add their
+ * nodal forces into the dofs' sums (each thread its own part of the items; the dofs on
+ * the parts' borders through slots summed afterwards, every sum in one fixed order, so
+ * the result does not depend on the number of OpenMP threads), and the velocities are
+ * updated by central differences. */
 #include "physics/membrane/solver.h"
 
 #include <math.h>
@@ -26,11 +27,13 @@ typedef struct {
   double w;       /* A0 h E/(1-nu^2) */
   int n[3];       /* dofs */
   int pres;       /* 1: carries pressure */
+  int t[3];       /* where its nodal forces go: offsets into pk (pack_items) */
 } mem_elem;
 
 typedef struct {
   double k;       /* stiffness */
   int n[4];       /* dofs: wing, wing, edge start, edge end */
+  int t[4];       /* where its nodal forces go: offsets into pk (pack_items) */
 } mem_hinge;
 static const double STEP_SAFETY = 0.8;
 
@@ -84,15 +87,17 @@ struct r2i2_mem {
   int coh_grew;                    /* the last damage update moved some damage */
   int *coh_new;                    /* scratch: triangles opened in a step */
   double *fp;                      /* cohesive mode: pressure force per dof (3 per dof) */
-  /* nodal forces: every element and hinge writes its nodal forces into its own slots
-   * (sf), then each dof sums its slots in a fixed order (the CSR list sp/si), so there
-   * are no atomics and the sums do not depend on the number of threads */
-  double *sf;                      /* 9 per element, then 12 per hinge */
-  int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
+  /* nodal forces (pack_items): the items are split into nparts parts, one per thread;
+   * each part adds its items' forces straight into the sums of the dofs only it touches,
+   * and the dofs on the parts' borders (bd, nbd of them) sum their slot lines (nbslot
+   * lines of 4 doubles after the dofs' lines in pk; border dof i: slots sp[i]..sp[i+1]-1
+   * at offsets si), in item order: no atomics, and the sums do not depend on the
+   * number of threads */
+  int nparts, nbd, nbslot;
+  int *bd, *sp, *si;
   /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force
-   * sums fx fy fz . (added into directly by a one-thread pass, so that an item's gather
-   * and its scatter touch the same line; the slot sums of several threads; the contact
-   * and cohesive forces), which the velocity update reads */
+   * sums fx fy fz . (so that an item's gather and its scatter touch the same line),
+   * which the velocity update reads; then the slot lines */
   double *pk;
   int avx2;                        /* the item loops use AVX2 (r2i2_mem_simd) */
   mem_elem *pe;                    /* packed element data */
@@ -133,7 +138,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
     return;
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
-                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->sf, m->sp, m->si,
+                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->bd, m->sp, m->si,
                     m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
                     m->ech, m->eo, m->ek, m->pech, m->dcan, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
@@ -363,21 +368,21 @@ static void chamber_pressures(r2i2_mem *m, double p)
 
 /* What the item loops of the force pass read and write (element_forces). */
 typedef struct {
-  const double *pk;
-  double *pf, *sf, *eu, *hu, *cvol, *rv;
+  const double *pk;                /* the positions (pk) */
+  double *pf, *eu, *hu, *cvol, *rv; /* pf: the forces, pk again (the offsets mem_elem.t) */
   const mem_elem *pe;
   const mem_hinge *ph;
   const double *cp, *cp6;
   const int *ech, *crun;
   r2i2_mem_law law;
   double p;
-  int ne, nh, direct;
+  int ne, nh;
 } force_ctx;
 
 enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops */
 
 /* The moves between the dofs' lines in pk and the lanes of the kernels: gather_lanes
- * x[d][l] = pk[PK idx[l] + d] (d < 3), scatter_lanes pf[PK idx[a][l] + d] += y[a][d][l]
+ * x[d][l] = pk[PK idx[l] + d] (d < 3), scatter_lanes pf[off[a][l] + d] += y[a][d][l]
  * lane after lane (l < cnt; a lane's own dofs are distinct, so the sums of every dof
  * are in item order as in the scalar loops). With GCC >= 12 or clang they are whole
  * 32-byte lines and 4 x 4 transposes in registers (vector extensions: the same moves in
@@ -405,7 +410,7 @@ static inline __attribute__((always_inline)) void gather_lanes(const double *res
   memcpy(x[2], &cz, sizeof cz);
 }
 
-static inline __attribute__((always_inline)) void scatter_lanes(double *restrict pf, int na, const int idx[][L],
+static inline __attribute__((always_inline)) void scatter_lanes(double *restrict pf, int na, const int off[][L],
                                                                 const double y[][3][L], int cnt)
 {
   v4d r[4][L], zero = {0, 0, 0, 0};
@@ -423,7 +428,7 @@ static inline __attribute__((always_inline)) void scatter_lanes(double *restrict
   }
   for (int l = 0; l < cnt; ++l)
     for (int a = 0; a < na; ++a) {
-      double *o = &pf[PK * idx[a][l]];
+      double *o = &pf[off[a][l]];
       v4d s;
       memcpy(&s, o, sizeof s);
       s += r[a][l];
@@ -438,12 +443,12 @@ static inline void gather_lanes(const double *restrict pk, const int idx[L], dou
       x[d][l] = pk[PK * idx[l] + d];
 }
 
-static inline void scatter_lanes(double *restrict pf, int na, const int idx[][L], const double y[][3][L], int cnt)
+static inline void scatter_lanes(double *restrict pf, int na, const int off[][L], const double y[][3][L], int cnt)
 {
   for (int l = 0; l < cnt; ++l)
     for (int a = 0; a < na; ++a)
       for (int d = 0; d < 3; ++d)
-        pf[PK * idx[a][l] + d] += y[a][d][l];
+        pf[off[a][l] + d] += y[a][d][l];
 }
 #endif
 
@@ -452,23 +457,25 @@ static inline void scatter_lanes(double *restrict pf, int na, const int idx[][L]
 static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
 {
   const double *restrict pk = cx->pk, *restrict cp = cx->cp, *restrict cp6 = cx->cp6;
-  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict eu = cx->eu, *restrict rv = cx->rv;
+  double *restrict pf = cx->pf, *restrict eu = cx->eu, *restrict rv = cx->rv;
   const mem_elem *restrict pe = cx->pe;
   const int *restrict ech = cx->ech;
   const r2i2_mem_law law = cx->law;
   const double p = cx->p, p6 = p / 6.0;
-  const int ne = cx->ne, direct = cx->direct;
+  const int ne = cx->ne;
   /* the chunk's volume and its runs of one chamber, added up element by element */
   int r = cx->crun[b0 / FBLK], cur = ech[L * b0];
   double vs = 0, acc = 0;
   for (int eb = b0; eb < b1; ++eb) {
     const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
     double f[3][3][L];
-    int idx[3][L];
+    int idx[3][L], tg[3][L];
     for (int l = 0; l < L; ++l) {
       const mem_elem *el = &pe[e0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
-      for (int a = 0; a < 3; ++a)
+      for (int a = 0; a < 3; ++a) {
         idx[a][l] = el->n[a];
+        tg[a][l] = el->t[a];
+      }
     }
     if (!law.tension_field) { /* the taut law: L elements at once */
       double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
@@ -523,17 +530,7 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
       }
-    if (direct)
-      scatter_lanes(pf, 3, idx, f, cnt);
-    else
-      for (int l = 0; l < cnt; ++l) {
-        double *o = &sf[9 * (size_t)(e0 + l)];
-        for (int a = 0; a < 3; ++a) {
-          o[3 * a] = f[a][0][l];
-          o[3 * a + 1] = f[a][1][l];
-          o[3 * a + 2] = f[a][2][l];
-        }
-      }
+    scatter_lanes(pf, 3, tg, f, cnt);
   }
   rv[r] = acc;
   cx->cvol[b0 / FBLK] = vs;
@@ -543,18 +540,20 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
 static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *cx, int b0, int b1)
 {
   const double *restrict pk = cx->pk;
-  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict hu = cx->hu;
+  double *restrict pf = cx->pf, *restrict hu = cx->hu;
   const mem_hinge *restrict ph = cx->ph;
-  const int ne = cx->ne, nh = cx->nh, direct = cx->direct;
+  const int nh = cx->nh;
   for (int hb = b0; hb < b1; ++hb) {
     const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
     double x[4][3][L], g[4][3][L], y[4][3][L], th[L], k[L], cf[L];
-    int idx[4][L];
+    int idx[4][L], tg[4][L];
     for (int l = 0; l < L; ++l) {
       const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
       k[l] = hg->k;
-      for (int a = 0; a < 4; ++a)
+      for (int a = 0; a < 4; ++a) {
         idx[a][l] = hg->n[a];
+        tg[a][l] = hg->t[a];
+      }
     }
     for (int a = 0; a < 4; ++a)
       gather_lanes(pk, idx[a], x[a]);
@@ -567,17 +566,7 @@ static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *
           y[a][d][l] = cf[l] * g[a][d][l];
     for (int l = 0; l < cnt; ++l)
       hu[h0 + l] = 0.5 * k[l] * th[l] * th[l];
-    if (direct)
-      scatter_lanes(pf, 4, idx, y, cnt);
-    else
-      for (int l = 0; l < cnt; ++l) {
-        double *o = &sf[9 * (size_t)ne + 12 * (size_t)(h0 + l)];
-        for (int a = 0; a < 4; ++a) {
-          o[3 * a] = y[a][0][l];
-          o[3 * a + 1] = y[a][1][l];
-          o[3 * a + 2] = y[a][2][l];
-        }
-      }
+    scatter_lanes(pf, 4, tg, y, cnt);
   }
 }
 
@@ -622,23 +611,19 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
  * loop works on packed copies: node positions in pk (x y z . fx fy fz . per dof), element
  * and hinge data in pe, ph, dofs and items along one Hilbert curve (curve_order) so that
  * neighbours are visited together and lie close in memory, L items at a time
- * (elem_blocks, hinge_blocks). With several threads each item writes its nodal forces
- * into its own slots and each dof then sums its slots in a fixed order; one thread adds
- * them straight into the sums in that same order. The volume is summed per chunk of
- * elements in the element loop (cvol, rv), the energy sums are left to sum_energy (the
- * relaxation needs them only near convergence). */
+ * (elem_blocks, hinge_blocks). Each thread runs one part of the items (pack_items) and
+ * adds their forces into the sums of the dofs only its part touches; the border dofs'
+ * slots are summed afterwards, in the same order: the sums do not depend on the number
+ * of threads. The volume is summed per chunk of elements in the element loop (cvol,
+ * rv), the energy sums are left to sum_energy (the relaxation needs them only near
+ * convergence). */
 static void element_forces(r2i2_mem *m, double p, int advance, double dt)
 {
   chamber_pressures(m, p);
   const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads, nch = m->ch.n;
-  /* one thread: every item adds its forces straight into pf, elements then hinges in
-   * ascending order, which is the order of each dof's slot list, so the sums are
-   * bit-identical to the slot sums of several threads (test_membrane_threads) and the
-   * slots (216 B per element, written and read back every step) are not needed */
-  const int direct = nt == 1;
-  double *restrict pk = m->pk, *restrict pf = m->pk + 4; /* the force half of each line */
-  const double *restrict sf = m->sf;
-  const int *restrict sp = m->sp, *restrict si = m->si;
+  const int np = m->nparts, nb = m->nbd, nbs = m->nbslot;
+  double *restrict pk = m->pk; /* dof d: position at PK d, force sums at PK d + 4 */
+  const int *restrict bd = m->bd, *restrict sp = m->sp, *restrict si = m->si;
   double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
   const double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
   const mem_elem *restrict pe = m->pe;
@@ -646,8 +631,8 @@ static void element_forces(r2i2_mem *m, double p, int advance, double dt)
   const int *restrict ech = m->pech; /* packed order */
   for (int c = 0; c < nch; ++c)
     m->cp6[c] = m->cp[c] / 6.0;
-  const force_ctx cx = {pk,      pf,      m->sf,   m->eu,  m->hu, m->cvol, m->rv, m->pe, m->ph, m->cp,
-                        m->cp6,  ech,     m->crun, m->law, p,     ne,      nh,    direct};
+  const force_ctx cx = {m->pk, m->pk,  m->eu,   m->hu,   m->cvol, m->rv, m->pe, m->ph,
+                        m->cp, m->cp6, ech,     m->crun, m->law,  p,     ne,    nh};
   blocks_fn efn = elem_blocks_base, hfn = hinge_blocks_base;
 #ifdef R2I2_MEM_AVX2
   if (m->avx2) {
@@ -659,6 +644,11 @@ static void element_forces(r2i2_mem *m, double p, int advance, double dt)
   const int nhc = (nhb + FBLK - 1) / FBLK, nec = (neb + FBLK - 1) / FBLK; /* calls of FBLK blocks */
 #pragma omp parallel num_threads(nt)
   {
+#pragma omp for schedule(static) nowait
+    for (int s = 0; s < nbs; ++s) {
+      double *o = &pk[PK * (size_t)nd + 4 * (size_t)s];
+      o[0] = o[1] = o[2] = o[3] = 0.0;
+    }
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
       double *q = &pk[PK * d];
@@ -670,28 +660,26 @@ static void element_forces(r2i2_mem *m, double p, int advance, double dt)
       q[0] = xs[d];
       q[1] = ys[d];
       q[2] = zs[d];
-      if (direct) {
-        double *o = &pf[PK * d];
-        o[0] = o[1] = o[2] = 0.0;
-      }
+      q[4] = q[5] = q[6] = 0.0;
     }
-#pragma omp for schedule(static) nowait
-    for (int c = 0; c < nec; ++c)
-      efn(&cx, FBLK * c, FBLK * (c + 1) < neb ? FBLK * (c + 1) : neb);
 #pragma omp for schedule(static)
-    for (int c = 0; c < nhc; ++c)
-      hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
-    if (!direct) {
+    for (int t = 0; t < np; ++t) { /* part t: its element chunks, then its hinge chunks */
+      for (int c = (int)((long)t * nec / np); c < (int)((long)(t + 1) * nec / np); ++c)
+        efn(&cx, FBLK * c, FBLK * (c + 1) < neb ? FBLK * (c + 1) : neb);
+      for (int c = (int)((long)t * nhc / np); c < (int)((long)(t + 1) * nhc / np); ++c)
+        hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
+    }
+    if (nb > 0) {
 #pragma omp for schedule(static)
-      for (int d = 0; d < nd; ++d) {
+      for (int i = 0; i < nb; ++i) {
         double sx = 0, sy = 0, sz = 0;
-        for (int j = sp[d]; j < sp[d + 1]; ++j) {
-          const double *o = &sf[si[j]];
+        for (int j = sp[i]; j < sp[i + 1]; ++j) {
+          const double *o = &pk[si[j]];
           sx += o[0];
           sy += o[1];
           sz += o[2];
         }
-        double *o = &pf[PK * d];
+        double *o = &pk[PK * bd[i] + 4];
         o[0] = sx;
         o[1] = sy;
         o[2] = sz;
@@ -703,8 +691,8 @@ static void element_forces(r2i2_mem *m, double p, int advance, double dt)
         double g = zs[m->ct[q]] - zs[m->cb[q]];
         double fc = g < 0 ? -m->ck[q] * g : 0.0;
         m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
-        pf[PK * m->ct[q] + 2] += fc;
-        pf[PK * m->cb[q] + 2] -= fc;
+        pk[PK * m->ct[q] + 6] += fc;
+        pk[PK * m->cb[q] + 6] -= fc;
       }
     }
   }
@@ -725,8 +713,8 @@ static void element_forces(r2i2_mem *m, double p, int advance, double dt)
     double d[3] = {xs[t] - xs[b], ys[t] - ys[b], zs[t] - zs[b]}, f[3];
     m->coh.u[q] = r2i2_coh_pair_force(&m->coh, q, d, f);
     for (int k = 0; k < 3; ++k) {
-      pf[PK * t + k] += f[k];
-      pf[PK * b + k] -= f[k];
+      pk[PK * t + 4 + k] += f[k];
+      pk[PK * b + 4 + k] -= f[k];
     }
   }
   /* the volume: the chunks' sums in chunk order, and the runs into their chambers */
@@ -761,22 +749,36 @@ static void sum_energy(r2i2_mem *m)
   m->u_coh = uk;
 }
 
-/* The packed copies of the elements and hinges that element_forces reads, the force
- * slots and, per dof, the list of its slots (elements, then hinges, ascending). */
+/* The packed copies of the elements and hinges that element_forces reads, and where
+ * each of their nodal forces goes. The items are split into nparts parts (one per
+ * thread): part t takes the element chunks t nec / nparts .. (t+1) nec / nparts - 1 and
+ * the hinge chunks alike (chunks of FBLK blocks of L items). A dof touched by one part
+ * only gets its forces added straight into its sums (pk, the force half of its line) by
+ * that part, elements then hinges in packed order; a dof touched by several parts (the
+ * parts' borders) gets every contribution in a slot line of its own (after the nd lines
+ * of pk), summed afterwards in the same order (sp, si). So every dof's sum is the same
+ * sequence of additions for any number of parts: results do not depend on the number of
+ * threads, and one thread (one part) has no slots at all. */
+static int part_of(int c, int nchunk, int np)
+{
+  int t = np - 1;
+  while (t > 0 && (long)t * nchunk / np > c)
+    --t;
+  return t;
+}
+
 static int pack_items(r2i2_mem *m)
 {
-  const int nd = m->ndof, ne = m->ne, nh = m->nh;
-  size_t nslot = 3 * (size_t)ne + 4 * (size_t)nh;
-  m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
+  const int nd = m->ndof, ne = m->ne, nh = m->nh, np = m->p.set.threads > 1 ? m->p.set.threads : 1;
+  const int nec = ((ne + L - 1) / L + FBLK - 1) / FBLK, nhc = ((nh + L - 1) / L + FBLK - 1) / FBLK;
+  m->nparts = np;
   m->pe = malloc(sizeof(mem_elem) * (size_t)(ne + 1));
   m->ph = malloc(sizeof(mem_hinge) * (size_t)(nh + 1));
-  m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
-  m->sp = calloc((size_t)nd + 2, sizeof(int));
-  m->si = malloc(sizeof(int) * (nslot + 1));
   m->pech = malloc(sizeof(int) * (size_t)(ne + 1));
-  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si && m->pech, R2I2_MEMORY,
+  R2I2_CHECK(m->pe && m->ph && m->pech, R2I2_MEMORY,
              "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
-  memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
+  int *own = malloc(sizeof(int) * (size_t)(nd + 1)); /* -1 untouched, its part, -2 several */
+  R2I2_CHECK(own, R2I2_MEMORY, "cannot allocate the owners of %d dofs", nd);
   for (int k = 0; k < ne; ++k) { /* in the curve order */
     const int e = m->eo[k];
     mem_elem *el = &m->pe[k];
@@ -793,30 +795,82 @@ static int pack_items(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       hg->n[a] = m->hn[4 * h + a];
   }
-  /* CSR of slots per dof: count, prefix sum, fill in packed item order */
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a)
-      m->sp[m->pe[e].n[a] + 1]++;
-  for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a)
-      m->sp[m->hn[4 * h + a] + 1]++;
+  /* the part of every item, and the dofs on the parts' borders */
   for (int d = 0; d < nd; ++d)
-    m->sp[d + 1] += m->sp[d];
-  int *fill = calloc((size_t)nd + 1, sizeof *fill);
-  R2I2_CHECK(fill, R2I2_MEMORY, "cannot allocate %d slot counters", nd);
+    own[d] = -1;
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 3; ++a) {
-      int d = m->pe[e].n[a];
-      m->si[m->sp[d] + fill[d]++] = 9 * e + 3 * a;
+      const int d = m->pe[e].n[a], t = part_of(e / (L * FBLK), nec, np);
+      own[d] = own[d] == -1 || own[d] == t ? t : -2;
     }
   for (int h = 0; h < nh; ++h)
     for (int a = 0; a < 4; ++a) {
-      int d = m->hn[4 * h + a];
-      m->si[m->sp[d] + fill[d]++] = 9 * ne + 12 * h + 3 * a;
+      const int d = m->ph[h].n[a], t = part_of(h / (L * FBLK), nhc, np);
+      own[d] = own[d] == -1 || own[d] == t ? t : -2;
+    }
+  /* border dofs: their slots, elements then hinges in packed order (the order of the sums) */
+  int nb = 0, ns = 0;
+  for (int d = 0; d < nd; ++d)
+    if (own[d] == -2)
+      own[d] = -3 - nb++; /* border dof number nb */
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a)
+      ns += own[m->pe[e].n[a]] <= -3;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a)
+      ns += own[m->ph[h].n[a]] <= -3;
+  m->nbd = nb;
+  m->nbslot = ns;
+  m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 4 * (size_t)ns + 7) / 8 * 8));
+  m->bd = malloc(sizeof(int) * (size_t)(nb + 1));
+  m->sp = calloc((size_t)nb + 2, sizeof(int));
+  m->si = malloc(sizeof(int) * (size_t)(ns + 1));
+  int *fill = calloc((size_t)nb + 1, sizeof *fill);
+  if (!m->pk || !m->bd || !m->sp || !m->si || !fill) {
+    free(own);
+    free(fill);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the force sums of %d dofs (%d slots)", nd, ns);
+  }
+  memset(m->pk, 0, sizeof(double) * ((size_t)PK * (size_t)nd + 4 * (size_t)ns));
+  for (int d = 0; d < nd; ++d)
+    if (own[d] <= -3)
+      m->bd[-3 - own[d]] = d;
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a)
+      if (own[m->pe[e].n[a]] <= -3)
+        m->sp[-3 - own[m->pe[e].n[a]] + 1]++;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a)
+      if (own[m->ph[h].n[a]] <= -3)
+        m->sp[-3 - own[m->ph[h].n[a]] + 1]++;
+  for (int i = 0; i < nb; ++i)
+    m->sp[i + 1] += m->sp[i];
+  /* targets: the dof's force half, or the next slot line (numbered in item order) */
+  int s = 0;
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a) {
+      const int d = m->pe[e].n[a], b = -3 - own[d];
+      if (own[d] > -3)
+        m->pe[e].t[a] = PK * d + 4;
+      else {
+        m->pe[e].t[a] = PK * nd + 4 * s;
+        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
+      }
+    }
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a) {
+      const int d = m->ph[h].n[a], b = -3 - own[d];
+      if (own[d] > -3)
+        m->ph[h].t[a] = PK * d + 4;
+      else {
+        m->ph[h].t[a] = PK * nd + 4 * s;
+        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
+      }
     }
   free(fill);
+  free(own);
+
   /* the volume sums of elem_blocks: per chunk of FBLK blocks its runs of one chamber */
-  const int nec = ((ne + L - 1) / L + FBLK - 1) / FBLK;
   int nrun = 0;
   for (int e = 0; e < ne; ++e)
     nrun += e % (L * FBLK) == 0 || m->pech[e] != m->pech[e - 1];
