@@ -6,6 +6,7 @@
 #define R2I2_PHYSICS_MEMBRANE_KERNELS_H
 
 #include <math.h>
+#include <string.h>
 
 typedef struct {
   double nu;            /* Poisson's ratio */
@@ -193,6 +194,102 @@ enum { R2I2_MEM_HL = 4 };
 #define R2I2_MEM_LANES_INLINE static inline
 #endif
 
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+/* With GCC >= 12 or clang the lanes are one vector value each (vector extensions), so
+ * the compiler keeps them in registers instead of arrays on the stack; the operations
+ * are those of the array version below, in the same order (elementwise IEEE arithmetic:
+ * the same bits, test_membrane_lanes). */
+#define R2I2_MEM_VLANES 1
+typedef double r2i2_v4d __attribute__((vector_size(4 * sizeof(double))));
+_Static_assert(R2I2_MEM_HL == 4, "the vector lanes are 4 doubles");
+/* (macros, not functions: a vector value passed or returned would change the ABI) */
+#define R2I2_V4D_LOAD(v, p) memcpy(&(v), (p), sizeof(v))
+#define R2I2_V4D_STORE(p, v) memcpy((p), &(v), sizeof(v))
+
+R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
+                                                      double g[4][3][R2I2_MEM_HL])
+{
+  enum { L = R2I2_MEM_HL };
+  typedef r2i2_v4d V;
+  V e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3], m[3];
+  for (int d = 0; d < 3; ++d) {
+    V x0, x1, x2, x3;
+    R2I2_V4D_LOAD(x0, x[0][d]);
+    R2I2_V4D_LOAD(x1, x[1][d]);
+    R2I2_V4D_LOAD(x2, x[2][d]);
+    R2I2_V4D_LOAD(x3, x[3][d]);
+    e[d] = x3 - x2;
+    a1[d] = x0 - x2;
+    b1[d] = x0 - x3;
+    a2[d] = x1 - x3;
+    b2[d] = x1 - x2;
+  }
+  n1[0] = a1[1] * b1[2] - a1[2] * b1[1];
+  n1[1] = a1[2] * b1[0] - a1[0] * b1[2];
+  n1[2] = a1[0] * b1[1] - a1[1] * b1[0];
+  n2[0] = a2[1] * b2[2] - a2[2] * b2[1];
+  n2[1] = a2[2] * b2[0] - a2[0] * b2[2];
+  n2[2] = a2[0] * b2[1] - a2[1] * b2[0];
+  double l2a[L], lea[L];
+  V l2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], le;
+  R2I2_V4D_STORE(l2a, l2);
+  for (int l = 0; l < L; ++l)
+    lea[l] = sqrt(l2a[l]);
+  const V one = {1.0, 1.0, 1.0, 1.0};
+  R2I2_V4D_LOAD(le, lea);
+  V il = one / le;
+  V q1 = n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2];
+  V q2 = n2[0] * n2[0] + n2[1] * n2[1] + n2[2] * n2[2];
+  m[0] = n1[1] * n2[2] - n1[2] * n2[1];
+  m[1] = n1[2] * n2[0] - n1[0] * n2[2];
+  m[2] = n1[0] * n2[1] - n1[1] * n2[0];
+  V ys = (m[0] * e[0] + m[1] * e[1] + m[2] * e[2]) * il;
+  V xs = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+  { /* the series of r2i2_mem_atan2 (r2i2_mem_atan_series, lane-wise) */
+    V t = ys / xs, t2 = t * t;
+    V s = (V){0.0, 0.0, 0.0, 0.0} + 0.05347030355923112;
+    s = -0.07560945237655677 + t2 * s;
+    s = 0.09083934113034758 + t2 * s;
+    s = -0.11110904266733018 + t2 * s;
+    s = 0.1428571096360252 + t2 * s;
+    s = -0.19999999974345312 + t2 * s;
+    s = 0.33333333333263604 + t2 * s;
+    V th = t * (1.0 - t2 * s);
+    R2I2_V4D_STORE(theta, th);
+  }
+  V i1 = one / q1, i2 = one / q2;
+  V t1 = (a1[0] * e[0] + a1[1] * e[1] + a1[2] * e[2]) * il;
+  V t2 = (b2[0] * e[0] + b2[1] * e[1] + b2[2] * e[2]) * il;
+  V s1 = (b1[0] * e[0] + b1[1] * e[1] + b1[2] * e[2]) * il;
+  V s2 = (a2[0] * e[0] + a2[1] * e[1] + a2[2] * e[2]) * il;
+  for (int d = 0; d < 3; ++d) {
+    V g0 = -le * n1[d] * i1, g1 = -le * n2[d] * i2;
+    V g2 = -(s1 * n1[d] * i1 + s2 * n2[d] * i2), g3 = t1 * n1[d] * i1 + t2 * n2[d] * i2;
+    R2I2_V4D_STORE(g[0][d], g0);
+    R2I2_V4D_STORE(g[1][d], g1);
+    R2I2_V4D_STORE(g[2][d], g2);
+    R2I2_V4D_STORE(g[3][d], g3);
+  }
+  double q1a[L], q2a[L], xsa[L], ysa[L];
+  R2I2_V4D_STORE(q1a, q1);
+  R2I2_V4D_STORE(q2a, q2);
+  R2I2_V4D_STORE(xsa, xs);
+  R2I2_V4D_STORE(ysa, ys);
+  int fix = 0;
+  for (int l = 0; l < L; ++l)
+    fix |= !(q1a[l] > 0) | !(q2a[l] > 0) | !(lea[l] > 0) | !(xsa[l] > 0) | !(fabs(ysa[l]) <= 0.25 * xsa[l]);
+  if (!fix)
+    return;
+  for (int l = 0; l < L; ++l) {
+    if (!(q1a[l] > 0) || !(q2a[l] > 0) || !(lea[l] > 0)) {
+      theta[l] = NAN;
+      for (int a = 0; a < 4; ++a)
+        g[a][0][l] = g[a][1][l] = g[a][2][l] = 0.0;
+    } else if (!(xsa[l] > 0 && fabs(ysa[l]) <= 0.25 * xsa[l]))
+      theta[l] = atan2(ysa[l], xsa[l]);
+  }
+}
+#else
 R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
                                               double g[4][3][R2I2_MEM_HL])
 {
@@ -259,6 +356,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
       theta[l] = atan2(ys[l], xs[l]);
   }
 }
+#endif
 
 /* r2i2_mem_triangle without the tension field (taut law, strain/stress not returned)
  * plus the follower pressure of r2i2_mem_pressure, for R2I2_MEM_HL triangles at once:
@@ -266,6 +364,74 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
  * 0). Same operations in the same order as the two scalar kernels, lane by lane, so
  * bit-identical to them: f gets the membrane force, then the pressure force where
  * pres[l]; u[l] the strain energy, v[l] the volume contribution (0 where !pres[l]). */
+#ifdef R2I2_MEM_VLANES
+R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
+                                                   const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
+                                                   const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
+                                                   double f[3][3][R2I2_MEM_HL], double u[R2I2_MEM_HL],
+                                                   double v[R2I2_MEM_HL])
+{
+  enum { L = R2I2_MEM_HL };
+  typedef r2i2_v4d V;
+  V xv[3][3], bv[3][2], g1[3], g2[3];
+  for (int a = 0; a < 3; ++a) {
+    for (int d = 0; d < 3; ++d)
+      R2I2_V4D_LOAD(xv[a][d], x[a][d]);
+    R2I2_V4D_LOAD(bv[a][0], b[a][0]);
+    R2I2_V4D_LOAD(bv[a][1], b[a][1]);
+  }
+  for (int d = 0; d < 3; ++d) {
+    g1[d] = xv[0][d] * bv[0][0] + xv[1][d] * bv[1][0] + xv[2][d] * bv[2][0];
+    g2[d] = xv[0][d] * bv[0][1] + xv[1][d] * bv[1][1] + xv[2][d] * bv[2][1];
+  }
+  V wv;
+  R2I2_V4D_LOAD(wv, w);
+  V e11 = 0.5 * (g1[0] * g1[0] + g1[1] * g1[1] + g1[2] * g1[2] - 1.0);
+  V e22 = 0.5 * (g2[0] * g2[0] + g2[1] * g2[1] + g2[2] * g2[2] - 1.0);
+  V e12 = 0.5 * (g1[0] * g2[0] + g1[1] * g2[1] + g1[2] * g2[2]);
+  V s11 = e11 + nu * e22, s22 = e22 + nu * e11, s12 = (1.0 - nu) * e12;
+  V uv = 0.5 * wv * (s11 * e11 + s22 * e22 + 2.0 * s12 * e12);
+  R2I2_V4D_STORE(u, uv);
+  V fv[3][3];
+  for (int a = 0; a < 3; ++a) {
+    V p1 = s11 * bv[a][0] + s12 * bv[a][1];
+    V p2 = s12 * bv[a][0] + s22 * bv[a][1];
+    for (int d = 0; d < 3; ++d)
+      fv[a][d] = 0.0 - wv * (g1[d] * p1 + g2[d] * p2);
+  }
+  V uu[3] = {xv[1][0] - xv[0][0], xv[1][1] - xv[0][1], xv[1][2] - xv[0][2]};
+  V vv[3] = {xv[2][0] - xv[0][0], xv[2][1] - xv[0][1], xv[2][2] - xv[0][2]};
+  V n[3] = {uu[1] * vv[2] - uu[2] * vv[1], uu[2] * vv[0] - uu[0] * vv[2], uu[0] * vv[1] - uu[1] * vv[0]};
+  V c0 = xv[1][1] * xv[2][2] - xv[1][2] * xv[2][1];
+  V c1 = xv[1][2] * xv[2][0] - xv[1][0] * xv[2][2];
+  V c2 = xv[1][0] * xv[2][1] - xv[1][1] * xv[2][0];
+  V vol = (xv[0][0] * c0 + xv[0][1] * c1 + xv[0][2] * c2) / 6.0;
+  R2I2_V4D_STORE(v, vol);
+  if (pres[0] && pres[1] && pres[2] && pres[3]) { /* the common block: every lane under pressure */
+    V cv;
+    R2I2_V4D_LOAD(cv, c);
+    for (int a = 0; a < 3; ++a)
+      for (int d = 0; d < 3; ++d) {
+        V fa = fv[a][d] + cv * n[d];
+        R2I2_V4D_STORE(f[a][d], fa);
+      }
+    return;
+  }
+  double na[3][L];
+  for (int a = 0; a < 3; ++a) {
+    R2I2_V4D_STORE(na[a], n[a]);
+    for (int d = 0; d < 3; ++d)
+      R2I2_V4D_STORE(f[a][d], fv[a][d]);
+  }
+  for (int l = 0; l < L; ++l)
+    if (pres[l])
+      for (int a = 0; a < 3; ++a)
+        for (int d = 0; d < 3; ++d)
+          f[a][d][l] += c[l] * na[d][l];
+    else
+      v[l] = 0.0;
+}
+#else
 R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
                                            const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
                                            const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
@@ -315,5 +481,6 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
     else
       v[l] = 0.0;
 }
+#endif
 
 #endif

@@ -504,7 +504,8 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
         }
         acc += v[l];
       }
-    } else
+    } else {
+      memset(f, 0, sizeof f); /* (the padding lanes: scatter_lanes moves whole lines) */
       for (int l = 0; l < cnt; ++l) {
         const int e = e0 + l;
         const mem_elem *el = &pe[e];
@@ -530,6 +531,7 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
       }
+    }
     scatter_lanes(pf, 3, tg, f, cnt);
   }
   rv[r] = acc;
