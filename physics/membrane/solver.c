@@ -9,6 +9,7 @@
 #include "physics/membrane/solver.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,9 @@ typedef struct {
   int pres;       /* 1: carries pressure */
   int t[3];       /* where its nodal forces go: offsets into pk (pack_items) */
 } mem_elem;
+/* elem_blocks reads b and w as the first 7 of 8 doubles (gather8_lanes) */
+_Static_assert(offsetof(mem_elem, w) == 6 * sizeof(double) && sizeof(mem_elem) >= 8 * sizeof(double),
+               "mem_elem: b then w, then at least 8 more bytes");
 
 typedef struct {
   double k;       /* stiffness */
@@ -410,6 +414,34 @@ static inline __attribute__((always_inline)) void gather_lanes(const double *res
   memcpy(x[2], &cz, sizeof cz);
 }
 
+/* o[j][l] = q[l][j] for j < 8: two 32-byte loads per lane and two 4 x 4 transposes */
+static inline __attribute__((always_inline)) void gather8_lanes(const double *const q[L], double o[8][L])
+{
+  for (int h = 0; h < 2; ++h) {
+    v4d r0, r1, r2, r3;
+    memcpy(&r0, q[0] + 4 * h, sizeof r0);
+    memcpy(&r1, q[1] + 4 * h, sizeof r1);
+    memcpy(&r2, q[2] + 4 * h, sizeof r2);
+    memcpy(&r3, q[3] + 4 * h, sizeof r3);
+    v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+    v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+    v4d c0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), c1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    v4d c2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7), c3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+    memcpy(o[4 * h], &c0, sizeof c0);
+    memcpy(o[4 * h + 1], &c1, sizeof c1);
+    memcpy(o[4 * h + 2], &c2, sizeof c2);
+    memcpy(o[4 * h + 3], &c3, sizeof c3);
+  }
+}
+
+/* o[l] = v[l]: built in a register and stored whole (so that a vector load takes it
+ * from the store buffer) */
+static inline __attribute__((always_inline)) void lanes_set(double o[L], double v0, double v1, double v2, double v3)
+{
+  v4d r = {v0, v1, v2, v3};
+  memcpy(o, &r, sizeof r);
+}
+
 static inline __attribute__((always_inline)) void scatter_lanes(double *restrict pf, int na, const int off[][L],
                                                                 const double y[][3][L], int cnt)
 {
@@ -436,6 +468,21 @@ static inline __attribute__((always_inline)) void scatter_lanes(double *restrict
     }
 }
 #else
+static inline void gather8_lanes(const double *const q[L], double o[8][L])
+{
+  for (int l = 0; l < L; ++l)
+    for (int j = 0; j < 8; ++j)
+      o[j][l] = q[l][j];
+}
+
+static inline void lanes_set(double o[L], double v0, double v1, double v2, double v3)
+{
+  o[0] = v0;
+  o[1] = v1;
+  o[2] = v2;
+  o[3] = v3;
+}
+
 static inline void gather_lanes(const double *restrict pk, const int idx[L], double x[3][L])
 {
   for (int l = 0; l < L; ++l)
@@ -478,22 +525,22 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
       }
     }
     if (!law.tension_field) { /* the taut law: L elements at once */
-      double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
+      double x[3][3][L], bw[8][L], c[L], u[L], v[L], cl[L];
       int pres[L];
       for (int a = 0; a < 3; ++a)
         gather_lanes(pk, idx[a], x[a]);
+      /* b[0..5] and w of mem_elem lie together: bw[2a+k] = b[a][k], bw[6] = w (bw[7]
+       * the next 8 bytes, not used) */
+      const double *q[L];
       for (int l = 0; l < L; ++l) {
         const int e = e0 + (l < cnt ? l : 0);
-        const mem_elem *el = &pe[e];
-        for (int a = 0; a < 3; ++a) {
-          b[a][0][l] = el->b[2 * a];
-          b[a][1][l] = el->b[2 * a + 1];
-        }
-        w[l] = el->w;
-        pres[l] = el->pres;
-        c[l] = ech[e] >= 0 ? cp6[ech[e]] : p6; /* -1: opened cohesive */
+        q[l] = pe[e].b;
+        pres[l] = pe[e].pres;
+        cl[l] = ech[e] >= 0 ? cp6[ech[e]] : p6; /* -1: opened cohesive */
       }
-      r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
+      gather8_lanes(q, bw);
+      lanes_set(c, cl[0], cl[1], cl[2], cl[3]);
+      r2i2_mem_triangle_lanes(law.nu, x, (const double(*)[2][L])bw, bw[6], c, pres, f, u, v);
       for (int l = 0; l < cnt; ++l) {
         eu[e0 + l] = u[l];
         vs += v[l];
@@ -547,16 +594,17 @@ static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *
   const int nh = cx->nh;
   for (int hb = b0; hb < b1; ++hb) {
     const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
-    double x[4][3][L], g[4][3][L], y[4][3][L], th[L], k[L], cf[L];
+    double x[4][3][L], g[4][3][L], y[4][3][L], th[L], k[L], cf[L], kl[L];
     int idx[4][L], tg[4][L];
     for (int l = 0; l < L; ++l) {
       const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
-      k[l] = hg->k;
+      kl[l] = hg->k;
       for (int a = 0; a < 4; ++a) {
         idx[a][l] = hg->n[a];
         tg[a][l] = hg->t[a];
       }
     }
+    lanes_set(k, kl[0], kl[1], kl[2], kl[3]);
     for (int a = 0; a < 4; ++a)
       gather_lanes(pk, idx[a], x[a]);
     r2i2_mem_hinge_angle_lanes(x, th, g);
