@@ -6,6 +6,7 @@
 #define R2I2_PHYSICS_MEMBRANE_KERNELS_H
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 typedef struct {
@@ -201,6 +202,7 @@ enum { R2I2_MEM_HL = 4 };
  * the same bits, test_membrane_lanes). */
 #define R2I2_MEM_VLANES 1
 typedef double r2i2_v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef long long r2i2_v4di __attribute__((vector_size(4 * sizeof(long long)))); /* comparisons */
 _Static_assert(R2I2_MEM_HL == 4, "the vector lanes are 4 doubles");
 /* (macros, not functions: a vector value passed or returned would change the ABI) */
 #define R2I2_V4D_LOAD(v, p) memcpy(&(v), (p), sizeof(v))
@@ -270,16 +272,18 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
     R2I2_V4D_STORE(g[2][d], g2);
     R2I2_V4D_STORE(g[3][d], g3);
   }
+  /* the lanes that need fixing up (the tests of the loop below, lane-wise: |ys| by
+   * clearing the sign bit, as fabs) */
+  const r2i2_v4di sign = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+  V ya = (V)((r2i2_v4di)ys & sign);
+  r2i2_v4di ok = (q1 > 0.0) & (q2 > 0.0) & (le > 0.0) & (xs > 0.0) & (ya <= 0.25 * xs);
+  if (ok[0] & ok[1] & ok[2] & ok[3])
+    return;
   double q1a[L], q2a[L], xsa[L], ysa[L];
   R2I2_V4D_STORE(q1a, q1);
   R2I2_V4D_STORE(q2a, q2);
   R2I2_V4D_STORE(xsa, xs);
   R2I2_V4D_STORE(ysa, ys);
-  int fix = 0;
-  for (int l = 0; l < L; ++l)
-    fix |= !(q1a[l] > 0) | !(q2a[l] > 0) | !(lea[l] > 0) | !(xsa[l] > 0) | !(fabs(ysa[l]) <= 0.25 * xsa[l]);
-  if (!fix)
-    return;
   for (int l = 0; l < L; ++l) {
     if (!(q1a[l] > 0) || !(q2a[l] > 0) || !(lea[l] > 0)) {
       theta[l] = NAN;
