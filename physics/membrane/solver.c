@@ -541,16 +541,23 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
       gather8_lanes(q, bw);
       lanes_set(c, cl[0], cl[1], cl[2], cl[3]);
       r2i2_mem_triangle_lanes(law.nu, x, (const double(*)[2][L])bw, bw[6], c, pres, f, u, v);
-      for (int l = 0; l < cnt; ++l) {
-        eu[e0 + l] = u[l];
-        vs += v[l];
-        if (ech[e0 + l] != cur) {
-          rv[r++] = acc;
-          cur = ech[e0 + l];
-          acc = 0;
+      if (cnt == L && ech[e0] == cur && ech[e0 + 1] == cur && ech[e0 + 2] == cur && ech[e0 + 3] == cur) {
+        memcpy(&eu[e0], u, sizeof u); /* the common block: all in the current run */
+        for (int l = 0; l < L; ++l) {
+          vs += v[l];
+          acc += v[l];
         }
-        acc += v[l];
-      }
+      } else
+        for (int l = 0; l < cnt; ++l) {
+          eu[e0 + l] = u[l];
+          vs += v[l];
+          if (ech[e0 + l] != cur) {
+            rv[r++] = acc;
+            cur = ech[e0 + l];
+            acc = 0;
+          }
+          acc += v[l];
+        }
     } else {
       memset(f, 0, sizeof f); /* (the padding lanes: scatter_lanes moves whole lines) */
       for (int l = 0; l < cnt; ++l) {
