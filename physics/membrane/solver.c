@@ -62,7 +62,7 @@ struct r2i2_mem {
   double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
   int any_iso;
   /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, the
-   * slots) run along a Hilbert curve over the flat sheet, packed item k being element
+   * volume chunks) run along a Hilbert curve over the flat sheet, packed item k being element
    * eo[k] (ek: element -> packed); the dofs and the hinges are numbered along the same
    * curve; dcan: dof -> its index in the plain numbering (top sheet in planar order,
    * then the bottom sheet's own nodes), the order of the checkpoint state */
@@ -142,8 +142,8 @@ void r2i2_mem_destroy(r2i2_mem **mp)
     return;
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
-                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->bd, m->sp, m->si,
-                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
+                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->bd,
+                    m->sp, m->si, m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
                     m->ech, m->eo, m->ek, m->pech, m->dcan, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
