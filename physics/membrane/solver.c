@@ -1,13 +1,15 @@
 /* r2i2 membrane — the explicit two-sheet solver (see solver.h and docs/membrane.md).
  *
- * Data are structures of arrays allocated once in create. A step is three loops with
- * no allocation: elements and hinges write their nodal forces into private slots, then
- * each node gathers its slots in a fixed order (so the result does not depend on the
- * number of OpenMP threads; one thread adds into the sums directly, in the same order)
- * and is advanced by central differences. */
+ * Data are structures of arrays allocated once in create. A step is a few loops with
+ * no allocation: the positions advance and are packed, elements and hinges add their
+ * nodal forces into the dofs' sums (each thread its own part of the items; the dofs on
+ * the parts' borders through slots summed afterwards, every sum in one fixed order, so
+ * the result does not depend on the number of OpenMP threads), and the velocities are
+ * updated by central differences. */
 #include "physics/membrane/solver.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,11 +28,16 @@ typedef struct {
   double w;       /* A0 h E/(1-nu^2) */
   int n[3];       /* dofs */
   int pres;       /* 1: carries pressure */
+  int t[3];       /* where its nodal forces go: offsets into pk (pack_items) */
 } mem_elem;
+/* elem_blocks reads b and w as the first 7 of 8 doubles (gather8_lanes) */
+_Static_assert(offsetof(mem_elem, w) == 6 * sizeof(double) && sizeof(mem_elem) >= 8 * sizeof(double),
+               "mem_elem: b then w, then at least 8 more bytes");
 
 typedef struct {
   double k;       /* stiffness */
   int n[4];       /* dofs: wing, wing, edge start, edge end */
+  int t[4];       /* where its nodal forces go: offsets into pk (pack_items) */
 } mem_hinge;
 static const double STEP_SAFETY = 0.8;
 
@@ -54,13 +61,20 @@ struct r2i2_mem {
   unsigned char *ciso;              /* per chamber: CH_FED, CH_GAS or CH_EMPTY */
   double *cp, *cv, *cgas, *cw, *cp0, *cv0, *cs;
   int any_iso;
-  /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, evol, the
-   * slots) run along a Hilbert curve over the flat sheet, packed item k being element
+  /* cache-aware order (curve_order): the packed element arrays (pe, pech, eu, the
+   * volume chunks) run along a Hilbert curve over the flat sheet, packed item k being element
    * eo[k] (ek: element -> packed); the dofs and the hinges are numbered along the same
    * curve; dcan: dof -> its index in the plain numbering (top sheet in planar order,
    * then the bottom sheet's own nodes), the order of the checkpoint state */
   int *eo, *ek, *pech, *dcan;
-  double *eu, *evol;               /* per packed element: strain energy, volume contribution */
+  double *eu;                      /* per packed element: strain energy */
+  /* the enclosed volume, summed in the element loop chunk by chunk (FBLK blocks of L
+   * elements, the unit of work of a thread, so the sums do not depend on the number of
+   * threads): cvol per chunk; per chunk its runs of consecutive elements of one chamber,
+   * runs crun[c]..crun[c+1]-1, run r of chamber rch[r] (-1: none) summing to rv[r] */
+  double *cvol, *rv;
+  int *crun, *rch;
+  double *cp6;                     /* per chamber: its pressure / 6 (the pressure kernel's factor) */
   /* hinges */
   int nh;
   int *hn;                         /* 4*nh dofs: wing, wing, edge start, edge end */
@@ -77,15 +91,17 @@ struct r2i2_mem {
   int coh_grew;                    /* the last damage update moved some damage */
   int *coh_new;                    /* scratch: triangles opened in a step */
   double *fp;                      /* cohesive mode: pressure force per dof (3 per dof) */
-  /* nodal forces: every element and hinge writes its nodal forces into its own slots
-   * (sf), then each dof sums its slots in a fixed order (the CSR list sp/si), so there
-   * are no atomics and the sums do not depend on the number of threads */
-  double *fx, *fy, *fz;
-  double *sf;                      /* 9 per element, then 12 per hinge */
-  int *sp, *si;                    /* per dof: slots sp[d]..sp[d+1]-1, offsets si into sf */
-  /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force sums
-   * of a one-thread pass fx fy fz . (so that an item's gather and its scatter touch the
-   * same line) */
+  /* nodal forces (pack_items): the items are split into nparts parts, one per thread;
+   * each part adds its items' forces straight into the sums of the dofs only it touches,
+   * and the dofs on the parts' borders (bd, nbd of them) sum their slot lines (nbslot
+   * lines of 4 doubles after the dofs' lines in pk; border dof i: slots sp[i]..sp[i+1]-1
+   * at offsets si), in item order: no atomics, and the sums do not depend on the
+   * number of threads */
+  int nparts, nbd, nbslot;
+  int *bd, *sp, *si;
+  /* PK doubles per dof, one 64-byte cache line: the position x y z . then the force
+   * sums fx fy fz . (so that an item's gather and its scatter touch the same line),
+   * which the velocity update reads; then the slot lines */
   double *pk;
   int avx2;                        /* the item loops use AVX2 (r2i2_mem_simd) */
   mem_elem *pe;                    /* packed element data */
@@ -126,8 +142,8 @@ void r2i2_mem_destroy(r2i2_mem **mp)
     return;
   r2i2_mem *m = *mp;
   void *arrays[] = {m->top, m->bot, m->x, m->y, m->z, m->vx, m->vy, m->vz, m->mass, m->minv, m->en, m->eb, m->ew,
-                    m->ep, m->ebot, m->eu, m->evol, m->hn, m->hk, m->hu, m->fx, m->fy, m->fz, m->sf, m->sp, m->si,
-                    m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
+                    m->ep, m->ebot, m->eu, m->cvol, m->rv, m->crun, m->rch, m->cp6, m->hn, m->hk, m->hu, m->bd,
+                    m->sp, m->si, m->ct, m->cb, m->ck, m->cu, m->pk, m->pe, m->ph,
                     m->ech, m->eo, m->ek, m->pech, m->dcan, m->ciso, m->cp, m->cv, m->cgas, m->cw, m->cp0, m->cv0, m->cs};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
@@ -302,20 +318,16 @@ static int alloc_all(r2i2_mem *m, int nh_max)
   m->ep = calloc(ne, 1);
   m->ebot = calloc((size_t)m->p.ntri, sizeof(int));
   m->eu = calloc(ne, sizeof(double));
-  m->evol = calloc(ne, sizeof(double));
   m->hn = calloc(4 * nh + 4, sizeof(int));
   m->hk = calloc(nh + 1, sizeof(double));
   m->hu = calloc(nh + 1, sizeof(double));
-  m->fx = calloc(nd, sizeof(double));
-  m->fy = calloc(nd, sizeof(double));
-  m->fz = calloc(nd, sizeof(double));
   m->ct = calloc((size_t)m->nn + 1, sizeof(int));
   m->cb = calloc((size_t)m->nn + 1, sizeof(int));
   m->ck = calloc((size_t)m->nn + 1, sizeof(double));
   m->cu = calloc((size_t)m->nn + 1, sizeof(double));
   m->ech = calloc(ne + 1, sizeof(int));
   R2I2_CHECK(m->x && m->ech && m->y && m->z && m->vx && m->vy && m->vz && m->mass && m->minv && m->en && m->eb && m->ew &&
-                 m->ep && m->ebot && m->eu && m->evol && m->hn && m->hk && m->hu && m->fx && m->fy && m->fz &&
+                 m->ep && m->ebot && m->eu && m->hn && m->hk && m->hu &&
                  m->ct && m->cb && m->ck && m->cu,
              R2I2_MEMORY, "cannot allocate the membrane solver (%d nodes, %d elements)", m->ndof, m->ne);
   return 0;
@@ -360,56 +372,194 @@ static void chamber_pressures(r2i2_mem *m, double p)
 
 /* What the item loops of the force pass read and write (element_forces). */
 typedef struct {
-  const double *pk;
-  double *pf, *sf, *eu, *ev, *hu;
+  const double *pk;                /* the positions (pk) */
+  double *pf, *eu, *hu, *cvol, *rv; /* pf: the forces, pk again (the offsets mem_elem.t) */
   const mem_elem *pe;
   const mem_hinge *ph;
-  const double *cp;
-  const int *ech;
+  const double *cp, *cp6;
+  const int *ech, *crun;
   r2i2_mem_law law;
   double p;
-  int ne, nh, direct;
+  int ne, nh;
 } force_ctx;
 
 enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops */
 
-/* Elements of blocks b0..b1-1 (L elements a block, the last one padded) */
+/* The moves between the dofs' lines in pk and the lanes of the kernels: gather_lanes
+ * x[d][l] = pk[PK idx[l] + d] (d < 3), scatter_lanes pf[off[a][l] + d] += y[a][d][l]
+ * lane after lane (l < cnt; a lane's own dofs are distinct, so the sums of every dof
+ * are in item order as in the scalar loops). With GCC >= 12 or clang they are whole
+ * 32-byte lines and 4 x 4 transposes in registers (vector extensions: the same moves in
+ * any instruction set, two 16-byte halves without AVX), where GCC's scalar loops stored
+ * the lanes one double at a time and the kernels' vector loads could not take them from
+ * the store buffer; the fourth double of a line is not used (its sum adds 0). Moves
+ * only: the same bits either way. */
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+typedef double v4d __attribute__((vector_size(32)));
+_Static_assert(L == 4, "the transposes are written for 4 lanes");
+static inline __attribute__((always_inline)) void gather_lanes(const double *restrict pk, const int idx[L],
+                                                               double x[3][L])
+{
+  v4d r0, r1, r2, r3;
+  memcpy(&r0, &pk[PK * idx[0]], sizeof r0);
+  memcpy(&r1, &pk[PK * idx[1]], sizeof r1);
+  memcpy(&r2, &pk[PK * idx[2]], sizeof r2);
+  memcpy(&r3, &pk[PK * idx[3]], sizeof r3);
+  v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+  v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+  v4d cx = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), cy = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  v4d cz = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  memcpy(x[0], &cx, sizeof cx);
+  memcpy(x[1], &cy, sizeof cy);
+  memcpy(x[2], &cz, sizeof cz);
+}
+
+/* o[j][l] = q[l][j] for j < 8: two 32-byte loads per lane and two 4 x 4 transposes */
+static inline __attribute__((always_inline)) void gather8_lanes(const double *const q[L], double o[8][L])
+{
+  for (int h = 0; h < 2; ++h) {
+    v4d r0, r1, r2, r3;
+    memcpy(&r0, q[0] + 4 * h, sizeof r0);
+    memcpy(&r1, q[1] + 4 * h, sizeof r1);
+    memcpy(&r2, q[2] + 4 * h, sizeof r2);
+    memcpy(&r3, q[3] + 4 * h, sizeof r3);
+    v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+    v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+    v4d c0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), c1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    v4d c2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7), c3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+    memcpy(o[4 * h], &c0, sizeof c0);
+    memcpy(o[4 * h + 1], &c1, sizeof c1);
+    memcpy(o[4 * h + 2], &c2, sizeof c2);
+    memcpy(o[4 * h + 3], &c3, sizeof c3);
+  }
+}
+
+/* o[l] = v[l]: built in a register and stored whole (so that a vector load takes it
+ * from the store buffer) */
+static inline __attribute__((always_inline)) void lanes_set(double o[L], double v0, double v1, double v2, double v3)
+{
+  v4d r = {v0, v1, v2, v3};
+  memcpy(o, &r, sizeof r);
+}
+
+static inline __attribute__((always_inline)) void scatter_lanes(double *restrict pf, int na, const int off[][L],
+                                                                const double y[][3][L], int cnt)
+{
+  v4d r[4][L], zero = {0, 0, 0, 0};
+  for (int a = 0; a < na; ++a) {
+    v4d cx, cy, cz;
+    memcpy(&cx, y[a][0], sizeof cx);
+    memcpy(&cy, y[a][1], sizeof cy);
+    memcpy(&cz, y[a][2], sizeof cz);
+    v4d t0 = __builtin_shufflevector(cx, cy, 0, 4, 2, 6), t1 = __builtin_shufflevector(cx, cy, 1, 5, 3, 7);
+    v4d t2 = __builtin_shufflevector(cz, zero, 0, 4, 2, 6), t3 = __builtin_shufflevector(cz, zero, 1, 5, 3, 7);
+    r[a][0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    r[a][1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    r[a][2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    r[a][3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+  }
+  for (int l = 0; l < cnt; ++l)
+    for (int a = 0; a < na; ++a) {
+      double *o = &pf[off[a][l]];
+      v4d s;
+      memcpy(&s, o, sizeof s);
+      s += r[a][l];
+      memcpy(o, &s, sizeof s);
+    }
+}
+#else
+static inline void gather8_lanes(const double *const q[L], double o[8][L])
+{
+  for (int l = 0; l < L; ++l)
+    for (int j = 0; j < 8; ++j)
+      o[j][l] = q[l][j];
+}
+
+static inline void lanes_set(double o[L], double v0, double v1, double v2, double v3)
+{
+  o[0] = v0;
+  o[1] = v1;
+  o[2] = v2;
+  o[3] = v3;
+}
+
+static inline void gather_lanes(const double *restrict pk, const int idx[L], double x[3][L])
+{
+  for (int l = 0; l < L; ++l)
+    for (int d = 0; d < 3; ++d)
+      x[d][l] = pk[PK * idx[l] + d];
+}
+
+static inline void scatter_lanes(double *restrict pf, int na, const int off[][L], const double y[][3][L], int cnt)
+{
+  for (int l = 0; l < cnt; ++l)
+    for (int a = 0; a < na; ++a)
+      for (int d = 0; d < 3; ++d)
+        pf[off[a][l] + d] += y[a][d][l];
+}
+#endif
+
+/* Elements of blocks b0..b1-1 (L elements a block, the last one padded): chunk
+ * b0 / FBLK (b1 - b0 <= FBLK), whose volume sums it writes (cvol, rv) */
 static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
 {
-  const double *restrict pk = cx->pk, *restrict cp = cx->cp;
-  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict eu = cx->eu, *restrict ev = cx->ev;
+  const double *restrict pk = cx->pk, *restrict cp = cx->cp, *restrict cp6 = cx->cp6;
+  double *restrict pf = cx->pf, *restrict eu = cx->eu, *restrict rv = cx->rv;
   const mem_elem *restrict pe = cx->pe;
   const int *restrict ech = cx->ech;
   const r2i2_mem_law law = cx->law;
-  const double p = cx->p;
-  const int ne = cx->ne, direct = cx->direct;
+  const double p = cx->p, p6 = p / 6.0;
+  const int ne = cx->ne;
+  /* the chunk's volume and its runs of one chamber, added up element by element */
+  int r = cx->crun[b0 / FBLK], cur = ech[L * b0];
+  double vs = 0, acc = 0;
   for (int eb = b0; eb < b1; ++eb) {
     const int e0 = L * eb, cnt = ne - e0 < L ? ne - e0 : L;
     double f[3][3][L];
+    int idx[3][L], tg[3][L];
+    for (int l = 0; l < L; ++l) {
+      const mem_elem *el = &pe[e0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
+      for (int a = 0; a < 3; ++a) {
+        idx[a][l] = el->n[a];
+        tg[a][l] = el->t[a];
+      }
+    }
     if (!law.tension_field) { /* the taut law: L elements at once */
-      double x[3][3][L], b[3][2][L], w[L], c[L], u[L], v[L];
+      double x[3][3][L], bw[8][L], c[L], u[L], v[L], cl[L];
       int pres[L];
+      for (int a = 0; a < 3; ++a)
+        gather_lanes(pk, idx[a], x[a]);
+      /* b[0..5] and w of mem_elem lie together: bw[2a+k] = b[a][k], bw[6] = w (bw[7]
+       * the next 8 bytes, not used) */
+      const double *q[L];
       for (int l = 0; l < L; ++l) {
-        const int e = e0 + (l < cnt ? l : 0); /* padding lanes repeat the first */
-        const mem_elem *el = &pe[e];
-        for (int a = 0; a < 3; ++a) {
-          const double *q = &pk[PK * el->n[a]];
-          x[a][0][l] = q[0];
-          x[a][1][l] = q[1];
-          x[a][2][l] = q[2];
-          b[a][0][l] = el->b[2 * a];
-          b[a][1][l] = el->b[2 * a + 1];
+        const int e = e0 + (l < cnt ? l : 0);
+        q[l] = pe[e].b;
+        pres[l] = pe[e].pres;
+        cl[l] = ech[e] >= 0 ? cp6[ech[e]] : p6; /* -1: opened cohesive */
+      }
+      gather8_lanes(q, bw);
+      lanes_set(c, cl[0], cl[1], cl[2], cl[3]);
+      r2i2_mem_triangle_lanes(law.nu, x, (const double(*)[2][L])bw, bw[6], c, pres, f, u, v);
+      if (cnt == L && ech[e0] == cur && ech[e0 + 1] == cur && ech[e0 + 2] == cur && ech[e0 + 3] == cur) {
+        memcpy(&eu[e0], u, sizeof u); /* the common block: all in the current run */
+        for (int l = 0; l < L; ++l) {
+          vs += v[l];
+          acc += v[l];
         }
-        w[l] = el->w;
-        pres[l] = el->pres;
-        c[l] = (ech[e] >= 0 ? cp[ech[e]] : p) / 6.0; /* -1: opened cohesive */
-      }
-      r2i2_mem_triangle_lanes(law.nu, x, b, w, c, pres, f, u, v);
-      for (int l = 0; l < cnt; ++l) {
-        eu[e0 + l] = u[l];
-        ev[e0 + l] = v[l];
-      }
-    } else
+      } else
+        for (int l = 0; l < cnt; ++l) {
+          eu[e0 + l] = u[l];
+          vs += v[l];
+          if (ech[e0 + l] != cur) {
+            rv[r++] = acc;
+            cur = ech[e0 + l];
+            acc = 0;
+          }
+          acc += v[l];
+        }
+    } else {
+      memset(f, 0, sizeof f); /* (the padding lanes: scatter_lanes moves whole lines) */
       for (int l = 0; l < cnt; ++l) {
         const int e = e0 + l;
         const mem_elem *el = &pe[e];
@@ -423,73 +573,57 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
           b[a][1] = el->b[2 * a + 1];
         }
         eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
-        ev[e] = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+        double ve = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
+        vs += ve;
+        if (ech[e] != cur) {
+          rv[r++] = acc;
+          cur = ech[e];
+          acc = 0;
+        }
+        acc += ve;
         for (int a = 0; a < 3; ++a)
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
       }
-    for (int l = 0; l < cnt; ++l) {
-      const mem_elem *el = &pe[e0 + l];
-      if (direct)
-        for (int a = 0; a < 3; ++a) {
-          double *o = &pf[PK * el->n[a]];
-          o[0] += f[a][0][l];
-          o[1] += f[a][1][l];
-          o[2] += f[a][2][l];
-        }
-      else {
-        double *o = &sf[9 * (size_t)(e0 + l)];
-        for (int a = 0; a < 3; ++a) {
-          o[3 * a] = f[a][0][l];
-          o[3 * a + 1] = f[a][1][l];
-          o[3 * a + 2] = f[a][2][l];
-        }
-      }
     }
+    scatter_lanes(pf, 3, tg, f, cnt);
   }
+  rv[r] = acc;
+  cx->cvol[b0 / FBLK] = vs;
 }
 
 /* Hinges of blocks b0..b1-1 (L hinges a block, the last one padded) */
 static inline __attribute__((always_inline)) void hinge_blocks(const force_ctx *cx, int b0, int b1)
 {
   const double *restrict pk = cx->pk;
-  double *restrict pf = cx->pf, *restrict sf = cx->sf, *restrict hu = cx->hu;
+  double *restrict pf = cx->pf, *restrict hu = cx->hu;
   const mem_hinge *restrict ph = cx->ph;
-  const int ne = cx->ne, nh = cx->nh, direct = cx->direct;
+  const int nh = cx->nh;
   for (int hb = b0; hb < b1; ++hb) {
     const int h0 = L * hb, cnt = nh - h0 < L ? nh - h0 : L;
-    double x[4][3][L], g[4][3][L], th[L];
+    double x[4][3][L], g[4][3][L], y[4][3][L], th[L], k[L], cf[L], kl[L];
+    int idx[4][L], tg[4][L];
     for (int l = 0; l < L; ++l) {
       const mem_hinge *hg = &ph[h0 + (l < cnt ? l : 0)]; /* padding lanes repeat the first */
+      kl[l] = hg->k;
       for (int a = 0; a < 4; ++a) {
-        const double *q = &pk[PK * hg->n[a]];
-        x[a][0][l] = q[0];
-        x[a][1][l] = q[1];
-        x[a][2][l] = q[2];
+        idx[a][l] = hg->n[a];
+        tg[a][l] = hg->t[a];
       }
     }
+    lanes_set(k, kl[0], kl[1], kl[2], kl[3]);
+    for (int a = 0; a < 4; ++a)
+      gather_lanes(pk, idx[a], x[a]);
     r2i2_mem_hinge_angle_lanes(x, th, g);
-    for (int l = 0; l < cnt; ++l) {
-      const int h = h0 + l;
-      const mem_hinge *hg = &ph[h];
-      double cf = -hg->k * th[l];
-      hu[h] = 0.5 * hg->k * th[l] * th[l];
-      if (direct)
-        for (int a = 0; a < 4; ++a) {
-          double *o = &pf[PK * hg->n[a]];
-          o[0] += cf * g[a][0][l];
-          o[1] += cf * g[a][1][l];
-          o[2] += cf * g[a][2][l];
-        }
-      else {
-        double *o = &sf[9 * (size_t)ne + 12 * (size_t)h];
-        for (int a = 0; a < 4; ++a) {
-          o[3 * a] = cf * g[a][0][l];
-          o[3 * a + 1] = cf * g[a][1][l];
-          o[3 * a + 2] = cf * g[a][2][l];
-        }
-      }
-    }
+    for (int l = 0; l < L; ++l)
+      cf[l] = -k[l] * th[l];
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+        for (int l = 0; l < L; ++l)
+          y[a][d][l] = cf[l] * g[a][d][l];
+    for (int l = 0; l < cnt; ++l)
+      hu[h0 + l] = 0.5 * k[l] * th[l] * th[l];
+    scatter_lanes(pf, 4, tg, y, cnt);
   }
 }
 
@@ -527,34 +661,35 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
   return m->avx2;
 }
 
-/* Element and hinge forces into fx, fy, fz at applied pressure p (chamber
- * pressures from chamber_pressures); per-element energies/volumes
- * (eu, evol, hu, cu) and the enclosed volume. The hot loop works on packed copies: node
- * positions in pk (x y z . fx fy fz . per dof), element and hinge data in pe, ph, dofs and
- * items along one Hilbert curve (curve_order) so that neighbours are visited together and
- * lie close in memory, L items at a time
- * (elem_blocks, hinge_blocks). With several threads each item writes its nodal forces
- * into its own slots and each dof then sums its slots in a fixed order; one thread adds
- * them straight into the sums in that same order. The energy sums are left to
- * sum_energy (the relaxation needs them only near convergence). */
-static void element_forces(r2i2_mem *m, double p)
+/* Element and hinge forces into the force half of pk (pf: fx fy fz of dof d at
+ * pf[PK d]) at applied pressure p (chamber pressures from chamber_pressures); per-item
+ * energies (eu, hu, cu) and the enclosed volume. With advance, the positions first move
+ * by dt v (the position update of the step, in the same pass as their packing). The hot
+ * loop works on packed copies: node positions in pk (x y z . fx fy fz . per dof), element
+ * and hinge data in pe, ph, dofs and items along one Hilbert curve (curve_order) so that
+ * neighbours are visited together and lie close in memory, L items at a time
+ * (elem_blocks, hinge_blocks). Each thread runs one part of the items (pack_items) and
+ * adds their forces into the sums of the dofs only its part touches; the border dofs'
+ * slots are summed afterwards, in the same order: the sums do not depend on the number
+ * of threads. The volume is summed per chunk of elements in the element loop (cvol,
+ * rv), the energy sums are left to sum_energy (the relaxation needs them only near
+ * convergence). */
+static void element_forces(r2i2_mem *m, double p, int advance, double dt)
 {
   chamber_pressures(m, p);
-  const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads;
-  /* one thread: every item adds its forces straight into pf, elements then hinges in
-   * ascending order, which is the order of each dof's slot list, so the sums are
-   * bit-identical to the slot sums of several threads (test_membrane_threads) and the
-   * slots (216 B per element, written and read back every step) are not needed */
-  const int direct = nt == 1;
-  double *restrict fx = m->fx, *restrict fy = m->fy, *restrict fz = m->fz;
-  double *restrict pk = m->pk, *restrict pf = m->pk + 4; /* the force half of each line */
-  const double *restrict sf = m->sf;
-  const int *restrict sp = m->sp, *restrict si = m->si;
-  const double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+  const int nd = m->ndof, ne = m->ne, nh = m->nh, nt = m->p.set.threads, nch = m->ch.n;
+  const int np = m->nparts, nb = m->nbd, nbs = m->nbslot;
+  double *restrict pk = m->pk; /* dof d: position at PK d, force sums at PK d + 4 */
+  const int *restrict bd = m->bd, *restrict sp = m->sp, *restrict si = m->si;
+  double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+  const double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
   const mem_elem *restrict pe = m->pe;
-  const double *restrict cp = m->cp, *restrict ev = m->evol;
-  const int *restrict ech = m->pech; /* packed order, as ev */
-  const force_ctx cx = {pk, pf, m->sf, m->eu, m->evol, m->hu, m->pe, m->ph, m->cp, ech, m->law, p, ne, nh, direct};
+  const double *restrict cp = m->cp;
+  const int *restrict ech = m->pech; /* packed order */
+  for (int c = 0; c < nch; ++c)
+    m->cp6[c] = m->cp[c] / 6.0;
+  const force_ctx cx = {m->pk, m->pk,  m->eu,   m->hu,   m->cvol, m->rv, m->pe, m->ph,
+                        m->cp, m->cp6, ech,     m->crun, m->law,  p,     ne,    nh};
   blocks_fn efn = elem_blocks_base, hfn = hinge_blocks_base;
 #ifdef R2I2_MEM_AVX2
   if (m->avx2) {
@@ -566,50 +701,55 @@ static void element_forces(r2i2_mem *m, double p)
   const int nhc = (nhb + FBLK - 1) / FBLK, nec = (neb + FBLK - 1) / FBLK; /* calls of FBLK blocks */
 #pragma omp parallel num_threads(nt)
   {
+#pragma omp for schedule(static) nowait
+    for (int s = 0; s < nbs; ++s) {
+      double *o = &pk[PK * (size_t)nd + 4 * (size_t)s];
+      o[0] = o[1] = o[2] = o[3] = 0.0;
+    }
 #pragma omp for schedule(static)
     for (int d = 0; d < nd; ++d) {
       double *q = &pk[PK * d];
+      if (advance) { /* the position update x += dt v of r2i2_mem_relax */
+        xs[d] += dt * vx[d];
+        ys[d] += dt * vy[d];
+        zs[d] += dt * vz[d];
+      }
       q[0] = xs[d];
       q[1] = ys[d];
       q[2] = zs[d];
-      if (direct) {
-        double *o = &pf[PK * d];
-        o[0] = o[1] = o[2] = 0.0;
-      }
+      q[4] = q[5] = q[6] = 0.0;
     }
-#pragma omp for schedule(static) nowait
-    for (int c = 0; c < nec; ++c)
-      efn(&cx, FBLK * c, FBLK * (c + 1) < neb ? FBLK * (c + 1) : neb);
 #pragma omp for schedule(static)
-    for (int c = 0; c < nhc; ++c)
-      hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
+    for (int t = 0; t < np; ++t) { /* part t: its element chunks, then its hinge chunks */
+      for (int c = (int)((long)t * nec / np); c < (int)((long)(t + 1) * nec / np); ++c)
+        efn(&cx, FBLK * c, FBLK * (c + 1) < neb ? FBLK * (c + 1) : neb);
+      for (int c = (int)((long)t * nhc / np); c < (int)((long)(t + 1) * nhc / np); ++c)
+        hfn(&cx, FBLK * c, FBLK * (c + 1) < nhb ? FBLK * (c + 1) : nhb);
+    }
+    if (nb > 0) {
 #pragma omp for schedule(static)
-    for (int d = 0; d < nd; ++d) {
-      double sx = 0, sy = 0, sz = 0;
-      if (direct) {
-        const double *o = &pf[PK * d];
-        sx = o[0];
-        sy = o[1];
-        sz = o[2];
-      } else
-        for (int j = sp[d]; j < sp[d + 1]; ++j) {
-          const double *o = &sf[si[j]];
+      for (int i = 0; i < nb; ++i) {
+        double sx = 0, sy = 0, sz = 0;
+        for (int j = sp[i]; j < sp[i + 1]; ++j) {
+          const double *o = &pk[si[j]];
           sx += o[0];
           sy += o[1];
           sz += o[2];
         }
-      fx[d] = sx;
-      fy[d] = sy;
-      fz[d] = sz;
+        double *o = &pk[PK * bd[i] + 4];
+        o[0] = sx;
+        o[1] = sy;
+        o[2] = sz;
+      }
     }
-    if (m->contact) {
+    if (m->contact) { /* every pair its own two dofs */
 #pragma omp for schedule(static)
       for (int q = 0; q < m->nc; ++q) {
         double g = zs[m->ct[q]] - zs[m->cb[q]];
         double fc = g < 0 ? -m->ck[q] * g : 0.0;
         m->cu[q] = 0.5 * fc * (g < 0 ? -g : 0.0);
-        fz[m->ct[q]] += fc;
-        fz[m->cb[q]] -= fc;
+        pk[PK * m->ct[q] + 6] += fc;
+        pk[PK * m->cb[q] + 6] -= fc;
       }
     }
   }
@@ -629,21 +769,20 @@ static void element_forces(r2i2_mem *m, double p)
     int t = m->coh.dt[q], b = m->coh.db[q];
     double d[3] = {xs[t] - xs[b], ys[t] - ys[b], zs[t] - zs[b]}, f[3];
     m->coh.u[q] = r2i2_coh_pair_force(&m->coh, q, d, f);
-    fx[t] += f[0];
-    fy[t] += f[1];
-    fz[t] += f[2];
-    fx[b] -= f[0];
-    fy[b] -= f[1];
-    fz[b] -= f[2];
+    for (int k = 0; k < 3; ++k) {
+      pk[PK * t + 4 + k] += f[k];
+      pk[PK * b + 4 + k] -= f[k];
+    }
   }
+  /* the volume: the chunks' sums in chunk order, and the runs into their chambers */
   double v = 0;
-  for (int c = 0; c < m->ch.n; ++c)
+  for (int c = 0; c < nec; ++c)
+    v += m->cvol[c];
+  for (int c = 0; c < nch; ++c)
     m->cv[c] = 0;
-  for (int e = 0; e < ne; ++e) {
-    v += ev[e];
-    if (ech[e] >= 0)
-      m->cv[ech[e]] += ev[e];
-  }
+  for (int r = 0; r < m->crun[nec]; ++r)
+    if (m->rch[r] >= 0)
+      m->cv[m->rch[r]] += m->rv[r];
   m->vol = v;
 }
 
@@ -667,22 +806,36 @@ static void sum_energy(r2i2_mem *m)
   m->u_coh = uk;
 }
 
-/* The packed copies of the elements and hinges that element_forces reads, the force
- * slots and, per dof, the list of its slots (elements, then hinges, ascending). */
+/* The packed copies of the elements and hinges that element_forces reads, and where
+ * each of their nodal forces goes. The items are split into nparts parts (one per
+ * thread): part t takes the element chunks t nec / nparts .. (t+1) nec / nparts - 1 and
+ * the hinge chunks alike (chunks of FBLK blocks of L items). A dof touched by one part
+ * only gets its forces added straight into its sums (pk, the force half of its line) by
+ * that part, elements then hinges in packed order; a dof touched by several parts (the
+ * parts' borders) gets every contribution in a slot line of its own (after the nd lines
+ * of pk), summed afterwards in the same order (sp, si). So every dof's sum is the same
+ * sequence of additions for any number of parts: results do not depend on the number of
+ * threads, and one thread (one part) has no slots at all. */
+static int part_of(int c, int nchunk, int np)
+{
+  int t = np - 1;
+  while (t > 0 && (long)t * nchunk / np > c)
+    --t;
+  return t;
+}
+
 static int pack_items(r2i2_mem *m)
 {
-  const int nd = m->ndof, ne = m->ne, nh = m->nh;
-  size_t nslot = 3 * (size_t)ne + 4 * (size_t)nh;
-  m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 7) / 8 * 8));
+  const int nd = m->ndof, ne = m->ne, nh = m->nh, np = m->p.set.threads > 1 ? m->p.set.threads : 1;
+  const int nec = ((ne + L - 1) / L + FBLK - 1) / FBLK, nhc = ((nh + L - 1) / L + FBLK - 1) / FBLK;
+  m->nparts = np;
   m->pe = malloc(sizeof(mem_elem) * (size_t)(ne + 1));
   m->ph = malloc(sizeof(mem_hinge) * (size_t)(nh + 1));
-  m->sf = malloc(sizeof(double) * 3 * (nslot + 1));
-  m->sp = calloc((size_t)nd + 2, sizeof(int));
-  m->si = malloc(sizeof(int) * (nslot + 1));
   m->pech = malloc(sizeof(int) * (size_t)(ne + 1));
-  R2I2_CHECK(m->pk && m->pe && m->ph && m->sf && m->sp && m->si && m->pech, R2I2_MEMORY,
+  R2I2_CHECK(m->pe && m->ph && m->pech, R2I2_MEMORY,
              "cannot allocate the packed membrane arrays (%d nodes, %d elements, %d hinges)", nd, ne, nh);
-  memset(m->pk, 0, sizeof(double) * PK * (size_t)nd);
+  int *own = malloc(sizeof(int) * (size_t)(nd + 1)); /* -1 untouched, its part, -2 several */
+  R2I2_CHECK(own, R2I2_MEMORY, "cannot allocate the owners of %d dofs", nd);
   for (int k = 0; k < ne; ++k) { /* in the curve order */
     const int e = m->eo[k];
     mem_elem *el = &m->pe[k];
@@ -699,28 +852,100 @@ static int pack_items(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       hg->n[a] = m->hn[4 * h + a];
   }
-  /* CSR of slots per dof: count, prefix sum, fill in packed item order */
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a)
-      m->sp[m->pe[e].n[a] + 1]++;
-  for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a)
-      m->sp[m->hn[4 * h + a] + 1]++;
+  /* the part of every item, and the dofs on the parts' borders */
   for (int d = 0; d < nd; ++d)
-    m->sp[d + 1] += m->sp[d];
-  int *fill = calloc((size_t)nd + 1, sizeof *fill);
-  R2I2_CHECK(fill, R2I2_MEMORY, "cannot allocate %d slot counters", nd);
+    own[d] = -1;
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 3; ++a) {
-      int d = m->pe[e].n[a];
-      m->si[m->sp[d] + fill[d]++] = 9 * e + 3 * a;
+      const int d = m->pe[e].n[a], t = part_of(e / (L * FBLK), nec, np);
+      own[d] = own[d] == -1 || own[d] == t ? t : -2;
     }
   for (int h = 0; h < nh; ++h)
     for (int a = 0; a < 4; ++a) {
-      int d = m->hn[4 * h + a];
-      m->si[m->sp[d] + fill[d]++] = 9 * ne + 12 * h + 3 * a;
+      const int d = m->ph[h].n[a], t = part_of(h / (L * FBLK), nhc, np);
+      own[d] = own[d] == -1 || own[d] == t ? t : -2;
+    }
+  /* border dofs: their slots, elements then hinges in packed order (the order of the sums) */
+  int nb = 0, ns = 0;
+  for (int d = 0; d < nd; ++d)
+    if (own[d] == -2)
+      own[d] = -3 - nb++; /* border dof number nb */
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a)
+      ns += own[m->pe[e].n[a]] <= -3;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a)
+      ns += own[m->ph[h].n[a]] <= -3;
+  m->nbd = nb;
+  m->nbslot = ns;
+  m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 4 * (size_t)ns + 7) / 8 * 8));
+  m->bd = malloc(sizeof(int) * (size_t)(nb + 1));
+  m->sp = calloc((size_t)nb + 2, sizeof(int));
+  m->si = malloc(sizeof(int) * (size_t)(ns + 1));
+  int *fill = calloc((size_t)nb + 1, sizeof *fill);
+  if (!m->pk || !m->bd || !m->sp || !m->si || !fill) {
+    free(own);
+    free(fill);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the force sums of %d dofs (%d slots)", nd, ns);
+  }
+  memset(m->pk, 0, sizeof(double) * ((size_t)PK * (size_t)nd + 4 * (size_t)ns));
+  for (int d = 0; d < nd; ++d)
+    if (own[d] <= -3)
+      m->bd[-3 - own[d]] = d;
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a)
+      if (own[m->pe[e].n[a]] <= -3)
+        m->sp[-3 - own[m->pe[e].n[a]] + 1]++;
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a)
+      if (own[m->ph[h].n[a]] <= -3)
+        m->sp[-3 - own[m->ph[h].n[a]] + 1]++;
+  for (int i = 0; i < nb; ++i)
+    m->sp[i + 1] += m->sp[i];
+  /* targets: the dof's force half, or the next slot line (numbered in item order) */
+  int s = 0;
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 3; ++a) {
+      const int d = m->pe[e].n[a], b = -3 - own[d];
+      if (own[d] > -3)
+        m->pe[e].t[a] = PK * d + 4;
+      else {
+        m->pe[e].t[a] = PK * nd + 4 * s;
+        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
+      }
+    }
+  for (int h = 0; h < nh; ++h)
+    for (int a = 0; a < 4; ++a) {
+      const int d = m->ph[h].n[a], b = -3 - own[d];
+      if (own[d] > -3)
+        m->ph[h].t[a] = PK * d + 4;
+      else {
+        m->ph[h].t[a] = PK * nd + 4 * s;
+        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
+      }
     }
   free(fill);
+  free(own);
+
+  /* the volume sums of elem_blocks: per chunk of FBLK blocks its runs of one chamber */
+  int nrun = 0;
+  for (int e = 0; e < ne; ++e)
+    nrun += e % (L * FBLK) == 0 || m->pech[e] != m->pech[e - 1];
+  m->cvol = calloc((size_t)nec + 1, sizeof(double));
+  m->crun = calloc((size_t)nec + 2, sizeof(int));
+  m->rch = calloc((size_t)nrun + 1, sizeof(int));
+  m->rv = calloc((size_t)nrun + 1, sizeof(double));
+  m->cp6 = calloc((size_t)m->ch.n + 1, sizeof(double));
+  R2I2_CHECK(m->cvol && m->crun && m->rch && m->rv && m->cp6, R2I2_MEMORY,
+             "cannot allocate the volume sums of %d elements", ne);
+  nrun = 0;
+  for (int e = 0; e < ne; ++e) {
+    if (e % (L * FBLK) == 0)
+      m->crun[e / (L * FBLK)] = nrun;
+    if (e % (L * FBLK) == 0 || m->pech[e] != m->pech[e - 1])
+      m->rch[nrun++] = m->pech[e];
+  }
+  m->crun[nec] = nrun;
   return 0;
 }
 
@@ -1165,7 +1390,7 @@ static int build(r2i2_mem *m)
         m->minv[m->top[i]] = m->minv[m->bot[i]] = 0.0;
   R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
   m->hist_every = 10;
-  element_forces(m, 0.0);
+  element_forces(m, 0.0, 0, 0.0);
   for (int c = 0; c < m->ch.n; ++c)
     if (m->ciso[c] == CH_EMPTY)
       m->cp[c] = -p->p_atm;
@@ -1189,7 +1414,7 @@ int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
     m->ciso[c] = iso ? CH_GAS : CH_FED;
     m->any_iso |= iso;
   }
-  element_forces(m, m->pres);
+  element_forces(m, m->pres, 0, 0.0);
   return 0;
 }
 
@@ -1379,7 +1604,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
   double pscale = fmax(fabs(pk), fabs(p0)) * m->area_p;
   /* tau: pseudo-time in the increment (the ramp); el: in this call (max_time) */
   double tau = m->resume ? m->rx_tau : 0, el = m->resume ? m->rx_el : 0, pn = ramp(p0, pk, tau, T);
-  element_forces(m, pn);
+  element_forces(m, pn, 0, 0.0);
   double ke_prev = m->resume ? m->rx_ke_prev : m->ke, res = INFINITY, ratio = INFINITY;
   long n = m->resume ? m->rx_n : 0;
   const long n_start = n;
@@ -1397,25 +1622,43 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     }
     /* gather, residual, velocity update */
     double r2 = 0, ke = 0, dis = 0;
-    const double *restrict fxa = m->fx, *restrict fya = m->fy, *restrict fza = m->fz;
+    const double *restrict pf = m->pk + 4; /* the force sums (element_forces) */
+    if (!rayleigh) { /* cr = 0: the update below without its factors 1 and 0 (the same bits) */
+      double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
+      const double *restrict minv = m->minv, *restrict mass = m->mass;
+#pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke)
+      for (int d = 0; d < nd; ++d) {
+        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
+        double mi = minv[d];
+        if (mi == 0)
+          continue;
+        r2 += fx * fx + fy * fy + fz * fz;
+        double wx = vx[d] + dt * mi * fx, wy = vy[d] + dt * mi * fy, wz = vz[d] + dt * mi * fz;
+        vx[d] = wx;
+        vy[d] = wy;
+        vz[d] = wz;
+        ke += 0.5 * mass[d] * (wx * wx + wy * wy + wz * wz);
+      }
+    } else {
 #pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke, dis)
-    for (int d = 0; d < nd; ++d) {
-      double fx = fxa[d], fy = fya[d], fz = fza[d];
-      double mi = m->minv[d];
-      if (mi == 0)
-        continue;
-      r2 += fx * fx + fy * fy + fz * fz;
-      double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
-      double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
-      double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
-      double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
-      m->vx[d] = wx;
-      m->vy[d] = wy;
-      m->vz[d] = wz;
-      double ms = m->mass[d];
-      ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
-      double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
-      dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+      for (int d = 0; d < nd; ++d) {
+        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
+        double mi = m->minv[d];
+        if (mi == 0)
+          continue;
+        r2 += fx * fx + fy * fy + fz * fz;
+        double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
+        double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
+        double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
+        double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
+        m->vx[d] = wx;
+        m->vy[d] = wy;
+        m->vz[d] = wz;
+        double ms = m->mass[d];
+        ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
+        double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
+        dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
+      }
     }
     if (m->quasi_static && m->coh.n > 0) { /* the free device's rigid drift (cohesive seals) */
       double rig = remove_rigid(m);
@@ -1471,10 +1714,18 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     }
     ke_prev = ke;
     m->ke = ke;
-    for (int d = 0; d < nd; ++d) {
-      m->x[d] += dt * m->vx[d];
-      m->y[d] += dt * m->vy[d];
-      m->z[d] += dt * m->vz[d];
+    /* x += dt v: in the force pass's packing loop, unless something reads the positions
+     * before it (the cohesive damage update, the isolated chambers' volumes) */
+    const int fuse = m->coh.n == 0 && !m->any_iso;
+    if (!fuse) {
+      double *restrict xs = m->x, *restrict ys = m->y, *restrict zs = m->z;
+      const double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
+#pragma omp parallel for schedule(static) num_threads(set->threads)
+      for (int d = 0; d < nd; ++d) {
+        xs[d] += dt * vx[d];
+        ys[d] += dt * vy[d];
+        zs[d] += dt * vz[d];
+      }
     }
     tau += dt;
     el += dt;
@@ -1489,7 +1740,7 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
     double pn1 = ramp(p0, pk, tau, T), v0 = m->vol;
     memcpy(m->cp0, m->cp, (size_t)m->ch.n * sizeof(double));
     memcpy(m->cv0, m->cv, (size_t)m->ch.n * sizeof(double));
-    element_forces(m, pn1);
+    element_forces(m, pn1, fuse, dt);
     if (m->coh.n > 0)
       wf += 0.5 * pressure_power(m, dt);
     double dw = 0;
@@ -1750,6 +2001,6 @@ int r2i2_mem_state_set(r2i2_mem *m, const double *b, size_t n)
         m->ep[es[s2]] = m->pe[m->ek[es[s2]]].pres = 1;
     }
   }
-  element_forces(m, m->pres); /* energies and volume of the restored positions */
+  element_forces(m, m->pres, 0, 0.0); /* energies and volume of the restored positions */
   return 0;
 }
