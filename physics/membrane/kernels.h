@@ -195,6 +195,23 @@ enum { R2I2_MEM_HL = 4 };
 #define R2I2_MEM_LANES_INLINE static inline
 #endif
 
+/* The lanes the hinge series cannot take, one by one (rare: a hinge bent beyond 14 degrees,
+ * or a degenerate wing: theta NAN, no gradient): q1, q2 the squared norms of the two wings'
+ * normals, le the hinge length, (xs, ys) the atan2 arguments, as the lane kernels have them. */
+R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_fixup(const double *q1, const double *q2, const double *le,
+                                                const double *xs, const double *ys, double *theta,
+                                                double g[4][3][R2I2_MEM_HL])
+{
+  for (int l = 0; l < R2I2_MEM_HL; ++l) {
+    if (!(q1[l] > 0) || !(q2[l] > 0) || !(le[l] > 0)) {
+      theta[l] = NAN;
+      for (int a = 0; a < 4; ++a)
+        g[a][0][l] = g[a][1][l] = g[a][2][l] = 0.0;
+    } else if (!(xs[l] > 0 && fabs(ys[l]) <= 0.25 * xs[l]))
+      theta[l] = atan2(ys[l], xs[l]);
+  }
+}
+
 #if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
 /* With GCC >= 12 or clang the lanes are one vector value each (vector extensions), so
  * the compiler keeps them in registers instead of arrays on the stack; the operations
@@ -284,14 +301,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   R2I2_V4D_STORE(q2a, q2);
   R2I2_V4D_STORE(xsa, xs);
   R2I2_V4D_STORE(ysa, ys);
-  for (int l = 0; l < L; ++l) {
-    if (!(q1a[l] > 0) || !(q2a[l] > 0) || !(lea[l] > 0)) {
-      theta[l] = NAN;
-      for (int a = 0; a < 4; ++a)
-        g[a][0][l] = g[a][1][l] = g[a][2][l] = 0.0;
-    } else if (!(xsa[l] > 0 && fabs(ysa[l]) <= 0.25 * xsa[l]))
-      theta[l] = atan2(ysa[l], xsa[l]);
-  }
+  r2i2_mem_hinge_fixup(q1a, q2a, lea, xsa, ysa, theta, g);
 }
 #else
 R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
@@ -351,14 +361,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
     fix |= !(q1[l] > 0) | !(q2[l] > 0) | !(le[l] > 0) | !(xs[l] > 0) | !(fabs(ys[l]) <= 0.25 * xs[l]);
   if (!fix)
     return;
-  for (int l = 0; l < L; ++l) {
-    if (!(q1[l] > 0) || !(q2[l] > 0) || !(le[l] > 0)) {
-      theta[l] = NAN;
-      for (int a = 0; a < 4; ++a)
-        g[a][0][l] = g[a][1][l] = g[a][2][l] = 0.0;
-    } else if (!(xs[l] > 0 && fabs(ys[l]) <= 0.25 * xs[l]))
-      theta[l] = atan2(ys[l], xs[l]);
-  }
+  r2i2_mem_hinge_fixup(q1, q2, le, xs, ys, theta, g);
 }
 #endif
 
