@@ -212,6 +212,20 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_fixup(const double *q1, const double *
   }
 }
 
+/* The follower pressure of the lanes that carry it (f += c n per node, c = p/6 and n the
+ * unnormalised normal 2 A n); a lane without pressure has no volume share. */
+R2I2_MEM_LANES_INLINE void r2i2_mem_pressure_add(const int *pres, const double *c, const double n[3][R2I2_MEM_HL],
+                                                 double f[3][3][R2I2_MEM_HL], double *v)
+{
+  for (int l = 0; l < R2I2_MEM_HL; ++l)
+    if (pres[l])
+      for (int a = 0; a < 3; ++a)
+        for (int d = 0; d < 3; ++d)
+          f[a][d][l] += c[l] * n[d][l];
+    else
+      v[l] = 0.0;
+}
+
 #if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
 /* With GCC >= 12 or clang the lanes are one vector value each (vector extensions), so
  * the compiler keeps them in registers instead of arrays on the stack; the operations
@@ -430,13 +444,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
     for (int d = 0; d < 3; ++d)
       R2I2_V4D_STORE(f[a][d], fv[a][d]);
   }
-  for (int l = 0; l < L; ++l)
-    if (pres[l])
-      for (int a = 0; a < 3; ++a)
-        for (int d = 0; d < 3; ++d)
-          f[a][d][l] += c[l] * na[d][l];
-    else
-      v[l] = 0.0;
+  r2i2_mem_pressure_add(pres, c, (const double(*)[R2I2_MEM_HL])na, f, v);
 }
 #else
 R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
@@ -480,13 +488,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
     double c2 = x[1][0][l] * x[2][1][l] - x[1][1][l] * x[2][0][l];
     v[l] = (x[0][0][l] * c0 + x[0][1][l] * c1 + x[0][2][l] * c2) / 6.0;
   }
-  for (int l = 0; l < L; ++l)
-    if (pres[l])
-      for (int a = 0; a < 3; ++a)
-        for (int d = 0; d < 3; ++d)
-          f[a][d][l] += c[l] * n[d][l];
-    else
-      v[l] = 0.0;
+  r2i2_mem_pressure_add(pres, c, (const double(*)[R2I2_MEM_HL])n, f, v);
 }
 #endif
 
