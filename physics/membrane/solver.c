@@ -499,6 +499,19 @@ static inline void scatter_lanes(double *restrict pf, int na, const int off[][L]
 }
 #endif
 
+/* Element volume v of chamber ch into the chunk's runs of one chamber (elem_blocks):
+ * a new chamber closes the current run (rv[r]) and starts the next. */
+static inline __attribute__((always_inline)) void volume_run_add(int ch, double v, int *cur, int *r, double *acc,
+                                                                 double *restrict rv)
+{
+  if (ch != *cur) {
+    rv[(*r)++] = *acc;
+    *cur = ch;
+    *acc = 0;
+  }
+  *acc += v;
+}
+
 /* Elements of blocks b0..b1-1 (L elements a block, the last one padded): chunk
  * b0 / FBLK (b1 - b0 <= FBLK), whose volume sums it writes (cvol, rv) */
 static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *cx, int b0, int b1)
@@ -551,12 +564,7 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
         for (int l = 0; l < cnt; ++l) {
           eu[e0 + l] = u[l];
           vs += v[l];
-          if (ech[e0 + l] != cur) {
-            rv[r++] = acc;
-            cur = ech[e0 + l];
-            acc = 0;
-          }
-          acc += v[l];
+          volume_run_add(ech[e0 + l], v[l], &cur, &r, &acc, rv);
         }
     } else {
       memset(f, 0, sizeof f); /* (the padding lanes: scatter_lanes moves whole lines) */
@@ -575,12 +583,7 @@ static inline __attribute__((always_inline)) void elem_blocks(const force_ctx *c
         eu[e] = r2i2_mem_triangle(&law, x, b, el->w, 1.0, fe, NULL, NULL, NULL);
         double ve = el->pres ? r2i2_mem_pressure(x, ech[e] >= 0 ? cp[ech[e]] : p, fe) : 0.0;
         vs += ve;
-        if (ech[e] != cur) {
-          rv[r++] = acc;
-          cur = ech[e];
-          acc = 0;
-        }
-        acc += ve;
+        volume_run_add(ech[e], ve, &cur, &r, &acc, rv);
         for (int a = 0; a < 3; ++a)
           for (int d = 0; d < 3; ++d)
             f[a][d][l] = fe[a][d];
@@ -824,6 +827,41 @@ static int part_of(int c, int nchunk, int np)
   return t;
 }
 
+/* pack_items for one item (an element: k = 3 dofs n, a hinge: k = 4): mark its dofs'
+ * owner part (-1 untouched, -2 several), count its border-dof contributions (own <= -3:
+ * border dof -3 - own), and point its nodal forces t at the dof's force half or at the
+ * next slot line s, listed in its border dof's slots (sp, si, fill) in item order. */
+static void item_mark_owner(int *own, const int *n, int k, int part)
+{
+  for (int a = 0; a < k; ++a)
+    own[n[a]] = own[n[a]] == -1 || own[n[a]] == part ? part : -2;
+}
+
+static int item_count_border(const int *own, const int *n, int k, int *sp)
+{
+  int c = 0;
+  for (int a = 0; a < k; ++a)
+    if (own[n[a]] <= -3) {
+      ++c;
+      if (sp)
+        sp[-3 - own[n[a]] + 1]++;
+    }
+  return c;
+}
+
+static void item_targets(const r2i2_mem *m, const int *own, const int *n, int *t, int k, int *fill, int *s)
+{
+  for (int a = 0; a < k; ++a) {
+    const int d = n[a], b = -3 - own[d];
+    if (own[d] > -3)
+      t[a] = PK * d + 4;
+    else {
+      t[a] = PK * m->ndof + 4 * *s;
+      m->si[m->sp[b] + fill[b]++] = PK * m->ndof + 4 * (*s)++;
+    }
+  }
+}
+
 static int pack_items(r2i2_mem *m)
 {
   const int nd = m->ndof, ne = m->ne, nh = m->nh, np = m->p.set.threads > 1 ? m->p.set.threads : 1;
@@ -856,26 +894,18 @@ static int pack_items(r2i2_mem *m)
   for (int d = 0; d < nd; ++d)
     own[d] = -1;
   for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a) {
-      const int d = m->pe[e].n[a], t = part_of(e / (L * FBLK), nec, np);
-      own[d] = own[d] == -1 || own[d] == t ? t : -2;
-    }
+    item_mark_owner(own, m->pe[e].n, 3, part_of(e / (L * FBLK), nec, np));
   for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a) {
-      const int d = m->ph[h].n[a], t = part_of(h / (L * FBLK), nhc, np);
-      own[d] = own[d] == -1 || own[d] == t ? t : -2;
-    }
+    item_mark_owner(own, m->ph[h].n, 4, part_of(h / (L * FBLK), nhc, np));
   /* border dofs: their slots, elements then hinges in packed order (the order of the sums) */
   int nb = 0, ns = 0;
   for (int d = 0; d < nd; ++d)
     if (own[d] == -2)
       own[d] = -3 - nb++; /* border dof number nb */
   for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a)
-      ns += own[m->pe[e].n[a]] <= -3;
+    ns += item_count_border(own, m->pe[e].n, 3, NULL);
   for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a)
-      ns += own[m->ph[h].n[a]] <= -3;
+    ns += item_count_border(own, m->ph[h].n, 4, NULL);
   m->nbd = nb;
   m->nbslot = ns;
   m->pk = aligned_alloc(64, sizeof(double) * (((size_t)PK * (size_t)(nd > 0 ? nd : 1) + 4 * (size_t)ns + 7) / 8 * 8));
@@ -893,37 +923,17 @@ static int pack_items(r2i2_mem *m)
     if (own[d] <= -3)
       m->bd[-3 - own[d]] = d;
   for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a)
-      if (own[m->pe[e].n[a]] <= -3)
-        m->sp[-3 - own[m->pe[e].n[a]] + 1]++;
+    item_count_border(own, m->pe[e].n, 3, m->sp);
   for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a)
-      if (own[m->ph[h].n[a]] <= -3)
-        m->sp[-3 - own[m->ph[h].n[a]] + 1]++;
+    item_count_border(own, m->ph[h].n, 4, m->sp);
   for (int i = 0; i < nb; ++i)
     m->sp[i + 1] += m->sp[i];
   /* targets: the dof's force half, or the next slot line (numbered in item order) */
   int s = 0;
   for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 3; ++a) {
-      const int d = m->pe[e].n[a], b = -3 - own[d];
-      if (own[d] > -3)
-        m->pe[e].t[a] = PK * d + 4;
-      else {
-        m->pe[e].t[a] = PK * nd + 4 * s;
-        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
-      }
-    }
+    item_targets(m, own, m->pe[e].n, m->pe[e].t, 3, fill, &s);
   for (int h = 0; h < nh; ++h)
-    for (int a = 0; a < 4; ++a) {
-      const int d = m->ph[h].n[a], b = -3 - own[d];
-      if (own[d] > -3)
-        m->ph[h].t[a] = PK * d + 4;
-      else {
-        m->ph[h].t[a] = PK * nd + 4 * s;
-        m->si[m->sp[b] + fill[b]++] = PK * nd + 4 * s++;
-      }
-    }
+    item_targets(m, own, m->ph[h].n, m->ph[h].t, 4, fill, &s);
   free(fill);
   free(own);
 
@@ -1578,6 +1588,49 @@ static double remove_rigid(r2i2_mem *m)
   return ke0 - ke1;
 }
 
+/* The velocity update of a step from the force sums (element_forces): v <- ((1 - cr) v +
+ * dt f / m) / (1 + cr) with Rayleigh damping (damped = 1: cr = alpha dt / 2, and the work
+ * it dissipates), v + dt f / m without (damped = 0, a constant at each call: the same
+ * bits as cr = 0, without its factors 1 and 0); |f|^2 and the kinetic energy summed. */
+static inline __attribute__((always_inline)) void velocity_update(r2i2_mem *m, double dt, double cr, int damped,
+                                                                  double *r2_out, double *ke_out, double *dis_out)
+{
+  const double *restrict pf = m->pk + 4; /* the force sums (element_forces) */
+  double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
+  const double *restrict minv = m->minv, *restrict mass = m->mass;
+  const int nd = m->ndof;
+  double r2 = 0, ke = 0, dis = 0;
+#pragma omp parallel for schedule(static) num_threads(m->p.set.threads) reduction(+ : r2, ke, dis)
+  for (int d = 0; d < nd; ++d) {
+    double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
+    double mi = minv[d];
+    if (mi == 0)
+      continue;
+    r2 += fx * fx + fy * fy + fz * fz;
+    double ux = vx[d], uy = vy[d], uz = vz[d], wx, wy, wz;
+    if (damped) {
+      wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
+      wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
+      wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
+    } else {
+      wx = ux + dt * mi * fx;
+      wy = uy + dt * mi * fy;
+      wz = uz + dt * mi * fz;
+    }
+    vx[d] = wx;
+    vy[d] = wy;
+    vz[d] = wz;
+    ke += 0.5 * mass[d] * (wx * wx + wy * wy + wz * wz);
+    if (damped) {
+      double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
+      dis += 2.0 * cr * mass[d] * (ax * ax + ay * ay + az * az);
+    }
+  }
+  *r2_out = r2;
+  *ke_out = ke;
+  *dis_out = dis;
+}
+
 int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st)
 {
   memset(st, 0, sizeof *st);
@@ -1621,45 +1674,11 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
       R2I2_CALL(m->hook(m->hook_ctx, m));
     }
     /* gather, residual, velocity update */
-    double r2 = 0, ke = 0, dis = 0;
-    const double *restrict pf = m->pk + 4; /* the force sums (element_forces) */
-    if (!rayleigh) { /* cr = 0: the update below without its factors 1 and 0 (the same bits) */
-      double *restrict vx = m->vx, *restrict vy = m->vy, *restrict vz = m->vz;
-      const double *restrict minv = m->minv, *restrict mass = m->mass;
-#pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke)
-      for (int d = 0; d < nd; ++d) {
-        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
-        double mi = minv[d];
-        if (mi == 0)
-          continue;
-        r2 += fx * fx + fy * fy + fz * fz;
-        double wx = vx[d] + dt * mi * fx, wy = vy[d] + dt * mi * fy, wz = vz[d] + dt * mi * fz;
-        vx[d] = wx;
-        vy[d] = wy;
-        vz[d] = wz;
-        ke += 0.5 * mass[d] * (wx * wx + wy * wy + wz * wz);
-      }
-    } else {
-#pragma omp parallel for schedule(static) num_threads(set->threads) reduction(+ : r2, ke, dis)
-      for (int d = 0; d < nd; ++d) {
-        double fx = pf[PK * d], fy = pf[PK * d + 1], fz = pf[PK * d + 2];
-        double mi = m->minv[d];
-        if (mi == 0)
-          continue;
-        r2 += fx * fx + fy * fy + fz * fz;
-        double ux = m->vx[d], uy = m->vy[d], uz = m->vz[d];
-        double wx = ((1 - cr) * ux + dt * mi * fx) / (1 + cr);
-        double wy = ((1 - cr) * uy + dt * mi * fy) / (1 + cr);
-        double wz = ((1 - cr) * uz + dt * mi * fz) / (1 + cr);
-        m->vx[d] = wx;
-        m->vy[d] = wy;
-        m->vz[d] = wz;
-        double ms = m->mass[d];
-        ke += 0.5 * ms * (wx * wx + wy * wy + wz * wz);
-        double ax = 0.5 * (ux + wx), ay = 0.5 * (uy + wy), az = 0.5 * (uz + wz);
-        dis += 2.0 * cr * ms * (ax * ax + ay * ay + az * az);
-      }
-    }
+    double r2, ke, dis;
+    if (rayleigh)
+      velocity_update(m, dt, cr, 1, &r2, &ke, &dis);
+    else
+      velocity_update(m, dt, 0.0, 0, &r2, &ke, &dis);
     if (m->quasi_static && m->coh.n > 0) { /* the free device's rigid drift (cohesive seals) */
       double rig = remove_rigid(m);
       m->diss += rig;
