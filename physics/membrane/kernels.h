@@ -124,13 +124,16 @@ static inline double r2i2_mem_dot(const double a[3], const double b[3])
  * same operations. */
 static inline double r2i2_mem_atan_series(double t2)
 {
-  double s = 0.05347030355923112;
-  s = -0.07560945237655677 + t2 * s;
-  s = 0.09083934113034758 + t2 * s;
-  s = -0.11110904266733018 + t2 * s;
-  s = 0.1428571096360252 + t2 * s;
-  s = -0.19999999974345312 + t2 * s;
-  return 0.33333333333263604 + t2 * s;
+  /* Estrin's scheme: the pairs and the powers are independent, so the chain from t2 to
+   * s is 3 multiply-adds deep instead of Horner's 6 (the hinge kernel is latency-bound
+   * on it: docs/performance.md, session 6) */
+  double u2 = t2 * t2, u4 = u2 * u2;
+  double p01 = 0.33333333333263604 + -0.19999999974345312 * t2;
+  double p23 = 0.1428571096360252 + -0.11110904266733018 * t2;
+  double p45 = 0.09083934113034758 + -0.07560945237655677 * t2;
+  double p03 = p01 + p23 * u2;
+  double p46 = p45 + 0.05347030355923112 * u2;
+  return p03 + p46 * u4;
 }
 
 static inline double r2i2_mem_atan2(double y, double x)
@@ -167,7 +170,7 @@ static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
   }
   double m[3], il = 1.0 / le;
   r2i2_mem_cross(n1, n2, m);
-  double theta = r2i2_mem_atan2(r2i2_mem_dot(m, e) * il, r2i2_mem_dot(n1, n2));
+  double theta = r2i2_mem_atan2(r2i2_mem_dot(m, e), r2i2_mem_dot(n1, n2) * le);
   double i1 = 1.0 / q1, i2 = 1.0 / q2;
   double t1 = r2i2_mem_dot(a1, e) * il, t2 = r2i2_mem_dot(b2, e) * il;
   double s1 = r2i2_mem_dot(b1, e) * il, s2 = r2i2_mem_dot(a2, e) * il;
@@ -276,17 +279,18 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   m[0] = n1[1] * n2[2] - n1[2] * n2[1];
   m[1] = n1[2] * n2[0] - n1[0] * n2[2];
   m[2] = n1[0] * n2[1] - n1[1] * n2[0];
-  V ys = (m[0] * e[0] + m[1] * e[1] + m[2] * e[2]) * il;
-  V xs = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+  /* the atan2 arguments scaled by le (so that t needs le but not il: a shorter chain) */
+  V ys = m[0] * e[0] + m[1] * e[1] + m[2] * e[2];
+  V xs = (n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2]) * le;
   { /* the series of r2i2_mem_atan2 (r2i2_mem_atan_series, lane-wise) */
     V t = ys / xs, t2 = t * t;
-    V s = (V){0.0, 0.0, 0.0, 0.0} + 0.05347030355923112;
-    s = -0.07560945237655677 + t2 * s;
-    s = 0.09083934113034758 + t2 * s;
-    s = -0.11110904266733018 + t2 * s;
-    s = 0.1428571096360252 + t2 * s;
-    s = -0.19999999974345312 + t2 * s;
-    s = 0.33333333333263604 + t2 * s;
+    V u2 = t2 * t2, u4 = u2 * u2;
+    V p01 = 0.33333333333263604 + -0.19999999974345312 * t2;
+    V p23 = 0.1428571096360252 + -0.11110904266733018 * t2;
+    V p45 = 0.09083934113034758 + -0.07560945237655677 * t2;
+    V p03 = p01 + p23 * u2;
+    V p46 = p45 + 0.05347030355923112 * u2;
+    V s = p03 + p46 * u4;
     V th = t * (1.0 - t2 * s);
     R2I2_V4D_STORE(theta, th);
   }
@@ -347,8 +351,8 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
     m[0][l] = n1[1][l] * n2[2][l] - n1[2][l] * n2[1][l];
     m[1][l] = n1[2][l] * n2[0][l] - n1[0][l] * n2[2][l];
     m[2][l] = n1[0][l] * n2[1][l] - n1[1][l] * n2[0][l];
-    ys[l] = (m[0][l] * e[0][l] + m[1][l] * e[1][l] + m[2][l] * e[2][l]) * il[l];
-    xs[l] = n1[0][l] * n2[0][l] + n1[1][l] * n2[1][l] + n1[2][l] * n2[2][l];
+    ys[l] = m[0][l] * e[0][l] + m[1][l] * e[1][l] + m[2][l] * e[2][l]; /* both scaled by le */
+    xs[l] = (n1[0][l] * n2[0][l] + n1[1][l] * n2[1][l] + n1[2][l] * n2[2][l]) * le[l];
   }
   for (int l = 0; l < L; ++l) { /* the series of r2i2_mem_atan2 */
     double t = ys[l] / xs[l], t2 = t * t;
