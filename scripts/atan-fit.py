@@ -6,8 +6,8 @@ s of degree D is fitted to the minimax relative error of atan on [0, 1/4] by Law
 iteratively reweighted least squares on 400 Chebyshev nodes in u; the reference s(u) is
 its alternating Taylor series sum (-u)^n / (2n + 3) to n = 60 (no cancellation). Prints the
 coefficients (lowest first) and the largest relative error of the evaluation in double
-precision (Horner, no FMA, as in the kernel) on 200 000 points, with the Taylor series to
-t^19 it replaced for comparison.
+precision (Horner, and Estrin's scheme for degree 6 as the kernel has it since session 6;
+no FMA) on 200 000 points, with the Taylor series to t^19 it replaced for comparison.
 
     /usr/bin/python3 scripts/atan-fit.py [DEGREE]   (default 6)
 """
@@ -42,6 +42,18 @@ def horner(c, t):
     return t * (1.0 - t2 * s)
 
 
+def estrin6(c, t):
+    """the kernel's evaluation order (r2i2_mem_atan_series)"""
+    t2 = t * t
+    u2 = t2 * t2
+    u4 = u2 * u2
+    p01 = c[0] + c[1] * t2
+    p23 = c[2] + c[3] * t2
+    p45 = c[4] + c[5] * t2
+    s = (p01 + p23 * u2) + (p45 + c[6] * u2) * u4
+    return t * (1.0 - t2 * s)
+
+
 k = np.arange(400)
 u = (np.cos(np.pi * (k + 0.5) / 400) + 1) / 2 * UMAX
 V = np.vander(u, D + 1, increasing=True)
@@ -58,3 +70,5 @@ ref = np.arctan(t)
 print("degree", D, "coefficients:", ", ".join(repr(float(v)) for v in c))
 print("max relative error: fit %.3g, Taylor to t^19 %.3g" %
       (np.max(np.abs(horner(c, t) - ref) / ref), np.max(np.abs(taylor19(t) - ref) / ref)))
+if D == 6:
+    print("max relative error, Estrin's scheme: %.3g" % np.max(np.abs(estrin6(c, t) - ref) / ref))
