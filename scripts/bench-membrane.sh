@@ -1,7 +1,7 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator on the case
 #           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
@@ -23,6 +23,12 @@
 #           session 4"): tighter tolerances at N = 10, N = 40, and the ramp time per
 #           increment at N = 1, 5, 10, 20 on four meshes; prints the potential energy
 #           U + U_b - p V of each final state (about an hour of CPU in all)
+# walltime: wall time to the converged 28x28 bend angle: the cheapest setting within 0.5 deg
+#           of the finest mesh (1 / 0.35 mm, one 50 ms ramp, 2 threads), BENCH_REPEAT runs
+#           (default 3), the whole `r2i2 run` timed; medians. BENCH_REFERENCE=1 also runs
+#           the checks behind it (about 25 min of CPU): the same mesh with a 160 ms ramp
+#           (the path is settled) and the finest mesh, 0.5 / 0.25 mm with 80 ms, and prints
+#           the differences (docs/performance.md, "Session 6")
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
 #           `r2i2 sweep` (CSV and PNG copied to the current folder)
 #
@@ -180,6 +186,45 @@ print('%.6e | %.6e | %.7e' % (g('strain'), g('bending'), g('strain') + g('bendin
   done
 }
 
+walltime() {
+  make_case t28 28x28-sealed
+  rep=${BENCH_REPEAT:-3}
+  conv() { # size_max size_min ramp_ms threads
+    run t28 --set "mesh.size_max=$1 mm" --set "mesh.size_min=$2 mm" --set solver.membrane.increments=1 \
+        --set "solver.membrane.ramp_time=$3 ms" --set solver.membrane.max_steps=2000000 \
+        --set solver.membrane.threads=$4
+  }
+  row() { # label wall
+    echo "| $1 | $(value t28 membrane.elements) | $(value t28 membrane.steps) | $(value t28 stages.inflate.membrane.converged) | $(value t28 membrane.bend_angle.included) | $(value t28 membrane.bend_angle.axis_included) | $(value t28 membrane.wall_time) | $(value t28 membrane.cpu_time) | $2 | $(cut -d' ' -f1 /proc/loadavg) |"
+  }
+  echo "## wall time to the converged 28x28 bend angle ($(nproc) cores, OMP_WAIT_POLICY=$OMP_WAIT_POLICY)"
+  echo "| setting | elements | steps | converged | included deg | arm-axis included deg | membrane wall s | CPU s | whole run wall s | load (1 min, end) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  walls=$work/walls.txt
+  : > "$walls"
+  i=0
+  while [ $i -lt "$rep" ]; do
+    t0=$(date +%s.%N)
+    conv 1 0.35 50 2
+    t1=$(date +%s.%N)
+    w=$($py -c "print('%.1f' % ($t1 - $t0))")
+    echo "$w" >> "$walls"
+    row "1 / 0.35 mm, 50 ms ramp, 2 threads" "$w"
+    i=$((i + 1))
+  done
+  last=$(value t28 membrane.bend_angle.included)
+  echo "median whole-run wall time of $rep: $($py -c "import statistics; print('%.1f s' % statistics.median(float(l) for l in open('$walls')))")"
+  if [ "${BENCH_REFERENCE:-0}" = 1 ]; then
+    conv 1 0.35 160 2
+    row "1 / 0.35 mm, 160 ms ramp (slow-loading limit), 2 threads" "-"
+    slow=$(value t28 membrane.bend_angle.included)
+    conv 0.5 0.25 80 2
+    row "0.5 / 0.25 mm, 80 ms ramp (the finest mesh), 2 threads" "-"
+    fine=$(value t28 membrane.bend_angle.included)
+    $py -c "print('1 / 0.35 mm with 50 ms: %+.3f deg from its 160 ms ramp, %+.3f deg from the finest mesh (goal: within 0.5)' % ($last - $slow, $last - $fine))"
+  fi
+}
+
 designs() {
   echo "## the three designs (case settings)"
   echo "| design | a x b | converged | steps | CPU s | included deg | deflection deg | twist deg |"
@@ -212,6 +257,7 @@ case $what in
   session3) session3 ;;
   session4) session4 ;;
   sweep) sweep ;;
+  walltime) walltime ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|all]" >&2; exit 64 ;;
 esac
