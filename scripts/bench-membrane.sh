@@ -24,7 +24,8 @@
 #           increment at N = 1, 5, 10, 20 on four meshes; prints the potential energy
 #           U + U_b - p V of each final state (about an hour of CPU in all)
 # walltime: wall time to the converged 28x28 bend angle: the cheapest setting within 0.5 deg
-#           of the finest mesh (1 / 0.35 mm, one 50 ms ramp, 2 threads), BENCH_REPEAT runs
+#           of the finest mesh (cases/bend-diamond-28x28-converged: 1 / 0.35 mm, one 50 ms
+#           ramp, 2 threads), BENCH_REPEAT runs
 #           (default 3), the whole `r2i2 run` timed; medians. BENCH_REFERENCE=1 also runs
 #           the checks behind it (about 25 min of CPU): the same mesh with a 160 ms ramp
 #           (the path is settled) and the finest mesh, 0.5 / 0.25 mm with 80 ms, and prints
@@ -202,11 +203,14 @@ walltime() {
   echo "|---|---|---|---|---|---|---|---|---|---|"
   walls=$work/walls.txt
   : > "$walls"
+  make_case c28 28x28-converged
   i=0
-  while [ $i -lt "$rep" ]; do
+  while [ $i -lt "$rep" ]; do # the bundled case as it is (1 / 0.35 mm, 50 ms, 2 threads)
     t0=$(date +%s.%N)
-    conv 1 0.35 50 2
+    run c28
     t1=$(date +%s.%N)
+    rm -rf "$work/t28/results"
+    cp -r "$work/c28/results" "$work/t28/results"
     w=$($py -c "print('%.1f' % ($t1 - $t0))")
     echo "$w" >> "$walls"
     row "1 / 0.35 mm, 50 ms ramp, 2 threads" "$w"
