@@ -122,18 +122,18 @@ static inline double r2i2_mem_dot(const double a[3], const double b[3])
  * against 4.2e-14 for the Taylor series to t^19 used before session 4, which took 8
  * steps and a division): shared by the scalar and the lane kernels so that both do the
  * same operations. */
+/* Estrin's scheme: the pairs and the powers are independent, so the chain from t2 to s is 3
+ * multiply-adds deep instead of Horner's 6 (the hinge kernel is latency-bound on it:
+ * docs/performance.md, session 6). A macro, so that the scalar and the vector kernels do
+ * the same operations: t2, its square u2 and u4 = u2^2, doubles or vectors of doubles. */
+#define R2I2_MEM_ATAN_SERIES(t2, u2, u4)                                                                  \
+  ((0.33333333333263604 + -0.19999999974345312 * (t2)) + (0.1428571096360252 + -0.11110904266733018 * (t2)) * (u2) + \
+   ((0.09083934113034758 + -0.07560945237655677 * (t2)) + 0.05347030355923112 * (u2)) * (u4))
+
 static inline double r2i2_mem_atan_series(double t2)
 {
-  /* Estrin's scheme: the pairs and the powers are independent, so the chain from t2 to
-   * s is 3 multiply-adds deep instead of Horner's 6 (the hinge kernel is latency-bound
-   * on it: docs/performance.md, session 6) */
   double u2 = t2 * t2, u4 = u2 * u2;
-  double p01 = 0.33333333333263604 + -0.19999999974345312 * t2;
-  double p23 = 0.1428571096360252 + -0.11110904266733018 * t2;
-  double p45 = 0.09083934113034758 + -0.07560945237655677 * t2;
-  double p03 = p01 + p23 * u2;
-  double p46 = p45 + 0.05347030355923112 * u2;
-  return p03 + p46 * u4;
+  return R2I2_MEM_ATAN_SERIES(t2, u2, u4);
 }
 
 static inline double r2i2_mem_atan2(double y, double x)
@@ -285,12 +285,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   { /* the series of r2i2_mem_atan2 (r2i2_mem_atan_series, lane-wise) */
     V t = ys / xs, t2 = t * t;
     V u2 = t2 * t2, u4 = u2 * u2;
-    V p01 = 0.33333333333263604 + -0.19999999974345312 * t2;
-    V p23 = 0.1428571096360252 + -0.11110904266733018 * t2;
-    V p45 = 0.09083934113034758 + -0.07560945237655677 * t2;
-    V p03 = p01 + p23 * u2;
-    V p46 = p45 + 0.05347030355923112 * u2;
-    V s = p03 + p46 * u4;
+    V s = R2I2_MEM_ATAN_SERIES(t2, u2, u4);
     V th = t * (1.0 - t2 * s);
     R2I2_V4D_STORE(theta, th);
   }
