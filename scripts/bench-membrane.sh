@@ -30,8 +30,9 @@
 #           the checks behind it (about 25 min of CPU): the same mesh with a 160 ms ramp
 #           (the path is settled) and the finest mesh, 0.5 / 0.25 mm with 80 ms, and prints
 #           the differences (docs/performance.md, "Session 6")
-# sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width), with
-#           `r2i2 sweep` (CSV and PNG copied to the current folder)
+# sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width) on the
+#           converged setting, with `r2i2 sweep` (CSV and PNG copied to the current folder;
+#           about 4 min on two cores; SWEEP_RAMPS="50 ms,80 ms" also runs the slower ramp)
 #
 # The 28x28 prescribed-seal actuator is cases/bend-diamond-28x28-sealed (leads 0.4 mm
 # long, on the band for any t >= 1 mm; cases/bend-diamond-28x28 itself runs the whole
@@ -243,11 +244,17 @@ designs() {
 }
 
 sweep() {
-  make_case s28 28x28-sealed
-  echo "## 28x28: bend angle against seal thickness t (r2i2 sweep, one point at a time)"
-  "$r2i2" sweep "$work/s28" --jobs 1 --param 'geometry.heaters[0].width=1 mm,2 mm,3 mm,4 mm,5 mm' \
-      --report membrane.bend_angle.included --report membrane.bend_angle.deflection \
-      --report membrane.twist_angle --report membrane.steps --report membrane.converged
+  # the converged setting (cases/bend-diamond-28x28-converged), two points at a time on
+  # one thread each; SWEEP_RAMPS="50 ms,80 ms" adds the path check of docs/membrane.md
+  mkdir -p "$work/s28"
+  sed -e "s/^name: .*/name: s28/" "$here/cases/bend-diamond-28x28-converged/case.yaml" > "$work/s28/case.yaml"
+  echo "## 28x28: bend angle against seal thickness t (r2i2 sweep, converged setting)"
+  set -- --param 'geometry.heaters[0].width=1 mm,2 mm,3 mm,4 mm,5 mm'
+  [ -n "${SWEEP_RAMPS:-}" ] && set -- --param "solver.membrane.ramp_time=$SWEEP_RAMPS" "$@"
+  "$r2i2" sweep "$work/s28" --jobs 2 --set solver.membrane.threads=1 "$@" \
+      --report membrane.bend_angle.included --report membrane.bend_angle.axis_included \
+      --report membrane.bend_angle.deflection --report membrane.twist_angle --report membrane.steps \
+      --report membrane.converged --report membrane.cpu_time
   cp "$work/s28/sweep/sweep.csv" ./sweep-seal-width.csv
   for f in "$work"/s28/sweep/*.png; do [ -e "$f" ] && cp "$f" .; done
   echo "(sweep.csv and the plots copied to $(pwd))"
