@@ -45,3 +45,10 @@ if(R2I2_SANITIZE)
 else()
   r2i2_test(test_membrane_twist_mirror LABEL verification SOURCES test_twist_mirror.c TIMEOUT 300)
 endif()
+# the converged 28x28 bend angle against the finest mesh run (about 55 s on two threads in a
+# release build; not in sanitizer builds, where it would take over 10 minutes)
+if(NOT R2I2_SANITIZE)
+  r2i2_script_test(test_membrane_converged_bend LABEL regression TIMEOUT 900
+    COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_converged_bend.py)
+  set_tests_properties(test_membrane_converged_bend PROPERTIES PROCESSORS 2)
+endif()
