@@ -242,10 +242,13 @@ _Static_assert(R2I2_MEM_HL == 4, "the vector lanes are 4 doubles");
 #define R2I2_V4D_LOAD(v, p) memcpy(&(v), (p), sizeof(v))
 #define R2I2_V4D_STORE(p, v) memcpy((p), &(v), sizeof(v))
 
+#endif
+
 R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
                                                       double g[4][3][R2I2_MEM_HL])
 {
   enum { L = R2I2_MEM_HL };
+#ifdef R2I2_MEM_VLANES
   typedef r2i2_v4d V;
   V e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3], m[3];
   for (int d = 0; d < 3; ++d) {
@@ -315,12 +318,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   R2I2_V4D_STORE(xsa, xs);
   R2I2_V4D_STORE(ysa, ys);
   r2i2_mem_hinge_fixup(q1a, q2a, lea, xsa, ysa, theta, g);
-}
 #else
-R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_MEM_HL], double theta[R2I2_MEM_HL],
-                                              double g[4][3][R2I2_MEM_HL])
-{
-  enum { L = R2I2_MEM_HL };
   double e[3][L], a1[3][L], b1[3][L], a2[3][L], b2[3][L], n1[3][L], n2[3][L], m[3][L];
   double le[L], il[L], q1[L], q2[L], ys[L], xs[L];
   for (int d = 0; d < 3; ++d)
@@ -375,8 +373,8 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
   if (!fix)
     return;
   r2i2_mem_hinge_fixup(q1, q2, le, xs, ys, theta, g);
-}
 #endif
+}
 
 /* r2i2_mem_triangle without the tension field (taut law, strain/stress not returned)
  * plus the follower pressure of r2i2_mem_pressure, for R2I2_MEM_HL triangles at once:
@@ -384,7 +382,6 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_hinge_angle_lanes(const double x[4][3][R2I2_
  * 0). Same operations in the same order as the two scalar kernels, lane by lane, so
  * bit-identical to them: f gets the membrane force, then the pressure force where
  * pres[l]; u[l] the strain energy, v[l] the volume contribution (0 where !pres[l]). */
-#ifdef R2I2_MEM_VLANES
 R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
                                                    const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
                                                    const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
@@ -392,6 +389,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
                                                    double v[R2I2_MEM_HL])
 {
   enum { L = R2I2_MEM_HL };
+#ifdef R2I2_MEM_VLANES
   typedef r2i2_v4d V;
   V xv[3][3], bv[3][2], g1[3], g2[3];
   for (int a = 0; a < 3; ++a) {
@@ -444,15 +442,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
       R2I2_V4D_STORE(f[a][d], fv[a][d]);
   }
   r2i2_mem_pressure_add(pres, c, (const double(*)[R2I2_MEM_HL])na, f, v);
-}
 #else
-R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][3][R2I2_MEM_HL],
-                                           const double b[3][2][R2I2_MEM_HL], const double w[R2I2_MEM_HL],
-                                           const double c[R2I2_MEM_HL], const int pres[R2I2_MEM_HL],
-                                           double f[3][3][R2I2_MEM_HL], double u[R2I2_MEM_HL],
-                                           double v[R2I2_MEM_HL])
-{
-  enum { L = R2I2_MEM_HL };
   double g1[3][L], g2[3][L], s11[L], s22[L], s12[L];
   for (int d = 0; d < 3; ++d)
     for (int l = 0; l < L; ++l) {
@@ -488,7 +478,7 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_triangle_lanes(double nu, const double x[3][
     v[l] = (x[0][0][l] * c0 + x[0][1][l] * c1 + x[0][2][l] * c2) / 6.0;
   }
   r2i2_mem_pressure_add(pres, c, (const double(*)[R2I2_MEM_HL])n, f, v);
-}
 #endif
+}
 
 #endif
