@@ -196,8 +196,8 @@ walltime() {
         --set "solver.membrane.ramp_time=$3 ms" --set solver.membrane.max_steps=2000000 \
         --set solver.membrane.threads=$4
   }
-  row() { # label wall
-    echo "| $1 | $(value t28 membrane.elements) | $(value t28 membrane.steps) | $(value t28 stages.inflate.membrane.converged) | $(value t28 membrane.bend_angle.included) | $(value t28 membrane.bend_angle.axis_included) | $(value t28 membrane.wall_time) | $(value t28 membrane.cpu_time) | $2 | $(cut -d' ' -f1 /proc/loadavg) |"
+  row() { # case label wall
+    echo "| $2 | $(value $1 membrane.elements) | $(value $1 membrane.steps) | $(value $1 stages.inflate.membrane.converged) | $(value $1 membrane.bend_angle.included) | $(value $1 membrane.bend_angle.axis_included) | $(value $1 membrane.wall_time) | $(value $1 membrane.cpu_time) | $3 | $(cut -d' ' -f1 /proc/loadavg) |"
   }
   echo "## wall time to the converged 28x28 bend angle ($(nproc) cores, OMP_WAIT_POLICY=$OMP_WAIT_POLICY)"
   echo "| setting | elements | steps | converged | included deg | arm-axis included deg | membrane wall s | CPU s | whole run wall s | load (1 min, end) |"
@@ -210,21 +210,19 @@ walltime() {
     t0=$(date +%s.%N)
     run c28
     t1=$(date +%s.%N)
-    rm -rf "$work/t28/results"
-    cp -r "$work/c28/results" "$work/t28/results"
     w=$($py -c "print('%.1f' % ($t1 - $t0))")
     echo "$w" >> "$walls"
-    row "1 / 0.35 mm, 50 ms ramp, 2 threads" "$w"
+    row c28 "1 / 0.35 mm, 50 ms ramp, 2 threads" "$w"
     i=$((i + 1))
   done
-  last=$(value t28 membrane.bend_angle.included)
+  last=$(value c28 membrane.bend_angle.included)
   echo "median whole-run wall time of $rep: $($py -c "import statistics; print('%.1f s' % statistics.median(float(l) for l in open('$walls')))")"
   if [ "${BENCH_REFERENCE:-0}" = 1 ]; then
     conv 1 0.35 160 2
-    row "1 / 0.35 mm, 160 ms ramp (slow-loading limit), 2 threads" "-"
+    row t28 "1 / 0.35 mm, 160 ms ramp (slow-loading limit), 2 threads" "-"
     slow=$(value t28 membrane.bend_angle.included)
     conv 0.5 0.25 80 2
-    row "0.5 / 0.25 mm, 80 ms ramp (the finest mesh), 2 threads" "-"
+    row t28 "0.5 / 0.25 mm, 80 ms ramp (the finest mesh), 2 threads" "-"
     fine=$(value t28 membrane.bend_angle.included)
     $py -c "print('1 / 0.35 mm with 50 ms: %+.3f deg from its 160 ms ramp, %+.3f deg from the finest mesh (goal: within 0.5)' % ($last - $slow, $last - $fine))"
   fi
@@ -246,8 +244,7 @@ designs() {
 sweep() {
   # the converged setting (cases/bend-diamond-28x28-converged), two points at a time on
   # one thread each; SWEEP_RAMPS="50 ms,80 ms" adds the path check of docs/membrane.md
-  mkdir -p "$work/s28"
-  sed -e "s/^name: .*/name: s28/" "$here/cases/bend-diamond-28x28-converged/case.yaml" > "$work/s28/case.yaml"
+  make_case s28 28x28-converged
   echo "## 28x28: bend angle against seal thickness t (r2i2 sweep, converged setting)"
   set -- --param 'geometry.heaters[0].width=1 mm,2 mm,3 mm,4 mm,5 mm'
   [ -n "${SWEEP_RAMPS:-}" ] && set -- --param "solver.membrane.ramp_time=$SWEEP_RAMPS" "$@"

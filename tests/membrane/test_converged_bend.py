@@ -3,8 +3,8 @@ mm, one 50 ms ramp, 2 threads; about 55 s) must land within the issue's 0.5 deg 
 finest mesh run, 0.5 / 0.25 mm with an 80 ms ramp: 97.4589 deg included, 96.8398 deg on the
 arm axis (docs/membrane.md, "Session 6: the cheapest converged mesh"; that run takes 10 min
 of CPU, so its numbers are the reference here, not rerun). The case's own mesh error is
-0.21 deg (0.27 deg on the arm axis), so a change that moves its answer by more than about
-0.3 deg fails. Also: the relaxation converged, pressure work = strain + bending + kinetic +
+0.21 deg (0.27 deg on the arm axis), so a change that lowers its answer by more than about
+0.23 deg (or raises it by more than about 0.7 deg) fails. Also: the relaxation converged, pressure work = strain + bending + kinetic +
 dissipated within 1 %, and the twist of this symmetric design stays small (< 2 deg; 0.73
 deg measured, 0.7-1.0 deg on every ramp and seal width run)."""
 import json
