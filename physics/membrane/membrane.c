@@ -13,6 +13,7 @@
 #include "io/summary.h"
 #include "physics/membrane/curvature.h"
 #include "physics/membrane/measures.h"
+#include "physics/membrane/newton.h"
 #include "physics/membrane/solver.h"
 #include "physics/seal/seal.h"
 #include "scene/progress.h"
@@ -41,6 +42,10 @@ typedef struct {
   int warned_vacuum;
   int in_relax;                   /* inside r2i2_mem_relax (its hook may checkpoint) */
   r2i2_mem_status last;
+  r2i2_mem_newton *nw;            /* the quasi-static solver on m (built when a stage uses it) */
+  r2i2_mem_newton_status nst;     /* its last solve or stability check */
+  int last_quasistatic;           /* the last stage's equilibrium came from it */
+  int certified;                  /* nst holds a stability check of the last state */
 } membrane;
 
 static int mem_hook(void *ctx, r2i2_mem *m)
@@ -63,6 +68,7 @@ static void membrane_destroy(void **content)
   if (!content || !*content)
     return;
   membrane *mb = *content;
+  r2i2_mem_newton_destroy(&mb->nw);
   r2i2_mem_destroy(&mb->m);
   free(mb->sealed);
   free(mb->want);
@@ -255,6 +261,7 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   p.thickness = r2i2_material_value(sheet, "thickness");
   p.density = r2i2_material_value(sheet, "density");
   p.set = c->solver.membrane;
+  p.bending = c->solver.membrane.bending;
   p.rayleigh_alpha = 0;
   if (p.set.heater_laminate) { /* the heater fabric bonded to its sheet: mb->cover, bit 1 top, 2 bottom */
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
@@ -296,6 +303,7 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
     }
     p.rayleigh_alpha = 2.0 * M_PI * 30.0 / (xmax - xmin);
   }
+  r2i2_mem_newton_destroy(&mb->nw);
   r2i2_mem_destroy(&mb->m);
   /* cohesive heater seals (want = 2): their own pattern and the strength per node */
   int ncoh = 0;
@@ -419,6 +427,31 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   char k[256];
   const r2i2_mem_status *st = &mb->last;
   R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "converged"), st->converged));
+  R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "method"),
+                                mb->last_quasistatic ? "quasistatic" : "explicit"));
+  if (mb->certified) {
+    const r2i2_mem_newton_status *ns = &mb->nst;
+    R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "stable"), ns->stable));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "lowest_eigenvalue"), ns->lambda_min, "N/m"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "lowest_eigenvalue_relative"),
+                                  ns->lambda_min / ns->lambda_scale, "1"));
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "hessian.factorizations"), ns->factorizations));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "hessian.factor_entries"), ns->factor_nnz, "1"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "hessian.assembly.wall_time"), ns->t_assembly, "s"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "hessian.factorization.wall_time"), ns->t_factor,
+                                  "s"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "hessian.solves.wall_time"), ns->t_solve, "s"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "hessian.eigenvalue.wall_time"), ns->t_eigen, "s"));
+  }
+  if (mb->last_quasistatic) {
+    const r2i2_mem_newton_status *ns = &mb->nst;
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "load_steps"), ns->load_steps));
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "newton_iterations"), ns->iterations));
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "factorizations"), ns->factorizations));
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "bifurcations"), ns->bifurcations));
+    if (ns->bifurcations > 0)
+      R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bifurcation_pressure"), ns->p_bifurcation, "Pa"));
+  }
   R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "steps"), st->steps));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_ratio"), st->energy_ratio, "1"));
@@ -467,6 +500,92 @@ static int release_done(r2i2_scene *scene, const membrane *mb)
   return 1;
 }
 
+/* Why the quasi-static solver cannot take this stage (NULL: it can). */
+static const char *quasistatic_limit(const membrane *mb, double p)
+{
+  if (!(p > 0))
+    return "the stage is at vacuum or no pressure (the sheets pressed together in contact: a dynamic relaxation)";
+  if (r2i2_mem_cohesive_pairs(mb->m) > 0)
+    return "cohesive seals carry damage, a history that is not an energy";
+  int nch = r2i2_mem_chambers(mb->m);
+  for (int k = 0; k < nch; ++k) {
+    r2i2_mem_chamber ck;
+    r2i2_mem_chamber_get(mb->m, k, &ck);
+    if (ck.isolated && !ck.empty)
+      return "a chamber keeps trapped gas (its pressure follows its volume)";
+  }
+  return NULL;
+}
+
+static void log_note(void *ctx, const char *msg) { r2i2_log_info(ctx, "%s", msg); }
+
+/* The equilibrium at pressure p by Newton with load continuation, its stability
+ * certified; the status in the explicit solver's terms for the rest of the physics. */
+static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  r2i2_log *log = r2i2_scene_log(scene);
+  if (!mb->nw)
+    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  set.residual_tol = fmin(set.residual_tol, c->solver.membrane.residual_tol);
+  set.note = log_note;
+  set.note_ctx = log;
+  r2i2_mem_newton_status *ns = &mb->nst;
+  int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+  if (rc == R2I2_NUMERIC) { /* the path cannot be followed: the explicit solver goes on from its last equilibrium */
+    r2i2_log_warn(log, "membrane: stage '%s': %s; the explicit solver takes the stage from there", stage->name,
+                  r2i2_error_message());
+    r2i2_error_clear();
+    rc = 1;
+  }
+  R2I2_CALL(rc);
+  *s = (r2i2_mem_status){ns->converged, !ns->converged, ns->iterations, ns->load_steps, mb->last.time, ns->residual, 0.0};
+  if (rc == 1)
+    return 1;
+  r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa (quasi-static, %d unknowns): %s in %d load steps (%d cut), %d "
+                     "Newton iterations, %d factorisations (%.3g entries in L), residual %.2e; %.2f s wall: assembly "
+                     "%.2f, factorisation %.2f, solves %.2f, eigenvalue %.2f",
+                stage->name, p, ns->unknowns, ns->converged ? "converged" : "not converged", ns->load_steps,
+                ns->cut_steps, ns->iterations, ns->factorizations, ns->factor_nnz, ns->residual, ns->t_total,
+                ns->t_assembly, ns->t_factor, ns->t_solve, ns->t_eigen);
+  if (ns->converged && ns->stable)
+    r2i2_log_info(log, "membrane: stage '%s': the equilibrium is a stable minimum (the Hessian factors as LL^T; lowest "
+                       "eigenvalue %.4g N/m, %.3g of its mean diagonal)",
+                  stage->name, ns->lambda_min, ns->lambda_min / ns->lambda_scale);
+  else if (ns->converged)
+    r2i2_log_warn(log, "membrane: stage '%s': the equilibrium reached is NOT a stable minimum (lowest Hessian "
+                       "eigenvalue %.4g N/m); the shape reported is a saddle the real sheets would leave",
+                  stage->name, ns->lambda_min);
+  else
+    r2i2_log_warn(log, "membrane: stage '%s': the quasi-static solver did not reach the stage pressure (residual "
+                       "%.2e for tolerance %.2e); the shape is the last equilibrium on the path",
+                  stage->name, ns->residual, set.residual_tol);
+  return 0;
+}
+
+/* The explicit equilibrium's stability by the quasi-static solver's Hessian there. */
+static int certify_explicit(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p)
+{
+  r2i2_log *log = r2i2_scene_log(scene);
+  if (!mb->nw)
+    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
+  r2i2_mem_newton_status *ns = &mb->nst;
+  R2I2_CALL(r2i2_mem_newton_certify(mb->nw, p, 30, ns));
+  mb->certified = 1;
+  if (ns->stable)
+    r2i2_log_info(log, "membrane: stage '%s': the explicit equilibrium is a stable minimum (its Hessian factors as "
+                       "LL^T; lowest eigenvalue %.4g N/m, %.3g of its mean diagonal; residual %.2e; checked in %.2f s)",
+                  stage->name, ns->lambda_min, ns->lambda_min / ns->lambda_scale, ns->residual, ns->t_total);
+  else
+    r2i2_log_warn(log, "membrane: stage '%s': the explicit solver's rest state is NOT a stable minimum (lowest Hessian "
+                       "eigenvalue %.4g N/m): a slower load or solver.membrane.method: quasistatic finds the state the "
+                       "sheets would take",
+                  stage->name, ns->lambda_min);
+  return 0;
+}
+
 static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0, double t1, double *t_end)
 {
   membrane *mb = content;
@@ -509,32 +628,57 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
     R2I2_CALL(cohesive_strength(scene, mb, mb->gc, mb->sm));
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
-  mb->in_relax = 1;
-  int rrc = r2i2_mem_relax(mb->m, p, qs ? 0.0 : t1 - t0, budget, &s);
-  mb->in_relax = 0;
-  R2I2_CALL(rrc);
+  const char *why_explicit = NULL;
+  int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC;
+  if (newton) {
+    why_explicit = quasistatic_limit(mb, p);
+    newton = why_explicit == NULL;
+    if (why_explicit)
+      r2i2_log_info(log, "membrane: stage '%s' is solved by the explicit solver although solver.membrane.method is "
+                         "quasistatic: %s",
+                    stage->name, why_explicit);
+  }
+  mb->last_quasistatic = newton;
+  mb->certified = 0;
+  if (newton) {
+    int rq = quasistatic_solve(scene, mb, stage, p, &s);
+    R2I2_CALL(rq);
+    newton = rq == 0;
+    mb->last_quasistatic = newton;
+    mb->certified = newton;
+  }
+  if (!newton) {
+    mb->in_relax = 1;
+    int rrc = r2i2_mem_relax(mb->m, p, qs ? 0.0 : t1 - t0, budget, &s);
+    mb->in_relax = 0;
+    R2I2_CALL(rrc);
+  }
   double wall = r2i2_wall_time() - w0;
   mb->wall += wall;
   mb->cpu += cpu_time() - c0;
   mb->steps += s.steps;
   mb->last = s;
-  double used = s.time - tau0;
+  double used = newton ? fmin(t1 - t0, c->solver.membrane.ramp_time) : s.time - tau0;
   *t_end = t1;
   if (s.converged && stage->until == R2I2_UNTIL_CONVERGED)
     *t_end = qs ? t1 : fmin(t1, t0 + used); /* quasi-static: at rest at the macro-step's end */
-  r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa: %s after %ld steps (pseudo-time %.4g s, %.2f s wall), "
-                     "residual %.2e, kinetic/internal %.2e",
-                stage->name, p, s.converged ? "converged" : "not converged", s.steps, used, wall, s.residual,
-                s.energy_ratio);
+  if (!newton)
+    r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa: %s after %ld steps (pseudo-time %.4g s, %.2f s wall), "
+                       "residual %.2e, kinetic/internal %.2e",
+                  stage->name, p, s.converged ? "converged" : "not converged", s.steps, used, wall, s.residual,
+                  s.energy_ratio);
   if (c->solver.membrane.increments > 1)
     r2i2_log_info(log, "membrane: stage '%s': %d of %d load increments relaxed", stage->name, s.increments,
                   c->solver.membrane.increments);
-  if (!s.converged && (stage->until == R2I2_UNTIL_CONVERGED) && *t_end >= t1)
+  if (!s.converged && (stage->until == R2I2_UNTIL_CONVERGED) && *t_end >= t1 && !newton)
     r2i2_log_warn(log, "membrane: stage '%s' ended before the membrane came to rest (residual %.2e for tolerance "
                        "%.2e, kinetic/internal %.2e for %.2e, pseudo-time %.3g s with a ramp of %.3g s); raise the "
                        "stage duration or solver.membrane.max_steps",
                   stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
                   c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
+  const int alone = !r2i2_scene_runs(scene, st, R2I2_PHYS_ELECTROTHERMAL) && !r2i2_scene_runs(scene, st, R2I2_PHYS_SEAL);
+  if (!newton && alone && s.converged && c->solver.membrane.certify && !quasistatic_limit(mb, p))
+    R2I2_CALL(certify_explicit(scene, mb, stage, p));
   R2I2_CALL(update_positions(mesh, mb));
   int event = 0;
   if (mb->coh_dmg) {
@@ -632,6 +776,12 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                 mb->cpu > 0 ? (double)mb->steps * r2i2_mem_triangles(mb->m) / mb->cpu : 0.0,
                                 "1/s"));
   R2I2_CALL(r2i2_summary_bool(s, "membrane.converged", mb->last.converged));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.method", mb->last_quasistatic ? "quasistatic" : "explicit"));
+  if (mb->certified) {
+    R2I2_CALL(r2i2_summary_bool(s, "membrane.stable", mb->nst.stable));
+    R2I2_CALL(r2i2_summary_number(s, "membrane.lowest_eigenvalue", mb->nst.lambda_min, "N/m"));
+  }
+
   R2I2_CALL(r2i2_summary_string(s, "membrane.displacement_field",
                                 "fields.h5 'displacement' is the mid-surface (mean of the two sheets); "
                                 "'displacement_top' and 'displacement_bottom' are the sheets"));

@@ -76,6 +76,9 @@ typedef enum { R2I2_WRINKLE_RESOLVED, R2I2_WRINKLE_TENSION_FIELD } r2i2_wrinkle_
 /* Membrane chambers: every unsealed region takes the stage pressure (connected), or only
  * the one the geometry's inlet feeds and the others keep their gas (inlet). */
 typedef enum { R2I2_CHAMBERS_CONNECTED, R2I2_CHAMBERS_INLET } r2i2_chamber_mode;
+/* the membrane's equilibrium: explicit dynamic relaxation, or Newton on the energy
+ * with load continuation (docs/membrane.md, "Quasi-static solver") */
+typedef enum { R2I2_MEMBRANE_EXPLICIT, R2I2_MEMBRANE_QUASISTATIC } r2i2_membrane_method;
 
 typedef struct {
   r2i2_fidelity fidelity;
@@ -111,6 +114,11 @@ typedef struct {
                              * (1: one ramp, the default) */
   int heater_laminate;      /* 1: the bonded heater fabric stiffens and weighs its sheet
                              * (docs/membrane.md, "Heater laminate"); 0: heaters massless */
+  r2i2_membrane_method method;
+  int bending;              /* 1: the sheets' bending stiffness (physical); 0: membrane only
+                             * (for membrane-theory verification) */
+  int certify;              /* 1: an explicit equilibrium's stability is checked by the
+                             * quasi-static solver's Hessian (docs/membrane.md) */
 } r2i2_membrane_settings;
 
 typedef struct {

@@ -1,6 +1,5 @@
 #include "opt/surface.h"
 
-#include <gsl/gsl_linalg.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
@@ -9,6 +8,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "la/rotation.h"
 #include "mesh/locate.h"
 
 /* ---- reading fields.h5 ---- */
@@ -209,48 +209,13 @@ void r2i2_opt_grid_points(int nx, int ny, const double lo[2], const double hi[2]
 
 /* ---- the misfit ---- */
 
-/* Rotation R (row-major) maximising sum b_i . R a_i: B = sum b_i a_i^T = U S V^T,
- * R = U diag(1, 1, det U det V) V^T (a proper rotation even for a reflection-like B). */
-static void wahba(int n, const double *a, const double *b, double R[9])
-{
-  double Bd[9] = {0}, Vd[9], Sd[3], wd[3];
-  for (int i = 0; i < n; ++i)
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        Bd[3 * r + c] += b[3 * i + r] * a[3 * i + c];
-  gsl_matrix_view B = gsl_matrix_view_array(Bd, 3, 3);
-  gsl_matrix_view V = gsl_matrix_view_array(Vd, 3, 3);
-  gsl_vector_view S = gsl_vector_view_array(Sd, 3), w = gsl_vector_view_array(wd, 3);
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int e = gsl_linalg_SV_decomp(&B.matrix, &V.matrix, &S.vector, &w.vector);
-  gsl_set_error_handler(old);
-  if (e) {
-    for (int k = 0; k < 9; ++k)
-      R[k] = k % 4 == 0;
-    return;
-  }
-  const double *U = Bd; /* B was replaced by U */
-  double du = U[0] * (U[4] * U[8] - U[5] * U[7]) - U[1] * (U[3] * U[8] - U[5] * U[6]) +
-              U[2] * (U[3] * U[7] - U[4] * U[6]);
-  double dv = Vd[0] * (Vd[4] * Vd[8] - Vd[5] * Vd[7]) - Vd[1] * (Vd[3] * Vd[8] - Vd[5] * Vd[6]) +
-              Vd[2] * (Vd[3] * Vd[7] - Vd[4] * Vd[6]);
-  double D[3] = {1, 1, du * dv < 0 ? -1 : 1};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      double s = 0;
-      for (int k = 0; k < 3; ++k)
-        s += U[3 * r + k] * D[k] * Vd[3 * c + k];
-      R[3 * r + c] = s;
-    }
-}
-
 double r2i2_opt_normal_misfit(int n, const double *a, const double *b, int align, double Rout[9])
 {
   if (n < 1)
     return NAN;
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   if (align)
-    wahba(n, a, b, R);
+    r2i2_la_best_rotation(n, a, b, NULL, R);
   double sum = 0;
   for (int i = 0; i < n; ++i) {
     double ra[3], dot = 0, cr[3];

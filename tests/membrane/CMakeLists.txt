@@ -1,6 +1,8 @@
 # Membrane solver tests: seconds each in a release build; the heavier ones get a longer
 # timeout for sanitizer builds (-O0 with ASan is about 10 times slower).
 r2i2_test(test_membrane_kernels LABEL unit SOURCES test_kernels.c)
+r2i2_test(test_membrane_hessian LABEL unit SOURCES test_hessian.c)
+r2i2_test(test_membrane_newton LABEL verification SOURCES test_newton.c TIMEOUT 300)
 r2i2_test(test_membrane_measures LABEL unit SOURCES test_measures.c)
 r2i2_test(test_membrane_measures_axis LABEL unit SOURCES test_measures_axis.c)
 r2i2_test(test_membrane_threads LABEL unit SOURCES test_threads.c)

@@ -1,0 +1,82 @@
+/* r2i2 membrane — the quasi-static solver: the equilibrium of the two sheets as a
+ * stationary point of one energy, found by Newton's method with CHOLMOD, followed along
+ * the slow-loading path by continuation in pressure, and certified a stable minimum (or
+ * not) by the inertia and the lowest eigenvalue of its Hessian.
+ *
+ *   Pi(x) = U_membrane + U_bending + U_contact - sum_c p_c V_c
+ *
+ * over the model solver.c builds (elements, hinges, chambers, contact pairs). The
+ * explicit solver's force is -grad Pi; hessian.h has the second derivatives.
+ * Free devices are held by six constraints that remove the rigid motions only (one node
+ * fixed, a second kept on the line through it, a third in the plane). Not covered (a
+ * clear R2I2_CASE error): cohesive seal pairs and chambers holding trapped gas.
+ * docs/membrane.md, "Quasi-static solver", has the method and its verification. */
+#ifndef R2I2_PHYSICS_MEMBRANE_NEWTON_H
+#define R2I2_PHYSICS_MEMBRANE_NEWTON_H
+
+#include "physics/membrane/solver.h"
+
+typedef struct {
+  double residual_tol;     /* |grad Pi|_2 / (|p| A) at the target pressure (A: pressurised area) */
+  double path_tol;         /* the same on the way there (the load levels only carry the path) */
+  int max_iterations;      /* Newton iterations per load step before the step is cut */
+  double first_fraction;   /* first load step from rest, as a fraction of the target pressure */
+  int max_load_steps;      /* load steps at most (accepted and cut) */
+  int max_total_iterations; /* Newton iterations at most over the whole path */
+  double max_growth;       /* largest ratio between successive load levels from rest */
+  int eigen_iterations;    /* inverse iterations for the lowest eigenvalue (0: inertia only) */
+  /* progress notes for run.log (NULL: none): a complete sentence each */
+  void (*note)(void *ctx, const char *msg);
+  void *note_ctx;
+} r2i2_mem_newton_settings;
+
+void r2i2_mem_newton_settings_default(r2i2_mem_newton_settings *s);
+
+typedef struct {
+  int converged;           /* the target pressure's equilibrium within residual_tol */
+  int stable;              /* its Hessian is positive definite (LL^T without a shift) */
+  double lambda_min;       /* the Hessian's lowest eigenvalue there, N/m (NAN: not computed) */
+  double lambda_scale;     /* its mean diagonal, N/m: lambda_min / lambda_scale is the relative margin */
+  double residual;         /* |grad Pi|_2 / (|p| A) */
+  double energy;           /* Pi at the end, J */
+  int iterations;          /* Newton iterations, all load steps */
+  int factorizations;      /* numeric factorisations (shifted tries included) */
+  int load_steps;          /* accepted load steps */
+  int cut_steps;           /* load steps cut (Newton did not converge in max_iterations) */
+  int bifurcations;        /* equilibria on the path found unstable, left along the critical mode */
+  double p_bifurcation;    /* the first of them, Pa (NAN: none) */
+  double t_assembly, t_factor, t_solve, t_eigen, t_total; /* wall s */
+  double factor_nnz;       /* entries of L */
+  int unknowns;            /* free coordinates */
+} r2i2_mem_newton_status;
+
+typedef struct r2i2_mem_newton r2i2_mem_newton;
+
+/* Builds the sparsity pattern and the CHOLMOD analysis for the model of m (kept by
+ * reference: m must outlive the solver and keep its seal pattern). */
+int r2i2_mem_newton_create(r2i2_mem *m, r2i2_mem_newton **q);
+void r2i2_mem_newton_destroy(r2i2_mem_newton **q);
+
+/* From the current positions and pressure of m to the equilibrium at pressure p along
+ * the load path; writes the positions (velocities zero), energies, volumes and the
+ * pressure work into m. A load step that Newton cannot finish is cut; when the cuts run
+ * out the solve stops with R2I2_NUMERIC naming the pressure reached, and m keeps the last
+ * equilibrium. Not converged or not stable are statuses, not errors. */
+int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settings *set,
+                          r2i2_mem_newton_status *st);
+
+/* The stability of the current state of m at pressure p (e.g. the explicit solver's
+ * equilibrium): the Hessian assembled there, factored without a shift (positive
+ * definite: stable), the lowest eigenvalue by eigen_iterations inverse iterations, the
+ * residual |grad Pi| / (p A). Positions are not changed. */
+int r2i2_mem_newton_certify(r2i2_mem_newton *q, double p, int eigen_iterations, r2i2_mem_newton_status *st);
+
+/* The energy Pi, its gradient (3 ndof, fixed coordinates zero) at the current positions
+ * of m and pressure p (for tests: the assembled gradient against the explicit force). */
+int r2i2_mem_newton_gradient(r2i2_mem_newton *q, double p, double *grad, double *energy);
+
+/* For tests: the largest difference between H v and the central difference of the
+ * gradient along a fixed pseudo-random direction v (step h, m), relative to |H v|. */
+double r2i2_mem_newton_hessian_error(r2i2_mem_newton *q, double p, double h);
+
+#endif

@@ -1,0 +1,215 @@
+/* The quasi-static solver (physics/membrane/newton.h) against the analytic checks and
+ * the explicit solver on the same meshes:
+ *   g  the assembled gradient of the whole model against differences of its energy, and
+ *      the energy against the explicit solver's energies at the same state;
+ *   h  Hencky's clamped disc (w0 = 0.6320 a q^(1/3), nu = 0.38): the explicit solver's
+ *      answer on the same mesh within 0.5 %, the theory within 2 % (16 rings, as
+ *      test_hencky), and a stable minimum;
+ *   b  the Mylar balloon with bending off (tension field): rim radius, thickness and
+ *      volume within 1.5 % of Paulsen's inextensible values on 16 rings (the explicit
+ *      test's tolerance; its mesh error) and within 0.5 % of the explicit solver;
+ *   s  the answer does not depend on the load path: one step from rest or the default
+ *      continuation give the same Hencky state to 1e-6 of w0. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "meshes.h"
+#include "physics/membrane/newton.h"
+#include "sheet_problem.h"
+
+static const double E = 510e6, H = 1.5e-4, NU = 0.38;
+
+static void print_note(void *ctx, const char *msg)
+{
+  (void)ctx;
+  fprintf(stderr, "  %s\n", msg);
+}
+
+static void disc_problem(r2i2_mem_problem *pb, const test_mesh *dm)
+{
+  r2i2_mem_problem_default(pb);
+  test_clamped_disc_problem(pb, dm);
+  pb->E = E;
+  pb->nu = NU;
+  pb->thickness = H;
+  pb->density = 1100;
+}
+
+static double centre_deflection(const r2i2_mem *m, int nnodes)
+{
+  double *xyz = malloc((size_t)nnodes * 3 * sizeof(double));
+  r2i2_mem_positions(m, 0, xyz);
+  double w0 = xyz[2];
+  free(xyz);
+  return w0;
+}
+
+static void gradient_check(void)
+{
+  const double a = 0.05, p = 2300.0;
+  test_mesh dm = test_disc(a, 6);
+  r2i2_mem_problem pb;
+  test_sheet_problem(&pb, &dm); /* two sheets, rim fused, bending on */
+  pb.set.ramp_time = 1e-3;
+  r2i2_mem *m = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  r2i2_mem_status st;
+  CHECK_OK(r2i2_mem_relax(m, p, 0, 400, &st)); /* an inflating, not yet equilibrated state */
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  if (!q) {
+    r2i2_mem_destroy(&m);
+    test_mesh_free(&dm);
+    return;
+  }
+  int n = 3 * (2 * dm.nnodes);
+  double *g = calloc((size_t)n, sizeof(double)), pi = 0;
+  CHECK_OK(r2i2_mem_newton_gradient(q, p, g, &pi));
+  /* the same state's energy as the explicit solver sums it: strain + bending - p V */
+  r2i2_mem_energy en;
+  r2i2_mem_energy_get(m, &en);
+  double pi_explicit = en.strain_energy + en.bending_energy - p * en.volume;
+  fprintf(stderr, "gradient: Pi %.9e J (explicit solver's terms %.9e J)\n", pi, pi_explicit);
+  CHECK_REL(pi, pi_explicit, 1e-9);
+  double herr = r2i2_mem_newton_hessian_error(q, p, 1e-9);
+  fprintf(stderr, "gradient: assembled Hessian against differences of the gradient: %.2e\n", herr);
+  CHECK(herr < 1e-6);
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  free(g);
+  test_mesh_free(&dm);
+}
+
+static void hencky(int path_check)
+{
+  const double a = 0.05, qq = 0.003, p = qq * E * H / a;
+  test_mesh dm = test_disc(a, 16);
+  r2i2_mem_problem pb;
+  disc_problem(&pb, &dm);
+  r2i2_mem *m = NULL, *mx = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  if (!q)
+    return;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  r2i2_mem_newton_status st;
+  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+  double w0 = centre_deflection(m, dm.nnodes), want = 0.6320 * a * cbrt(qq);
+  fprintf(stderr, "hencky (quasi-static): w0 %.7g m, theory %.7g m (%+.3f %%), %d load steps, %d iterations, "
+                  "%d factorisations, residual %.2e, stable %d, lambda_min %.3g N/m, %.3f s\n",
+          w0, want, 100 * (w0 - want) / want, st.load_steps, st.iterations, st.factorizations, st.residual, st.stable,
+          st.lambda_min, st.t_total);
+  CHECK(st.converged);
+  CHECK(st.stable);
+  CHECK(st.lambda_min > 0);
+  CHECK_REL(w0, want, 0.02);
+  if (path_check) { /* one load step from rest */
+    r2i2_mem_newton_destroy(&q);
+    r2i2_mem_destroy(&m);
+    CHECK_OK(r2i2_mem_create(&pb, &m));
+    CHECK_OK(r2i2_mem_newton_create(m, &q));
+    set.first_fraction = 1.0;
+    CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+    double w1 = centre_deflection(m, dm.nnodes);
+    fprintf(stderr, "hencky, one load step: w0 %.9g m against %.9g m on the continuation path\n", w1, w0);
+    CHECK(st.converged);
+    CHECK_REL(w1, w0, 1e-6);
+  } else { /* the explicit solver on the same mesh */
+    CHECK_OK(r2i2_mem_create(&pb, &mx));
+    r2i2_mem_status sx;
+    CHECK_OK(r2i2_mem_relax(mx, p, 0, 400000, &sx));
+    double wx = centre_deflection(mx, dm.nnodes);
+    fprintf(stderr, "hencky (explicit): w0 %.7g m, quasi-static %+.4f %% from it\n", wx, 100 * (w0 - wx) / wx);
+    CHECK(sx.converged);
+    CHECK_REL(w0, wx, 0.005);
+    r2i2_mem_destroy(&mx);
+  }
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  test_mesh_free(&dm);
+}
+
+static void balloon_measures(const r2i2_mem *m, const test_mesh *dm, double a, double out[3])
+{
+  double *top = malloc((size_t)dm->nnodes * 3 * sizeof(double)), *bot = malloc((size_t)dm->nnodes * 3 * sizeof(double));
+  r2i2_mem_positions(m, 0, top);
+  r2i2_mem_positions(m, 1, bot);
+  double rim = 0;
+  int nb = 0;
+  for (int i = 0; i < dm->nnodes; ++i)
+    if (dm->boundary[i]) {
+      rim += hypot(top[3 * i], top[3 * i + 1]);
+      ++nb;
+    }
+  r2i2_mem_energy en;
+  r2i2_mem_energy_get(m, &en);
+  out[0] = rim / nb / a;
+  out[1] = (top[2] - bot[2]) / a;
+  out[2] = en.volume / (a * a * a);
+  free(top);
+  free(bot);
+}
+
+static void balloon(void)
+{
+  const double a = 0.05, p = 1000;
+  test_mesh dm = test_disc(a, 16);
+  r2i2_mem_problem pb;
+  test_sheet_problem(&pb, &dm);
+  pb.bending = 0;
+  pb.set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
+  pb.set.ramp_time = 5e-3;
+  pb.set.imperfection = 0;
+  pb.set.residual_tol = 1e-4;
+  pb.set.energy_tol = 1e-6;
+  r2i2_mem *m = NULL, *mx = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  if (!q)
+    return;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  set.note = print_note;
+  set.first_fraction = 1.0; /* an inextensible balloon takes its shape at any pressure */
+  r2i2_mem_newton_status st;
+  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+  double qs[3], ex[3];
+  balloon_measures(m, &dm, a, qs);
+  fprintf(stderr, "balloon (quasi-static): rim %.5f a (0.76276), thickness %.5f a (0.91389), volume %.5f a^3 "
+                  "(1.21852); %d load steps, %d iterations, residual %.2e, stable %d, lambda_min %.3g N/m, %.3f s\n",
+          qs[0], qs[1], qs[2], st.load_steps, st.iterations, st.residual, st.stable, st.lambda_min, st.t_total);
+  CHECK(st.converged);
+  CHECK_REL(qs[0], 0.76276, 0.015);
+  CHECK_REL(qs[1], 0.91389, 0.015);
+  CHECK_REL(qs[2], 1.21852, 0.015);
+  CHECK_OK(r2i2_mem_create(&pb, &mx));
+  r2i2_mem_status sx;
+  CHECK_OK(r2i2_mem_relax(mx, p, 0, 600000, &sx));
+  balloon_measures(mx, &dm, a, ex);
+  fprintf(stderr, "balloon (explicit): rim %.5f a, thickness %.5f a, volume %.5f a^3\n", ex[0], ex[1], ex[2]);
+  for (int k = 0; k < 3; ++k)
+    CHECK_REL(qs[k], ex[k], 0.005);
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  r2i2_mem_destroy(&mx);
+  test_mesh_free(&dm);
+}
+
+int main(int argc, char **argv)
+{
+  const char *which = argc > 1 ? argv[1] : "ghbs";
+  if (strchr(which, 'g'))
+    gradient_check();
+  if (strchr(which, 'h'))
+    hencky(0);
+  if (strchr(which, 's'))
+    hencky(1);
+  if (strchr(which, 'b'))
+    balloon();
+  return check_result("test_membrane_newton");
+}
