@@ -530,6 +530,8 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   r2i2_mem_newton_settings set;
   r2i2_mem_newton_settings_default(&set);
   set.residual_tol = fmin(set.residual_tol, c->solver.membrane.residual_tol);
+  if (c->solver.membrane.increments > 1) /* at least that many load steps from rest */
+    set.max_growth = fmin(set.max_growth, pow(1.0 / set.first_fraction, 1.0 / (c->solver.membrane.increments - 1)));
   set.note = log_note;
   set.note_ctx = log;
   r2i2_mem_newton_status *ns = &mb->nst;

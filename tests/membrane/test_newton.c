@@ -9,7 +9,14 @@
  *      volume within 1.5 % of Paulsen's inextensible values on 16 rings (the explicit
  *      test's tolerance; its mesh error) and within 0.5 % of the explicit solver;
  *   s  the answer does not depend on the load path: one step from rest or the default
- *      continuation give the same Hencky state to 1e-6 of w0. */
+ *      continuation give the same Hencky state to 1e-6 of w0;
+ *   j  hard cases (the explicit solver's test_membrane_stability ones) stay finite and
+ *      agree with it: 100 kPa in one load step on a 40 x 20 mm pillow with bending, a
+ *      mesh of slivers (aspect 20) at 5 kPa; volumes within 0.5 % of the explicit
+ *      solver's, stable minima, the work of a path of five or more load steps = the
+ *      stored energy within 1 % (the work is p dV integrated over the levels);
+ *      and a path that cannot be followed (an iteration budget of 3) stops with a
+ *      diagnostic naming the pressure reached, its state finite. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -200,9 +207,84 @@ static void balloon(void)
   test_mesh_free(&dm);
 }
 
+static void pillow_case(const char *what, const test_mesh *rm, double p, double first)
+{
+  r2i2_mem_problem pb;
+  test_sheet_problem(&pb, rm);
+  pb.set.residual_tol = 1e-5;
+  pb.set.energy_tol = 1e-7;
+  pb.set.ramp_time = 2e-3;
+  pb.set.mass_scaling = 5e-7;
+  r2i2_mem *m = NULL, *mx = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  CHECK_OK(r2i2_mem_create(&pb, &mx));
+  if (!q || !mx)
+    return;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  set.first_fraction = first;
+  r2i2_mem_newton_status st;
+  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+  r2i2_mem_status sx;
+  CHECK_OK(r2i2_mem_relax(mx, p, 0, 400000, &sx));
+  r2i2_mem_energy e, ex;
+  r2i2_mem_energy_get(m, &e);
+  r2i2_mem_energy_get(mx, &ex);
+  double stored = e.strain_energy + e.bending_energy + e.dissipated;
+  fprintf(stderr, "%s: quasi-static V %.6e m^3 (explicit %.6e, %+.4f %%), %d load steps, %d iterations, stable %d "
+                  "(lambda_min %.3g N/m), work %.6e J, stored %.6e J (%+.3f %%)\n",
+          what, e.volume, ex.volume, 100 * (e.volume - ex.volume) / ex.volume, st.load_steps, st.iterations, st.stable,
+          st.lambda_min, e.pressure_work, stored, 100 * (stored - e.pressure_work) / e.pressure_work);
+  CHECK(st.converged && sx.converged);
+  CHECK(st.stable && st.lambda_min > 0);
+  CHECK(isfinite(e.volume));
+  CHECK_REL(e.volume, ex.volume, 0.005);
+  if (st.load_steps >= 5) /* the work integrates p dV over the levels: a path of one step has no such integral */
+    CHECK_REL(stored, e.pressure_work, 0.01);
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  r2i2_mem_destroy(&mx);
+}
+
+static void hard_cases(void)
+{
+  test_mesh rm = test_rect(0.04, 0.02, 24, 12);
+  pillow_case("sudden 100 kPa", &rm, 100e3, 1.0);
+  test_mesh sm = test_rect(0.04, 0.02, 24, 12); /* every other column squeezed to its neighbour */
+  for (int i = 0; i < sm.nnodes; ++i) {
+    int col = i % 25;
+    if (col % 2 == 1 && col < 24)
+      sm.xy[2 * i] -= 0.95 * (0.04 / 24);
+  }
+  pillow_case("slivers", &sm, 5e3, 1.0 / 64.0);
+  /* a budget too small to reach the pressure: a diagnostic, the last equilibrium kept */
+  r2i2_mem_problem pb;
+  test_sheet_problem(&pb, &rm);
+  r2i2_mem *m = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  if (q) {
+    r2i2_mem_newton_settings set;
+    r2i2_mem_newton_settings_default(&set);
+    set.max_total_iterations = 3;
+    r2i2_mem_newton_status st;
+    CHECK_FAILS(r2i2_mem_newton_solve(q, 5e3, &set, &st), R2I2_NUMERIC, "the budget");
+    r2i2_mem_energy e;
+    r2i2_mem_energy_get(m, &e);
+    CHECK(isfinite(e.volume) && isfinite(e.strain_energy));
+  }
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  test_mesh_free(&rm);
+  test_mesh_free(&sm);
+}
+
 int main(int argc, char **argv)
 {
-  const char *which = argc > 1 ? argv[1] : "ghbs";
+  const char *which = argc > 1 ? argv[1] : "ghsbj";
   if (strchr(which, 'g'))
     gradient_check();
   if (strchr(which, 'h'))
@@ -211,5 +293,7 @@ int main(int argc, char **argv)
     hencky(1);
   if (strchr(which, 'b'))
     balloon();
+  if (strchr(which, 'j'))
+    hard_cases();
   return check_result("test_membrane_newton");
 }
