@@ -194,8 +194,10 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_limits *L = &c->limits;
   double dt = r2i2_mem_step(mb->m), steps = 0;
+  /* stages the quasi-static solver takes (inflations with fused seals) have no steps */
+  const int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC && c->solver.seal.mode == R2I2_SEALMODE_FUSED;
   for (int st = r2i2_scene_stage(scene); st < c->nstages; ++st)
-    if (r2i2_scene_runs(scene, st, R2I2_PHYS_MEMBRANE))
+    if (r2i2_scene_runs(scene, st, R2I2_PHYS_MEMBRANE) && !(newton && c->stages[st].pressure > 0))
       steps += ceil(c->stages[st].duration / dt);
   steps = fmin(steps, (double)(c->solver.membrane.max_steps - mb->steps));
   double tsteps = steps * r2i2_mem_triangles(mb->m), est = tsteps * L->triangle_step_cost;

@@ -21,6 +21,8 @@ if(NOT R2I2_SANITIZE)
 endif()
 r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
+r2i2_script_test(test_membrane_scene_quasistatic LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_quasistatic.py)
 r2i2_test(test_membrane_curvature LABEL verification SOURCES test_curvature.c)
 r2i2_test(test_membrane_chambers LABEL verification SOURCES test_chambers.c TIMEOUT 600)
 # the 3x3 grid: three configurations (about 20 s CPU); one under the sanitizers
