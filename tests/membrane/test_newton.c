@@ -10,6 +10,9 @@
  *      test's tolerance; its mesh error) and within 0.5 % of the explicit solver;
  *   s  the answer does not depend on the load path: one step from rest or the default
  *      continuation give the same Hencky state to 1e-6 of w0;
+ *   t  the inextensible flat tube (W x 8W, tension field, bending off): section
+ *      thickness and seam width within 1 % of 2W/pi (a 24-gon: 0.29 %, as test_tube)
+ *      and within 0.5 % of the explicit solver;
  *   j  hard cases (the explicit solver's test_membrane_stability ones) stay finite and
  *      agree with it: 100 kPa in one load step on a 40 x 20 mm pillow with bending, a
  *      mesh of slivers (aspect 20) at 5 kPa; volumes within 0.5 % of the explicit
@@ -207,6 +210,62 @@ static void balloon(void)
   test_mesh_free(&dm);
 }
 
+static void tube_measures(const r2i2_mem *m, const test_mesh *rm, int nx, int ny, double out[2])
+{
+  double *top = malloc((size_t)rm->nnodes * 3 * sizeof(double)), *bot = malloc((size_t)rm->nnodes * 3 * sizeof(double));
+  r2i2_mem_positions(m, 0, top);
+  r2i2_mem_positions(m, 1, bot);
+  int i = nx / 2, c = (ny / 2) * (nx + 1) + i, s0 = i, s1 = ny * (nx + 1) + i;
+  out[0] = hypot(hypot(top[3 * c] - bot[3 * c], top[3 * c + 1] - bot[3 * c + 1]), top[3 * c + 2] - bot[3 * c + 2]);
+  out[1] = hypot(hypot(top[3 * s1] - top[3 * s0], top[3 * s1 + 1] - top[3 * s0 + 1]), top[3 * s1 + 2] - top[3 * s0 + 2]);
+  free(top);
+  free(bot);
+}
+
+static void tube(void)
+{
+  const double W = 0.02, p = 1000;
+  const int nx = 64, ny = 12;
+  test_mesh rm = test_rect(8 * W, W, nx, ny);
+  r2i2_mem_problem pb;
+  test_sheet_problem(&pb, &rm);
+  pb.bending = 0;
+  pb.set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
+  pb.set.ramp_time = 2e-3;
+  pb.set.imperfection = 0;
+  pb.set.residual_tol = 1e-4;
+  pb.set.energy_tol = 1e-6;
+  r2i2_mem *m = NULL, *mx = NULL;
+  r2i2_mem_newton *q = NULL;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  CHECK_OK(r2i2_mem_create(&pb, &mx));
+  if (!q || !mx)
+    return;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  set.first_fraction = 1.0; /* inextensible: the shape at any pressure */
+  r2i2_mem_newton_status st;
+  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+  r2i2_mem_status sx;
+  CHECK_OK(r2i2_mem_relax(mx, p, 0, 600000, &sx));
+  double a[2], b[2], want = 2 * W / M_PI;
+  tube_measures(m, &rm, nx, ny, a);
+  tube_measures(mx, &rm, nx, ny, b);
+  fprintf(stderr, "tube (quasi-static): thickness %.5f W, width %.5f W (2/pi = %.5f); explicit %.5f W, %.5f W; %d "
+                  "iterations, stable %d, %.2f s\n",
+          a[0] / W, a[1] / W, 2 / M_PI, b[0] / W, b[1] / W, st.iterations, st.stable, st.t_total);
+  CHECK(st.converged && sx.converged);
+  for (int k = 0; k < 2; ++k) {
+    CHECK_REL(a[k], want, 0.01);
+    CHECK_REL(a[k], b[k], 0.005);
+  }
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  r2i2_mem_destroy(&mx);
+  test_mesh_free(&rm);
+}
+
 static void pillow_case(const char *what, const test_mesh *rm, double p, double first)
 {
   r2i2_mem_problem pb;
@@ -284,7 +343,7 @@ static void hard_cases(void)
 
 int main(int argc, char **argv)
 {
-  const char *which = argc > 1 ? argv[1] : "ghsbj";
+  const char *which = argc > 1 ? argv[1] : "ghsbtj";
   if (strchr(which, 'g'))
     gradient_check();
   if (strchr(which, 'h'))
@@ -293,6 +352,8 @@ int main(int argc, char **argv)
     hencky(1);
   if (strchr(which, 'b'))
     balloon();
+  if (strchr(which, 't'))
+    tube();
   if (strchr(which, 'j'))
     hard_cases();
   return check_result("test_membrane_newton");
