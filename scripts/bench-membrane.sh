@@ -1,7 +1,7 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|quasistatic|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator on the case
 #           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
@@ -33,6 +33,11 @@
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width) on the
 #           converged setting, with `r2i2 sweep` (CSV and PNG copied to the current folder;
 #           about 4 min on two cores; SWEEP_RAMPS="50 ms,80 ms" also runs the slower ramp)
+# quasistatic: the quasi-static solver (solver.membrane.method: quasistatic) against the
+#           explicit one on the same meshes: the 28x28 actuator on the default case's mesh
+#           (3 / 0.75 mm), the sealed case's (3 / 1 mm) and the converged setting (1 / 0.35
+#           mm; about 4 min), with the cost split of each quasi-static run (assembly,
+#           factorisation, solves, eigenvalue) and its load steps and factorisations
 #
 # The 28x28 prescribed-seal actuator is cases/bend-diamond-28x28-sealed (leads 0.4 mm
 # long, on the band for any t >= 1 mm; cases/bend-diamond-28x28 itself runs the whole
@@ -257,7 +262,26 @@ sweep() {
   echo "(sweep.csv and the plots copied to $(pwd))"
 }
 
+quasistatic() {
+  echo "## quasi-static against explicit, 28x28 ($(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg) at the start)"
+  echo "| mesh | method | unknowns or elements | included deg | twist deg | stable | lowest eigenvalue N/m | load steps | Newton its | factorisations | L entries | membrane wall s | assembly s | factor s | solves s | eigen s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  for d in 28x28-sealed 28x28-converged; do
+    make_case q$d $d
+    for meth in explicit quasistatic; do
+      run q$d --set solver.membrane.method=$meth
+      k=stages.inflate.membrane
+      if [ $meth = quasistatic ]; then
+        echo "| $d | $meth | $(value q$d membrane.elements) | $(value q$d membrane.bend_angle.included) | $(value q$d membrane.twist_angle) | $(value q$d $k.stable) | $(value q$d $k.lowest_eigenvalue) | $(value q$d $k.load_steps) | $(value q$d $k.newton_iterations) | $(value q$d $k.hessian.factorizations) | $(value q$d $k.hessian.factor_entries) | $(value q$d membrane.wall_time) | $(value q$d $k.hessian.assembly.wall_time) | $(value q$d $k.hessian.factorization.wall_time) | $(value q$d $k.hessian.solves.wall_time) | $(value q$d $k.hessian.eigenvalue.wall_time) |"
+      else
+        echo "| $d | $meth | $(value q$d membrane.elements) | $(value q$d membrane.bend_angle.included) | $(value q$d membrane.twist_angle) | $(value q$d $k.stable) | $(value q$d $k.lowest_eigenvalue) | - | - | $(value q$d $k.hessian.factorizations) | - | $(value q$d membrane.wall_time) | - | - | - | - |"
+      fi
+    done
+  done
+}
+
 case $what in
+  quasistatic) quasistatic ;;
   bench) bench ;;
   converge) converge ;;
   continuation) continuation ;;
@@ -267,5 +291,5 @@ case $what in
   sweep) sweep ;;
   walltime) walltime ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|quasistatic|all]" >&2; exit 64 ;;
 esac
