@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/error.h"
+
 /* Largest eigenvector of a symmetric 3x3 matrix by power iteration from a fixed start. */
 static void power(const double A[3][3], const double start[3], double v[3])
 {
@@ -63,8 +65,7 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
   }
   double L = x1 - x0, W = y1 - y0, yc = 0.5 * (y0 + y1), xm = 0.5 * (x0 + x1);
   double *pts = malloc((size_t)nnodes * 3 * sizeof(double));
-  if (!pts)
-    return -1;
+  R2I2_CHECK(pts, R2I2_MEMORY, "cannot allocate the bend measure's %d points", nnodes);
   double dir[2][3], trans[2][3], centre[2][3];
   int rc = 0;
   for (int side = 0; side < 2; ++side) {
@@ -103,7 +104,7 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     else
       b->nright = n;
     if (n < 3 || ni == 0 || no == 0) {
-      rc = -1;
+      rc = R2I2_MEM_NOT_MEASURABLE;
       break;
     }
     double c[3], d1[3], d2[3];
@@ -119,7 +120,7 @@ int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_
     double cXX = sXX - sX * sX / s1, cXY = sXY - sX * sY / s1, cYY = sYY - sY * sY / s1;
     double det = cXX * cYY - cXY * cXY;
     if (!(det > 0)) {
-      rc = -1;
+      rc = R2I2_MEM_NOT_MEASURABLE;
       break;
     }
     for (int d = 0; d < 3; ++d) {
@@ -170,7 +171,7 @@ static int arm_slope(int nnodes, const double *xy, const double *w, const double
       sm[d] += w[i] * mid[3 * i + d];
   }
   if (!(sw > 0))
-    return -1;
+    return R2I2_MEM_NOT_MEASURABLE;
   double xb = sx / sw, sxx = 0;
   g[0] = g[1] = g[2] = 0;
   for (int i = 0; i < nnodes; ++i) {
@@ -183,7 +184,7 @@ static int arm_slope(int nnodes, const double *xy, const double *w, const double
   }
   double n = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   if (!(sxx > 0) || !(n > 0))
-    return -1;
+    return R2I2_MEM_NOT_MEASURABLE;
   double s = xb < xm ? -1.0 : 1.0; /* the left arm points to -x */
   for (int d = 0; d < 3; ++d)
     g[d] *= s / n;
@@ -200,8 +201,7 @@ int r2i2_mem_bend_axis(int nnodes, const double *xy, int ntri, const int *tri, c
   }
   double L = x1 - x0, xm = 0.5 * (x0 + x1);
   double *w = calloc((size_t)nnodes, sizeof(double));
-  if (!w)
-    return -1;
+  R2I2_CHECK(w, R2I2_MEMORY, "cannot allocate the arm-axis measure's %d weights", nnodes);
   for (int t = 0; t < ntri; ++t) {
     const int *v = &tri[3 * t];
     double A = 0.5 * fabs((xy[2 * v[1]] - xy[2 * v[0]]) * (xy[2 * v[2] + 1] - xy[2 * v[0] + 1]) -

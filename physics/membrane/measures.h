@@ -3,6 +3,10 @@
 #ifndef R2I2_PHYSICS_MEMBRANE_MEASURES_H
 #define R2I2_PHYSICS_MEMBRANE_MEASURES_H
 
+/* A measure's status when the shape does not allow it (a status, not an error: errors,
+ * such as R2I2_MEMORY, are negative) */
+enum { R2I2_MEM_NOT_MEASURABLE = 1 };
+
 typedef struct {
   double included;     /* angle between the two end arms, deg: 180 when straight */
   double deflection;   /* 180 - included, deg: 0 when straight */
@@ -15,7 +19,8 @@ typedef struct {
 /* A long actuator along x: the arms are the reference bands x in [x0 + 0.06 L, x0 + 0.30 L]
  * and its mirror; the centreline is |y - yc| <= 0.15 W. Lines are fitted by principal
  * components to the mid-surface points; directions point from the middle outward.
- * Returns 0, or -1 when an arm has fewer than 3 centreline nodes. */
+ * Returns 0, R2I2_MEM_NOT_MEASURABLE when an arm has fewer than 3 centreline nodes, or
+ * R2I2_MEMORY. */
 int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_bend_measure *b);
 
 /* The arm-axis bend measure (an additional, wrinkle-robust definition of the same
@@ -34,7 +39,8 @@ typedef struct {
 } r2i2_bend_axis;
 
 /* xy: nnodes reference points; tri: 3*ntri node indices; mid: 3*nnodes mid-surface points.
- * Returns 0, or -1 when a band (or half band) holds no area or no axial extent. */
+ * Returns 0, R2I2_MEM_NOT_MEASURABLE when a band (or half band) holds no area or no axial
+ * extent, or R2I2_MEMORY. */
 int r2i2_mem_bend_axis(int nnodes, const double *xy, int ntri, const int *tri, const double *mid, r2i2_bend_axis *b);
 
 /* Dominant unit direction (largest principal axis) of n points p[3*i] (weights none)

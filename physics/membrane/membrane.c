@@ -475,7 +475,9 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_balance_error"), bal, "1"));
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   r2i2_bend_measure bm;
-  if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0) {
+  int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
+  R2I2_CALL(rbm < 0 ? rbm : 0);
+  if (rbm == 0) {
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle_signed"), bm.twist_signed, "deg"));
@@ -790,7 +792,9 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                 "fields.h5 'displacement' is the mid-surface (mean of the two sheets); "
                                 "'displacement_top' and 'displacement_bottom' are the sheets"));
   r2i2_bend_measure bm;
-  if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0) {
+  int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
+  R2I2_CALL(rbm < 0 ? rbm : 0);
+  if (rbm == 0) {
     R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.included", bm.included, "deg"));
     R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.deflection", bm.deflection, "deg"));
     R2I2_CALL(r2i2_summary_string(s, "membrane.bend_angle.meaning",
@@ -806,7 +810,9 @@ static int membrane_write(r2i2_scene *scene, void *content)
                   "twist %+.2f deg (right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
   }
   r2i2_bend_axis ba;
-  if (r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba) == 0) {
+  int rba = r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba);
+  R2I2_CALL(rba < 0 ? rba : 0);
+  if (rba == 0) {
     R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_included", ba.included, "deg"));
     R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_deflection", ba.deflection, "deg"));
     R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.arm_turn", fmax(ba.arm_turn[0], ba.arm_turn[1]), "deg"));

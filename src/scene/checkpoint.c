@@ -73,18 +73,6 @@ int r2i2_ckpt_get(r2i2_ckpt_in *in, void *data, size_t n, const char *what)
 int r2i2_ckpt_get_i64(r2i2_ckpt_in *in, int64_t *v, const char *what) { return r2i2_ckpt_get(in, v, sizeof *v, what); }
 int r2i2_ckpt_get_f64(r2i2_ckpt_in *in, double *v, const char *what) { return r2i2_ckpt_get(in, v, sizeof *v, what); }
 
-int r2i2_ckpt_peek_count(r2i2_ckpt_in *in, size_t *n, const char *what)
-{
-  int64_t c = 0;
-  size_t pos = in->pos;
-  R2I2_CALL(r2i2_ckpt_get_i64(in, &c, what));
-  in->pos = pos;
-  R2I2_CHECK(c >= 0 && (uint64_t)c <= (in->len - in->pos) / sizeof(double), R2I2_CASE,
-             "checkpoint '%s': %s has an impossible length %lld", in->file, what, (long long)c);
-  *n = (size_t)c;
-  return 0;
-}
-
 int r2i2_ckpt_get_doubles(r2i2_ckpt_in *in, double *v, size_t n, const char *what)
 {
   int64_t c = 0;

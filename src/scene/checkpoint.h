@@ -50,8 +50,6 @@ int r2i2_ckpt_get_i64(r2i2_ckpt_in *in, int64_t *v, const char *what);
 int r2i2_ckpt_get_f64(r2i2_ckpt_in *in, double *v, const char *what);
 /* Exactly n doubles (a different count is refused naming what). */
 int r2i2_ckpt_get_doubles(r2i2_ckpt_in *in, double *v, size_t n, const char *what);
-/* The count of the next array (not consumed). */
-int r2i2_ckpt_peek_count(r2i2_ckpt_in *in, size_t *n, const char *what);
 
 /* Header + body to file (via file.tmp and a rename). */
 int r2i2_ckpt_write_file(const char *file, const r2i2_ckpt_id *id, const r2i2_ckpt_out *body);

@@ -2,7 +2,7 @@
  *
  * A physics is an ops table (name, what it needs, setup, advance, write, destroy) and a
  * content pointer it owns. Physics never include each other: they exchange named
- * fields through the scene's field store (scene/fields.h). */
+ * fields through the scene's field store (scene/store.h). */
 #ifndef R2I2_SCENE_PHYSICS_H
 #define R2I2_SCENE_PHYSICS_H
 

@@ -128,12 +128,15 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
   }
 
   r2i2_sweep_point pts[MAX_LEVELS];
-  static char text[MAX_LEVELS][R2I2_SWEEP_MAX_PARAMS][1300];
+  enum { SET_LEN = 1300 }; /* "key=value" of one level's parameter */
+  char *text = malloc((size_t)L * (size_t)np * SET_LEN);
+  R2I2_CHECK(text, R2I2_MEMORY, "cannot allocate the ladder's %d levels", L);
   for (int i = 0; i < L; ++i) {
     pts[i].nsets = np;
     for (int j = 0; j < np; ++j) {
-      snprintf(text[i][j], sizeof text[i][j], "%s=%s", keys[j], vals[j][i]);
-      pts[i].sets[j] = text[i][j];
+      char *t = &text[((size_t)i * (size_t)np + (size_t)j) * SET_LEN];
+      snprintf(t, SET_LEN, "%s=%s", keys[j], vals[j][i]);
+      pts[i].sets[j] = t;
     }
   }
   r2i2_sweep_opts so = *o;
@@ -142,7 +145,9 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     so.jobs = 1; /* one at a time: the wall times are what each level costs alone */
   int status[MAX_LEVELS];
   r2i2_sweep_report rep;
-  R2I2_CALL(r2i2_sweep_points(case_dir, L, pts, &so, log, status, &rep));
+  int rs = r2i2_sweep_points(case_dir, L, pts, &so, log, status, &rep);
+  free(text); /* the levels' settings are read by the sweep only */
+  R2I2_CALL(rs);
   if (!rep.root)
     return 0;
 

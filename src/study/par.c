@@ -45,15 +45,6 @@ void r2i2_par_finalize(void)
 int r2i2_par_rank(void) { return par_rank; }
 int r2i2_par_size(void) { return par_size; }
 
-int r2i2_par_built(void)
-{
-#ifdef R2I2_HAVE_MPI
-  return 1;
-#else
-  return 0;
-#endif
-}
-
 void r2i2_par_max_ints(int *v, int n)
 {
 #ifdef R2I2_HAVE_MPI
@@ -73,13 +64,5 @@ void r2i2_par_sum_ints(int *v, int n)
 #else
   (void)v;
   (void)n;
-#endif
-}
-
-void r2i2_par_barrier(void)
-{
-#ifdef R2I2_HAVE_MPI
-  if (par_started && par_size > 1)
-    MPI_Barrier(MPI_COMM_WORLD);
 #endif
 }

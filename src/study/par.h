@@ -9,11 +9,8 @@ void r2i2_par_init(int *argc, char ***argv);
 void r2i2_par_finalize(void);
 int r2i2_par_rank(void);
 int r2i2_par_size(void);
-/* 1 if this build has MPI. */
-int r2i2_par_built(void);
 /* Every rank's status[k] combined (largest value): each rank fills its own points, 0 elsewhere. */
 void r2i2_par_max_ints(int *v, int n);
 void r2i2_par_sum_ints(int *v, int n);
-void r2i2_par_barrier(void);
 
 #endif

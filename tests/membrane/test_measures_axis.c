@@ -51,7 +51,7 @@ int main(void)
     CHECK_ABS(b.arm_turn[1], turn, 1e-9);
   }
   /* a mesh without area in the bands is refused */
-  CHECK(r2i2_mem_bend_axis(rm.nnodes, rm.xy, 0, rm.tri, mid, &b) == -1);
+  CHECK(r2i2_mem_bend_axis(rm.nnodes, rm.xy, 0, rm.tri, mid, &b) == R2I2_MEM_NOT_MEASURABLE);
   free(mid);
   test_mesh_free(&rm);
   return check_result("test_membrane_measures_axis");
