@@ -51,8 +51,10 @@ file(GLOB_RECURSE R2I2_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.c)
 list(FILTER R2I2_LIB_SOURCES EXCLUDE REGEX "/src/cli/main\\.c$")
 add_library(r2i2lib STATIC ${R2I2_LIB_SOURCES})
-# the membrane hot loop (docs/performance.md): -O3 inlines the kernels; sqrt/atan2 need no errno
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/physics/membrane/solver.c PROPERTIES
+# the membrane hot loop (docs/performance.md): the force pass and the explicit step's
+# velocity update; -O3 inlines the kernels; sqrt/atan2 need no errno
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/physics/membrane/forces.c
+                            ${CMAKE_CURRENT_SOURCE_DIR}/physics/membrane/explicit.c PROPERTIES
                             COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>;-fno-math-errno")
 target_include_directories(r2i2lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(r2i2lib PUBLIC

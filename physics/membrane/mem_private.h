@@ -1,7 +1,8 @@
 /* r2i2 membrane — the model both solvers work on (private to physics/membrane/): the
  * dofs of the two sheets, the elements, hinges, chambers, contact pairs and cohesive
- * pairs that solver.c builds from an r2i2_mem_problem, and the explicit solver's state.
- * The quasi-static solver (newton.c) reads the model and writes the positions. */
+ * pairs that model.c builds from an r2i2_mem_problem, and the explicit solver's state.
+ * forces.c has the force pass over the model, explicit.c the explicit solver (solver.h);
+ * the quasi-static solver (newton.c) reads the model and writes the positions. */
 #ifndef R2I2_PHYSICS_MEMBRANE_MEM_PRIVATE_H
 #define R2I2_PHYSICS_MEMBRANE_MEM_PRIVATE_H
 
@@ -107,7 +108,7 @@ struct r2i2_mem {
   int nhist, hist_every;
   long step_count;
   /* checkpoint: the hook called between steps, and the relaxation in progress (to
-   * resume one from a checkpoint: r2i2_mem_state_get/set at the end of this file) */
+   * resume one from a checkpoint: r2i2_mem_state_get/set in explicit.c) */
   r2i2_mem_hook_fn hook;
   void *hook_ctx;
   int resume;
@@ -117,8 +118,30 @@ struct r2i2_mem {
   int quasi_static;                /* r2i2_mem_set_quasi_static: no ramp to wait for at p = ps */
 };
 
+/* ---- forces.c: the force pass */
+
+/* The packed copies of the elements and hinges (pe, ph, pech), the thread parts, the
+ * force sums and their border slots (pk, bd, sp, si) and the volume runs (cvol, crun,
+ * rch, rv) that r2i2_mem_element_forces reads; once, at the end of the build. */
+int r2i2_mem_pack_items(r2i2_mem *m);
+
+/* Element, hinge, contact and cohesive forces into the force half of pk at applied
+ * pressure p, per-item energies, chamber pressures and volumes; with advance, the
+ * positions first move by dt v. */
+void r2i2_mem_element_forces(r2i2_mem *m, double p, int advance, double dt);
+
+/* Strain, bending, contact and cohesive energy from the per-item energies of the last
+ * force pass. */
+void r2i2_mem_sum_energy(r2i2_mem *m);
+
 /* Recompute the forces, energies, chamber volumes and pressures at the current positions
  * and applied pressure p (after the positions were set from outside the explicit loop). */
 void r2i2_mem_refresh(r2i2_mem *m, double p);
+
+/* x[a] = the position of dof n[a], a < cnt */
+void r2i2_mem_gather_x(const r2i2_mem *m, const int *n, int cnt, double x[][3]);
+
+/* The volume element e (plain order) adds under its sheet at the current positions */
+double r2i2_mem_element_volume(const r2i2_mem *m, int e);
 
 #endif
