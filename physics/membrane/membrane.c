@@ -1,4 +1,4 @@
-/* r2i2 membrane — the scene's "membrane" physics (ops table) on top of solver.c. */
+/* r2i2 membrane — the scene's "membrane" physics (ops table) on top of solver.h. */
 #include "physics/membrane/membrane.h"
 
 #include <math.h>

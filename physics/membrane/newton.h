@@ -5,7 +5,7 @@
  *
  *   Pi(x) = U_membrane + U_bending + U_contact - sum_c p_c V_c
  *
- * over the model solver.c builds (elements, hinges, chambers, contact pairs). The
+ * over the model model.c builds (elements, hinges, chambers, contact pairs). The
  * explicit solver's force is -grad Pi; hessian.h has the second derivatives.
  * Free devices are held by six constraints that remove the rigid motions only (one node
  * fixed, a second kept on the line through it, a third in the plane). Not covered (a

@@ -5,6 +5,8 @@
  * node i of the bottom sheet are one node (fused) when i touches a sealed triangle or is
  * flagged fused; a sealed triangle is one laminate element of double thickness with no
  * pressure. Central differences with lumped mass, dynamic relaxation to rest.
+ * model.c builds the model (mem_private.h), forces.c has the force pass, explicit.c the
+ * relaxation, the checkpoint state and the accessors.
  * docs/membrane.md has the theory, the parameters and the verification. */
 #ifndef R2I2_PHYSICS_MEMBRANE_SOLVER_H
 #define R2I2_PHYSICS_MEMBRANE_SOLVER_H

@@ -101,7 +101,7 @@ static double hinge_energy(const void *c, const double *x, double *grad, double 
   return u;
 }
 
-/* a reference triangle and its gradients (as solver.c's ref_gradients) */
+/* a reference triangle and its gradients (as model.c's ref_gradients) */
 static void ref_triangle(const double X[3][2], double b[3][2], double *area)
 {
   double a2 = (X[1][0] - X[0][0]) * (X[2][1] - X[0][1]) - (X[2][0] - X[0][0]) * (X[1][1] - X[0][1]);
