@@ -165,10 +165,11 @@ static double remove_rigid(r2i2_mem *m)
   return ke0 - ke1;
 }
 
-/* The velocity update of a step from the force sums (r2i2_mem_element_forces): v <- ((1 - cr) v +
- * dt f / m) / (1 + cr) with Rayleigh damping (damped = 1: cr = alpha dt / 2, and the work
- * it dissipates), v + dt f / m without (damped = 0, a constant at each call: the same
- * bits as cr = 0, without its factors 1 and 0); |f|^2 and the kinetic energy summed. */
+/* The velocity update of a step from the force sums (r2i2_mem_element_forces):
+ * v <- ((1 - cr) v + dt f / m) / (1 + cr) with Rayleigh damping (damped = 1:
+ * cr = alpha dt / 2, and the work it dissipates), v + dt f / m without (damped = 0, a
+ * constant at each call: the same bits as cr = 0, without its factors 1 and 0); |f|^2
+ * and the kinetic energy summed. */
 static inline __attribute__((always_inline)) void velocity_update(r2i2_mem *m, double dt, double cr, int damped,
                                                                   double *r2_out, double *ke_out, double *dis_out)
 {

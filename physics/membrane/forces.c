@@ -5,7 +5,6 @@
  * a time through the lane kernels of kernels.h, in a baseline and an AVX2 variant; the
  * energy sums, and the packed copies of the items the pass reads (r2i2_mem_pack_items).
  * Built at -O3 -fno-math-errno (CMakeLists.txt). */
-#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -351,12 +350,12 @@ int r2i2_mem_simd(r2i2_mem *m, int mode)
  * loop works on packed copies: node positions in pk (x y z . fx fy fz . per dof), element
  * and hinge data in pe, ph, dofs and items along one Hilbert curve (curve_order) so that
  * neighbours are visited together and lie close in memory, L items at a time
- * (elem_blocks, hinge_blocks). Each thread runs one part of the items (r2i2_mem_pack_items) and
- * adds their forces into the sums of the dofs only its part touches; the border dofs'
- * slots are summed afterwards, in the same order: the sums do not depend on the number
- * of threads. The volume is summed per chunk of elements in the element loop (cvol,
- * rv), the energy sums are left to r2i2_mem_sum_energy (the relaxation needs them only near
- * convergence). */
+ * (elem_blocks, hinge_blocks). Each thread runs one part of the items
+ * (r2i2_mem_pack_items) and adds their forces into the sums of the dofs only its part
+ * touches; the border dofs' slots are summed afterwards, in the same order: the sums do
+ * not depend on the number of threads. The volume is summed per chunk of elements in
+ * the element loop (cvol, rv), the energy sums are left to r2i2_mem_sum_energy (the
+ * relaxation needs them only near convergence). */
 void r2i2_mem_element_forces(r2i2_mem *m, double p, int advance, double dt)
 {
   chamber_pressures(m, p);
@@ -496,8 +495,8 @@ void r2i2_mem_refresh(r2i2_mem *m, double p)
   m->pres = p;
 }
 
-/* The packed copies of the elements and hinges that r2i2_mem_element_forces reads, and where
- * each of their nodal forces goes. The items are split into nparts parts (one per
+/* The packed copies of the elements and hinges that r2i2_mem_element_forces reads, and
+ * where each of their nodal forces goes. The items are split into nparts parts (one per
  * thread): part t takes the element chunks t nec / nparts .. (t+1) nec / nparts - 1 and
  * the hinge chunks alike (chunks of FBLK blocks of L items). A dof touched by one part
  * only gets its forces added straight into its sums (pk, the force half of its line) by
@@ -514,10 +513,11 @@ static int part_of(int c, int nchunk, int np)
   return t;
 }
 
-/* r2i2_mem_pack_items for one item (an element: k = 3 dofs n, a hinge: k = 4): mark its dofs'
- * owner part (-1 untouched, -2 several), count its border-dof contributions (own <= -3:
- * border dof -3 - own), and point its nodal forces t at the dof's force half or at the
- * next slot line s, listed in its border dof's slots (sp, si, fill) in item order. */
+/* r2i2_mem_pack_items for one item (an element: k = 3 dofs n, a hinge: k = 4): mark its
+ * dofs' owner part (-1 untouched, -2 several), count its border-dof contributions
+ * (own <= -3: border dof -3 - own), and point its nodal forces t at the dof's force half
+ * or at the next slot line s, listed in its border dof's slots (sp, si, fill) in item
+ * order. */
 static void item_mark_owner(int *own, const int *n, int k, int part)
 {
   for (int a = 0; a < k; ++a)
