@@ -427,7 +427,10 @@ static int build(r2i2_mem *m)
   int nq = 0;
   if (p->bending) {
     nq = find_hinges(p, &quad, &qtri);
-    R2I2_CALL(nq);
+    if (nq < 0) {
+      free(order);
+      return nq;
+    }
   }
   int *horder = malloc((size_t)(nq > 0 ? nq : 1) * sizeof *horder);
   int rc = horder ? curve_order(p->xy, box, nq, quad ? quad + 2 : NULL, 2, 4, horder) : R2I2_MEMORY; /* edge midpoints */
@@ -590,8 +593,13 @@ static int build(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       stiff[hq[a]] += m->hk[hh] * g2;
   }
-  if (coh && !m->single)
-    R2I2_CALL(build_cohesive(m, stiff));
+  if (coh && !m->single) {
+    int rcc = build_cohesive(m, stiff);
+    if (rcc < 0) {
+      free(stiff);
+      return rcc;
+    }
+  }
   double dts = INFINITY, target = p->set.mass_scaling, m0 = 0, m1 = 0;
   for (int d = 0; d < nd; ++d)
     if (stiff[d] > 0 && m->mass[d] > 0)
