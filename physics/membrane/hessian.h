@@ -145,6 +145,26 @@ static inline void r2i2_mem_unit_area_jacobian(const double n[3], double q, cons
     }
 }
 
+/* dN/dx for a wing's N = n/|n|^2, n = a x b with a = x_w - x_o1, b = x_w - x_o2 (x_w the
+ * wing node, x_o1 and x_o2 the edge's ends in that order): dn = ([a]_x - [b]_x) dx_w +
+ * [b]_x dx_o1 - [a]_x dx_o2, each through unit_area_jacobian. */
+static inline void r2i2_mem_wing_jacobians(const double a[3], const double b[3], const double n[3], double q,
+                                           double Jw[3][3], double Jo1[3][3], double Jo2[3][3])
+{
+  double A[3][3], B[3][3], J[3][3];
+  r2i2_mem_skew(a, A);
+  r2i2_mem_skew(b, B);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      J[i][j] = A[i][j] - B[i][j];
+  r2i2_mem_unit_area_jacobian(n, q, J, Jw);
+  r2i2_mem_unit_area_jacobian(n, q, B, Jo1);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      J[i][j] = -A[i][j];
+  r2i2_mem_unit_area_jacobian(n, q, J, Jo2);
+}
+
 /* Gradient of s = v . e/|e| at the hinge's nodes, v = x_w - x_o (w a wing, o an end of
  * the edge x2 -> x3): ds = dv . t + v . P de / le with t = e/le, P = I - t t^T. */
 static inline void r2i2_mem_edge_projection_gradient(const double v[3], const double t[3], double le, int w, int o,
@@ -184,43 +204,15 @@ static inline double r2i2_mem_hinge_hessian(const double x[4][3], double k, doub
     return NAN;
   }
   double e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3];
-  for (int d = 0; d < 3; ++d) {
-    e[d] = x[3][d] - x[2][d];
-    a1[d] = x[0][d] - x[2][d];
-    b1[d] = x[0][d] - x[3][d];
-    a2[d] = x[1][d] - x[3][d];
-    b2[d] = x[1][d] - x[2][d];
-  }
-  r2i2_mem_cross(a1, b1, n1);
-  r2i2_mem_cross(a2, b2, n2);
+  r2i2_mem_hinge_frame(x, e, a1, b1, a2, b2, n1, n2);
   double le = sqrt(r2i2_mem_dot(e, e)), t[3] = {e[0] / le, e[1] / le, e[2] / le};
   double q1 = r2i2_mem_dot(n1, n1), q2 = r2i2_mem_dot(n2, n2);
   double N1[3] = {n1[0] / q1, n1[1] / q1, n1[2] / q1}, N2[3] = {n2[0] / q2, n2[1] / q2, n2[2] / q2};
   double t1 = r2i2_mem_dot(a1, t), s1 = r2i2_mem_dot(b1, t), t2 = r2i2_mem_dot(b2, t), s2 = r2i2_mem_dot(a2, t);
   /* dN1/dx_b and dN2/dx_b */
-  double JN1[4][3][3] = {{{0}}}, JN2[4][3][3] = {{{0}}}, A[3][3], Bm[3][3], J[3][3];
-  r2i2_mem_skew(a1, A);
-  r2i2_mem_skew(b1, Bm);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      J[i][j] = A[i][j] - Bm[i][j];
-  r2i2_mem_unit_area_jacobian(n1, q1, J, JN1[0]);
-  r2i2_mem_unit_area_jacobian(n1, q1, Bm, JN1[2]);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      J[i][j] = -A[i][j];
-  r2i2_mem_unit_area_jacobian(n1, q1, J, JN1[3]);
-  r2i2_mem_skew(a2, A);
-  r2i2_mem_skew(b2, Bm);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      J[i][j] = A[i][j] - Bm[i][j];
-  r2i2_mem_unit_area_jacobian(n2, q2, J, JN2[1]);
-  r2i2_mem_unit_area_jacobian(n2, q2, Bm, JN2[3]);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      J[i][j] = -A[i][j];
-  r2i2_mem_unit_area_jacobian(n2, q2, J, JN2[2]);
+  double JN1[4][3][3] = {{{0}}}, JN2[4][3][3] = {{{0}}};
+  r2i2_mem_wing_jacobians(a1, b1, n1, q1, JN1[0], JN1[2], JN1[3]);
+  r2i2_mem_wing_jacobians(a2, b2, n2, q2, JN2[1], JN2[3], JN2[2]);
   /* gradients of le, t1, s1, t2, s2 */
   double gle[4][3] = {{0}}, gt1[4][3], gs1[4][3], gt2[4][3], gs2[4][3];
   for (int d = 0; d < 3; ++d) {

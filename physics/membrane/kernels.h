@@ -149,9 +149,12 @@ static inline double r2i2_mem_atan2(double y, double x)
 /* Discrete hinge: x[0], x[1] the wings, x[2] -> x[3] the shared edge, with triangles
  * (x0, x2, x3) and (x1, x3, x2) consistently oriented. Returns the dihedral angle theta
  * (0 when flat) and its gradient g[4][3]; returns NAN for a degenerate wing. */
-static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
+/* The hinge's edge e = x3 - x2, the wings' edge vectors a1 = x0 - x2, b1 = x0 - x3,
+ * a2 = x1 - x3, b2 = x1 - x2 and the wings' normals n1 = a1 x b1, n2 = a2 x b2
+ * (twice their areas). */
+static inline void r2i2_mem_hinge_frame(const double x[4][3], double e[3], double a1[3], double b1[3], double a2[3],
+                                        double b2[3], double n1[3], double n2[3])
 {
-  double e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3];
   for (int d = 0; d < 3; ++d) {
     e[d] = x[3][d] - x[2][d];
     a1[d] = x[0][d] - x[2][d];
@@ -161,6 +164,12 @@ static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
   }
   r2i2_mem_cross(a1, b1, n1);
   r2i2_mem_cross(a2, b2, n2);
+}
+
+static inline double r2i2_mem_hinge_angle(const double x[4][3], double g[4][3])
+{
+  double e[3], a1[3], b1[3], a2[3], b2[3], n1[3], n2[3];
+  r2i2_mem_hinge_frame(x, e, a1, b1, a2, b2, n1, n2);
   double l2 = r2i2_mem_dot(e, e), le = sqrt(l2);
   double q1 = r2i2_mem_dot(n1, n1), q2 = r2i2_mem_dot(n2, n2);
   if (!(q1 > 0) || !(q2 > 0) || !(le > 0)) {

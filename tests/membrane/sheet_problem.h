@@ -15,15 +15,34 @@ static inline void test_problem_mesh(r2i2_mem_problem *pb, const test_mesh *m)
   pb->tri = m->tri;
 }
 
+/* The sheet card's values (nylon-200d-tpu). */
+static inline void test_sheet_card(r2i2_mem_problem *pb)
+{
+  pb->E = 510e6;
+  pb->nu = 0.38;
+  pb->thickness = 1.5e-4;
+  pb->density = 1100;
+}
+
 static inline void test_sheet_problem(r2i2_mem_problem *pb, const test_mesh *m)
 {
   r2i2_mem_problem_default(pb);
   test_problem_mesh(pb, m);
   pb->fused = m->boundary;
-  pb->E = 510e6;
-  pb->nu = 0.38;
-  pb->thickness = 1.5e-4;
-  pb->density = 1100;
+  test_sheet_card(pb);
+}
+
+/* The inextensible-membrane checks (balloon, tube): test_sheet_problem with bending off,
+ * the tension field, no imperfection, this ramp and tolerances 1e-4 / 1e-6. */
+static inline void test_inextensible_problem(r2i2_mem_problem *pb, const test_mesh *m, double ramp)
+{
+  test_sheet_problem(pb, m);
+  pb->bending = 0;
+  pb->set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
+  pb->set.ramp_time = ramp;
+  pb->set.imperfection = 0;
+  pb->set.residual_tol = 1e-4;
+  pb->set.energy_tol = 1e-6;
 }
 
 /* Hencky's problem on the disc dm (test_disc): one sheet, the rim clamped, bending off

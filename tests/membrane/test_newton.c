@@ -29,7 +29,7 @@
 #include "physics/membrane/newton.h"
 #include "sheet_problem.h"
 
-static const double E = 510e6, H = 1.5e-4, NU = 0.38;
+static const double E = 510e6, H = 1.5e-4; /* the sheet card (test_sheet_card) */
 
 static void print_note(void *ctx, const char *msg)
 {
@@ -41,10 +41,7 @@ static void disc_problem(r2i2_mem_problem *pb, const test_mesh *dm)
 {
   r2i2_mem_problem_default(pb);
   test_clamped_disc_problem(pb, dm);
-  pb->E = E;
-  pb->nu = NU;
-  pb->thickness = H;
-  pb->density = 1100;
+  test_sheet_card(pb);
 }
 
 static double centre_deflection(const r2i2_mem *m, int nnodes)
@@ -169,13 +166,7 @@ static void balloon(void)
   const double a = 0.05, p = 1000;
   test_mesh dm = test_disc(a, 16);
   r2i2_mem_problem pb;
-  test_sheet_problem(&pb, &dm);
-  pb.bending = 0;
-  pb.set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
-  pb.set.ramp_time = 5e-3;
-  pb.set.imperfection = 0;
-  pb.set.residual_tol = 1e-4;
-  pb.set.energy_tol = 1e-6;
+  test_inextensible_problem(&pb, &dm, 5e-3);
   r2i2_mem *m = NULL, *mx = NULL;
   r2i2_mem_newton *q = NULL;
   CHECK_OK(r2i2_mem_create(&pb, &m));
@@ -228,13 +219,7 @@ static void tube(void)
   const int nx = 64, ny = 12;
   test_mesh rm = test_rect(8 * W, W, nx, ny);
   r2i2_mem_problem pb;
-  test_sheet_problem(&pb, &rm);
-  pb.bending = 0;
-  pb.set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
-  pb.set.ramp_time = 2e-3;
-  pb.set.imperfection = 0;
-  pb.set.residual_tol = 1e-4;
-  pb.set.energy_tol = 1e-6;
+  test_inextensible_problem(&pb, &rm, 2e-3);
   r2i2_mem *m = NULL, *mx = NULL;
   r2i2_mem_newton *q = NULL;
   CHECK_OK(r2i2_mem_create(&pb, &m));

@@ -14,15 +14,8 @@ import subprocess
 import sys
 import tempfile
 
-src = os.environ["R2I2_SOURCE_DIR"]
-exe = os.environ["R2I2_BINARY"]
-fails = []
-
-
-def check(cond, what):
-    if not cond:
-        fails.append(what)
-        print("FAIL:", what, file=sys.stderr)
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2 as exe, SRC as src, check, finish  # noqa: E402
 
 
 def run(tmp, name, *sets):
@@ -59,4 +52,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(vac["stages"]["inflate"]["membrane"]["method"] == "explicit", "vacuum stage run explicitly")
     check("is solved by the explicit solver although solver.membrane.method is quasistatic" in vlog,
           "run.log says why the explicit solver took the stage")
-sys.exit(1 if fails else 0)
+finish()

@@ -4,30 +4,16 @@
  * Tolerance 1 %: 12 cells across W make a 24-gon, 0.29 % from the circle. */
 #include "check.h"
 #include "meshes.h"
+#include "sheet_problem.h"
 #include "physics/membrane/solver.h"
 
 int main(void)
 {
-  const double W = 0.02, L = 8 * W, E = 510e6, h = 1.5e-4, nu = 0.38, p = 1000;
+  const double W = 0.02, L = 8 * W, p = 1000;
   const int nx = 64, ny = 12;
   test_mesh rm = test_rect(L, W, nx, ny);
   r2i2_mem_problem pb;
-  r2i2_mem_problem_default(&pb);
-  pb.nnodes = rm.nnodes;
-  pb.xy = rm.xy;
-  pb.ntri = rm.ntri;
-  pb.tri = rm.tri;
-  pb.fused = rm.boundary;
-  pb.E = E;
-  pb.nu = nu;
-  pb.thickness = h;
-  pb.density = 1100;
-  pb.bending = 0;
-  pb.set.wrinkles = R2I2_WRINKLE_TENSION_FIELD;
-  pb.set.ramp_time = 2e-3;
-  pb.set.imperfection = 0;
-  pb.set.residual_tol = 1e-4;
-  pb.set.energy_tol = 1e-6;
+  test_inextensible_problem(&pb, &rm, 2e-3); /* the sheet card: E 510 MPa, nu 0.38, h 0.15 mm */
   r2i2_mem *m = NULL;
   CHECK_OK(r2i2_mem_create(&pb, &m));
   if (!m)
