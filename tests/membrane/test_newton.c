@@ -140,6 +140,40 @@ static void hencky(int path_check)
   test_mesh_free(&dm);
 }
 
+/* One problem solved by both methods: the quasi-static one (first load fraction first)
+ * on m, the explicit one on mx. Returns 0 when both ran. */
+typedef struct {
+  r2i2_mem *m, *mx;
+  r2i2_mem_newton *q;
+  r2i2_mem_newton_status st;
+  r2i2_mem_status sx;
+} both_methods;
+
+static int solve_both(const r2i2_mem_problem *pb, double p, double first, both_methods *b)
+{
+  memset(b, 0, sizeof *b);
+  CHECK_OK(r2i2_mem_create(pb, &b->m));
+  CHECK_OK(r2i2_mem_create(pb, &b->mx));
+  if (b->m)
+    CHECK_OK(r2i2_mem_newton_create(b->m, &b->q));
+  if (!b->q || !b->mx)
+    return -1;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  set.first_fraction = first;
+  set.note = print_note;
+  CHECK_OK(r2i2_mem_newton_solve(b->q, p, &set, &b->st));
+  CHECK_OK(r2i2_mem_relax(b->mx, p, 0, 600000, &b->sx));
+  return 0;
+}
+
+static void both_free(both_methods *b)
+{
+  r2i2_mem_newton_destroy(&b->q);
+  r2i2_mem_destroy(&b->m);
+  r2i2_mem_destroy(&b->mx);
+}
+
 static void balloon_measures(const r2i2_mem *m, const test_mesh *dm, double a, double out[3])
 {
   double *top = malloc((size_t)dm->nnodes * 3 * sizeof(double)), *bot = malloc((size_t)dm->nnodes * 3 * sizeof(double));
@@ -167,20 +201,12 @@ static void balloon(void)
   test_mesh dm = test_disc(a, 16);
   r2i2_mem_problem pb;
   test_inextensible_problem(&pb, &dm, 5e-3);
-  r2i2_mem *m = NULL, *mx = NULL;
-  r2i2_mem_newton *q = NULL;
-  CHECK_OK(r2i2_mem_create(&pb, &m));
-  CHECK_OK(r2i2_mem_newton_create(m, &q));
-  if (!q)
+  both_methods bm;
+  if (solve_both(&pb, p, 1.0, &bm) < 0) /* an inextensible balloon takes its shape at any pressure */
     return;
-  r2i2_mem_newton_settings set;
-  r2i2_mem_newton_settings_default(&set);
-  set.note = print_note;
-  set.first_fraction = 1.0; /* an inextensible balloon takes its shape at any pressure */
-  r2i2_mem_newton_status st;
-  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
+  const r2i2_mem_newton_status st = bm.st;
   double qs[3], ex[3];
-  balloon_measures(m, &dm, a, qs);
+  balloon_measures(bm.m, &dm, a, qs);
   fprintf(stderr, "balloon (quasi-static): rim %.5f a (0.76276), thickness %.5f a (0.91389), volume %.5f a^3 "
                   "(1.21852); %d load steps, %d iterations, residual %.2e, stable %d, lambda_min %.3g N/m, %.3f s\n",
           qs[0], qs[1], qs[2], st.load_steps, st.iterations, st.residual, st.stable, st.lambda_min, st.t_total);
@@ -188,16 +214,12 @@ static void balloon(void)
   CHECK_REL(qs[0], 0.76276, 0.015);
   CHECK_REL(qs[1], 0.91389, 0.015);
   CHECK_REL(qs[2], 1.21852, 0.015);
-  CHECK_OK(r2i2_mem_create(&pb, &mx));
-  r2i2_mem_status sx;
-  CHECK_OK(r2i2_mem_relax(mx, p, 0, 600000, &sx));
-  balloon_measures(mx, &dm, a, ex);
+  balloon_measures(bm.mx, &dm, a, ex);
   fprintf(stderr, "balloon (explicit): rim %.5f a, thickness %.5f a, volume %.5f a^3\n", ex[0], ex[1], ex[2]);
+  CHECK(bm.sx.converged);
   for (int k = 0; k < 3; ++k)
     CHECK_REL(qs[k], ex[k], 0.005);
-  r2i2_mem_newton_destroy(&q);
-  r2i2_mem_destroy(&m);
-  r2i2_mem_destroy(&mx);
+  both_free(&bm);
   test_mesh_free(&dm);
 }
 
@@ -220,34 +242,22 @@ static void tube(void)
   test_mesh rm = test_rect(8 * W, W, nx, ny);
   r2i2_mem_problem pb;
   test_inextensible_problem(&pb, &rm, 2e-3);
-  r2i2_mem *m = NULL, *mx = NULL;
-  r2i2_mem_newton *q = NULL;
-  CHECK_OK(r2i2_mem_create(&pb, &m));
-  CHECK_OK(r2i2_mem_newton_create(m, &q));
-  CHECK_OK(r2i2_mem_create(&pb, &mx));
-  if (!q || !mx)
+  both_methods bm;
+  if (solve_both(&pb, p, 1.0, &bm) < 0) /* inextensible: the shape at any pressure */
     return;
-  r2i2_mem_newton_settings set;
-  r2i2_mem_newton_settings_default(&set);
-  set.first_fraction = 1.0; /* inextensible: the shape at any pressure */
-  r2i2_mem_newton_status st;
-  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
-  r2i2_mem_status sx;
-  CHECK_OK(r2i2_mem_relax(mx, p, 0, 600000, &sx));
+  const r2i2_mem_newton_status st = bm.st;
   double a[2], b[2], want = 2 * W / M_PI;
-  tube_measures(m, &rm, nx, ny, a);
-  tube_measures(mx, &rm, nx, ny, b);
+  tube_measures(bm.m, &rm, nx, ny, a);
+  tube_measures(bm.mx, &rm, nx, ny, b);
   fprintf(stderr, "tube (quasi-static): thickness %.5f W, width %.5f W (2/pi = %.5f); explicit %.5f W, %.5f W; %d "
                   "iterations, stable %d, %.2f s\n",
           a[0] / W, a[1] / W, 2 / M_PI, b[0] / W, b[1] / W, st.iterations, st.stable, st.t_total);
-  CHECK(st.converged && sx.converged);
+  CHECK(st.converged && bm.sx.converged);
   for (int k = 0; k < 2; ++k) {
     CHECK_REL(a[k], want, 0.01);
     CHECK_REL(a[k], b[k], 0.005);
   }
-  r2i2_mem_newton_destroy(&q);
-  r2i2_mem_destroy(&m);
-  r2i2_mem_destroy(&mx);
+  both_free(&bm);
   test_mesh_free(&rm);
 }
 
@@ -259,37 +269,25 @@ static void pillow_case(const char *what, const test_mesh *rm, double p, double 
   pb.set.energy_tol = 1e-7;
   pb.set.ramp_time = 2e-3;
   pb.set.mass_scaling = 5e-7;
-  r2i2_mem *m = NULL, *mx = NULL;
-  r2i2_mem_newton *q = NULL;
-  CHECK_OK(r2i2_mem_create(&pb, &m));
-  CHECK_OK(r2i2_mem_newton_create(m, &q));
-  CHECK_OK(r2i2_mem_create(&pb, &mx));
-  if (!q || !mx)
+  both_methods bm;
+  if (solve_both(&pb, p, first, &bm) < 0)
     return;
-  r2i2_mem_newton_settings set;
-  r2i2_mem_newton_settings_default(&set);
-  set.first_fraction = first;
-  r2i2_mem_newton_status st;
-  CHECK_OK(r2i2_mem_newton_solve(q, p, &set, &st));
-  r2i2_mem_status sx;
-  CHECK_OK(r2i2_mem_relax(mx, p, 0, 400000, &sx));
+  const r2i2_mem_newton_status st = bm.st;
   r2i2_mem_energy e, ex;
-  r2i2_mem_energy_get(m, &e);
-  r2i2_mem_energy_get(mx, &ex);
+  r2i2_mem_energy_get(bm.m, &e);
+  r2i2_mem_energy_get(bm.mx, &ex);
   double stored = e.strain_energy + e.bending_energy + e.dissipated;
   fprintf(stderr, "%s: quasi-static V %.6e m^3 (explicit %.6e, %+.4f %%), %d load steps, %d iterations, stable %d "
                   "(lambda_min %.3g N/m), work %.6e J, stored %.6e J (%+.3f %%)\n",
           what, e.volume, ex.volume, 100 * (e.volume - ex.volume) / ex.volume, st.load_steps, st.iterations, st.stable,
           st.lambda_min, e.pressure_work, stored, 100 * (stored - e.pressure_work) / e.pressure_work);
-  CHECK(st.converged && sx.converged);
+  CHECK(st.converged && bm.sx.converged);
   CHECK(st.stable && st.lambda_min > 0);
   CHECK(isfinite(e.volume));
   CHECK_REL(e.volume, ex.volume, 0.005);
   if (st.load_steps >= 5) /* the work integrates p dV over the levels: a path of one step has no such integral */
     CHECK_REL(stored, e.pressure_work, 0.01);
-  r2i2_mem_newton_destroy(&q);
-  r2i2_mem_destroy(&m);
-  r2i2_mem_destroy(&mx);
+  both_free(&bm);
 }
 
 static void hard_cases(void)
