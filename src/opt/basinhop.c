@@ -321,8 +321,12 @@ static int evaluate(bh_state *st, const double *x, double *f)
   rec.hop = st->hop;
   /* the budget counts the distinct designs this search asks for, computed now or found
    * in the cache, so that the history does not depend on what the cache held */
-  double seen_r;
+  double seen_r = 0.0;
   int seen = r2i2_opt_cache_lookup(st->seen, key, &seen_r);
+  if (seen < 0) { /* the lookup failed: an error, not a design seen before */
+    st->rc = seen;
+    return -1;
+  }
   if (!seen && st->s->budget > 0 && st->res->evaluations >= st->s->budget) {
     st->exhausted = 1;
     return -1;
