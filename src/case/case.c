@@ -284,6 +284,8 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
   R2I2_CALL(r2i2_read_quantity(rd, s, "duration", sub, R2I2_Q_TIME, (r2i2_range){0, 1e7, 1, 0},
                                R2I2_OPTIONAL, &st->duration, &found_dur));
   if (!found_dur)
+    R2I2_CALL(r2i2_reader_misspelt(s, "duration", sub));
+  if (!found_dur)
     R2I2_CALL(r2i2_reader_fail(s, sub, "missing: every stage needs a duration (with 'until', the longest it may last)"));
   if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
     snprintf(sub, sizeof sub, "%s.until_temperature", path);
@@ -299,6 +301,8 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
 static int read_stages(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 {
   r2i2_node *s = r2i2_node_get(root, "stages");
+  if (!s)
+    R2I2_CALL(r2i2_reader_misspelt(root, "stages", "stages"));
   if (!s)
     R2I2_CALL(r2i2_reader_fail(root, "stages", "missing: a case is a schedule of at least one stage"));
   R2I2_CALL(r2i2_reader_expect_seq(s, "stages"));
@@ -572,6 +576,8 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(r2i2_read_string(root, "description", "description", R2I2_OPTIONAL, c->description,
                              sizeof c->description, NULL));
   r2i2_node *geo = r2i2_node_get(root, "geometry");
+  if (!geo)
+    R2I2_CALL(r2i2_reader_misspelt(root, "geometry", "geometry"));
   if (!geo)
     R2I2_CALL(r2i2_reader_fail(root, "geometry", "missing: a case needs a geometry with at least an outline"));
   R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, log, &c->layout));

@@ -320,7 +320,9 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
 static int read_name(r2i2_node *spec, const char *path, const char *fallback, char *name, size_t n)
 {
   char sub[600];
-  snprintf(sub, sizeof sub, "%s.name", path);
+  int len = snprintf(sub, sizeof sub, "%s.name", path);
+  R2I2_CHECK(len > 0 && (size_t)len < sizeof sub, R2I2_CASE, "key '%.80s...': the key path is too long",
+             path); /* a cut path would name another key */
   int found = 0;
   R2I2_CALL(r2i2_read_string(spec, "name", sub, R2I2_OPTIONAL, name, n, &found));
   if (!found)
@@ -391,6 +393,44 @@ static int check_unique(r2i2_node *node, const char *path, const char *what, con
     if (strcmp(names[i], name) == 0)
       R2I2_CALL(r2i2_reader_fail(node, path, "%s name '%s' is used twice", what, name));
   return 0;
+}
+
+/* A failed layout check, prefixed with the file, line and key of the part it is about:
+ * "case.yaml:14: key 'geometry.heaters[0]': impossible geometry: heater 'strip' ...". */
+static int geometry_fault_context(int rc, r2i2_node *geo, const r2i2_layout_fault *f)
+{
+  char path[128] = "geometry";
+  r2i2_node *at = geo;
+  r2i2_node *list = NULL;
+  switch (f->kind) {
+  case R2I2_FAULT_OUTLINE:
+    at = r2i2_node_get(geo, "outline");
+    snprintf(path, sizeof path, "geometry.outline");
+    break;
+  case R2I2_FAULT_INLET:
+    at = r2i2_node_get(geo, "inlet");
+    snprintf(path, sizeof path, "geometry.inlet");
+    break;
+  case R2I2_FAULT_HEATER:
+  case R2I2_FAULT_SEAL:
+    list = r2i2_node_get(geo, f->kind == R2I2_FAULT_HEATER ? "heaters" : "seals");
+    if (list && f->index >= 0 && f->index < list->n) {
+      at = list->items[f->index];
+      snprintf(path, sizeof path, "geometry.%s[%d]", f->kind == R2I2_FAULT_HEATER ? "heaters" : "seals",
+               f->index);
+      r2i2_node *el = f->sub >= 0 ? r2i2_node_get(at, "electrodes") : NULL;
+      if (el && el->kind == R2I2_NODE_SEQ && f->sub < el->n) {
+        at = el->items[f->sub];
+        snprintf(path, sizeof path, "geometry.heaters[%d].electrodes[%d]", f->index, f->sub);
+      }
+    }
+    break;
+  default:
+    break;
+  }
+  char where[1024];
+  r2i2_reader_where(at ? at : geo, where, sizeof where);
+  return r2i2_error_prefix(rc, "%skey '%s': impossible geometry: ", where, path);
 }
 
 int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_dir, r2i2_log *log,
@@ -490,10 +530,17 @@ int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_di
   R2I2_CALL_GOTO(rc, done, r2i2_reader_close_map(geo, "geometry",
                  (const char *const[]){"units", "tolerance", "outline", "inlet", "heaters", "seals", NULL}));
   rc = r2i2_layout_build_perimeter(L);
-  if (rc == 0)
-    rc = r2i2_layout_check(L);
+  if (rc < 0) {
+    r2i2_node *sw = r2i2_node_get(r2i2_node_get(geo, "outline"), "seal_width");
+    char where[1024];
+    r2i2_reader_where(sw ? sw : geo, where, sizeof where);
+    rc = r2i2_error_prefix(rc, "%skey 'geometry.outline.seal_width': impossible geometry: ", where);
+    goto done;
+  }
+  r2i2_layout_fault fault = {R2I2_FAULT_OUTLINE, -1, -1};
+  rc = r2i2_layout_check_part(L, &fault);
   if (rc < 0)
-    rc = r2i2_error_prefix(rc, "%s: impossible geometry: ", geo->file);
+    rc = geometry_fault_context(rc, geo, &fault);
 done:
   rd->length_unit = NULL;
   r2i2_svg_free(&g.svg);

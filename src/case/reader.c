@@ -82,6 +82,75 @@ int r2i2_reader_expect_seq(const r2i2_node *node, const char *path)
   return 0;
 }
 
+/* Optimal-string-alignment distance (insertions, deletions, substitutions and swaps of
+ * neighbours, each 1) between two keys, capped at CAP: enough to tell a slip of the
+ * keyboard ("widht", "duraton") from another key. */
+enum { KEY_DIST_CAP = 3, KEY_MAX = 64 };
+
+static int key_distance(const char *a, const char *b)
+{
+  size_t na = strlen(a), nb = strlen(b);
+  if (na >= KEY_MAX || nb >= KEY_MAX)
+    return KEY_DIST_CAP;
+  int d[KEY_MAX + 1][KEY_MAX + 1];
+  for (size_t i = 0; i <= na; ++i)
+    d[i][0] = (int)i;
+  for (size_t j = 0; j <= nb; ++j)
+    d[0][j] = (int)j;
+  for (size_t i = 1; i <= na; ++i)
+    for (size_t j = 1; j <= nb; ++j) {
+      int cost = a[i - 1] != b[j - 1];
+      int v = d[i - 1][j] + 1;
+      if (d[i][j - 1] + 1 < v)
+        v = d[i][j - 1] + 1;
+      if (d[i - 1][j - 1] + cost < v)
+        v = d[i - 1][j - 1] + cost;
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < v)
+        v = d[i - 2][j - 2] + 1;
+      d[i][j] = v;
+    }
+  return d[na][nb] < KEY_DIST_CAP ? d[na][nb] : KEY_DIST_CAP;
+}
+
+/* 1 when written is close enough to want to be a misspelling of it: one edit in a key of
+ * 4 to 7 characters, two from 8 on; short keys (x, y, h) are never guessed. */
+static int misspelt(const char *written, const char *want)
+{
+  size_t n = strlen(want);
+  int allowed = n >= 8 ? 2 : n >= 4 ? 1 : 0;
+  return allowed > 0 && strcmp(written, want) && key_distance(written, want) <= allowed;
+}
+
+/* The closest of the allowed keys to key, NULL when none is close. */
+static const char *closest_key(const char *key, const char *const *allowed)
+{
+  const char *best = NULL;
+  int bestd = KEY_DIST_CAP;
+  for (int k = 0; allowed && allowed[k]; ++k) {
+    int d = key_distance(key, allowed[k]);
+    if (d < bestd && misspelt(key, allowed[k])) {
+      bestd = d;
+      best = allowed[k];
+    }
+  }
+  return best;
+}
+
+int r2i2_reader_misspelt(const r2i2_node *map, const char *key, const char *path)
+{
+  /* a key written but not read that is one slip away names the likely cause */
+  for (int i = 0; map && map->kind == R2I2_NODE_MAP && i < map->n; ++i) {
+    if (map->items[i]->used || !misspelt(map->keys[i], key))
+      continue;
+    size_t np = strlen(path), nk = strlen(key);
+    int prefix = np >= nk ? (int)(np - nk) : 0; /* "geometry.heaters[0]." of the path */
+    R2I2_FAIL(R2I2_CASE, "%s:%d: unknown key '%.*s%s' (did you mean '%s'?); the required key '%s' is missing",
+              map->items[i]->file ? map->items[i]->file : "",
+              map->key_lines ? map->key_lines[i] : map->items[i]->line, prefix, path, map->keys[i], key, path);
+  }
+  return 0;
+}
+
 int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *allowed)
 {
   for (int i = 0; i < map->n; ++i) {
@@ -95,8 +164,12 @@ int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *a
     char where[1024];
     snprintf(where, sizeof where, "%s:%d: ", map->items[i]->file ? map->items[i]->file : "",
              map->key_lines ? map->key_lines[i] : map->items[i]->line);
-    R2I2_FAIL(R2I2_CASE, "%sunknown key '%s%s%s'; allowed here: %s", where, path,
-              *path ? "." : "", map->keys[i], list);
+    const char *guess = closest_key(map->keys[i], allowed);
+    char mean[160] = "";
+    if (guess)
+      snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);
+    R2I2_FAIL(R2I2_CASE, "%sunknown key '%s%s%s'%s; allowed here: %s", where, path,
+              *path ? "." : "", map->keys[i], mean, list);
   }
   return 0;
 }
@@ -111,6 +184,9 @@ static r2i2_node *lookup(r2i2_node *map, const char *key, const char *path, int 
   if (!node && required) {
     char where[1024];
     r2i2_reader_where(map, where, sizeof where);
+    *rc = r2i2_reader_misspelt(map, key, path);
+    if (*rc < 0)
+      return NULL;
     *rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
                          "%smissing required key '%s'", where, path);
   }

@@ -36,6 +36,11 @@ int r2i2_reader_context(const r2i2_node *node, const char *path, int code);
 int r2i2_reader_expect_map(const r2i2_node *node, const char *path);
 int r2i2_reader_expect_seq(const r2i2_node *node, const char *path);
 
+/* A required key is absent from map: when an unread key of map is one slip away from it
+ * ("widht", "duraton"), fail naming that key, its line and the one it likely meant;
+ * otherwise return 0 and let the caller say what is missing. */
+int r2i2_reader_misspelt(const r2i2_node *map, const char *key, const char *path);
+
 /* Report unread keys of a MAP as unknown; allowed is a NULL-terminated list shown
  * in the message. */
 int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *allowed);

@@ -459,6 +459,47 @@ static int expected(r2i2_quantity q, char *buf, size_t n)
   return snprintf(buf, n, "%s %s", article(Q->name), Q->name);
 }
 
+/* What a bare number most likely meant: the first of a quantity's candidate units (SI
+ * first) in which it is a plausible value for an inflatable of fabric and copper
+ * taffeta, |SI value| in [lo, hi]. A number plausible in none gets no unit suggested:
+ * advice that, followed, reads "-80000 kPa" for a vacuum is worse than none. */
+typedef struct {
+  double lo, hi;
+  const char *units[3];
+} advice_entry;
+
+static const advice_entry advice_table[R2I2_Q_COUNT] = {
+    [R2I2_Q_LENGTH] = {1e-6, 10, {"m", "mm"}},
+    [R2I2_Q_AREA] = {1e-12, 10, {"m^2", "mm^2"}},
+    [R2I2_Q_TIME] = {1e-6, 1e7, {"s"}},
+    [R2I2_Q_TEMPERATURE] = {200, 1500, {"K", "degC"}},
+    [R2I2_Q_PRESSURE] = {100, 1e12, {"Pa", "kPa"}},
+    [R2I2_Q_POWER] = {1e-4, 1e5, {"W"}},
+    [R2I2_Q_AREAL_DENSITY] = {1e-4, 10, {"kg/m^2", "g/m^2"}},
+    [R2I2_Q_MOLAR_ENERGY] = {1e3, 1e7, {"J/mol", "kJ/mol"}},
+    [R2I2_Q_ANGLE] = {0, 360 * PI_OVER_180, {"deg"}},
+};
+
+/* The unit to suggest for the bare number x, or NULL when no unit makes it plausible. */
+static const char *advised_unit(double x, r2i2_quantity q)
+{
+  const advice_entry *a = &advice_table[q];
+  if (!a->units[0]) /* no table entry: the quantity's SI unit, whatever the number */
+    return quantity_table[q].si_unit[0] ? quantity_table[q].si_unit : NULL;
+  for (int k = 0; k < 3 && a->units[k]; ++k) {
+    unit_value v;
+    if (unit_parse(a->units[k], a->units[k], &v) < 0) {
+      r2i2_error_clear();
+      continue;
+    }
+    double y = q == R2I2_Q_TEMPERATURE ? (x + v.zero) * v.mant : x * v.mant;
+    y = fabs(scale_pow10(y, v.exp10));
+    if ((x == 0 && q != R2I2_Q_TEMPERATURE) || (y >= a->lo && y <= a->hi))
+      return a->units[k];
+  }
+  return NULL;
+}
+
 /* Accept [+-] digits [. digits] [e [+-] digits] (or a leading '.'); nothing else, so
  * "nan", "inf" and hexadecimal are refused. Returns the length, 0 when none. */
 static size_t scan_number(const char *s)
@@ -518,9 +559,15 @@ int r2i2_quantity_parse(const char *text, r2i2_quantity q, double *si)
   while (isspace((unsigned char)*unit))
     ++unit;
   if (*unit == '\0') {
-    R2I2_CHECK(q == R2I2_Q_DIMENSIONLESS, R2I2_UNIT,
-               "\"%s\" has no unit; expected %s %s such as \"%s %s\"", whole,
-               article(Q->name), Q->name, number, example);
+    if (q != R2I2_Q_DIMENSIONLESS) {
+      const char *advice = advised_unit(x, q);
+      if (advice)
+        R2I2_FAIL(R2I2_UNIT, "\"%s\" has no unit; expected %s %s such as \"%s %s\"", whole,
+                  article(Q->name), Q->name, number, advice);
+      R2I2_FAIL(R2I2_UNIT, "\"%s\" has no unit; expected %s %s with a unit, such as \"1 %s\" "
+                "(no unit makes %s a plausible %s)", whole, article(Q->name), Q->name, example,
+                number, Q->name);
+    }
     *si = x;
     return 0;
   }

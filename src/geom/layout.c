@@ -182,23 +182,34 @@ static int check_electrode(const r2i2_heater *h, const r2i2_electrode *e)
 
 int r2i2_layout_check(const r2i2_layout *L)
 {
+  r2i2_layout_fault f;
+  return r2i2_layout_check_part(L, &f);
+}
+
+int r2i2_layout_check_part(const r2i2_layout *L, r2i2_layout_fault *f)
+{
   char what[160];
+  *f = (r2i2_layout_fault){R2I2_FAULT_OUTLINE, -1, -1};
   R2I2_CALL(check_valid(&L->outline, "outline"));
   for (int i = 0; i < L->nheaters; ++i) {
     const r2i2_heater *h = &L->heaters[i];
+    *f = (r2i2_layout_fault){R2I2_FAULT_HEATER, i, -1};
     snprintf(what, sizeof what, "heater '%s'", h->name);
     R2I2_CHECK(h->side == R2I2_SIDE_TOP || h->side == R2I2_SIDE_BOTTOM, R2I2_GEOMETRY,
                "%s has no side (expected top or bottom)", what);
     R2I2_CALL(check_valid(&h->shape, what));
     R2I2_CALL(check_within(&h->shape, &L->outline, what, "the outline"));
-    for (int k = 0; k < h->nelectrodes; ++k)
+    for (int k = 0; k < h->nelectrodes; ++k) {
+      f->sub = k;
       R2I2_CALL(check_electrode(h, &h->electrodes[k]));
+    }
   }
   for (int i = 0; i < L->nheaters; ++i)
     for (int j = i + 1; j < L->nheaters; ++j) {
       const r2i2_heater *a = &L->heaters[i], *b = &L->heaters[j];
       if (a->side != b->side)
         continue;
+      *f = (r2i2_layout_fault){R2I2_FAULT_HEATER, j, -1};
       double ov = r2i2_region_overlap_area(&a->shape, &b->shape);
       R2I2_CHECK(!isnan(ov), r2i2_error_code() ? r2i2_error_code() : R2I2_LIBRARY,
                  "cannot intersect heaters '%s' and '%s'", a->name, b->name);
@@ -207,11 +218,13 @@ int r2i2_layout_check(const r2i2_layout *L)
                  b->name, side_name(a->side), 1e6 * ov);
     }
   for (int i = 0; i < L->nseals; ++i) {
+    *f = (r2i2_layout_fault){R2I2_FAULT_SEAL, i, -1};
     snprintf(what, sizeof what, "seal '%s'", L->seals[i].name);
     R2I2_CALL(check_valid(&L->seals[i].shape, what));
     R2I2_CALL(check_within(&L->seals[i].shape, &L->outline, what, "the outline"));
   }
   if (L->has_inlet) {
+    *f = (r2i2_layout_fault){R2I2_FAULT_INLET, -1, -1};
     r2i2_region band;
     R2I2_CALL(perimeter_band(L, &band));
     int on = r2i2_point_in_region(L->inlet, &band);
@@ -222,5 +235,6 @@ int r2i2_layout_check(const r2i2_layout *L)
     R2I2_CHECK(L->inlet_width >= 0 && isfinite(L->inlet_width), R2I2_GEOMETRY,
                "inlet width %g mm must not be negative", 1e3 * L->inlet_width);
   }
+  *f = (r2i2_layout_fault){R2I2_FAULT_NONE, -1, -1};
   return 0;
 }

@@ -61,4 +61,17 @@ int r2i2_layout_build_perimeter(r2i2_layout *L);
  * ("heater 'diamond' extends 2.1 mm outside the outline"). */
 int r2i2_layout_check(const r2i2_layout *L);
 
+/* The part a failed check is about, so that the case reader can name its file, line and
+ * key: kind is what failed, index the heater or seal (in layout order), sub the
+ * electrode of that heater (-1 when not about one). */
+typedef enum { R2I2_FAULT_NONE, R2I2_FAULT_OUTLINE, R2I2_FAULT_HEATER, R2I2_FAULT_SEAL,
+               R2I2_FAULT_INLET } r2i2_layout_fault_kind;
+typedef struct {
+  r2i2_layout_fault_kind kind;
+  int index, sub;
+} r2i2_layout_fault;
+
+/* r2i2_layout_check() that also says which part failed (*fault; NONE on success). */
+int r2i2_layout_check_part(const r2i2_layout *L, r2i2_layout_fault *fault);
+
 #endif

@@ -107,7 +107,13 @@ bad("duplicate key", "mesh:\n", "mesh:\n  size_max: 3 mm\n", 65, [r"duplicate ke
 bad("unknown top key", "mesh:", "meshh: {}\nmesh:", 65, [r"case\.yaml:\d+: unknown key 'meshh'", r"allowed here: .*mesh"])
 bad("unknown nested key", "  size_min: 1 mm", "  size_mni: 1 mm", 65, [r"case\.yaml:21: unknown key 'mesh\.size_mni'"])
 bad("unknown shape key", "      width: 4 mm\n      electrodes", "      widht: 4 mm\n      electrodes", 65,
-    [r"missing required key 'geometry\.heaters\[0\]\.width'"])
+    [r"case\.yaml:15: unknown key 'geometry\.heaters\[0\]\.widht' \(did you mean 'width'\?\); "
+     r"the required key 'geometry\.heaters\[0\]\.width' is missing"])
+bad("misspelt required key", "    duration: 30 s\n", "    duraton: 30 s\n", 65,
+    [r"case\.yaml:26: unknown key 'stages\[0\]\.duraton' \(did you mean 'duration'\?\)"])
+bad("misspelt optional key", "  size_min: 1 mm", "  size_mni: 1 mm", 65,
+    [r"unknown key 'mesh\.size_mni' \(did you mean 'size_min'\?\); allowed here"])
+bad("far from any key", "mesh:", "frobnicate: {}\nmesh:", 65, [r"unknown key 'frobnicate'; allowed here"])
 # wrong types (65)
 bad("map for scalar", "duration: 30 s", "duration: {a: 1}", 65, [r"key 'stages\[0\]\.duration': is a map of keys"])
 bad("scalar for list", "stages:\n  - name: heat\n    pressure: -80 kPa\n    heaters: {strip: 2 W}\n    duration: 30 s\n",
@@ -115,6 +121,10 @@ bad("scalar for list", "stages:\n  - name: heat\n    pressure: -80 kPa\n    heat
 bad("bad enum", "side: top", "side: up", 65, [r"key 'geometry\.heaters\[0\]\.side': value \"up\" is not one of: top, bottom"])
 # units (65)
 bad("missing unit", "duration: 30 s", "duration: 30", 65, [r"case\.yaml:26: key 'stages\[0\]\.duration': .*\"30\".*no unit"])
+# a bare number is advised the unit it is plausible in (SI first), never "-80000 kPa"
+bad("bare pressure", "pressure: -80 kPa", "pressure: -80000", 65,
+    [r"key 'stages\[0\]\.pressure': \"-80000\" has no unit; expected a pressure such as \"-80000 Pa\""])
+bad("bare small pressure", "pressure: -80 kPa", "pressure: -80", 65, [r"such as \"-80 kPa\""])
 bad("unknown unit", "duration: 30 s", "duration: 30 fortnights", 65, [r"key 'stages\[0\]\.duration'.*unknown unit"])
 bad("wrong dimension", "duration: 30 s", "duration: 30 mm", 65, [r"key 'stages\[0\]\.duration'.*length.*expected a time"])
 bad("bad drive unit", "{strip: 2 W}", "{strip: 2 kg}", 65, [r"key 'stages\[0\]\.heaters\.strip': \"2 kg\" is not a power, voltage or current"])
@@ -139,14 +149,16 @@ bad("unknown override property", "stages:", "materials:\n  overrides:\n    sheet
 bad("self-intersecting outline",
     "    shape: rectangle\n    size: [60, 40]\n",
     "    shape: polygon\n    points: [[-30, -20], [30, 20], [30, -20], [-30, 20]]\n", 65,
-    [r"impossible geometry.*(self-intersect|Self-intersect|not a valid)"])
-bad("heater outside outline", "to: [15, 0]", "to: [45, 0]", 65, [r"impossible geometry: .*heater 'strip'.*outside the outline"])
+    [r"case\.yaml:\d+: key 'geometry\.outline': .*(self-intersect|Self-intersect|not a valid)"])
+bad("heater outside outline", "to: [15, 0]", "to: [45, 0]", 65, [r"case\.yaml:10: key 'geometry\.heaters\[0\]': impossible geometry: heater 'strip' extends 15\.00 mm outside the outline"])
 bad("electrode not on heater", "[[15, -2], [15, 2]]", "[[25, -2], [25, 2]]", 65,
-    [r"impossible geometry: .*electrode 'b'.*not on"])
+    [r"case\.yaml:18: key 'geometry\.heaters\[0\]\.electrodes\[1\]': impossible geometry: electrode 'b'.*not on"])
 bad("overlapping heaters on one side", "mesh:",
     "    - name: other\n      side: top\n      shape: rectangle\n      size: [6, 6]\n"
     "      electrodes:\n        - {segment: [[-3, -3], [-3, 3]]}\n        - {segment: [[3, -3], [3, 3]]}\nmesh:", 65,
-    [r"impossible geometry: .*heaters 'strip' and 'other'.*overlap"])
+    [r"case\.yaml:19: key 'geometry\.heaters\[1\]': impossible geometry: heaters 'strip' and 'other'.*overlap"])
+bad("inlet off the band", "  heaters:\n", "  inlet: {at: [0, 0]}\n  heaters:\n", 65,
+    [r"case\.yaml:9: key 'geometry\.inlet': impossible geometry: inlet at \(0\.00, 0\.00\) mm is not on the perimeter band"])
 bad("one electrode", "        - {name: b, segment: [[15, -2], [15, 2]]}\n", "", 65, [r"has 1 electrode\(s\)"])
 # --set (64 for syntax, 65 for a bad value)
 d = case_dir(GOOD)

@@ -155,6 +155,24 @@ static void check_errors(void)
               "\"120\" has no unit; expected a length such as \"120 mm\"");
   CHECK_FAILS(r2i2_quantity_parse("90", R2I2_Q_ANGLE, &si), R2I2_UNIT,
               "\"90\" has no unit; expected an angle such as \"90 deg\"");
+  /* a bare number is advised the unit it is plausible in, SI first (issue 20, item 3) */
+  CHECK_FAILS(r2i2_quantity_parse("-80000", R2I2_Q_PRESSURE, &si), R2I2_UNIT,
+              "expected a pressure such as \"-80000 Pa\"");
+  CHECK_FAILS(r2i2_quantity_parse("510e6", R2I2_Q_PRESSURE, &si), R2I2_UNIT,
+              "expected a pressure such as \"510e6 Pa\"");
+  CHECK_FAILS(r2i2_quantity_parse("15", R2I2_Q_PRESSURE, &si), R2I2_UNIT,
+              "expected a pressure such as \"15 kPa\"");
+  CHECK_FAILS(r2i2_quantity_parse("296", R2I2_Q_TEMPERATURE, &si), R2I2_UNIT,
+              "expected a temperature such as \"296 K\"");
+  CHECK_FAILS(r2i2_quantity_parse("180", R2I2_Q_TEMPERATURE, &si), R2I2_UNIT,
+              "expected a temperature such as \"180 degC\"");
+  CHECK_FAILS(r2i2_quantity_parse("0.003", R2I2_Q_LENGTH, &si), R2I2_UNIT,
+              "expected a length such as \"0.003 m\"");
+  CHECK_FAILS(r2i2_quantity_parse("131", R2I2_Q_MOLAR_ENERGY, &si), R2I2_UNIT,
+              "expected a molar energy such as \"131 kJ/mol\"");
+  CHECK_FAILS(r2i2_quantity_parse("5000", R2I2_Q_TEMPERATURE, &si), R2I2_UNIT,
+              "\"5000\" has no unit; expected a temperature with a unit, such as \"1 degC\" "
+              "(no unit makes 5000 a plausible temperature)");
   CHECK_FAILS(r2i2_quantity_parse("3 furlong", R2I2_Q_LENGTH, &si), R2I2_UNIT,
               "unknown unit \"furlong\" in \"3 furlong\"");
   CHECK_FAILS(r2i2_quantity_parse("3 mmin", R2I2_Q_TIME, &si), R2I2_UNIT,

@@ -85,7 +85,7 @@ int main(void)
   snprintf(text, sizeof text, CASE_HEAD "      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n"
            "      width: 2 mm\n      electrodes:\n        - {segment: [[-10, -1], [-10, 1]]}\n"
            "        - {segment: [[10, -1], [10, 1]]}\nstages:\n  - {name: s, duration: 1 s}\n", "25 mm");
-  case_guard(text, R2I2_GEOMETRY, "case.yaml: impossible geometry: perimeter width 25.00 mm leaves no inner area");
+  case_guard(text, R2I2_GEOMETRY, "case.yaml:8: key 'geometry.outline.seal_width': impossible geometry: perimeter width 25.00 mm leaves no inner area");
   /* a pad electrode with an unknown key (the pad was built, then leaked) */
   snprintf(text, sizeof text, CASE_HEAD "      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n"
            "      width: 2 mm\n      electrodes:\n        - {pad: {shape: disc, center: [-9, 0], radius: 0.5 mm}}\n"
