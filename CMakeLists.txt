@@ -9,7 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
-option(R2I2_WERROR "Treat warnings as errors" ON)
+# Off for a user's build (a newer compiler's new warning must not stop it); scripts/setup.sh
+# test and CI turn it on, for every build type.
+option(R2I2_WERROR "Treat warnings as errors" OFF)
 option(R2I2_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(R2I2_FUZZ "Also build tests/fuzz as libFuzzer fuzzers (clang; adds ASan+UBSan)" OFF)
 

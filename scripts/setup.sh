@@ -4,7 +4,8 @@
 #
 #   scripts/setup.sh run     # build and run cases/bend-diamond-28x28
 #   scripts/setup.sh test    # build and run every test (ctest), also under ASan+UBSan,
-#                            # then run the fuzzers for seconds each (clang, libFuzzer)
+#                            # then run the fuzzers for seconds each (clang, libFuzzer);
+#                            # Release and Debug are built too; warnings are errors here
 #
 # As root, missing Debian packages are installed with apt-get; otherwise the script
 # prints the apt-get line to run and exits with status 1.
@@ -52,6 +53,19 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DR2I2_WERROR=ON > build.log 2>&1 \
   || { cat build.log >&2; exit 1; }
 cmake --build build -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+
+# test: every build type must compile without a warning (gcc warns differently at -O0,
+# -O2 and -O3: a Release-only format-truncation once broke a user's build), so Release and
+# Debug trees are built too, warnings as errors; built only, the suite runs once below.
+if [ "$mode" = test ]; then
+  for type in Release Debug; do
+    dir=build-$(echo "$type" | tr '[:upper:]' '[:lower:]')
+    cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE="$type" -DR2I2_WERROR=ON >> build.log 2>&1 \
+      || { tail -n 60 build.log >&2; exit 1; }
+    cmake --build "$dir" -j "$jobs" >> build.log 2>&1 \
+      || { echo "r2i2 setup: the $type build failed:" >&2; tail -n 60 build.log >&2; exit 1; }
+  done
+fi
 
 if [ "$mode" = run ]; then
   ./build/r2i2 run cases/bend-diamond-28x28
