@@ -96,9 +96,24 @@ static int recover_interrupted_commit(const r2i2_results *res)
 
 int r2i2_results_open(const char *case_dir, r2i2_results **res)
 {
+  return r2i2_results_open_named(case_dir, "results", res);
+}
+
+static char *join_suffix(const char *dir, const char *name, const char *suffix)
+{
+  size_t n = strlen(dir) + strlen(name) + strlen(suffix) + 2;
+  char *p = malloc(n);
+  if (p)
+    snprintf(p, n, "%s/%s%s", dir, name, suffix);
+  return p;
+}
+
+int r2i2_results_open_named(const char *case_dir, const char *name, r2i2_results **res)
+{
   R2I2_CHECK(res, R2I2_INTERNAL, "r2i2_results_open: res is NULL");
   *res = NULL;
   R2I2_CHECK(case_dir && case_dir[0], R2I2_USAGE, "results: the case folder name is empty");
+  R2I2_CHECK(name && name[0] && !strchr(name, '/'), R2I2_INTERNAL, "results: bad folder name");
   struct stat st;
   R2I2_CHECK(stat(case_dir, &st) == 0, R2I2_MISSING, "cannot use the case folder '%s': %s",
              case_dir, strerror(errno));
@@ -107,10 +122,10 @@ int r2i2_results_open(const char *case_dir, r2i2_results **res)
 
   r2i2_results *r = calloc(1, sizeof *r);
   R2I2_CHECK(r, R2I2_MEMORY, "out of memory opening the results of '%s'", case_dir);
-  r->partial = join_path(case_dir, "results.partial");
-  r->final = join_path(case_dir, "results");
-  r->previous = join_path(case_dir, "results.previous");
-  r->failed = join_path(case_dir, "results.failed");
+  r->partial = join_suffix(case_dir, name, ".partial");
+  r->final = join_suffix(case_dir, name, "");
+  r->previous = join_suffix(case_dir, name, ".previous");
+  r->failed = join_suffix(case_dir, name, ".failed");
   int rc = 0;
   R2I2_CHECK_GOTO(rc, fail, r->partial && r->final && r->previous && r->failed, R2I2_MEMORY,
                   "out of memory opening the results of '%s'", case_dir);

@@ -13,6 +13,9 @@
 typedef struct r2i2_results r2i2_results;
 
 int r2i2_results_open(const char *case_dir, r2i2_results **res);
+/* The same for CASE/NAME/ (NAME.partial/, NAME.failed/, ...): `r2i2 mesh` writes its
+ * preview to CASE/mesh/ so that it never replaces a run's results/. */
+int r2i2_results_open_named(const char *case_dir, const char *name, r2i2_results **res);
 /* Full path of a file inside the partial folder; returns buf. */
 const char *r2i2_results_path(const r2i2_results *res, const char *name, char *buf, size_t n);
 /* The folder the results will finally be in (CASE/results). */

@@ -838,7 +838,8 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
                 old_ckpt);
     }
   }
-  rc = r2i2_results_open(parent, &s.res);
+  /* a mesh preview has its own folder: meshing never replaces a run's results/ */
+  rc = r2i2_results_open_named(parent, o->mesh_only ? "mesh" : "results", &s.res);
   if (rc < 0) {
     free(raw);
     return rc;

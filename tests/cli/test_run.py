@@ -95,14 +95,21 @@ check(abs(s["mesh"]["area"]["heater_top"]["value"] - want_heater) < 1e-11, "summ
 h5 = subprocess.run(["h5dump", "-H", os.path.join(res, "fields.h5")], capture_output=True)
 check(h5.returncode == 0, "h5dump -H fields.h5 exits 0")
 
-# a second run with an override replaces the first; a mesh-only run too
+# a mesh-only run writes CASE/mesh/ and leaves the run's results/ byte for byte as they were
 first_nodes = s["mesh"]["nodes"]
+before = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
+check(any(n.endswith(".csv") for n in before) and "fields.h5" in before, "the run wrote fields and CSVs")
 code, out, err = run(["mesh", case, "--set", "mesh.size_min=1.5 mm", "-q"])
 check(code == 0, "mesh with --set exits 0")
+after = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
+check(after == before, f"r2i2 mesh left results/ as the run wrote it ({len(before)} files)")
+res = os.path.join(case, "mesh")
+check(os.path.exists(os.path.join(res, "mesh.png")), "r2i2 mesh wrote CASE/mesh/mesh.png")
 s2 = json.load(open(os.path.join(res, "summary.json")))
 check(s2["mesh"]["nodes"] < first_nodes, f"coarser size_min gives fewer nodes ({s2['mesh']['nodes']} < {first_nodes})")
 check("size_min: \"0.0015 m\"" in open(os.path.join(res, "resolved.yaml")).read()
       or "size_min: 0.0015 m" in open(os.path.join(res, "resolved.yaml")).read(), "resolved.yaml echoes the override in SI")
 check(not os.path.exists(os.path.join(case, "results.previous")), "previous results removed after commit")
+check(not os.path.exists(os.path.join(case, "mesh.partial")), "no mesh.partial left after the mesh")
 
 finish(tmp)

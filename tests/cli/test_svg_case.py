@@ -18,7 +18,7 @@ p = subprocess.run([R2I2, "mesh", case], capture_output=True, text=True, timeout
 
 check(p.returncode == 0, f"mesh exits 0 ({p.stderr.strip()[-200:]})")
 check("bounding box x 0.00 to 120.00 mm, y -60.00 to 0.00 mm" in p.stderr, "bounding box printed in mm")
-with meshio.xdmf.TimeSeriesReader(os.path.join(case, "results", "fields.xdmf")) as r:
+with meshio.xdmf.TimeSeriesReader(os.path.join(case, "mesh", "fields.xdmf")) as r:
     points, cells = r.read_points_cells()
     _, _, cd = r.read_data(0)
 tri = cells[0].data

@@ -44,7 +44,7 @@ try:
         check("more than limits.max_triangles = 2e+06" in out, f"{cmd}: the limit is not named")
         check("--set limits.max_triangles=" in out, f"{cmd}: no hint how to raise the limit")
         check(dt < 10, f"{cmd}: took {dt:.1f} s; the refusal must come before meshing")
-        check(not any(n.startswith("results") for n in os.listdir(case)),
+        check(not any(n.startswith(("results", "mesh")) for n in os.listdir(case)),
               f"{cmd}: a results folder was made for a refused case")
     rc, out, _ = r2i2("check", case, *fine, "--set", "limits.max_triangles=2e7")
     check(rc == 0, f"check with the limit raised: exit {rc}: {out[-400:]}")
