@@ -4,6 +4,8 @@
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -381,10 +383,16 @@ static void write_all(int fd, const void *data, size_t n)
   }
 }
 
-static _Noreturn void mesh_child(int fd, const r2i2_case *c, r2i2_log *log)
+static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, r2i2_log *log)
 {
+  /* the child dies with its parent: a killed run leaves no gmsh computing on (the check
+   * after prctl covers a parent that died before it) */
+  if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
+    _exit(1);
   signal(SIGINT, SIG_IGN); /* the parent decides; a terminal's Ctrl-C reaches the whole group */
   signal(SIGTERM, SIG_DFL);
+  if (log && r2i2_log_verbosity(log) >= R2I2_LOG_DEBUG)
+    dup2(STDERR_FILENO, STDOUT_FILENO); /* gmsh's chatter (-v) is a log, not a result */
   r2i2_mesh *m = NULL;
   r2i2_ckpt_out o = {0};
   int64_t rc = r2i2_mesh_generate(&c->layout, &c->mesh, log, &m);
@@ -416,6 +424,7 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   int fd[2];
   R2I2_CHECK(pipe(fd) == 0, R2I2_IO, "cannot open a pipe for the meshing process: %s", strerror(errno));
   fflush(NULL);
+  pid_t parent = getpid();
   pid_t pid = fork();
   if (pid < 0) {
     close(fd[0]);
@@ -424,7 +433,7 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   }
   if (pid == 0) {
     close(fd[0]);
-    mesh_child(fd[1], s->c, s->log);
+    mesh_child(fd[1], parent, s->c, s->log);
   }
   close(fd[1]);
   r2i2_ckpt_out buf = {0};
@@ -459,6 +468,17 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   if (rc == 0 && stopped)
     rc = r2i2_error_set(R2I2_INTERRUPT, __FILE__, __LINE__, __func__,
                         "interrupted by a signal during meshing (the meshing process was stopped)");
+  if (rc == 0 && buf.len < 2 * sizeof(int64_t)) { /* gmsh ended the process: a mesher failure */
+    char how[64];
+    if (WIFSIGNALED(ws))
+      snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(ws), strsignal(WTERMSIG(ws)));
+    else
+      snprintf(how, sizeof how, "exited with status %d", WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
+    rc = r2i2_error_set(R2I2_LIBRARY, __FILE__, __LINE__, __func__,
+                        "gmsh failed to mesh the layout: the meshing process %s before it sent a mesh (run "
+                        "with -v for gmsh's messages; another mesh.size_min may mesh)",
+                        how);
+  }
   if (rc == 0) {
     r2i2_ckpt_in in = {buf.p, buf.len, 0, "the meshing process"};
     int64_t crc = 0, len = 0;

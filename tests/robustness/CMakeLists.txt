@@ -17,3 +17,5 @@ r2i2_script_test(test_restart LABEL robustness TIMEOUT 600
 r2i2_script_test(test_budgets LABEL robustness TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_budgets.py)
 r2i2_test(test_mem_restart LABEL robustness SOURCES test_mem_restart.c)
+r2i2_script_test(test_mesh_child LABEL robustness TIMEOUT 120
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_child.py)
