@@ -632,13 +632,85 @@ const char *r2i2_geom_geos_version(void)
 
 /* ---- planar arrangement ---- */
 
-static GEOSGeometry *ring_as_line(geos_ctx *c, const r2i2_ring *r)
+/* Input vertices closer than this (m) are one vertex: gmsh's geometric tolerance (1e-7 of
+ * the millimetre model units, src/mesh/mesh.c), far below any feature (0.1 mm and up),
+ * far above the round-off between two spellings of one point (an SVG vertex 26 * 0.001
+ * and a case's "26 mm" = 26 / 1000 differ by 3.5e-18 m). Left apart, such a pair is a
+ * sliver edge gmsh meshes with a 0-degree triangle or cannot recover at all. */
+#define WELD_TOL 1e-10
+
+typedef struct {
+  r2i2_point p;   /* as given */
+  r2i2_point to;  /* the vertex it is welded to (itself when none is near) */
+} weld_pt;
+
+typedef struct {
+  weld_pt *v;
+  size_t n;
+} weld_table;
+
+static int cmp_weld(const void *a, const void *b)
+{
+  const r2i2_point *p = &((const weld_pt *)a)->p, *q = &((const weld_pt *)b)->p;
+  if (p->x != q->x)
+    return p->x < q->x ? -1 : 1;
+  return p->y < q->y ? -1 : p->y > q->y;
+}
+
+/* Sort the points, then weld each to the first earlier one within WELD_TOL (which is
+ * itself welded to none), so that the result does not depend on the input order. */
+static void weld_build(weld_table *w)
+{
+  qsort(w->v, w->n, sizeof *w->v, cmp_weld);
+  for (size_t i = 0; i < w->n; ++i) {
+    w->v[i].to = w->v[i].p;
+    for (size_t j = i; j-- > 0 && w->v[i].p.x - w->v[j].p.x <= WELD_TOL;) {
+      const weld_pt *o = &w->v[j];
+      if (o->to.x == o->p.x && o->to.y == o->p.y && hypot(w->v[i].p.x - o->p.x, w->v[i].p.y - o->p.y) <= WELD_TOL) {
+        w->v[i].to = o->p;
+        break;
+      }
+    }
+  }
+}
+
+static r2i2_point weld(const weld_table *w, r2i2_point p)
+{
+  weld_pt key = {p, p};
+  const weld_pt *hit = w->n ? bsearch(&key, w->v, w->n, sizeof *w->v, cmp_weld) : NULL;
+  return hit ? hit->to : p;
+}
+
+static GEOSGeometry *ring_as_line(geos_ctx *c, const r2i2_ring *r, const weld_table *w)
 {
   GEOSCoordSequence *s = GEOSCoordSeq_create_r(c->h, (unsigned)r->n + 1, 2);
   if (!s)
     return NULL;
-  for (int i = 0; i <= r->n; ++i)
-    GEOSCoordSeq_setXY_r(c->h, s, (unsigned)i, r->pts[i % r->n].x, r->pts[i % r->n].y);
+  unsigned k = 0;
+  for (int i = 0; i <= r->n; ++i) {
+    r2i2_point p = weld(w, r->pts[i % r->n]), last;
+    if (k > 0 && GEOSCoordSeq_getXY_r(c->h, s, k - 1, &last.x, &last.y) && last.x == p.x && last.y == p.y)
+      continue; /* two vertices welded into one */
+    GEOSCoordSeq_setXY_r(c->h, s, k++, p.x, p.y);
+  }
+  if (k < 4) { /* fewer than 3 distinct vertices left */
+    GEOSCoordSeq_destroy_r(c->h, s);
+    return NULL;
+  }
+  if (k < (unsigned)r->n + 1) { /* shorter after welding: copy into a sequence of its size */
+    GEOSCoordSequence *t = GEOSCoordSeq_create_r(c->h, k, 2);
+    if (!t) {
+      GEOSCoordSeq_destroy_r(c->h, s);
+      return NULL;
+    }
+    for (unsigned i = 0; i < k; ++i) {
+      double x, y;
+      GEOSCoordSeq_getXY_r(c->h, s, i, &x, &y);
+      GEOSCoordSeq_setXY_r(c->h, t, i, x, y);
+    }
+    GEOSCoordSeq_destroy_r(c->h, s);
+    s = t;
+  }
   return GEOSGeom_createLineString_r(c->h, s);
 }
 
@@ -688,7 +760,28 @@ int r2i2_arrangement_build(int nregions, const r2i2_region *const *regions, int 
   GEOSGeometry *all = NULL, *noded = NULL, *faces = NULL, *cuts = NULL, *dangles = NULL,
                *invalid = NULL;
   GEOSGeometry **lines = calloc((size_t)nlines, sizeof *lines);
-  R2I2_CHECK_GOTO(rc, done, lines, R2I2_MEMORY, "cannot allocate %d line strings", nlines);
+  weld_table w = {NULL, 2 * (size_t)nsegs};
+  for (int r = 0; r < nregions; ++r)
+    for (int i = 0; i < regions[r]->n; ++i) {
+      const r2i2_polygon *p = &regions[r]->polys[i];
+      for (int h = -1; h < p->nholes; ++h)
+        w.n += (size_t)(h < 0 ? p->outer.n : p->holes[h].n);
+    }
+  w.v = malloc((w.n ? w.n : 1) * sizeof *w.v);
+  R2I2_CHECK_GOTO(rc, done, lines && w.v, R2I2_MEMORY, "cannot allocate %d line strings", nlines);
+  w.n = 0;
+  for (int r = 0; r < nregions; ++r)
+    for (int i = 0; i < regions[r]->n; ++i) {
+      const r2i2_polygon *p = &regions[r]->polys[i];
+      for (int h = -1; h < p->nholes; ++h) {
+        const r2i2_ring *ring = h < 0 ? &p->outer : &p->holes[h];
+        for (int j = 0; j < ring->n; ++j)
+          w.v[w.n++].p = ring->pts[j];
+      }
+    }
+  for (int s = 0; s < 2 * nsegs; ++s)
+    w.v[w.n++].p = segs[s];
+  weld_build(&w);
   for (int r = 0; r < nregions; ++r)
     for (int i = 0; i < regions[r]->n; ++i) {
       const r2i2_polygon *p = &regions[r]->polys[i];
@@ -696,15 +789,15 @@ int r2i2_arrangement_build(int nregions, const r2i2_region *const *regions, int 
         const r2i2_ring *ring = h < 0 ? &p->outer : &p->holes[h];
         R2I2_CHECK_GOTO(rc, done, ring->n >= 3, R2I2_GEOMETRY,
                         "a ring of %d points cannot bound a region", ring->n);
-        lines[k] = ring_as_line(&c, ring);
+        lines[k] = ring_as_line(&c, ring, &w);
         if (!lines[k++]) {
-          rc = ctx_fail(&c, "building linework");
+          rc = ctx_fail(&c, "building linework (a ring of vertices closer than 1e-10 m?)");
           goto done;
         }
       }
     }
   for (int s = 0; s < nsegs; ++s) {
-    lines[k] = segment_to_geos(&c, segs[2 * s], segs[2 * s + 1]);
+    lines[k] = segment_to_geos(&c, weld(&w, segs[2 * s]), weld(&w, segs[2 * s + 1]));
     if (!lines[k++]) {
       rc = ctx_fail(&c, "building linework");
       goto done;
@@ -734,6 +827,7 @@ int r2i2_arrangement_build(int nregions, const r2i2_region *const *regions, int 
   if (dangles)
     R2I2_CALL_GOTO(rc, done, take_pieces(&c, dangles, out, &cap));
 done:
+  free(w.v);
   if (lines) {
     for (int i = 0; i < k; ++i)
       if (lines[i])
