@@ -1,5 +1,6 @@
 /* r2i2 — the command line. Exit codes: 0 success, 64 usage, 65 bad case, 66 missing
  * input, 70 internal error, 1 numerical failure with partial results kept. */
+#include <fcntl.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -83,11 +84,29 @@ enum { MAX_SETS = 128 };
  * process at once, as the default action would (results.partial/ is then left behind). */
 static volatile sig_atomic_t stop_requested;
 
+/* The folders a run or mesh writes (CASE/results.partial and CASE/results.failed, or the
+ * mesh's): set before the handlers are installed, read only by the handler. A second
+ * signal quits at once, but first renames the partial folder to the failed one with an
+ * INCOMPLETE note (rename, open and write are async-signal-safe), so no results.partial/
+ * is left beside good results; when a failed folder is already there the rename fails
+ * and the next run removes the partial one. */
+static char quit_partial[4096], quit_failed[4096], quit_note[4200];
+
 static void on_stop_signal(int sig)
 {
   static const char note[] = "\nr2i2: stopping at the end of the current phase "
                              "(signal again to quit at once)\n";
+  static const char incomplete[] = "This run did not finish; these files are what it wrote before it stopped.\n"
+                                   "reason: interrupted: a second signal quit at once\n";
   if (stop_requested) {
+    if (quit_partial[0] && rename(quit_partial, quit_failed) == 0) {
+      int fd = open(quit_note, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+      if (fd >= 0) {
+        ssize_t ignored = write(fd, incomplete, sizeof incomplete - 1);
+        (void)ignored;
+        close(fd);
+      }
+    }
     signal(sig, SIG_DFL);
     raise(sig);
     return;
@@ -299,6 +318,10 @@ int main(int argc, char **argv)
       rc = r2i2_error_set(R2I2_NUMERIC, __FILE__, __LINE__, __func__, "%d of %d sweep point(s) failed (see their run.log)",
                           sr.nfailed, sr.npoints);
   } else if (rc == 0) {
+    const char *folder = !strcmp(a.command, "mesh") ? "mesh" : "results";
+    snprintf(quit_partial, sizeof quit_partial, "%s/%s.partial", a.case_dir, folder);
+    snprintf(quit_failed, sizeof quit_failed, "%s/%s.failed", a.case_dir, folder);
+    snprintf(quit_note, sizeof quit_note, "%s/INCOMPLETE", quit_failed);
     install_stop_handlers();
     r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested,
                        .all_physics = a.all_physics, .restart = a.restart};

@@ -5,7 +5,9 @@
  *                      one left by a killed run is removed by open())
  *   results/           the last successful run, touched only by commit()
  *   results.previous/  exists only for the instant between commit()'s two renames
- *   results.failed/    what the last failed run wrote, with INCOMPLETE saying why */
+ *   results.failed/    what the last failed run wrote, with INCOMPLETE saying why;
+ *                      removed by the next successful commit()
+ * A file or link under any of these names is refused, never replaced. */
 #define _XOPEN_SOURCE 700 /* nftw */
 
 #include "io/results.h"
@@ -129,6 +131,13 @@ int r2i2_results_open_named(const char *case_dir, const char *name, r2i2_results
   int rc = 0;
   R2I2_CHECK_GOTO(rc, fail, r->partial && r->final && r->previous && r->failed, R2I2_MEMORY,
                   "out of memory opening the results of '%s'", case_dir);
+  /* a file (or a link) where a results folder goes is the user's, not ours to replace */
+  const char *const dirs[] = {r->final, r->failed, r->previous, r->partial};
+  for (int i = 0; i < 4; ++i)
+    R2I2_CHECK_GOTO(rc, fail, lstat(dirs[i], &st) != 0 || S_ISDIR(st.st_mode), R2I2_IO,
+                    "'%s' is not a folder (a file or a link where r2i2 keeps its results): move it "
+                    "away, r2i2 does not replace it",
+                    dirs[i]);
   R2I2_CALL_GOTO(rc, fail, recover_interrupted_commit(r));
   R2I2_CALL_GOTO(rc, fail, remove_tree(r->partial));
   R2I2_CHECK_GOTO(rc, fail, mkdir(r->partial, 0777) == 0, R2I2_IO,
@@ -169,6 +178,9 @@ int r2i2_results_commit(r2i2_results **res)
     R2I2_CALL_GOTO(rc, done, rename_dir(r->final, r->previous));
   R2I2_CALL_GOTO(rc, done, rename_dir(r->partial, r->final));
   R2I2_CALL_GOTO(rc, done, remove_tree(r->previous));
+  /* what an earlier failed or interrupted run kept is stale beside a success (a restart
+   * read its checkpoint at the start and copied it) */
+  R2I2_CALL_GOTO(rc, done, remove_tree(r->failed));
 done:
   results_free(r);
   return rc;

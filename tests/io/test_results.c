@@ -135,6 +135,7 @@ int main(void)
   check_file("results", "summary.json", "{\"run\": 4}\n");
   CHECK(!exists("results_case/results/T.csv"));
   CHECK(!exists("results_case/results.previous"));
+  CHECK(!exists("results_case/results.failed")); /* run 3's failure is stale beside a success */
 
   /* A commit killed between its renames: results.previous/ and no results/. open()
    * puts the previous success back before anything else. */
@@ -143,6 +144,21 @@ int main(void)
   check_file("results", "summary.json", "{\"run\": 4}\n");
   CHECK(!exists("results_case/results.previous"));
   CHECK_OK(r2i2_results_abandon(&res, "test"));
+
+  /* A file where a results folder goes is refused, not deleted. */
+  CHECK(mkdir("results_file", 0777) == 0 || errno == EEXIST);
+  fp = fopen("results_file/results", "w");
+  CHECK(fp != NULL);
+  if (fp) {
+    fputs("my notes\n", fp);
+    fclose(fp);
+  }
+  CHECK_FAILS(r2i2_results_open("results_file", &res), R2I2_IO, "results_file/results' is not a folder");
+  CHECK(res == NULL);
+  CHECK(read_file("results_file/results", buf, sizeof buf) > 0 && strcmp(buf, "my notes\n") == 0);
+  CHECK(!exists("results_file/results.partial"));
+  unlink("results_file/results");
+  rmdir("results_file");
 
   /* Errors name the folder. */
   CHECK_FAILS(r2i2_results_open("no_such_case_dir", &res), R2I2_MISSING, "no_such_case_dir");

@@ -94,6 +94,34 @@ def main():
                 check("interrupted" in str(s.get("failure", "")), f"{name}: failure = {s.get('failure')!r}")
             check(os.path.exists(os.path.join(failed, "run.log")), f"{name}: no results.failed/run.log")
             check(not os.path.exists(os.path.join(case, "results.partial")), f"{name}: results.partial/ left behind")
+
+        # a second signal quits at once (killed by the signal, not 130), yet what the run
+        # wrote goes to results.failed/ with its note, not to a results.partial/ left behind
+        shutil.rmtree(os.path.join(case, "results.failed"), ignore_errors=True)
+        cmd = [R2I2, "run", case, "--no-progress", "-q", "--set", "mesh.size_min=0.05 mm"]
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        log = os.path.join(case, "results.partial", "run.log")
+        t0 = time.monotonic()
+        while not os.path.exists(log) and p.poll() is None and time.monotonic() - t0 < 30:
+            time.sleep(0.01)
+        time.sleep(0.3)
+        if check(p.poll() is None, "double signal: the run finished before the signals"):
+            # two different signals back to back (one handler): both arrive before the run
+            # can stop on the first, and they cannot merge into one pending signal
+            p.send_signal(signal.SIGINT)
+            p.send_signal(signal.SIGTERM)
+        p.communicate(timeout=60)
+        check(p.returncode in (-signal.SIGINT, -signal.SIGTERM), f"double signal: ended by a signal ({p.returncode})")
+        check(not os.path.exists(os.path.join(case, "results.partial")), "double SIGINT: results.partial/ left behind")
+        inc = os.path.join(case, "results.failed", "INCOMPLETE")
+        check(os.path.exists(inc) and "second signal" in open(inc).read(),
+              "double SIGINT: results.failed/INCOMPLETE says a second signal quit")
+        check(os.path.exists(os.path.join(case, "results.failed", "run.log")), "double SIGINT: its run.log kept")
+        check(open(summary, "rb").read() == before, "double SIGINT: results/summary.json changed")
+        # the next successful run leaves no stale results.failed/ beside its results
+        again = subprocess.run([R2I2, "run", case, "--no-progress", "-q"], capture_output=True, text=True)
+        check(again.returncode == 0, f"run after the interruptions: exit {again.returncode}")
+        check(not os.path.exists(os.path.join(case, "results.failed")), "a success removes the stale results.failed/")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("test_interrupt:", "all checks passed" if not failures else f"{failures} check(s) failed")
