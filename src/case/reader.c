@@ -121,8 +121,7 @@ static int misspelt(const char *written, const char *want)
   return allowed > 0 && strcmp(written, want) && key_distance(written, want) <= allowed;
 }
 
-/* The closest of the allowed keys to key, NULL when none is close. */
-static const char *closest_key(const char *key, const char *const *allowed)
+const char *r2i2_closest_key(const char *key, const char *const *allowed)
 {
   const char *best = NULL;
   int bestd = KEY_DIST_CAP;
@@ -164,7 +163,7 @@ int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *a
     char where[1024];
     snprintf(where, sizeof where, "%s:%d: ", map->items[i]->file ? map->items[i]->file : "",
              map->key_lines ? map->key_lines[i] : map->items[i]->line);
-    const char *guess = closest_key(map->keys[i], allowed);
+    const char *guess = r2i2_closest_key(map->keys[i], allowed);
     char mean[160] = "";
     if (guess)
       snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);

@@ -41,6 +41,11 @@ int r2i2_reader_expect_seq(const r2i2_node *node, const char *path);
  * otherwise return 0 and let the caller say what is missing. */
 int r2i2_reader_misspelt(const r2i2_node *map, const char *key, const char *path);
 
+/* The one of allowed (NULL-terminated) that key is most likely a misspelling of: one
+ * edit (insertion, deletion, substitution, swap of neighbours) away for keys of 4 to 7
+ * characters, two from 8 on; NULL when none is that close. */
+const char *r2i2_closest_key(const char *key, const char *const *allowed);
+
 /* Report unread keys of a MAP as unknown; allowed is a NULL-terminated list shown
  * in the message. */
 int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *allowed);

@@ -306,7 +306,7 @@ int main(int argc, char **argv)
   } else if (rc == 0 && !strcmp(a.command, "sweep")) {
     install_stop_handlers();
     r2i2_sweep_opts so = {.jobs = a.jobs, .nsets = a.nsets, .sets = a.sets, .nreport = a.nreport,
-                          .stop = &stop_requested, .force = a.force};
+                          .stop = &stop_requested, .force = a.force, .strict_report = 1};
     for (int i = 0; i < a.nreport; ++i)
       so.report[i] = a.report[i];
     r2i2_sweep_report sr;

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "case/case.h"
+#include "case/reader.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "io/summary.h"
@@ -267,6 +268,72 @@ static void run_point(const char *case_dir, const char *dir, const r2i2_sweep_po
 
 static const char *folder_of(const r2i2_sweep_opts *o) { return o->folder ? o->folder : "sweep"; }
 
+/* The folder a point's results live in, named by its own values, so that another sweep
+ * of the same case never runs into it: "points/mesh.size_min=2mm,mesh.size_max=4mm"
+ * (characters other than letters, digits and . , = + - become _ ; spaces go). A name
+ * longer than 200 characters becomes "points/p-" and the FNV-1a hash of the values. */
+static void point_name(const r2i2_sweep_point *pt, char *buf, size_t n)
+{
+  size_t len = (size_t)snprintf(buf, n, "points/");
+  unsigned long long h = 1469598103934665603ull;
+  for (int j = 0; j < pt->nsets; ++j) {
+    h = fnv(h, pt->sets[j], strlen(pt->sets[j]) + 1);
+    if (j && len + 1 < n)
+      buf[len++] = ',';
+    for (const char *c = pt->sets[j]; *c && len + 1 < n; ++c) {
+      if (*c == ' ')
+        continue;
+      int keep = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+                 strchr(".,=+-", *c);
+      buf[len++] = keep ? *c : '_';
+    }
+  }
+  buf[len < n ? len : n - 1] = '\0';
+  if (len > 7 + 200 || len + 1 >= n)
+    snprintf(buf, n, "points/p-%016llx", h);
+}
+
+/* CASE/<folder>/NNN is a link to the point's folder ("points/NAME", relative, so the case
+ * folder can move): the address studies read point k's results by. An NNN that is a real
+ * folder (an earlier r2i2's numbered sweep) is kept, renamed to points/earlier-NNN. */
+static int link_point(const char *case_dir, const r2i2_sweep_opts *o, int k, const char *name)
+{
+  char link[1300], target[1300];
+  snprintf(link, sizeof link, "%s/%s/%03d", case_dir, folder_of(o), k);
+  struct stat st;
+  if (lstat(link, &st) == 0 && S_ISDIR(st.st_mode)) {
+    char kept[1300];
+    snprintf(kept, sizeof kept, "%s/%s/points/earlier-%03d", case_dir, folder_of(o), k);
+    R2I2_CHECK(rename(link, kept) == 0, R2I2_IO, "cannot keep the earlier sweep's '%s' as '%s': %s", link, kept,
+               strerror(errno));
+  }
+  ssize_t len = readlink(link, target, sizeof target - 1);
+  if (len >= 0) {
+    target[len] = '\0';
+    if (!strcmp(target, name))
+      return 0;
+    R2I2_CHECK(unlink(link) == 0, R2I2_IO, "cannot replace the link '%s': %s", link, strerror(errno));
+  } else if (lstat(link, &st) == 0) {
+    R2I2_FAIL(R2I2_IO, "'%s' is neither a folder nor a link of a sweep: move it away", link);
+  }
+  R2I2_CHECK(symlink(name, link) == 0, R2I2_IO, "cannot link '%s' to '%s': %s", link, name, strerror(errno));
+  return 0;
+}
+
+/* Links NNN from an earlier, longer sweep: gone (the points they named stay). */
+static void unlink_stale_points(const char *case_dir, const r2i2_sweep_opts *o, int npoints)
+{
+  for (int k = npoints; k < 1000; ++k) {
+    char link[1300];
+    struct stat st;
+    snprintf(link, sizeof link, "%s/%s/%03d", case_dir, folder_of(o), k);
+    if (lstat(link, &st) != 0)
+      break;
+    if (S_ISLNK(st.st_mode))
+      unlink(link);
+  }
+}
+
 const char *r2i2_sweep_point_summary(const char *case_dir, const r2i2_sweep_opts *o, int k, char *buf, size_t n)
 {
   snprintf(buf, n, "%s/%s/%03d/results/summary.json", case_dir, folder_of(o), k);
@@ -282,6 +349,8 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   rep->nranks = nranks;
   unsigned long long *fp = calloc((size_t)npoints, sizeof *fp);
   pid_t *pids = calloc((size_t)npoints, sizeof *pids);
+  char (*names)[256] = NULL;
+  int *dup = NULL;
   R2I2_CHECK_GOTO(rc, done, fp && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
   memset(status, 0, (size_t)npoints * sizeof *status);
   /* every point must be a valid case before anything runs */
@@ -302,6 +371,23 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   char dir[1200];
   snprintf(dir, sizeof dir, "%s/%s", case_dir, folder_of(o));
   R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+  snprintf(dir, sizeof dir, "%s/%s/points", case_dir, folder_of(o));
+  R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
+  /* each point's folder by its values; a value given twice runs once */
+  names = calloc((size_t)npoints, sizeof *names);
+  dup = calloc((size_t)npoints, sizeof *dup);
+  R2I2_CHECK_GOTO(rc, done, names && dup, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
+  for (int k = 0; k < npoints; ++k) {
+    point_name(&pts[k], names[k], sizeof names[k]);
+    dup[k] = -1;
+    for (int j = 0; j < k && dup[k] < 0; ++j)
+      if (!strcmp(names[j], names[k]))
+        dup[k] = j;
+    if (k % nranks == rank) /* each rank links its own points */
+      R2I2_CALL_GOTO(rc, done, link_point(case_dir, o, k, names[k]));
+  }
+  if (rank == 0)
+    unlink_stale_points(case_dir, o, npoints);
   int jobs = o->jobs > 0 ? o->jobs : nranks > 1 ? 1 : (int)sysconf(_SC_NPROCESSORS_ONLN);
   if (jobs < 1)
     jobs = 1;
@@ -311,7 +397,11 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
       int k = next;
       next += nranks; /* round-robin over the ranks */
       char text[8192], path[1300];
-      snprintf(dir, sizeof dir, "%s/%s/%03d", case_dir, folder_of(o), k);
+      if (dup[k] >= 0) {
+        r2i2_log_info(log, "sweep point %d: the same values as point %d, not run twice", k, dup[k]);
+        continue;
+      }
+      snprintf(dir, sizeof dir, "%s/%s/%s", case_dir, folder_of(o), names[k]);
       R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
       R2I2_CALL_GOTO(rc, done, point_text(&pts[k], o, fp[k], k, text, sizeof text));
       if (!o->force && point_done(dir, text)) {
@@ -358,6 +448,9 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   }
   /* every rank learns every point's status and the counts */
   r2i2_par_max_ints(status, npoints);
+  for (int k = 0; k < npoints; ++k)
+    if (dup[k] >= 0)
+      status[k] = status[dup[k]];
   int c3[3] = {rep->nrun, rep->nreused, rep->nfailed};
   r2i2_par_sum_ints(c3, 3);
   rep->nrun = c3[0];
@@ -368,6 +461,8 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
 done:
   free(fp);
   free(pids);
+  free(names);
+  free(dup);
   return rc;
 }
 
@@ -390,15 +485,33 @@ static int value_si(const char *v, double *si, char *unit, size_t n)
   return 1;
 }
 
+/* sweep_KEY.png, '.' and '/' of the key as '_' */
+static void report_png_name(const char *key, char *buf, size_t n)
+{
+  snprintf(buf, n, "sweep_%s", key);
+  for (char *c = buf; *c; ++c)
+    if (*c == '.' || *c == '/')
+      *c = '_';
+  size_t len = strlen(buf);
+  snprintf(buf + len, len < n ? n - len : 0, ".png");
+}
+
 static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, const int *status,
                         const r2i2_scalar_list *lists, const r2i2_sweep_opts *o)
 {
   double *xs = malloc((size_t)npoints * 3 * sizeof *xs), *xm = xs ? xs + npoints : NULL, *ym = xm ? xm + npoints : NULL;
   R2I2_CHECK(xs, R2I2_MEMORY, "cannot allocate a plot");
-  char xunit[32] = "";
-  int ok = 1, rc = 0;
-  for (int k = 0; k < npoints && ok; ++k)
+  char xunit[32] = "", first_unit[32] = "";
+  int ok = 1, rc = 0, same_unit = 1;
+  for (int k = 0; k < npoints && ok; ++k) {
     ok = value_si(g->p[0].values[k], &xs[k], xunit, sizeof xunit);
+    if (k == 0)
+      snprintf(first_unit, sizeof first_unit, "%s", xunit);
+    same_unit &= !strcmp(xunit, first_unit);
+  }
+  /* the values as given when they share one unit ("1.5 W, 2 W" on a W axis), else SI */
+  for (int k = 0; ok && same_unit && k < npoints; ++k)
+    xs[k] = strtod(g->p[0].values[k], NULL);
   for (int r = 0; ok && rc == 0 && r < o->nreport; ++r) {
     int m = 0;
     const char *unit = "";
@@ -412,14 +525,14 @@ static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, 
     }
     if (m < 1)
       continue;
-    char xl[400], yl[400], path[1400], name[200];
-    snprintf(xl, sizeof xl, "%s [SI%s%s]", g->p[0].key, *xunit ? ", given in " : "", xunit);
-    snprintf(yl, sizeof yl, "%s [%s]", o->report[r], unit);
-    snprintf(name, sizeof name, "%s", o->report[r]);
-    for (char *c = name; *c; ++c)
-      if (*c == '.' || *c == '/')
-        *c = '_';
-    snprintf(path, sizeof path, "%s/%s/sweep_%s.png", case_dir, folder_of(o), name);
+    char xl[400], yl[400], path[1400], name[220];
+    if (same_unit)
+      snprintf(xl, sizeof xl, first_unit[0] ? "%s [%s]" : "%s", g->p[0].key, first_unit);
+    else
+      snprintf(xl, sizeof xl, "%s [SI units]", g->p[0].key);
+    snprintf(yl, sizeof yl, unit[0] ? "%s [%s]" : "%s", o->report[r], unit);
+    report_png_name(o->report[r], name, sizeof name);
+    snprintf(path, sizeof path, "%s/%s/%s", case_dir, folder_of(o), name);
     r2i2_series ser = {m, xm, ym, NULL, 1};
     r2i2_plot_opts po = {"r2i2 sweep", xl, yl, 0, 0, 0, 0};
     rc = r2i2_plot_lines(path, &po, 1, &ser);
@@ -467,6 +580,54 @@ static int write_table(const char *case_dir, const sweep_grid *g, int npoints, c
     fputc('\n', f);
   }
   R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", rep->table);
+
+  /* a report key that no point has: say so, with the closest key there is */
+  for (int r = 0; o->strict_report && r < o->nreport && rc == 0; ++r) {
+    int seen = 0;
+    for (int k = 0; k < npoints && !seen; ++k)
+      seen = r2i2_scalar_find(&lists[k], o->report[r]) != NULL;
+    if (seen || first < 0)
+      continue; /* no point succeeded: the failures say why */
+    const char **keys = malloc((size_t)(lists[first].n + 1) * sizeof *keys);
+    R2I2_CHECK_GOTO(rc, done, keys, R2I2_MEMORY, "cannot allocate the report keys");
+    for (int i = 0; i < lists[first].n; ++i)
+      keys[i] = lists[first].items[i].key;
+    keys[lists[first].n] = NULL;
+    const char *guess = r2i2_closest_key(o->report[r], keys);
+    char mean[300] = "";
+    if (guess)
+      snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);
+    rc = r2i2_error_set(R2I2_USAGE, __FILE__, __LINE__, __func__,
+                        "--report '%s': no point's summary.json has this key%s; the keys there are the columns "
+                        "of %s",
+                        o->report[r], mean, rep->table);
+    free(keys);
+  }
+  if (rc < 0)
+    goto done;
+
+  /* plots of an earlier sweep's report keys are stale beside this table */
+  char sdir[1300];
+  snprintf(sdir, sizeof sdir, "%s/%s", case_dir, folder_of(o));
+  DIR *d = opendir(sdir);
+  for (struct dirent *e; d && (e = readdir(d));) {
+    size_t len = strlen(e->d_name);
+    if (strncmp(e->d_name, "sweep_", 6) || len < 10 || strcmp(e->d_name + len - 4, ".png"))
+      continue;
+    int current = 0;
+    for (int r = 0; r < o->nreport && !current; ++r) {
+      char name[220];
+      report_png_name(o->report[r], name, sizeof name);
+      current = !strcmp(name, e->d_name);
+    }
+    if (!current) {
+      char path[1600];
+      snprintf(path, sizeof path, "%s/%s", sdir, e->d_name);
+      unlink(path);
+    }
+  }
+  if (d)
+    closedir(d);
 
   /* stdout: the reported keys per point */
   printf("%-6s", "point");

@@ -2,6 +2,10 @@
  * point in its own folder CASE/sweep/NNN/ (results/ and point.yaml), several points at
  * once in separate processes, then one table of every point's scalar results.
  *
+ * A point's folder is named by its own values, CASE/sweep/points/KEY=VALUE,.../, so
+ * that another sweep never overwrites it; CASE/sweep/NNN is a link to point NNN's folder
+ * of the latest sweep (the address studies read their points by).
+ *
  * A point is not run again when its results are complete (results/summary.json with
  * "complete": true) and its point.yaml matches: the same overrides and the same
  * fingerprint of the case as resolved (case.yaml, --set values, material cards) and of
@@ -28,6 +32,8 @@ typedef struct {
   volatile sig_atomic_t *stop;  /* caller's stop flag, may be NULL */
   int force;                    /* rerun points that are done */
   const char *folder;           /* CASE/<folder>/NNN (NULL: "sweep") */
+  int strict_report;            /* 1 (r2i2 sweep): a report key no point's summary has is an
+                                   error, not a column of "-" */
 } r2i2_sweep_opts;
 
 typedef struct {

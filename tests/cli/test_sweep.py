@@ -40,6 +40,27 @@ check(not os.path.exists(os.path.join(case, "sweep", "001", "results.partial")),
 code, out, err = sweep(case, "--param", "mesh.size_min=2 mm,1.5 mm", "--param", "mesh.size_max=4 mm,5 mm", "--jobs", "2")
 check(code == 0 and "4 point(s)" in out, "a 2 x 2 grid has 4 points")
 
+# another sweep never overwrites a point: folders are named by the point's values, NNN
+# links to this sweep's points; a value given twice runs once
+one_mm = os.path.join(case, "sweep", "points", "mesh.size_min=1mm", "results", "summary.json")
+before = open(one_mm).read()
+code, out, err = sweep(case, "--param", "mesh.size_min=1.5 mm,1.5 mm", "--report", "mesh.nodes")
+check(code == 0, f"a sweep with a value twice exits 0 ({err.strip()[-200:]})")
+check(open(one_mm).read() == before, "the earlier 1 mm point is untouched by a sweep whose point 001 is 1.5 mm")
+check(os.path.realpath(os.path.join(case, "sweep", "001")).endswith("points/mesh.size_min=1.5mm"),
+      "sweep/001 now names the 1.5 mm point")
+check(not os.path.exists(os.path.join(case, "sweep", "002")), "no link 002 left from the longer sweep")
+rows = list(csv.DictReader(open(os.path.join(case, "sweep", "sweep.csv"))))
+check(len(rows) == 2 and rows[0]["mesh.nodes"] == rows[1]["mesh.nodes"], "both rows of the twice-given value")
+check(not os.path.exists(os.path.join(case, "sweep", "sweep_mesh_triangles.png")),
+      "the earlier sweep's plot is gone beside the new table")
+check(os.path.isfile(os.path.join(case, "sweep", "sweep_mesh_nodes.png")), "this sweep's plot is there")
+
+# an unknown --report key is refused with the key it likely meant
+code, out, err = sweep(case, "--param", "mesh.size_min=2 mm", "--report", "mesh.triangels")
+check(code == 64 and "--report 'mesh.triangels': no point's summary.json has this key (did you mean "
+      "'mesh.triangles'?)" in err, f"an unknown report key is refused ({code}: {err.strip()[-200:]})")
+
 code, out, err = sweep(case)
 check(code == 64 and "--param" in err, "sweep without --param is a usage error")
 finish(tmp)
