@@ -161,14 +161,19 @@ int r2i2_reader_close_map(r2i2_node *map, const char *path, const char *const *a
       len += (size_t)snprintf(list + len, len < sizeof list ? sizeof list - len : 0, "%s%s",
                               k ? ", " : "", allowed[k]);
     char where[1024];
-    snprintf(where, sizeof where, "%s:%d: ", map->items[i]->file ? map->items[i]->file : "",
-             map->key_lines ? map->key_lines[i] : map->items[i]->line);
+    const char *file = map->items[i]->file ? map->items[i]->file : "";
+    int line = map->key_lines ? map->key_lines[i] : map->items[i]->line;
+    if (line > 0)
+      snprintf(where, sizeof where, "%s:%d: ", file, line);
+    else
+      snprintf(where, sizeof where, "%s: ", file);
     const char *guess = r2i2_closest_key(map->keys[i], allowed);
     char mean[160] = "";
     if (guess)
       snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);
-    R2I2_FAIL(R2I2_CASE, "%sunknown key '%s%s%s'%s; allowed here: %s", where, path,
-              *path ? "." : "", map->keys[i], mean, list);
+    /* a key only --set wrote is a bad path on the command line: a usage error */
+    R2I2_FAIL(strcmp(file, "--set") ? R2I2_CASE : R2I2_USAGE, "%sunknown key '%s%s%s'%s; allowed here: %s", where,
+              path, *path ? "." : "", map->keys[i], mean, list);
   }
   return 0;
 }

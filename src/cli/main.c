@@ -70,11 +70,78 @@ static const char usage_text[] =
     "       --report mesh.triangles --report wall_time\n"
     "  r2i2 study cooldown cases/seal-strip-30x4 --power '1,1.5,2,3 W'\n"
     "\n"
+    "  r2i2 help COMMAND (or r2i2 COMMAND --help) for one command\n"
+    "\n"
     "exit status: 0 success, 64 usage error, 65 bad case (syntax, unit, value,\n"
-    "geometry), 66 missing input file, 70 internal or library error, 1 numerical\n"
+    "geometry), 66 missing input file, 70 internal or library error (gmsh failed),\n"
+    "71 out of memory, 74 results could not be written (I/O), 75 over a budget in\n"
+    "limits: (results.failed/ keeps a checkpoint; --restart continues), 1 numerical\n"
     "failure (partial results kept in CASE_DIR/results.failed/), 130 interrupted\n"
     "by SIGINT or SIGTERM (previous results kept, this run's in results.failed/).\n"
     "See docs/cli.md and docs/case-format.md.\n";
+
+/* r2i2 help COMMAND, r2i2 COMMAND --help */
+typedef struct {
+  const char *name;
+  const char *text;
+} command_help;
+
+static const command_help command_helps[] = {
+    {"run", "usage: r2i2 run CASE_DIR [--set KEY=VALUE ...] [-q|-v] [--no-progress] [--restart]\n"
+            "                          [--all-physics]\n"
+            "\n"
+            "Read and check the case, mesh it, run every stage with the physics the plan gives\n"
+            "it. Results go to CASE_DIR/results.partial/ and replace CASE_DIR/results/ only when\n"
+            "the run finishes; a failed or interrupted run keeps its files in results.failed/.\n"
+            "--restart continues from the checkpoint in results.failed/ (docs/cli.md#restart).\n"
+            "Exit status: 0, 1 numerical failure, 64, 65, 66, 70, 71, 74, 75, 130 (r2i2 --help).\n"},
+    {"check", "usage: r2i2 check CASE_DIR [--set KEY=VALUE ...]\n"
+              "\n"
+              "Read and check the case; print it with every value resolved to SI, the material\n"
+              "properties with their sources, and the plan: which physics each stage would run\n"
+              "and why. Writes nothing. Exit status: 0, 64, 65, 66.\n"},
+    {"mesh", "usage: r2i2 mesh CASE_DIR [--set KEY=VALUE ...]\n"
+             "\n"
+             "Mesh only: CASE_DIR/mesh/ gets mesh.png, fields.h5/fields.xdmf with the region\n"
+             "tags and summary.json with the mesh statistics. A run's CASE_DIR/results/ is\n"
+             "left as it is. Exit status: 0, 64, 65, 66, 70 (gmsh failed), 74, 75, 130.\n"},
+    {"sweep", "usage: r2i2 sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--report KEY ...]\n"
+              "                             [--jobs N] [--force] [--set KEY=VALUE ...]\n"
+              "\n"
+              "Run the case at every point of the grid (the last --param varies fastest), each\n"
+              "point in CASE_DIR/sweep/points/KEY=VALUE/ (CASE_DIR/sweep/NNN links to them);\n"
+              "points done earlier with the same case and values are not run again (--force\n"
+              "reruns them). Table: CASE_DIR/sweep/sweep.csv; --report keys are printed and,\n"
+              "with one --param, plotted. Exit status 1 when a point failed.\n"},
+    {"study", "usage: r2i2 study cooldown CASE_DIR --power P1,P2,... [--jobs N] [--force]\n"
+              "       r2i2 study seal-width CASE_DIR [--power P1,...] [--time T1,...] [--jobs N]\n"
+              "       r2i2 study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--report KEY ...]\n"
+              "\n"
+              "cooldown: heat-up, cool-down and total transition time against heater power.\n"
+              "seal-width: the seal width formed against power and heating time, and the bend\n"
+              "angle it gives. accuracy: a refinement ladder, each quantity's estimated error\n"
+              "and the wall time. See docs/cli.md and docs/accuracy.md.\n"},
+    {"inverse", "usage: r2i2 inverse CASE_DIR [--jobs N] [--set KEY=VALUE ...]\n"
+                "\n"
+                "Design the heater geometry for the case's inverse: targets by basin-hopping;\n"
+                "results in CASE_DIR/inverse/ (docs/inverse.md).\n"},
+};
+
+/* The help of one command (0), or the whole usage for an unknown or missing one. */
+static int print_help(const char *command)
+{
+  for (size_t i = 0; command && i < sizeof command_helps / sizeof command_helps[0]; ++i)
+    if (!strcmp(command, command_helps[i].name)) {
+      fputs(command_helps[i].text, stdout);
+      return 0;
+    }
+  if (command && strcmp(command, "help")) {
+    fprintf(stderr, "r2i2: no command '%s' (expected run, check, mesh, sweep, study or inverse)\n", command);
+    return 64;
+  }
+  fputs(usage_text, stdout);
+  return 0;
+}
 
 enum { MAX_SETS = 128 };
 
@@ -167,8 +234,7 @@ static int parse_args(int argc, char **argv, cli_args *a)
   for (int i = 1; i < argc; ++i) {
     const char *s = argv[i];
     if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
-      fputs(usage_text, stdout);
-      return 0;
+      return print_help(a->command);
     } else if (!strcmp(s, "--version")) {
       r2i2_versions_write(stdout);
       return 0;
@@ -230,6 +296,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
   }
   if (!a->command)
     return usage_error("%s", "no command given (run, check or mesh)");
+  if (!strcmp(a->command, "help"))
+    return print_help(a->study ? a->study : a->case_dir);
   if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
       strcmp(a->command, "sweep") && strcmp(a->command, "study") && strcmp(a->command, "inverse"))
     return usage_error("unknown command '%s' (expected run, check, mesh, sweep, study or inverse)", a->command);
@@ -290,6 +358,7 @@ int main(int argc, char **argv)
   r2i2_log *log = NULL;
   if (r2i2_log_create(a.verbosity, &log) < 0)
     return fail(R2I2_MEMORY, &a);
+  r2i2_log_set_command(log, argc, argv);
   r2i2_case *c = NULL;
   int rc = r2i2_case_load(a.case_dir, a.nsets, a.sets, log, &c);
   if (rc == 0 && !strcmp(a.command, "check")) {

@@ -1,14 +1,34 @@
 #include "core/log.h"
 
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
 #include "core/error.h"
 
 struct r2i2_log {
   r2i2_log_level verbosity;
   FILE *file;
+  char command[2048]; /* the command line, written at the top of every log file */
 };
+
+void r2i2_log_set_command(r2i2_log *log, int argc, char **argv)
+{
+  size_t len = 0;
+  log->command[0] = '\0';
+  for (int i = 0; i < argc && len + 1 < sizeof log->command; ++i) {
+    const char *a = argv[i];
+    int quote = !a[0] || strpbrk(a, " \t\"'$*?[]{}();&|<>") != NULL;
+    int w = snprintf(log->command + len, sizeof log->command - len, quote ? "%s'%s'" : "%s%s", i ? " " : "", a);
+    if (w < 0 || (size_t)w >= sizeof log->command - len) {
+      memcpy(log->command + sizeof log->command - 4, "...", 4);
+      break;
+    }
+    len += (size_t)w;
+  }
+}
 
 static const char *level_tag(r2i2_log_level level)
 {
@@ -39,6 +59,14 @@ int r2i2_log_set_file(r2i2_log *log, const char *path)
     return 0;
   log->file = fopen(path, "w");
   R2I2_CHECK(log->file, R2I2_IO, "cannot open log file '%s' for writing", path);
+  char when[64] = "unknown";
+  time_t now = time(NULL);
+  struct tm tm;
+  if (localtime_r(&now, &tm))
+    strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S %z", &tm);
+  fprintf(log->file, "started: %s\n", when);
+  if (log->command[0])
+    fprintf(log->file, "command: %s\n", log->command);
   return 0;
 }
 

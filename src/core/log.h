@@ -18,6 +18,9 @@ int r2i2_log_create(r2i2_log_level verbosity, r2i2_log **log);
 /* Also copy every message (all levels) to this file; NULL path closes the file. */
 int r2i2_log_set_file(r2i2_log *log, const char *path);
 void r2i2_log_destroy(r2i2_log **log);
+/* The command line (quoted where a shell would need it), written with the date at the
+ * top of every log file opened after this call. */
+void r2i2_log_set_command(r2i2_log *log, int argc, char **argv);
 r2i2_log_level r2i2_log_verbosity(const r2i2_log *log);
 
 /* log may be NULL: then WARN and ERROR go to stderr, nothing else. */

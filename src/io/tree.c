@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <yaml.h>
 
 #include "core/error.h"
@@ -386,6 +387,10 @@ int r2i2_tree_load(const char *path, r2i2_tree **tree)
   R2I2_CHECK(tree, R2I2_INTERNAL, "r2i2_tree_load: NULL result pointer");
   *tree = NULL;
   R2I2_CHECK(path, R2I2_USAGE, "no YAML file given");
+  struct stat st; /* before opening: opening a FIFO would block until a writer comes */
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    R2I2_FAIL(R2I2_CASE, "\"%s\" is not a regular file (a %s); expected a YAML file", path,
+              S_ISFIFO(st.st_mode) ? "FIFO" : S_ISDIR(st.st_mode) ? "folder" : "device or socket");
   FILE *f = fopen(path, "rb");
   R2I2_CHECK(f, R2I2_MISSING, "cannot open \"%s\": %s", path, strerror(errno));
   size_t len = 0, cap = 4096;

@@ -164,7 +164,40 @@ bad("one electrode", "        - {name: b, segment: [[15, -2], [15, 2]]}\n", "", 
 d = case_dir(GOOD)
 expect("--set bad path", ["check", d, "--set", "stages[7].duration=3 s"], 64, [r"stages\[7\]"])
 expect("--set bad value", ["check", d, "--set", "mesh.size_max=3 parsecs"], 65, [r"--set.*key 'mesh\.size_max'.*unknown unit"])
+expect("--set unknown key", ["check", d, "--set", "mesh.size_mni=5 mm"], 64,
+       [r"usage error\): --set: unknown key 'mesh\.size_mni' \(did you mean 'size_min'\?\)"])
 expect("--set good value", ["check", d, "--set", "mesh.size_max=5 mm"], 0, [r"size_max: \"?0\.005 m"], d)
+
+# help: per command, and every exit status in --help
+expect("help run", ["help", "run"], 0, [r"usage: r2i2 run CASE_DIR", r"--restart"])
+expect("run --help", ["run", "--help"], 0, [r"usage: r2i2 run CASE_DIR"])
+expect("mesh --help", ["mesh", "--help"], 0, [r"CASE_DIR/mesh/"])
+expect("help of no command", ["help", "frob"], 64, [r"no command 'frob'"])
+expect("--help lists every exit status", ["--help"], 0, [r"\b%d\b" % c for c in (0, 1, 64, 65, 66, 70, 71, 74, 75, 130)]
+       + [r"r2i2 help COMMAND"])
+
+# a FIFO where case.yaml goes is refused at once (opening it would wait for a writer)
+d = tempfile.mkdtemp(prefix="r2i2-bad-")
+os.mkfifo(os.path.join(d, "case.yaml"))
+try:
+    p = subprocess.run([R2I2, "check", d], capture_output=True, text=True, timeout=10)
+    code, out = p.returncode, p.stdout + p.stderr
+except subprocess.TimeoutExpired:
+    code, out = None, "timed out: it waits on the FIFO"
+ok = code == 65 and "is not a regular file (a FIFO)" in out
+failures += 0 if ok else 1
+print(("ok  " if ok else "FAIL") + f" FIFO case.yaml: exit {code}: {out.strip()[-150:]}")
+shutil.rmtree(d, ignore_errors=True)
+
+# a file named results is the user's: refused (74), never deleted
+d = case_dir(GOOD)
+with open(os.path.join(d, "results"), "w") as f:
+    f.write("my notes\n")
+expect("results is a file", ["run", d], 74, [r"results' is not a folder"])
+ok = open(os.path.join(d, "results")).read() == "my notes\n" and not os.path.exists(os.path.join(d, "results.partial"))
+failures += 0 if ok else 1
+print(("ok  " if ok else "FAIL") + " the file named results is as it was")
+shutil.rmtree(d, ignore_errors=True)
 
 # a bad material card next to the case
 card_ok = open(os.path.join(SRC, "materials", "nylon-200d-tpu.yaml")).read()

@@ -6,6 +6,7 @@ replacing the first. `--version` names every library."""
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -33,6 +34,10 @@ code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration
                       "--set", "stages[4].duration=0.0005 s"])
 check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
 res = os.path.join(case, "results")
+head = open(os.path.join(res, "run.log")).read().splitlines()[:2]
+check(len(head) == 2 and re.match(r"started: \d{4}-\d\d-\d\d \d\d:\d\d:\d\d [+-]\d{4}$", head[0]) is not None
+      and head[1].startswith("command: ") and "run " + case in head[1] and "'stages[2].duration=0.0005 s'" in head[1],
+      f"run.log starts with the date and the command line ({head})")
 for f in ["run.log", "resolved.yaml", "summary.json", "fields.h5", "fields.xdmf", "mesh.png"]:
     check(os.path.isfile(os.path.join(res, f)), f"results/{f} exists")
 check(not os.path.exists(os.path.join(case, "results.partial")), "no partial folder left behind")
