@@ -541,6 +541,22 @@ int r2i2_case_read_geometry(r2i2_reader *rd, r2i2_node *geo, const char *case_di
   rc = r2i2_layout_check_part(L, &fault);
   if (rc < 0)
     rc = geometry_fault_context(rc, geo, &fault);
+  /* a heater wholly in the perimeter band heats what is sealed already: legal, but
+   * almost always a drawing slip (a shape on the wrong layer, an offset outline) */
+  for (int i = 0; rc == 0 && i < L->nheaters && L->perimeter.n; ++i) {
+    int in = r2i2_region_within(&L->heaters[i].shape, &L->perimeter);
+    if (in < 0) {
+      rc = in;
+      break;
+    }
+    if (in == 1) {
+      char where[1024];
+      r2i2_reader_where(heaters->items[i], where, sizeof where);
+      r2i2_log_warn(log, "%skey 'geometry.heaters[%d]': heater '%s' lies wholly inside the perimeter band "
+                    "(seal_width %.3g mm): it heats a seal that is there already", where, i,
+                    L->heaters[i].name, 1e3 * L->perimeter_width);
+    }
+  }
 done:
   rd->length_unit = NULL;
   r2i2_svg_free(&g.svg);

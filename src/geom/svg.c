@@ -80,6 +80,7 @@ typedef struct {
   svg_frame *stack;
   int depth, stack_cap;
   int root_done;
+  int nelements; /* drawing elements seen */
 } svg_parser;
 
 /* Everything the path code needs about the element being drawn. */
@@ -89,6 +90,8 @@ typedef struct {
   const char *id, *layer;
   int line;         /* line of the attribute being read */
   const char *text; /* start of that attribute, for line counting */
+  int element;      /* index of the element in the file (shapes of one element share it) */
+  int start_line;   /* line the element starts on */
 } svg_element;
 
 static int svg_fail(const svg_parser *p, int line, const char *fmt, ...)
@@ -267,6 +270,8 @@ static int emit_shape(svg_element *el, point_buf *b, int closed)
   snprintf(sh->id, sizeof sh->id, "%s", el->id ? el->id : "");
   snprintf(sh->layer, sizeof sh->layer, "%s", el->layer ? el->layer : "");
   sh->closed = closed;
+  sh->element = el->element;
+  sh->line = el->start_line;
   sh->path.pts = malloc((size_t)b->n * sizeof *sh->path.pts);
   R2I2_CHECK(sh->path.pts, R2I2_MEMORY, "cannot allocate a path of %d points", b->n);
   memcpy(sh->path.pts, b->pts, (size_t)b->n * sizeof *b->pts);
@@ -686,7 +691,7 @@ static int count_numbers(const char *s, int *count)
 
 static int draw_shape(svg_parser *p, const char *local, const svg_attrs *at, svg_frame *f)
 {
-  svg_element el = {p, f->ctm, attr_get(at, "id"), f->layer, f->line, NULL};
+  svg_element el = {p, f->ctm, attr_get(at, "id"), f->layer, f->line, NULL, p->nelements++, f->line};
   point_buf b = {NULL, 0, 0};
   int rc = 0;
   char d[1024];
@@ -1266,10 +1271,21 @@ int r2i2_svg_region(const r2i2_svg *svg, const char *name, r2i2_region *out)
   out->polys = NULL;
   r2i2_region acc = {0, NULL};
   int found = 0, rc = 0;
+  const r2i2_svg_shape *by_id = NULL; /* the first shape selected by its id */
   for (int i = 0; i < svg->n; ++i) {
     const r2i2_svg_shape *sh = &svg->shapes[i];
     if (!sh->closed || (strcmp(sh->id, name) && strcmp(sh->layer, name)))
       continue;
+    /* an id names one element; two elements with one id (a copy-pasted shape) would be
+     * merged into one region without a word */
+    if (!strcmp(sh->id, name) && strcmp(sh->layer, name)) {
+      if (!by_id)
+        by_id = sh;
+      R2I2_CHECK_GOTO(rc, done, sh->element == by_id->element, R2I2_CASE,
+                      "SVG id '%s' is on two elements (lines %d and %d); an id must name one shape: "
+                      "rename one, or select a layer",
+                      name, by_id->line, sh->line);
+    }
     ++found;
     if (sh->path.n < 3)
       continue;

@@ -24,6 +24,8 @@ typedef struct {
   char id[64];          /* element id, "" if none */
   char layer[64];       /* label (inkscape:label) or id of the enclosing top-level <g> */
   int closed;           /* 1 for closed subpaths (regions), 0 for open (lines) */
+  int element;          /* which drawing element it came from (0, 1, ... in file order) */
+  int line;             /* the line that element starts on */
   r2i2_polyline path;   /* flattened, in metres, y up */
 } r2i2_svg_shape;
 

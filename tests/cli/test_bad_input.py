@@ -159,6 +159,18 @@ bad("overlapping heaters on one side", "mesh:",
     [r"case\.yaml:19: key 'geometry\.heaters\[1\]': impossible geometry: heaters 'strip' and 'other'.*overlap"])
 bad("inlet off the band", "  heaters:\n", "  inlet: {at: [0, 0]}\n  heaters:\n", 65,
     [r"case\.yaml:9: key 'geometry\.inlet': impossible geometry: inlet at \(0\.00, 0\.00\) mm is not on the perimeter band"])
+# a heater wholly inside the perimeter band is legal but warned about, with where it is
+d = case_dir(GOOD.replace("from: [-15, 0]", "from: [-15, -18]").replace("to: [15, 0]", "to: [15, -18]")
+             .replace("[[-15, -2], [-15, 2]]", "[[-15, -19], [-15, -17]]").replace("[[15, -2], [15, 2]]", "[[15, -19], [15, -17]]")
+             .replace("      width: 4 mm\n      electrodes", "      width: 2 mm\n      electrodes"))
+expect("heater inside the band", ["check", d], 0,
+       [r"warning: .*case\.yaml:10: key 'geometry\.heaters\[0\]': heater 'strip' lies wholly inside the perimeter band"], d)
+d = case_dir(GOOD)
+code, out = run(["check", d])
+ok = code == 0 and "perimeter band" not in out
+failures += 0 if ok else 1
+print(("ok  " if ok else "FAIL") + " a heater inside the band-free area: no warning")
+shutil.rmtree(d, ignore_errors=True)
 bad("one electrode", "        - {name: b, segment: [[15, -2], [15, 2]]}\n", "", 65, [r"has 1 electrode\(s\)"])
 # --set (64 for syntax, 65 for a bad value)
 d = case_dir(GOOD)

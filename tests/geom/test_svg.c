@@ -296,8 +296,37 @@ static void malformed(void)
               "bad_comment.svg:2: unterminated comment");
 }
 
+/* An id names one element: two elements that share it (a copy-pasted shape) are refused,
+ * not merged into one region; the subpaths of one element (a path with a hole) are one. */
+static void duplicate_ids(void)
+{
+  static const char text[] = "<svg width='10mm' height='10mm' viewBox='0 0 10 10'>\n"
+                             "<path id='h' d='M 1 1 L 4 1 L 4 4 Z M 2 2 L 3 2 L 3 3 Z'/>\n"
+                             "<g id='layer'>\n"
+                             "  <rect id='h' x='6' y='6' width='2' height='2'/>\n"
+                             "  <rect id='r' x='6' y='1' width='2' height='2'/>\n"
+                             "</g></svg>\n";
+  r2i2_svg s;
+  r2i2_region r;
+  CHECK_OK(r2i2_svg_parse(text, sizeof text - 1, "dup.svg", tol, &s));
+  CHECK_FAILS(r2i2_svg_region(&s, "h", &r), R2I2_CASE,
+              "SVG id 'h' is on two elements (lines 2 and 4); an id must name one shape");
+  CHECK_OK(r2i2_svg_region(&s, "layer", &r)); /* a layer selects all its elements */
+  CHECK_REL(r2i2_region_area(&r), 8e-6, 1e-12);
+  r2i2_region_free(&r);
+  r2i2_svg_free(&s);
+  static const char one[] = "<svg width='10mm' height='10mm' viewBox='0 0 10 10'>\n"
+                            "<path id='h' d='M 1 1 L 4 1 L 4 4 Z M 2 2 L 3 2 L 3 3 Z'/></svg>\n";
+  CHECK_OK(r2i2_svg_parse(one, sizeof one - 1, "one.svg", tol, &s));
+  CHECK_OK(r2i2_svg_region(&s, "h", &r)); /* 4.5 mm^2 triangle less the 0.5 mm^2 inside */
+  CHECK_REL(r2i2_region_area(&r), 4e-6, 1e-12);
+  r2i2_region_free(&r);
+  r2i2_svg_free(&s);
+}
+
 int main(void)
 {
+  duplicate_ids();
   inkscape();
   illustrator();
   curves();
