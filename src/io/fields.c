@@ -6,10 +6,13 @@
  *   /steps/<k>              group per output time, attribute "time" [s]
  *   /steps/<k>/node/<name>  nnodes (scalar) or nnodes x 3 (vector) float64
  *   /steps/<k>/cell/<name>  ntri or ntri x 3 float64; int32 for integer cell fields
+ * Every dataset has the string attributes "unit" (SI, "1" for a pure number) and
+ * "description"; each step group has "time_unit" = "s".
  *
  * The XDMF 3 file is a Temporal collection of Uniform grids, one per step, each with
  * its Time, the Topology and Geometry (the same /mesh datasets referenced from every
- * grid, never copied) and one Attribute per field. Data are referenced through the
+ * grid, never copied) and one Attribute per field, with its Unit; the integer cell
+ * fields of step 0 (region tags) are referenced from every later grid too. Data are referenced through the
  * HDF5 file's base name, so the two files can be moved together. This is the layout
  * ParaView's XDMF3 reader and meshio's xdmf.TimeSeriesReader both read.
  *
@@ -92,6 +95,86 @@ static int h5_error(const char *file, int line, const char *func, const char *h5
     }                                                                               \
   } while (0)
 
+/* ---------------------------------------------------------------- units */
+
+/* What each field the physics write is, in SI: written as the HDF5 attributes "unit" and
+ * "description" of its dataset and as the XDMF attribute's Unit. This is the output
+ * edge where units are labelled (docs/results.md lists the same); a field not in the
+ * table gets the unit "unknown" (add it here). */
+typedef struct {
+  const char *name, *unit, *description;
+} field_unit;
+
+static const field_unit field_units[] = {
+    {"temperature", "K", "temperature of the laminate"},
+    {"joule_heat", "W/m^2", "Joule heat per area of the heater trace"},
+    {"bond_degree", "1", "degree of bonding of the seal interface, 0 to 1"},
+    {"seal_strength", "J/m^2", "fracture energy of the seal interface"},
+    {"seal_set", "1", "1 where the seal has set (solid), else 0"},
+    {"displacement", "m", "displacement of the mid-surface of the two sheets"},
+    {"displacement_top", "m", "displacement of the top sheet"},
+    {"displacement_bottom", "m", "displacement of the bottom sheet"},
+    {"stress_max_top", "Pa", "larger principal stress of the top sheet (2nd Piola-Kirchhoff)"},
+    {"stress_min_top", "Pa", "smaller principal stress of the top sheet (2nd Piola-Kirchhoff)"},
+    {"wrinkle_top", "1", "top sheet: 0 taut, 1 wrinkled, 2 slack"},
+    {"stress_max_bottom", "Pa", "larger principal stress of the bottom sheet (2nd Piola-Kirchhoff)"},
+    {"stress_min_bottom", "Pa", "smaller principal stress of the bottom sheet (2nd Piola-Kirchhoff)"},
+    {"wrinkle_bottom", "1", "bottom sheet: 0 taut, 1 wrinkled, 2 slack"},
+    {"membrane_sealed", "1", "1 where the membrane holds the two sheets sealed"},
+    {"cohesive_seal", "1", "cohesive seal: 0 none, 1 closed, 2 open (pressurised)"},
+    {"chamber", "1", "index of the chamber the triangle bounds"},
+    {"gaussian_curvature", "1/m^2", "Gaussian curvature of the mid-surface"},
+    {"region", "1", "region bits: 1 perimeter, 2 seal, 4 top heater, 8 bottom heater, 16 pad"},
+    {"heater_top", "1", "index of the top heater (layout order), -1 for none"},
+    {"heater_bottom", "1", "index of the bottom heater (layout order), -1 for none"},
+    {"seal", "1", "index of the pre-patterned seal (layout order), -1 for none"},
+};
+
+static const field_unit *unit_of(const char *name)
+{
+  static const field_unit unknown = {"", "unknown", "not in the unit table of src/io/fields.c"};
+  for (size_t i = 0; i < sizeof field_units / sizeof field_units[0]; ++i)
+    if (!strcmp(field_units[i].name, name))
+      return &field_units[i];
+  return &unknown;
+}
+
+/* A string attribute name = text on the object loc. */
+static int put_string_attribute(r2i2_fields *f, hid_t loc, const char *what, const char *name, const char *text)
+{
+  int rc = 0;
+  hid_t type = H5Tcopy(H5T_C_S1), space = H5I_INVALID_HID, attr = H5I_INVALID_HID;
+  H5_CHECK_GOTO(rc, done, type >= 0 && H5Tset_size(type, strlen(text) + 1) >= 0, f, what, "make a string type");
+  space = H5Screate(H5S_SCALAR);
+  H5_CHECK_GOTO(rc, done, space >= 0, f, what, "create an attribute");
+  attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5_CHECK_GOTO(rc, done, attr >= 0, f, what, "create an attribute");
+  H5_CHECK_GOTO(rc, done, H5Awrite(attr, type, text) >= 0, f, what, "write an attribute");
+done:
+  if (attr >= 0)
+    H5Aclose(attr);
+  if (space >= 0)
+    H5Sclose(space);
+  if (type >= 0)
+    H5Tclose(type);
+  return rc;
+}
+
+static int put_unit(r2i2_fields *f, hid_t loc, const char *dset, const char *what, const char *unit,
+                    const char *description)
+{
+  int rc = 0;
+  hid_t d = H5Dopen2(loc, dset, H5P_DEFAULT);
+  H5_CHECK_GOTO(rc, done, d >= 0, f, what, "open the dataset");
+  R2I2_CALL_GOTO(rc, done, put_string_attribute(f, d, what, "unit", unit));
+  if (description)
+    R2I2_CALL_GOTO(rc, done, put_string_attribute(f, d, what, "description", description));
+done:
+  if (d >= 0)
+    H5Dclose(d);
+  return rc;
+}
+
 /* ---------------------------------------------------------------- helpers */
 
 static char *copy_string(const char *s)
@@ -167,6 +250,10 @@ static int write_mesh(r2i2_fields *f, int dim, const double *coords, const int *
   R2I2_CALL_GOTO(rc, done,
                  write_dataset(f, mesh, "topology", "dataset /mesh/topology", H5T_STD_I32LE,
                                H5T_NATIVE_INT, (hsize_t)f->ntri, 3, tri));
+  R2I2_CALL_GOTO(rc, done, put_unit(f, mesh, "coordinates", "dataset /mesh/coordinates", "m",
+                                     "node positions (z = 0 for planar meshes)"));
+  R2I2_CALL_GOTO(rc, done, put_unit(f, mesh, "topology", "dataset /mesh/topology", "1",
+                                     "triangles: three 0-based node numbers each"));
   hid_t steps = H5Gcreate2(f->file, "steps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5_CHECK_GOTO(rc, done, steps >= 0, f, "group /steps", "create the group");
   H5Gclose(steps);
@@ -254,6 +341,7 @@ int r2i2_fields_begin_step(r2i2_fields *f, double time)
   H5_CHECK_GOTO(rc, fail, attr >= 0, f, name, "create the time attribute");
   H5_CHECK_GOTO(rc, fail, H5Awrite(attr, H5T_NATIVE_DOUBLE, &time) >= 0, f, name,
                 "write the time attribute");
+  R2I2_CALL_GOTO(rc, fail, put_string_attribute(f, g, name, "time_unit", "s"));
   sub = H5Gcreate2(g, "node", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5_CHECK_GOTO(rc, fail, sub >= 0, f, name, "create the node group");
   H5Gclose(sub);
@@ -358,6 +446,8 @@ static int write_field(r2i2_fields *f, const char *name, field_center center, fi
                        (hsize_t)n, r->ncomp == 1 ? 0 : 3, buf);
   free(padded);
   R2I2_CALL(rc);
+  const field_unit *u = unit_of(name);
+  R2I2_CALL(put_unit(f, f->step_group, path, what, u->unit, u->description));
   f->steps[f->nsteps - 1].nfields++;
   return 0;
 }
@@ -415,8 +505,10 @@ static void put_attribute(FILE *fp, const r2i2_fields *f, int k, const field_rec
   int n = r->center == CENTER_NODE ? f->nnodes : f->ntri;
   fputs("        <Attribute Name=\"", fp);
   put_xml_text(fp, r->name);
-  fprintf(fp, "\" AttributeType=\"%s\" Center=\"%s\">\n", r->ncomp == 1 ? "Scalar" : "Vector",
+  fprintf(fp, "\" AttributeType=\"%s\" Center=\"%s\" Unit=\"", r->ncomp == 1 ? "Scalar" : "Vector",
           r->center == CENTER_NODE ? "Node" : "Cell");
+  put_xml_text(fp, unit_of(r->name)->unit);
+  fputs("\">\n", fp);
   if (r->ncomp == 1)
     fprintf(fp, "          <DataItem Dimensions=\"%d\"", n);
   else
@@ -449,6 +541,16 @@ static int write_xdmf(const r2i2_fields *f)
       put_mesh(fp, f, "        ");
       for (int i = 0; i < s->nfields; ++i)
         put_attribute(fp, f, k, &s->fields[i]);
+      /* integer cell fields of the first step (the region tags) hold for every step:
+       * later grids reference them, so region can be shown with temperature */
+      for (int i = 0; k > 0 && i < f->steps[0].nfields; ++i) {
+        const field_record *r0 = &f->steps[0].fields[i];
+        int own = 0;
+        for (int j = 0; j < s->nfields && !own; ++j)
+          own = s->fields[j].center == r0->center && !strcmp(s->fields[j].name, r0->name);
+        if (r0->kind == KIND_INT && !own)
+          put_attribute(fp, f, 0, r0);
+      }
       fputs("      </Grid>\n", fp);
     }
     fputs("    </Grid>\n", fp);

@@ -76,7 +76,29 @@ check(sw["cool"]["set"]["mean"]["value"] > 0 and sw["release"]["set"]["mean"]["v
 # the fields round-trip through meshio, and match the summary
 with meshio.xdmf.TimeSeriesReader(os.path.join(res, "fields.xdmf")) as r:
     points, cells = r.read_points_cells()
+    nsteps = r.num_steps
+    later = [r.read_data(k) for k in range(1, nsteps)]
     t, pd, cd = r.read_data(0)
+# the region tags hold at every step, so they can be shown beside the temperature
+hot = [(tk, cdk) for tk, pdk, cdk in later if "temperature" in pdk]
+check(len(hot) > 0 and all("region" in cdk and np.array_equal(cdk["region"][0], cd["region"][0])
+                           for _, cdk in [(tk, cdk) for tk, pdk, cdk in later]),
+      f"every later step has the region tags, {len(hot)} of them beside the temperature")
+# every field carries its unit: an HDF5 attribute of its dataset and the XDMF attribute's Unit
+import h5py  # noqa: E402
+with h5py.File(os.path.join(res, "fields.h5"), "r") as h5:
+    def unit(path):
+        u = h5[path].attrs.get("unit")
+        return u.decode() if isinstance(u, bytes) else u
+    check(unit("/mesh/coordinates") == "m", "coordinates in m")
+    hot_steps = [k for k in range(nsteps) if "temperature" in h5[f"/steps/{k}/node"]]
+    check(hot_steps and unit(f"/steps/{hot_steps[-1]}/node/temperature") == "K", "temperature in K")
+    check(h5["/steps/1"].attrs.get("time_unit") in ("s", b"s"), "step times in s")
+    units = {f"{c}/{n}": unit(f"/steps/{k}/{c}/{n}") for k in range(nsteps) for c in ("node", "cell")
+             for n in h5[f"/steps/{k}/{c}"]}
+    check(all(u and u != "unknown" for u in units.values()), f"every field of every step has a unit: {units}")
+xdmf = open(os.path.join(res, "fields.xdmf")).read()
+check('Name="temperature" AttributeType="Scalar" Center="Node" Unit="K"' in xdmf, "the XDMF names the temperature's unit")
 tri = cells[0].data
 check(len(points) == s["mesh"]["nodes"], f"meshio reads {len(points)} nodes = summary")
 check(len(tri) == s["mesh"]["triangles"], f"meshio reads {len(tri)} triangles = summary")
