@@ -15,6 +15,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <stdlib.h>
+
 #include "core/error.h"
 
 enum { PLOT_MAX_TICKS = 64, PLOT_PALETTE = 10, PLOT_MAX_SIZE = 20000 };
@@ -78,6 +80,17 @@ static void usable_range(double *lo, double *hi, int found, int log)
       *hi = v + pad;
     }
   }
+}
+
+/* 4 % of the span on each side, so that a line at the data's extreme (a reference
+ * width equal to the smallest value) does not sit on the frame; data that are all >= 0
+ * keep a lower limit of 0 when the padding would cross it. */
+static void pad_range(double *lo, double *hi)
+{
+  double pad = 0.04 * (*hi - *lo);
+  double nlo = *lo - pad;
+  *lo = *lo >= 0 && nlo < 0 ? 0 : nlo;
+  *hi += pad;
 }
 
 /* Linear ticks about `target` of them; loose moves the limits out to whole steps. */
@@ -343,7 +356,8 @@ static int point_usable(double x, double y, int logx, int logy)
   return isfinite(x) && isfinite(y) && (!logx || x > 0) && (!logy || y > 0);
 }
 
-/* Data points of all series inside a pixel box: the legend goes where it hides fewest. */
+/* Samples of all series inside a pixel box, the points and one every 3 px along each
+ * segment: the legend goes where it hides none. */
 static int points_in_box(const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
                          int nseries, const r2i2_series *s, double bx, double by, double bw,
                          double bh)
@@ -356,12 +370,25 @@ static int points_in_box(const plot_rect *r, const plot_axis *ax, const plot_axi
       double px = r->x0 + axis_fraction(ax, s[k].x[i]) * r->w;
       double py = r->y0 + r->h - axis_fraction(ay, s[k].y[i]) * r->h;
       n += px >= bx && px <= bx + bw && py >= by && py <= by + bh;
+      if (i + 1 < s[k].n && point_usable(s[k].x[i + 1], s[k].y[i + 1], ax->log, ay->log)) {
+        double qx = r->x0 + axis_fraction(ax, s[k].x[i + 1]) * r->w;
+        double qy = r->y0 + r->h - axis_fraction(ay, s[k].y[i + 1]) * r->h;
+        int m = (int)fmin(4000, ceil(hypot(qx - px, qy - py) / 3)); /* a sample every 3 px */
+        for (int j = 1; j < m; ++j) {
+          double sx = px + (qx - px) * j / m, sy = py + (qy - py) * j / m;
+          n += sx >= bx && sx <= bx + bw && sy >= by && sy <= by + bh;
+        }
+      }
     }
   return n;
 }
 
-static void draw_legend(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
-                        const plot_axis *ay, int nseries, const r2i2_series *s)
+typedef struct {
+  int show;      /* 0: no labels, no legend */
+  double x, y, w, h;
+} legend_box;
+
+static void legend_size(cairo_t *cr, int nseries, const r2i2_series *s, legend_box *b)
 {
   int nlab = 0;
   double wmax = 0;
@@ -371,23 +398,41 @@ static void draw_legend(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
       ++nlab;
       wmax = fmax(wmax, text_width(cr, s[k].label));
     }
-  if (!nlab)
+  b->show = nlab > 0;
+  b->w = 8 + 28 + 6 + wmax + 8;
+  b->h = 8 + nlab * 18 + 8 - 4;
+}
+
+/* A corner of the plot where the legend hides no data (top right, top left, bottom
+ * right, bottom left, in that order); when every corner would hide some, the plot is
+ * narrowed and the legend goes beside it, at the top right. */
+static void legend_place(cairo_t *cr, plot_rect *r, const plot_axis *ax, const plot_axis *ay, int nseries,
+                         const r2i2_series *s, legend_box *b)
+{
+  legend_size(cr, nseries, s, b);
+  if (!b->show)
+    return;
+  const double cx[4] = {r->x0 + r->w - b->w - 10, r->x0 + 10, r->x0 + r->w - b->w - 10, r->x0 + 10};
+  const double cy[4] = {r->y0 + 10, r->y0 + 10, r->y0 + r->h - b->h - 10, r->y0 + r->h - b->h - 10};
+  for (int c = 0; c < 4; ++c)
+    if (points_in_box(r, ax, ay, nseries, s, cx[c] - 4, cy[c] - 4, b->w + 8, b->h + 8) == 0) {
+      b->x = cx[c];
+      b->y = cy[c];
+      return;
+    }
+  r->w -= b->w + 16;
+  b->x = r->x0 + r->w + 16;
+  b->y = r->y0;
+}
+
+static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i2_series *s)
+{
+  if (!b->show)
     return;
   const double row = 18, pad = 8, sample = 28;
-  double w = pad + sample + 6 + wmax + pad, h = pad + nlab * row + pad - 4;
-  /* Corners in order of preference: top right, top left, bottom right, bottom left. */
-  const double cx[4] = {r->x0 + r->w - w - 10, r->x0 + 10, r->x0 + r->w - w - 10, r->x0 + 10};
-  const double cy[4] = {r->y0 + 10, r->y0 + 10, r->y0 + r->h - h - 10, r->y0 + r->h - h - 10};
-  int best = 0, best_n = -1;
-  for (int c = 0; c < 4; ++c) {
-    int n = points_in_box(r, ax, ay, nseries, s, cx[c], cy[c], w, h);
-    if (best_n < 0 || n < best_n) {
-      best = c;
-      best_n = n;
-    }
-  }
-  double x = cx[best], y = cy[best];
-  cairo_rectangle(cr, x, y, w, h);
+  double x = b->x, y = b->y;
+  set_font(cr, 12, 0);
+  cairo_rectangle(cr, x, y, b->w, b->h);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
   cairo_fill_preserve(cr);
   cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
@@ -413,6 +458,37 @@ static void draw_legend(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
   }
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The x step beyond which a line breaks: 4 times the median step of a series of at
+ * least 8 points with increasing x; infinite otherwise (sweeps of a few values, or
+ * x not ordered). */
+static double gap_limit(const r2i2_series *s)
+{
+  if (s->n < 8)
+    return INFINITY;
+  double *d = malloc((size_t)(s->n - 1) * sizeof *d);
+  if (!d)
+    return INFINITY;
+  int m = 0;
+  for (int i = 1; i < s->n; ++i) {
+    double dx = s->x[i] - s->x[i - 1];
+    if (!isfinite(dx) || dx < 0) {
+      free(d);
+      return INFINITY;
+    }
+    d[m++] = dx;
+  }
+  qsort(d, (size_t)m, sizeof *d, cmp_double);
+  double med = d[m / 2];
+  free(d);
+  return med > 0 ? 4 * med : INFINITY;
+}
+
 static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
                         const plot_axis *ay, int k, const r2i2_series *s)
 {
@@ -422,6 +498,7 @@ static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
   static const double dash[] = {6, 3};
   cairo_set_dash(cr, dash, k >= PLOT_PALETTE ? 2 : 0, 0); /* second round of colours dashed */
   int pen_down = 0;
+  double gap = gap_limit(s);
   for (int i = 0; i < s->n; ++i) {
     if (!point_usable(s->x[i], s->y[i], ax->log, ay->log)) {
       pen_down = 0;
@@ -429,6 +506,8 @@ static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
     }
     double px = r->x0 + axis_fraction(ax, s->x[i]) * r->w;
     double py = r->y0 + r->h - axis_fraction(ay, s->y[i]) * r->h;
+    if (pen_down && i > 0 && fabs(s->x[i] - s->x[i - 1]) > gap)
+      pen_down = 0; /* a stretch without data: no line across it */
     if (pen_down)
       cairo_line_to(cr, px, py);
     else
@@ -489,6 +568,10 @@ int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
     }
   usable_range(&xmin, &xmax, found, o->logx);
   usable_range(&ymin, &ymax, found, o->logy);
+  if (found && !o->logx)
+    pad_range(&xmin, &xmax);
+  if (found && !o->logy)
+    pad_range(&ymin, &ymax);
   plot_axis ax, ay;
   if (o->logx)
     log_axis(&ax, xmin, xmax);
@@ -507,28 +590,41 @@ int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
   double top = o->title && o->title[0] ? 48 : 20;
   double right = fmax(25, last_tick_half_width(cr, &ax) + 10);
   plot_rect r = {left, top, width - left - right, height - top - 62};
+  legend_box legend = {0, 0, 0, 0, 0};
+  legend_place(cr, &r, &ax, &ay, nseries, series, &legend);
   draw_title(cr, width, o->title);
   draw_axes(cr, &r, &ax, &ay, o->xlabel, o->ylabel, 1);
   cairo_save(cr);
-  cairo_rectangle(cr, r.x0, r.y0, r.w, r.h);
+  cairo_rectangle(cr, r.x0 - 5, r.y0 - 5, r.w + 10, r.h + 10); /* whole markers at the frame */
   cairo_clip(cr);
   for (int k = 0; k < nseries; ++k)
     draw_series(cr, &r, &ax, &ay, k, &series[k]);
   cairo_restore(cr);
-  draw_legend(cr, &r, &ax, &ay, nseries, series);
+  draw_legend(cr, &legend, nseries, series);
   R2I2_CALL(finish_png(cr, surf, png_path));
   return 0;
 }
 
 /* ---------------------------------------------------------------- mesh plots */
 
+/* 1 if some triangle is of class k: the legend names only the classes drawn. */
+static int class_present(int k, int ntri, const int *tri_class)
+{
+  if (!tri_class)
+    return k == 0;
+  for (int t = 0; t < ntri; ++t)
+    if (tri_class[t] == k)
+      return 1;
+  return 0;
+}
+
 static void mesh_legend(cairo_t *cr, double x, double y, int nclasses,
-                        const char *const *class_names)
+                        const char *const *class_names, int ntri, const int *tri_class)
 {
   set_font(cr, 12, 0);
   int row = 0;
   for (int k = 0; k < nclasses; ++k) {
-    if (!class_names[k])
+    if (!class_names[k] || !class_present(k, ntri, tri_class))
       continue;
     double cy = y + row * 22;
     cairo_rectangle(cr, x, cy, 14, 14);
@@ -613,7 +709,7 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
   if (class_names && nclasses > 0) {
     set_font(cr, 12, 0);
     for (int k = 0; k < nclasses; ++k)
-      if (class_names[k])
+      if (class_names[k] && class_present(k, ntri, tri_class))
         legend_w = fmax(legend_w, 22 + text_width(cr, class_names[k]) + 20);
   }
   plot_axis ax, ay;
@@ -679,7 +775,7 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
   }
   cairo_restore(cr);
   if (legend_w > 0)
-    mesh_legend(cr, width - right - legend_w + 16, r.y0, nclasses, class_names);
+    mesh_legend(cr, width - right - legend_w + 16, r.y0, nclasses, class_names, ntri, tri_class);
   R2I2_CALL(finish_png(cr, surf, png_path));
   return 0;
 }

@@ -19,6 +19,12 @@ typedef struct {
   int logx, logy;
 } r2i2_plot_opts;
 
+/* The ranges are padded so that no line or marker sits on the frame, markers at the
+ * ends are drawn whole, a series' line breaks where x jumps by more than 4 times its
+ * median step (a stretch without data, e.g. stations missing along a heater), and the
+ * legend goes in the corner where it hides no data, or beside the plot when every
+ * corner would. */
+
 int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
                     const r2i2_series *series);
 

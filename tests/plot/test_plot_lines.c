@@ -2,6 +2,7 @@
  * colour; empty, constant and non-finite data and log axes with non-positive values
  * still write a figure; bad sizes and unwritable paths give errors naming the file. */
 #include <math.h>
+#include <stdlib.h>
 
 #include "check.h"
 #include "plot/plot.h"
@@ -31,8 +32,127 @@ static long count_colour(const char *png, int k)
   return n;
 }
 
+/* Columns holding palette colour k in rows from row0 down: lo..hi of the first and last,
+ * and the widest run of empty ones between them. */
+typedef struct {
+  int lo, hi, widest_gap;
+} colour_span;
+
+static colour_span colour_rows_columns(const char *png, int k, int row0)
+{
+  colour_span c = {-1, -1, 0};
+  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return c;
+  }
+  unsigned char want[3];
+  r2i2_plot_palette_colour(k, want);
+  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s), last = -1;
+  for (int x = 0; x < w; ++x) {
+    int hit = 0;
+    for (int y = row0; y < h && !hit; ++y) {
+      int rgb[3];
+      png_pixel(s, x, y, rgb);
+      hit = colour_distance(rgb, want) <= 24;
+    }
+    if (!hit)
+      continue;
+    if (c.lo < 0)
+      c.lo = x;
+    if (last >= 0 && x - last - 1 > c.widest_gap)
+      c.widest_gap = x - last - 1;
+    last = c.hi = x;
+  }
+  cairo_surface_destroy(s);
+  return c;
+}
+
+static colour_span colour_columns(const char *png, int k) { return colour_rows_columns(png, k, 0); }
+
+/* Leftmost column of the legend's grey border (0.6 of white), -1 if none. */
+static int legend_left(const char *png)
+{
+  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
+  int left = -1;
+  if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+    int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+    for (int x = 0; x < w && left < 0; ++x)
+      for (int y = 0; y + 20 < h && left < 0; ++y) {
+        int ok = 1; /* a vertical run of 20 border pixels: the box's left side */
+        for (int d = 0; d < 20 && ok; ++d) {
+          int rgb[3];
+          png_pixel(s, x, y + d, rgb);
+          /* grey 153, or half of it over white where the border is antialiased; the
+           * grid (224) and black text are outside this band */
+          ok = rgb[0] >= 140 && rgb[0] <= 212 && abs(rgb[0] - rgb[1]) <= 3 && abs(rgb[0] - rgb[2]) <= 3;
+        }
+        if (ok)
+          left = x;
+      }
+  }
+  cairo_surface_destroy(s);
+  return left;
+}
+
+/* What a figure for a paper needs: a series breaks where its x jumps (no stations there),
+ * the legend hides no data (beside the plot when every corner holds some), markers at
+ * the ends are whole (the ranges are padded). */
+static void figure_quality(void)
+{
+  enum { M = 20 };
+  double x[M], y[M];
+  for (int i = 0; i < M; ++i) {
+    x[i] = i < 10 ? i : i + 10; /* stations 0..9 and 20..29: none from 10 to 19 */
+    y[i] = 1 + 0.1 * i;
+  }
+  r2i2_series gap = {M, x, y, NULL, 0};
+  r2i2_plot_opts o = {"gap", "s [mm]", "w [mm]", 640, 480, 0, 0};
+  CHECK_OK(r2i2_plot_lines("gap.png", &o, 1, &gap));
+  colour_span c = colour_columns("gap.png", 0);
+  printf("gap: series in columns %d..%d, widest empty run %d px\n", c.lo, c.hi, c.widest_gap);
+  CHECK(c.widest_gap > (c.hi - c.lo) / 4); /* 10 of 29 units: about a third of the width */
+
+  /* a zigzag filling the plot to its top: no corner is free, the legend goes beside it */
+  enum { Z = 51 };
+  double zx[Z], zy[Z], zy2[Z];
+  for (int i = 0; i < Z; ++i) {
+    zx[i] = 0.02 * i;
+    zy[i] = i % 2 ? 1.15 : 0.0;
+    zy2[i] = i % 2 ? 0.0 : 1.15;
+  }
+  r2i2_series zig[2] = {{Z, zx, zy, "rising", 0}, {Z, zx, zy2, "falling", 0}};
+  CHECK_OK(r2i2_plot_lines("zigzag.png", &o, 2, zig));
+  colour_span c0 = colour_rows_columns("zigzag.png", 0, 150); /* below the legend's rows */
+  int left = legend_left("zigzag.png");
+  printf("zigzag: data in columns %d..%d, legend from column %d\n", c0.lo, c0.hi, left);
+  CHECK(left > c0.hi); /* beside the data */
+
+  /* one rising line leaves corners free: the legend goes inside, over no data */
+  double ax[2] = {0, 1}, up[2] = {0, 1};
+  r2i2_series one = {2, ax, up, "rising", 1};
+  CHECK_OK(r2i2_plot_lines("one.png", &o, 1, &one));
+  colour_span c1 = colour_columns("one.png", 0);
+  int left1 = legend_left("one.png");
+  printf("one series: data in columns %d..%d, legend from column %d\n", c1.lo, c1.hi, left1);
+  CHECK(left1 > c1.lo && left1 < c1.hi);
+
+  /* markers at the ends are whole discs: the two end markers of a flat line are as many
+   * pixels as a marker in the middle (3 px radius, about 28 px each) */
+  double fx[3] = {0, 1, 2}, fy[3] = {5, 5, 5};
+  r2i2_series flat = {3, fx, fy, NULL, 1};
+  CHECK_OK(r2i2_plot_lines("flat.png", &o, 1, &flat));
+  colour_span cf = colour_columns("flat.png", 0);
+  r2i2_series flat_nomark = {3, fx, fy, NULL, 0};
+  CHECK_OK(r2i2_plot_lines("flat_nomark.png", &o, 1, &flat_nomark));
+  colour_span cn = colour_columns("flat_nomark.png", 0);
+  printf("flat: markers widen the series from %d..%d to %d..%d\n", cn.lo, cn.hi, cf.lo, cf.hi);
+  CHECK(cn.lo - cf.lo >= 2 && cf.hi - cn.hi >= 2); /* the end discs stick out of the line */
+}
+
 int main(void)
 {
+  figure_quality();
   enum { N = 51 };
   double x[N], y0[N], y1[N];
   for (int i = 0; i < N; ++i) {
