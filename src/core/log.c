@@ -12,7 +12,14 @@ struct r2i2_log {
   r2i2_log_level verbosity;
   FILE *file;
   char command[2048]; /* the command line, written at the top of every log file */
+  int live_line;      /* a progress line is on stderr, unterminated: clear it first */
 };
+
+void r2i2_log_live_line(r2i2_log *log, int shown)
+{
+  if (log)
+    log->live_line = shown;
+}
 
 void r2i2_log_set_command(r2i2_log *log, int argc, char **argv)
 {
@@ -90,6 +97,10 @@ void r2i2_log_msg(r2i2_log *log, r2i2_log_level level, const char *fmt, ...)
   r2i2_log_level verbosity = log ? log->verbosity : R2I2_LOG_WARN;
   va_list ap;
   if (level <= verbosity) {
+    if (log && log->live_line) { /* the progress line goes; the next update redraws it */
+      fputs("\r\033[K", stderr);
+      log->live_line = 0;
+    }
     va_start(ap, fmt);
     fprintf(stderr, "r2i2: %s", level_tag(level));
     vfprintf(stderr, fmt, ap);

@@ -21,6 +21,9 @@ void r2i2_log_destroy(r2i2_log **log);
 /* The command line (quoted where a shell would need it), written with the date at the
  * top of every log file opened after this call. */
 void r2i2_log_set_command(r2i2_log *log, int argc, char **argv);
+/* A live progress line is (1) or is no longer (0) on stderr: messages to stderr clear it
+ * first, so they do not run into it. log may be NULL. */
+void r2i2_log_live_line(r2i2_log *log, int shown);
 r2i2_log_level r2i2_log_verbosity(const r2i2_log *log);
 
 /* log may be NULL: then WARN and ERROR go to stderr, nothing else. */

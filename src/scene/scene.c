@@ -44,6 +44,7 @@ struct r2i2_scene {
   double wall_before;        /* wall time of the runs this one continues, s */
   double last_ckpt;          /* wall clock of the last checkpoint */
   long polls;                /* r2i2_scene_poll() calls */
+  r2i2_progress *prog;       /* the live progress line of run_stages (NULL outside it) */
   int in_poll;
   double macro_t0;           /* start of the advance call in progress */
   int skip_noted;            /* said once why no stage-boundary checkpoint is written */
@@ -76,6 +77,8 @@ const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, si
 
 int r2i2_scene_output_time(r2i2_scene *s, double t)
 {
+  if (s->prog) /* output times come from inside the physics' step loops: live progress */
+    r2i2_progress_update(s->prog, t - s->stage_start);
   if (s->have_step && s->step_time == t)
     return 0;
   R2I2_CALL(r2i2_fields_begin_step(s->fields, t));
@@ -710,6 +713,8 @@ int r2i2_scene_poll(r2i2_scene *s)
   const r2i2_run_opts *o = s->o;
   const r2i2_solver_settings *sv = &s->c->solver;
   ++s->polls;
+  if (s->prog)
+    r2i2_progress_step(s->prog);
   int stop = o && o->stop && *o->stop;
   int due = sv->checkpoint_steps > 0 && s->polls % sv->checkpoint_steps == 0;
   int over = 0;
@@ -742,6 +747,8 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
   const r2i2_physics_entry *table = r2i2_physics_table();
   r2i2_progress prog;
   r2i2_progress_init(&prog, o->progress, r2i2_log_verbosity(s->log) < R2I2_LOG_INFO);
+  r2i2_progress_set_log(&prog, s->log);
+  s->prog = &prog; /* until run_stages returns: the physics' polls and outputs update it */
   double t = from->t;
   for (int st = from->stage; st < s->c->nstages; ++st) {
     int resume_mid = st == from->stage && from->mid;
@@ -903,8 +910,11 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   rep->stages_total = o->mesh_only ? 0 : c->nstages;
   if (raw)
     R2I2_CALL_GOTO(rc, fail, checkpoint_restore(&s, &in, &from));
-  if (!o->mesh_only)
-    R2I2_CALL_GOTO(rc, fail, run_stages(&s, o, rep, &from));
+  if (!o->mesh_only) {
+    rc = run_stages(&s, o, rep, &from);
+    s.prog = NULL; /* it pointed into run_stages */
+    R2I2_CALL_GOTO(rc, fail, rc);
+  }
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_total", rep->stages_total));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_simulated", rep->stages_simulated));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_bool(s.summary, "complete", rep->stages_simulated == rep->stages_total));

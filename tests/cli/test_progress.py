@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Live progress: on a terminal, one line per stage redrawn from inside the stage (the
+simulated time before the stage's end, the wall time), each frame cleared before any
+other text, so no log line runs into it; not on a terminal, no control characters and
+one line per stage. Run on heat-strip-30x4 (two 30 s electrothermal stages) through a
+pseudo-terminal."""
+import os
+import pty
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
+
+tmp, case = copy_case("heat-strip-30x4", "r2i2-progress-")
+args = [R2I2, "run", case, "--set", "mesh.size_min=0.5 mm"]
+
+master, slave = pty.openpty()
+p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=slave, stdin=subprocess.DEVNULL)
+os.close(slave)
+chunks = []
+while True:
+    try:
+        data = os.read(master, 65536)
+    except OSError:  # EIO: the other end closed
+        break
+    if not data:
+        break
+    chunks.append(data)
+p.wait(timeout=120)
+os.close(master)
+tty = b"".join(chunks).decode(errors="replace")
+check(p.returncode == 0, f"the run on a terminal exits 0 ({p.returncode})")
+frames = re.findall(r"\r\x1b\[Kr2i2: stage (\d)/2 '(\w+)'  t ([0-9.e+-]+) / 30 s  wall [0-9.]+ s", tty)
+check(any(float(t) < 30 for _, _, t in frames),
+      f"a frame from inside a stage, before its end ({frames[:4]})")
+check({name for _, name, _ in frames} == {"heat", "cool"}, f"frames for both stages ({sorted({n for _, n, _ in frames})})")
+# a frame is never ended by a newline: whatever comes next starts after a clear
+pieces = tty.split("\r")
+check(not any("  wall " in s and "\n" in s.split("  wall ", 1)[1].split("s", 1)[1] for s in pieces
+              if s.startswith("\x1b[Kr2i2: stage ") and "/2 '" in s),
+      "no text runs into a live frame (each is cleared first)")
+check(re.search(r"r2i2: stage 'heat': simulated \(simulated 30 s, wall", tty) is not None, "the stage's end line")
+
+# not a terminal: no control characters, one line per stage
+q = subprocess.run(args, capture_output=True, text=True, timeout=120)
+check(q.returncode == 0, f"the run without a terminal exits 0 ({q.returncode})")
+check("\x1b" not in q.stderr and "\r" not in q.stderr, "no control characters without a terminal")
+check(len(re.findall(r"^r2i2: stage '(heat|cool)': simulated", q.stderr, re.M)) == 2, "one line per stage")
+finish(tmp)
