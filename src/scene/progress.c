@@ -58,7 +58,7 @@ const char *r2i2_progress_text(const r2i2_progress *p, double wall, char *buf, s
   if (len < n)
     len += (size_t)snprintf(buf + len, n - len, "  wall %s", w);
   if (p->steps > 0 && len < n)
-    len += (size_t)snprintf(buf + len, n - len, "  %ld steps", p->steps);
+    len += (size_t)snprintf(buf + len, n - len, "  %ld step%s", p->steps, p->steps == 1 ? "" : "s");
   /* the rate so far, once a twentieth of the stage and 2 s of wall are behind: an estimate
    * of the wall time to the stage's end (its end at the latest, with until) */
   double frac = p->duration > 0 && p->t >= 0 ? p->t / p->duration : 0;
