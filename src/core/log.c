@@ -99,7 +99,8 @@ void r2i2_log_msg(r2i2_log *log, r2i2_log_level level, const char *fmt, ...)
   if (level <= verbosity) {
     if (log && log->live_line) { /* the progress line goes; the next update redraws it */
       fputs("\r\033[K", stderr);
-      log->live_line = 0;
+      if (log->live_line == 1)
+        log->live_line = 0;
     }
     va_start(ap, fmt);
     fprintf(stderr, "r2i2: %s", level_tag(level));

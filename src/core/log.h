@@ -22,7 +22,8 @@ void r2i2_log_destroy(r2i2_log **log);
  * top of every log file opened after this call. */
 void r2i2_log_set_command(r2i2_log *log, int argc, char **argv);
 /* A live progress line is (1) or is no longer (0) on stderr: messages to stderr clear it
- * first, so they do not run into it. log may be NULL. */
+ * first, so they do not run into it; 2: every message clears the line first (a process
+ * whose parent draws the line, as the meshing child). log may be NULL. */
 void r2i2_log_live_line(r2i2_log *log, int shown);
 r2i2_log_level r2i2_log_verbosity(const r2i2_log *log);
 

@@ -124,3 +124,26 @@ void r2i2_progress_end(r2i2_progress *p, double t, const char *status)
   else
     fprintf(stderr, "r2i2: stage '%s': %s\n", p->stage, status);
 }
+
+void r2i2_progress_meshing(r2i2_progress *p, double wall, double estimate)
+{
+  if (!p->live || wall < 1) /* a mesh made in under a second needs no line */
+    return;
+  double now = r2i2_wall_time();
+  if (now - p->last_print < 0.25)
+    return;
+  p->last_print = now;
+  char w[32];
+  wall_text(wall, w, sizeof w);
+  fprintf(stderr, "\r\033[Kr2i2: meshing (about %.3g triangles)  wall %s", estimate, w);
+  fflush(stderr);
+  r2i2_log_live_line(p->log, 1);
+}
+
+void r2i2_progress_meshing_end(r2i2_progress *p)
+{
+  if (p->live && p->last_print > 0) {
+    fprintf(stderr, "\r\033[K");
+    r2i2_log_live_line(p->log, 0);
+  }
+}

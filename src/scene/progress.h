@@ -32,6 +32,11 @@ void r2i2_progress_step(r2i2_progress *p);
 /* t: simulated length of the stage, or negative when nothing was simulated. */
 void r2i2_progress_end(r2i2_progress *p, double t, const char *status);
 
+/* Meshing, from the parent's poll loop: "r2i2: meshing (about N triangles)  wall 3.2 s",
+ * live on a terminal only, rate-limited; _end clears it. */
+void r2i2_progress_meshing(r2i2_progress *p, double wall, double estimate);
+void r2i2_progress_meshing_end(r2i2_progress *p);
+
 /* The line as it would be drawn at wall time `wall` into the stage (for tests). */
 const char *r2i2_progress_text(const r2i2_progress *p, double wall, char *buf, size_t n);
 

@@ -396,6 +396,8 @@ static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, r2i2_
   signal(SIGTERM, SIG_DFL);
   if (log && r2i2_log_verbosity(log) >= R2I2_LOG_DEBUG)
     dup2(STDERR_FILENO, STDOUT_FILENO); /* gmsh's chatter (-v) is a log, not a result */
+  if (isatty(STDERR_FILENO))
+    r2i2_log_live_line(log, 2); /* the parent may be drawing its meshing line */
   r2i2_mesh *m = NULL;
   r2i2_ckpt_out o = {0};
   int64_t rc = r2i2_mesh_generate(&c->layout, &c->mesh, log, &m);
@@ -440,12 +442,28 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   }
   close(fd[1]);
   r2i2_ckpt_out buf = {0};
-  int rc = 0, stopped = 0;
+  int rc = 0, stopped = 0, over = 0;
+  double lim = s->c->limits.max_wall_time, mesh0 = r2i2_wall_time(), next_note = 10;
+  r2i2_progress prog;
+  r2i2_progress_init(&prog, o->progress, r2i2_log_verbosity(s->log) < R2I2_LOG_INFO);
+  r2i2_progress_set_log(&prog, s->log);
   for (;;) {
     if (*o->stop) {
       stopped = 1;
       kill(pid, SIGKILL);
       break;
+    }
+    double now = r2i2_wall_time();
+    if (lim > 0 && s->wall_before + now - s->wall0 > lim) { /* gmsh cannot be asked to stop: kill it */
+      over = 1;
+      kill(pid, SIGKILL);
+      break;
+    }
+    r2i2_progress_meshing(&prog, now - mesh0, s->c->limits.triangles_estimate);
+    if (!prog.live && now - mesh0 >= next_note) { /* off a terminal: a note every 10 s, then every minute */
+      r2i2_log_info(s->log, "mesh: gmsh still meshing after %.0f s (about %.3g triangles estimated)", now - mesh0,
+                    s->c->limits.triangles_estimate);
+      next_note = next_note < 60 ? 60 : next_note + 60;
     }
     struct pollfd pf = {fd[0], POLLIN, 0};
     int k = poll(&pf, 1, 50);
@@ -468,9 +486,16 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   int ws = 0;
   while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
     ;
+  r2i2_progress_meshing_end(&prog);
   if (rc == 0 && stopped)
     rc = r2i2_error_set(R2I2_INTERRUPT, __FILE__, __LINE__, __func__,
                         "interrupted by a signal during meshing (the meshing process was stopped)");
+  if (rc == 0 && over)
+    rc = r2i2_error_set(R2I2_LIMIT, __FILE__, __LINE__, __func__,
+                        "meshing was stopped after %.3g s of wall time, more than limits.max_wall_time = %.6g s "
+                        "(about %.3g triangles were estimated): coarsen mesh.size_min or raise the limit "
+                        "(--set limits.max_wall_time=\"%.0f s\")",
+                        r2i2_wall_time() - mesh0, lim, s->c->limits.triangles_estimate, ceil(2 * lim));
   if (rc == 0 && buf.len < 2 * sizeof(int64_t)) { /* gmsh ended the process: a mesher failure */
     char how[64];
     if (WIFSIGNALED(ws))

@@ -80,4 +80,20 @@ if kid:
         os.kill(kid, signal.SIGKILL)
 p.communicate()
 check(open(os.path.join(results, "summary.json")).read() == '{"complete": true}\n', "results/ still untouched")
+
+# limits.max_wall_time binds meshing too: gmsh is stopped at the limit, exit 75, and the
+# message says what to change (the schedule is one stage of nothing, so no up-front
+# estimate of explicit steps refuses the run first)
+path = os.path.join(case, "case.yaml")
+text = open(path).read()
+open(path, "w").write(text[:text.index("\nstages:")] + "\nstages:\n  - name: rest\n    duration: 1 s\n")
+t0 = time.time()
+q = subprocess.run([R2I2, "run", case, *FINE, "--set", "limits.max_wall_time=0.5 s"], capture_output=True,
+                   text=True, timeout=60)
+dt = time.time() - t0
+check(q.returncode == 75, f"meshing past limits.max_wall_time exits 75 ({q.returncode}: {q.stderr.strip()[-300:]})")
+check("meshing was stopped after" in q.stderr and "limits.max_wall_time = 0.5 s" in q.stderr,
+      "the message names the limit")
+check(dt < 2.0, f"stopped at the limit ({dt:.2f} s; the mesh alone takes ~2.5 s)")
+check(open(os.path.join(results, "summary.json")).read() == '{"complete": true}\n', "results/ untouched by it")
 finish(tmp)
