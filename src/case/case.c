@@ -139,7 +139,12 @@ double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *
     near *= area / near_area;
     near_area = area;
   }
-  return near + (area - near_area) / (tri * h1 * h1);
+  /* gmsh's Frontal-Delaunay makes more than the equilateral count where the size is
+   * strongly graded: 1.43 times at size_min 0.05 mm, 1.46 at 0.02 mm (bend-diamond-28x28,
+   * size_max 2 mm, where the band is nearly all of the mesh), about 1 at uniform size.
+   * Without the factor a small size_min was underestimated by a third. */
+  double q = 1 - h0 / h1;
+  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1);
 }
 
 static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)

@@ -1,10 +1,11 @@
 /* limits.max_triangles: the up-front mesh estimate against the mesh gmsh makes, and the
  * refusal when the estimate exceeds the limit.
  *
- * The estimate counts equilateral triangles of the local target size, so it should be
- * within a factor of 2 of gmsh's Frontal-Delaunay count (its triangles are close to
- * equilateral; the error is in the graded bands, where gmsh's size is not exactly the
- * linear Threshold ramp, and in overlapping bands). */
+ * The estimate counts equilateral triangles of the local target size, times the factor
+ * gmsh's Frontal-Delaunay makes more where the size is strongly graded (1.45 measured at
+ * small size_min); the rest of the error is in overlapping bands, counted high. Measured
+ * ratios estimate/gmsh 0.84 to 1.45; the test allows 0.8 to 1.5, where it allowed 0.5 to
+ * 2 before the factor (a small size_min was then underestimated by a third). */
 #include <stdlib.h>
 
 #include "case/case.h"
@@ -22,7 +23,7 @@ static void estimate_vs_mesh(r2i2_log *log, const char *dir, int nsets, const ch
     double ratio = c->limits.triangles_estimate / m->ntri;
     printf("%s %s %s: estimate %.0f, gmsh %d triangles (ratio %.3f)\n", dir, nsets ? sets[0] : "",
            nsets > 1 ? sets[1] : "", c->limits.triangles_estimate, m->ntri, ratio);
-    CHECK(ratio > 0.5 && ratio < 2.0);
+    CHECK(ratio > 0.8 && ratio < 1.5); /* a guard may overestimate (overlapping bands), not halve */
     CHECK(c->limits.max_triangles == 2e6); /* the documented default */
   }
   r2i2_mesh_destroy(&m);
@@ -43,6 +44,8 @@ int main(void)
   estimate_vs_mesh(log, bend, 2, (const char *const[]){"mesh.size_min=0.3 mm", "mesh.grading=3 mm"});
   estimate_vs_mesh(log, bend, 2, (const char *const[]){"mesh.size_max=1.5 mm", "mesh.size_min=1.5 mm"});
   estimate_vs_mesh(log, bend, 2, (const char *const[]){"mesh.size_max=6 mm", "mesh.grading=20 mm"});
+  /* a small size_min, where the graded band is most of the mesh (~1 s of gmsh) */
+  estimate_vs_mesh(log, bend, 1, (const char *const[]){"mesh.size_min=0.1 mm"});
 
   /* over the limit: refused when the case is read, naming the estimate and the key */
   r2i2_case *c = NULL;
@@ -62,7 +65,8 @@ int main(void)
   /* a bad limit is a bad case */
   CHECK_FAILS(r2i2_case_load(bend, 1, (const char *const[]){"limits.max_triangles=0"}, log, &c), R2I2_CASE,
               "limits.max_triangles");
-  CHECK_FAILS(r2i2_case_load(bend, 1, (const char *const[]){"limits.max_nodes=5"}, log, &c), R2I2_CASE,
+  /* an unknown key written only by --set is a bad path on the command line (usage, 64) */
+  CHECK_FAILS(r2i2_case_load(bend, 1, (const char *const[]){"limits.max_nodes=5"}, log, &c), R2I2_USAGE,
               "unknown key 'limits.max_nodes'");
   r2i2_log_destroy(&log);
   return check_result("test_limits");
