@@ -128,11 +128,13 @@ def main():
         r = run(case, "--restart")
         check(r.returncode == 66 and "no checkpoint" in r.stderr, f"no checkpoint: {r.returncode} {r.stderr}")
         shutil.copytree(os.path.join(ref, "results"), failed, dirs_exist_ok=True)
-        # (a checkpoint of this case, then altered)
-        p = subprocess.run([R2I2, "run", case, "--no-progress", "-q", "--set", "limits.max_wall_time=0.001 s"],
+        # (a checkpoint of this case, then altered: a step budget refused when the stage starts leaves
+        # the checkpoint of the stage's start; a wall budget of 1 ms no longer does, it
+        # stops gmsh before there is a mesh to checkpoint)
+        p = subprocess.run([R2I2, "run", case, "--no-progress", "-q", "--set", "limits.max_explicit_steps=10"],
                            capture_output=True, text=True)
         ckf = os.path.join(failed, "checkpoint.r2i2")
-        check(p.returncode == 75 and os.path.exists(ckf), f"wall budget stop: exit {p.returncode}: {p.stderr}")
+        check(p.returncode == 75 and os.path.exists(ckf), f"step budget stop: exit {p.returncode}: {p.stderr}")
         r = run(case, "--restart", "--set", "stages[0].pressure=9 kPa")
         check(r.returncode == 65 and "another case" in r.stderr, f"other case: {r.returncode} {r.stderr}")
         r = run(case, "--restart", "--set", "mesh.size_max=3.5 mm")
