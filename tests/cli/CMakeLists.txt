@@ -28,3 +28,6 @@ if(R2I2_MPI AND MPI_C_FOUND AND R2I2_MPIRUN AND NOT R2I2_SANITIZE)
 endif()
 r2i2_script_test(test_cli_progress LABEL cli TIMEOUT 120
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.py)
+# docs/tutorial.md as a tested document: its commands run, its quoted lines compared
+r2i2_script_test(test_cli_tutorial LABEL cli TIMEOUT 400
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tutorial.py)
