@@ -188,6 +188,16 @@ expect("help of no command", ["help", "frob"], 64, [r"no command 'frob'"])
 expect("--help lists every exit status", ["--help"], 0, [r"\b%d\b" % c for c in (0, 1, 64, 65, 66, 70, 71, 74, 75, 130)]
        + [r"r2i2 help COMMAND"])
 
+# -v: gmsh's chatter is a log (stderr); stdout holds only r2i2's two result lines
+d = case_dir(GOOD)
+p = subprocess.run([R2I2, "-v", "mesh", d], capture_output=True, text=True, timeout=120)
+out_lines = p.stdout.splitlines()
+ok = (p.returncode == 0 and len(out_lines) == 2 and out_lines[0].startswith("t: ")
+      and out_lines[1].startswith("mesh preview: ") and "Info" in p.stderr)
+failures += 0 if ok else 1
+print(("ok  " if ok else "FAIL") + f" -v mesh: stdout {out_lines[:3]}, gmsh's Info lines on stderr")
+shutil.rmtree(d, ignore_errors=True)
+
 # a FIFO where case.yaml goes is refused at once (opening it would wait for a writer)
 d = tempfile.mkdtemp(prefix="r2i2-bad-")
 os.mkfifo(os.path.join(d, "case.yaml"))
