@@ -42,6 +42,7 @@ void r2i2_mesh_opts_default(r2i2_mesh_opts *o)
   o->min_angle_warn = 20;
   o->optimize = 1;
   o->threads = 1;
+  o->algorithm = R2I2_MESH_FRONTAL;
 }
 
 /* ---- plane geometry ---- */
@@ -508,7 +509,8 @@ static int set_options(const r2i2_mesh_opts *o)
 {
   R2I2_CALL(r2i2_gmsh_set_number("General.NumThreads", o->threads));
   R2I2_CALL(r2i2_gmsh_set_number("Geometry.Tolerance", GEO_TOL_MM));
-  R2I2_CALL(r2i2_gmsh_set_number("Mesh.Algorithm", 6)); /* Frontal-Delaunay */
+  R2I2_CALL(r2i2_gmsh_set_number("Mesh.Algorithm", o->algorithm == R2I2_MESH_DELAUNAY ? R2I2_MESH_DELAUNAY
+                                                                                      : R2I2_MESH_FRONTAL));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeExtendFromBoundary", 0));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeFromPoints", 0));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeFromCurvature", 0));
@@ -783,8 +785,7 @@ static int mesh_layout(const r2i2_layout *L, const r2i2_mesh_opts *o, mesh_work 
   return 0;
 }
 
-int r2i2_mesh_generate(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *log,
-                       r2i2_mesh **mesh)
+static int mesh_once(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *log, r2i2_mesh **mesh)
 {
   *mesh = NULL;
   R2I2_CALL(check_opts(o));
@@ -807,8 +808,9 @@ int r2i2_mesh_generate(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *
   }
   R2I2_CALL_GOTO(rc, done, rc_end);
   quality(m);
-  r2i2_log_file_only(log, "mesh: gmsh %s, Frontal-Delaunay, size %g mm at heater and seal "
+  r2i2_log_file_only(log, "mesh: gmsh %s, %s, size %g mm at heater and seal "
                      "edges to %g mm over %g mm, %d threads\n", r2i2_gmsh_api_version(),
+                     o->algorithm == R2I2_MESH_DELAUNAY ? "Delaunay" : "Frontal-Delaunay",
                      o->size_min * MM_PER_M, o->size_max * MM_PER_M, o->grading * MM_PER_M,
                      o->threads);
   r2i2_log_info(log, "mesh: %d triangles, %d nodes, %d embedded edges, smallest angle %.1f deg, "
@@ -824,6 +826,22 @@ done:
     r2i2_mesh_destroy(&m);
   *mesh = m;
   return rc;
+}
+
+int r2i2_mesh_generate(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *log,
+                       r2i2_mesh **mesh)
+{
+  int rc = mesh_once(L, o, log, mesh);
+  if (rc != R2I2_LIBRARY || o->algorithm == R2I2_MESH_DELAUNAY)
+    return rc;
+  /* gmsh refused the layout with Frontal-Delaunay: its Delaunay algorithm recovers
+   * edges differently and often meshes what the frontal one cannot */
+  r2i2_log_warn(log, "mesh: gmsh failed with Frontal-Delaunay (%s); trying its Delaunay algorithm",
+                r2i2_error_message());
+  r2i2_error_clear();
+  r2i2_mesh_opts d = *o;
+  d.algorithm = R2I2_MESH_DELAUNAY;
+  return mesh_once(L, &d, log, mesh);
 }
 
 void r2i2_mesh_destroy(r2i2_mesh **mesh)

@@ -27,9 +27,14 @@ typedef struct {
   double min_angle_warn;/* warn when the smallest angle is below this, degrees */
   int optimize;         /* run gmsh's optimiser (0/1) */
   int threads;          /* gmsh threads (1 for reproducibility) */
+  int algorithm;        /* gmsh Mesh.Algorithm: R2I2_MESH_FRONTAL (default) or R2I2_MESH_DELAUNAY,
+                           the fallback when gmsh fails on a layout */
 } r2i2_mesh_opts;
 
-/* Defaults: size_max 2 mm, size_min 0.5 mm, grading 5 mm, min_angle_warn 20, optimize 1. */
+enum { R2I2_MESH_DELAUNAY = 5, R2I2_MESH_FRONTAL = 6 };
+
+/* Defaults: size_max 2 mm, size_min 0.5 mm, grading 5 mm, min_angle_warn 20, optimize 1,
+ * Frontal-Delaunay. */
 void r2i2_mesh_opts_default(r2i2_mesh_opts *o);
 
 typedef struct {

@@ -386,7 +386,8 @@ static void write_all(int fd, const void *data, size_t n)
   }
 }
 
-static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, r2i2_log *log)
+static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, const r2i2_mesh_opts *mo,
+                                 r2i2_log *log)
 {
   /* the child dies with its parent: a killed run leaves no gmsh computing on (the check
    * after prctl covers a parent that died before it) */
@@ -400,7 +401,7 @@ static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, r2i2_
     r2i2_log_live_line(log, 2); /* the parent may be drawing its meshing line */
   r2i2_mesh *m = NULL;
   r2i2_ckpt_out o = {0};
-  int64_t rc = r2i2_mesh_generate(&c->layout, &c->mesh, log, &m);
+  int64_t rc = r2i2_mesh_generate(&c->layout, mo, log, &m);
   if (rc == 0)
     rc = mesh_put(&o, m);
   if (rc < 0) {
@@ -422,10 +423,29 @@ static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, r2i2_
   _exit(0);
 }
 
+/* Mesh in a child process with these options; *died is set when the child ended without
+ * sending anything (gmsh aborted), so that another algorithm can be tried. */
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died);
+
 static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
 {
   if (!o->stop)
     return r2i2_mesh_generate(&s->c->layout, &s->c->mesh, s->log, &s->mesh);
+  int died = 0;
+  int rc = mesh_in_child(s, o, &s->c->mesh, &died);
+  if (!died || s->c->mesh.algorithm == R2I2_MESH_DELAUNAY)
+    return rc;
+  /* gmsh ended the process with Frontal-Delaunay: once more with its Delaunay algorithm */
+  r2i2_log_warn(s->log, "mesh: %s; trying gmsh's Delaunay algorithm", r2i2_error_message());
+  r2i2_error_clear();
+  r2i2_mesh_opts d = s->c->mesh;
+  d.algorithm = R2I2_MESH_DELAUNAY;
+  return mesh_in_child(s, o, &d, &died);
+}
+
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died)
+{
+  *died = 0;
   int fd[2];
   R2I2_CHECK(pipe(fd) == 0, R2I2_IO, "cannot open a pipe for the meshing process: %s", strerror(errno));
   fflush(NULL);
@@ -438,7 +458,7 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   }
   if (pid == 0) {
     close(fd[0]);
-    mesh_child(fd[1], parent, s->c, s->log);
+    mesh_child(fd[1], parent, s->c, mo, s->log);
   }
   close(fd[1]);
   r2i2_ckpt_out buf = {0};
@@ -497,15 +517,16 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
                         "(--set limits.max_wall_time=\"%.0f s\")",
                         r2i2_wall_time() - mesh0, lim, s->c->limits.triangles_estimate, ceil(2 * lim));
   if (rc == 0 && buf.len < 2 * sizeof(int64_t)) { /* gmsh ended the process: a mesher failure */
+    *died = 1;
     char how[64];
     if (WIFSIGNALED(ws))
       snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(ws), strsignal(WTERMSIG(ws)));
     else
       snprintf(how, sizeof how, "exited with status %d", WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
     rc = r2i2_error_set(R2I2_LIBRARY, __FILE__, __LINE__, __func__,
-                        "gmsh failed to mesh the layout: the meshing process %s before it sent a mesh (run "
-                        "with -v for gmsh's messages; another mesh.size_min may mesh)",
-                        how);
+                        "gmsh failed to mesh the layout with %s: the meshing process %s before it sent a "
+                        "mesh (run with -v for gmsh's messages; another mesh.size_min may mesh)",
+                        mo->algorithm == R2I2_MESH_DELAUNAY ? "Delaunay" : "Frontal-Delaunay", how);
   }
   if (rc == 0) {
     r2i2_ckpt_in in = {buf.p, buf.len, 0, "the meshing process"};

@@ -53,14 +53,42 @@ os.makedirs(results)
 with open(os.path.join(results, "summary.json"), "w") as f:
     f.write('{"complete": true}\n')
 
-# gmsh dies in the child: a mesher failure, exit 70, with what happened
+def next_child(p, old, timeout=20):
+    """The meshing child started after `old` died (the retry), or None."""
+    t0 = time.time()
+    while time.time() - t0 < timeout and p.poll() is None:
+        kids = [k for k in children(p.pid) if k != old]
+        if kids:
+            time.sleep(0.3)
+            return kids[0]
+        time.sleep(0.01)
+    return None
+
+
+# gmsh dies in the child with Frontal-Delaunay: the run tries Delaunay in a new child,
+# which meshes
 p, kid = start_mesh(case)
 check(kid is not None, "the meshing child was seen")
 if kid:
     os.kill(kid, signal.SIGABRT)
 out, err = p.communicate(timeout=60)
+check(p.returncode == 0, f"after the first mesher died, the Delaunay retry meshed ({p.returncode}: {err[-300:]})")
+check("gmsh failed to mesh the layout with Frontal-Delaunay: the meshing process was killed by signal 6" in err
+      and "trying gmsh's Delaunay algorithm" in err, "the warning says what failed and what is tried")
+check("Delaunay, size" in open(os.path.join(case, "mesh", "run.log")).read(), "run.log says Delaunay meshed")
+
+# both die: a mesher failure, exit 70, with what happened
+p, kid = start_mesh(case)
+check(kid is not None, "the meshing child was seen")
+if kid:
+    os.kill(kid, signal.SIGABRT)
+    kid2 = next_child(p, kid)
+    check(kid2 is not None, "the retry's child was seen")
+    if kid2:
+        os.kill(kid2, signal.SIGABRT)
+out, err = p.communicate(timeout=60)
 check(p.returncode == 70, f"a dead mesher exits 70 ({p.returncode})")
-check("gmsh failed to mesh the layout: the meshing process was killed by signal 6" in err,
+check("gmsh failed to mesh the layout with Delaunay: the meshing process was killed by signal 6" in err,
       f"the message says gmsh failed: {err.strip()[-300:]}")
 check("checkpoint" not in err and "damaged" not in err, "no word of a damaged checkpoint")
 check(open(os.path.join(results, "summary.json")).read() == '{"complete": true}\n', "results/ untouched")
