@@ -123,6 +123,30 @@ static double region_boundary_length(const r2i2_region *r)
   return len;
 }
 
+/* Triangles a ring's segments shorter than the local size h add: every vertex is a mesh
+ * node, and from a boundary noded at spacing l the elements grow to h over a layer whose
+ * count per unit length and side is (1/l - 1/h) / (tri * GROWTH): (1 - l/h) / (tri *
+ * GROWTH) per short segment and side. GROWTH (the size's gain per unit distance) was
+ * fitted on an SVG circle outline flattened at 1e-6 and 1e-7 m (tests/mesh/svg-arc: 5226
+ * and 11658 triangles where the area alone gives 2460). */
+#define SHORT_SEGMENT_GROWTH 1.35
+static double short_segments(const r2i2_region *r, int holes_only, double h, double sides)
+{
+  const double tri = sqrt(3.0) / 4;
+  double n = 0;
+  for (int i = 0; i < r->n; ++i)
+    for (int k = holes_only ? 0 : -1; k < r->polys[i].nholes; ++k) {
+      const r2i2_ring *g = k < 0 ? &r->polys[i].outer : &r->polys[i].holes[k];
+      for (int j = 0; j < g->n; ++j) {
+        r2i2_point a = g->pts[j], b = g->pts[(j + 1) % g->n];
+        double l = hypot(b.x - a.x, b.y - a.y);
+        if (l < h)
+          n += sides * (1 - l / h) / (tri * SHORT_SEGMENT_GROWTH);
+      }
+    }
+  return n;
+}
+
 double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *o)
 {
   const double tri = sqrt(3.0) / 4; /* area of an equilateral triangle of side 1 */
@@ -144,7 +168,14 @@ double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *
    * size_max 2 mm, where the band is nearly all of the mesh), about 1 at uniform size.
    * Without the factor a small size_min was underestimated by a third. */
   double q = 1 - h0 / h1;
-  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1);
+  /* the outline's curves (one side), the perimeter band's inner edge (two), the heaters'
+   * and seals' edges (two, at size_min) */
+  double curves = short_segments(&L->outline, 0, h1, 1) + short_segments(&L->perimeter, 1, h1, 2);
+  for (int h = 0; h < L->nheaters; ++h)
+    curves += short_segments(&L->heaters[h].shape, 0, h0, 2);
+  for (int s = 0; s < L->nseals; ++s)
+    curves += short_segments(&L->seals[s].shape, 0, h0, 2);
+  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1) + curves;
 }
 
 static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)

@@ -29,4 +29,16 @@ for size in (1.0, 0.75, 0.5):
     angle, edge = m["min_angle"]["value"], m["edge_min"]["value"]
     check(angle > 20, f"size_min {size} mm: smallest angle {angle:.1f} deg > 20")
     check(edge > 1e-4 * size, f"size_min {size} mm: shortest edge {edge * 1e3:.3g} mm > {size / 10} mm")
+# the outline's curves count in the up-front estimate: flattened at 1e-7 m the circle is
+# 1400 segments of 0.18 mm, each a mesh node, and gmsh makes 4.7 times the triangles of
+# the 1e-5 m drawing (the estimate from the area alone stayed at 2460, a fifth)
+import re  # noqa: E402
+fine = ["--set", "geometry.tolerance=1e-7 m"]
+p = subprocess.run([R2I2, "mesh", case, *fine, "-q"], capture_output=True, text=True, timeout=120)
+check(p.returncode == 0, f"tolerance 1e-7 m: mesh exits 0 ({p.stderr.strip()[-200:]})")
+got = json.load(open(os.path.join(case, "mesh", "summary.json")))["mesh"]["triangles"]
+q = subprocess.run([R2I2, "check", case, *fine, "--set", "limits.max_triangles=1"], capture_output=True, text=True)
+m = re.search(r"about ([0-9.e+]+) triangles", q.stderr)
+est = float(m.group(1)) if m else 0
+check(0.8 < est / got < 1.5, f"tolerance 1e-7 m: estimate {est:.0f} for {got} triangles (ratio {est / got:.2f})")
 finish(tmp)
