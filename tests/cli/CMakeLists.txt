@@ -29,5 +29,9 @@ endif()
 r2i2_script_test(test_cli_progress LABEL cli TIMEOUT 120
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.py)
 # docs/tutorial.md as a tested document: its commands run, its quoted lines compared
-r2i2_script_test(test_cli_tutorial LABEL cli TIMEOUT 400
-  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tutorial.py)
+# (15 s; not in the sanitizer tree, where it takes 110 s and adds no code path the other
+# cli tests do not run there)
+if(NOT R2I2_SANITIZE)
+  r2i2_script_test(test_cli_tutorial LABEL cli TIMEOUT 400
+    COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tutorial.py)
+endif()
