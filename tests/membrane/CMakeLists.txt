@@ -1,6 +1,8 @@
 # Membrane solver tests: seconds each in a release build; the heavier ones get a longer
 # timeout for sanitizer builds (-O0 with ASan is about 10 times slower).
 r2i2_test(test_membrane_kernels LABEL unit SOURCES test_kernels.c)
+r2i2_test(test_membrane_hessian LABEL unit SOURCES test_hessian.c)
+r2i2_test(test_membrane_newton LABEL verification SOURCES test_newton.c TIMEOUT 300)
 r2i2_test(test_membrane_measures LABEL unit SOURCES test_measures.c)
 r2i2_test(test_membrane_measures_axis LABEL unit SOURCES test_measures_axis.c)
 r2i2_test(test_membrane_threads LABEL unit SOURCES test_threads.c)
@@ -19,6 +21,8 @@ if(NOT R2I2_SANITIZE)
 endif()
 r2i2_script_test(test_membrane_scene_pillow LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_pillow.py)
+r2i2_script_test(test_membrane_scene_quasistatic LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_quasistatic.py)
 r2i2_test(test_membrane_curvature LABEL verification SOURCES test_curvature.c)
 r2i2_test(test_membrane_chambers LABEL verification SOURCES test_chambers.c TIMEOUT 600)
 # the 3x3 grid: three configurations (about 20 s CPU); one under the sanitizers
