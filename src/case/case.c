@@ -123,6 +123,30 @@ static double region_boundary_length(const r2i2_region *r)
   return len;
 }
 
+/* Triangles a ring's segments shorter than the local size h add: every vertex is a mesh
+ * node, and from a boundary noded at spacing l the elements grow to h over a layer whose
+ * count per unit length and side is (1/l - 1/h) / (tri * GROWTH): (1 - l/h) / (tri *
+ * GROWTH) per short segment and side. GROWTH (the size's gain per unit distance) was
+ * fitted on an SVG circle outline flattened at 1e-6 and 1e-7 m (tests/mesh/svg-arc: 5226
+ * and 11658 triangles where the area alone gives 2460). */
+#define SHORT_SEGMENT_GROWTH 1.35
+static double short_segments(const r2i2_region *r, int holes_only, double h, double sides)
+{
+  const double tri = sqrt(3.0) / 4;
+  double n = 0;
+  for (int i = 0; i < r->n; ++i)
+    for (int k = holes_only ? 0 : -1; k < r->polys[i].nholes; ++k) {
+      const r2i2_ring *g = k < 0 ? &r->polys[i].outer : &r->polys[i].holes[k];
+      for (int j = 0; j < g->n; ++j) {
+        r2i2_point a = g->pts[j], b = g->pts[(j + 1) % g->n];
+        double l = hypot(b.x - a.x, b.y - a.y);
+        if (l < h)
+          n += sides * (1 - l / h) / (tri * SHORT_SEGMENT_GROWTH);
+      }
+    }
+  return n;
+}
+
 double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *o)
 {
   const double tri = sqrt(3.0) / 4; /* area of an equilateral triangle of side 1 */
@@ -139,7 +163,19 @@ double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *
     near *= area / near_area;
     near_area = area;
   }
-  return near + (area - near_area) / (tri * h1 * h1);
+  /* gmsh's Frontal-Delaunay makes more than the equilateral count where the size is
+   * strongly graded: 1.43 times at size_min 0.05 mm, 1.46 at 0.02 mm (bend-diamond-28x28,
+   * size_max 2 mm, where the band is nearly all of the mesh), about 1 at uniform size.
+   * Without the factor a small size_min was underestimated by a third. */
+  double q = 1 - h0 / h1;
+  /* the outline's curves (one side), the perimeter band's inner edge (two), the heaters'
+   * and seals' edges (two, at size_min) */
+  double curves = short_segments(&L->outline, 0, h1, 1) + short_segments(&L->perimeter, 1, h1, 2);
+  for (int h = 0; h < L->nheaters; ++h)
+    curves += short_segments(&L->heaters[h].shape, 0, h0, 2);
+  for (int s = 0; s < L->nseals; ++s)
+    curves += short_segments(&L->seals[s].shape, 0, h0, 2);
+  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1) + curves;
 }
 
 static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
@@ -284,6 +320,8 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
   R2I2_CALL(r2i2_read_quantity(rd, s, "duration", sub, R2I2_Q_TIME, (r2i2_range){0, 1e7, 1, 0},
                                R2I2_OPTIONAL, &st->duration, &found_dur));
   if (!found_dur)
+    R2I2_CALL(r2i2_reader_misspelt(s, "duration", sub));
+  if (!found_dur)
     R2I2_CALL(r2i2_reader_fail(s, sub, "missing: every stage needs a duration (with 'until', the longest it may last)"));
   if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
     snprintf(sub, sizeof sub, "%s.until_temperature", path);
@@ -299,6 +337,8 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
 static int read_stages(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 {
   r2i2_node *s = r2i2_node_get(root, "stages");
+  if (!s)
+    R2I2_CALL(r2i2_reader_misspelt(root, "stages", "stages"));
   if (!s)
     R2I2_CALL(r2i2_reader_fail(root, "stages", "missing: a case is a schedule of at least one stage"));
   R2I2_CALL(r2i2_reader_expect_seq(s, "stages"));
@@ -577,6 +617,8 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(r2i2_read_string(root, "description", "description", R2I2_OPTIONAL, c->description,
                              sizeof c->description, NULL));
   r2i2_node *geo = r2i2_node_get(root, "geometry");
+  if (!geo)
+    R2I2_CALL(r2i2_reader_misspelt(root, "geometry", "geometry"));
   if (!geo)
     R2I2_CALL(r2i2_reader_fail(root, "geometry", "missing: a case needs a geometry with at least an outline"));
   R2I2_CALL(r2i2_case_read_geometry(&rd, geo, c->dir, log, &c->layout));

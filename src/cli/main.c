@@ -1,5 +1,6 @@
 /* r2i2 — the command line. Exit codes: 0 success, 64 usage, 65 bad case, 66 missing
  * input, 70 internal error, 1 numerical failure with partial results kept. */
+#include <fcntl.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -27,7 +28,8 @@ static const char usage_text[] =
     "  run CASE_DIR     run the case's stages; results in CASE_DIR/results/\n"
     "  check CASE_DIR   validate the case, print the resolved SI values and which\n"
     "                   physics each stage would run, and why\n"
-    "  mesh CASE_DIR    mesh only: CASE_DIR/results/ gets mesh.png and fields.xdmf\n"
+    "  mesh CASE_DIR    mesh only: CASE_DIR/mesh/ gets mesh.png and fields.xdmf (a\n"
+    "                   run's CASE_DIR/results/ is left as it is)\n"
     "  sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--jobs N] [--report KEY]\n"
     "                   run the case at every point of the grid of values, each in\n"
     "                   CASE_DIR/sweep/NNN/; table in CASE_DIR/sweep/sweep.csv\n"
@@ -68,11 +70,78 @@ static const char usage_text[] =
     "       --report mesh.triangles --report wall_time\n"
     "  r2i2 study cooldown cases/seal-strip-30x4 --power '1,1.5,2,3 W'\n"
     "\n"
+    "  r2i2 help COMMAND (or r2i2 COMMAND --help) for one command\n"
+    "\n"
     "exit status: 0 success, 64 usage error, 65 bad case (syntax, unit, value,\n"
-    "geometry), 66 missing input file, 70 internal or library error, 1 numerical\n"
+    "geometry), 66 missing input file, 70 internal or library error (gmsh failed),\n"
+    "71 out of memory, 74 results could not be written (I/O), 75 over a budget in\n"
+    "limits: (results.failed/ keeps a checkpoint; --restart continues), 1 numerical\n"
     "failure (partial results kept in CASE_DIR/results.failed/), 130 interrupted\n"
     "by SIGINT or SIGTERM (previous results kept, this run's in results.failed/).\n"
     "See docs/cli.md and docs/case-format.md.\n";
+
+/* r2i2 help COMMAND, r2i2 COMMAND --help */
+typedef struct {
+  const char *name;
+  const char *text;
+} command_help;
+
+static const command_help command_helps[] = {
+    {"run", "usage: r2i2 run CASE_DIR [--set KEY=VALUE ...] [-q|-v] [--no-progress] [--restart]\n"
+            "                          [--all-physics]\n"
+            "\n"
+            "Read and check the case, mesh it, run every stage with the physics the plan gives\n"
+            "it. Results go to CASE_DIR/results.partial/ and replace CASE_DIR/results/ only when\n"
+            "the run finishes; a failed or interrupted run keeps its files in results.failed/.\n"
+            "--restart continues from the checkpoint in results.failed/ (docs/cli.md#restart).\n"
+            "Exit status: 0, 1 numerical failure, 64, 65, 66, 70, 71, 74, 75, 130 (r2i2 --help).\n"},
+    {"check", "usage: r2i2 check CASE_DIR [--set KEY=VALUE ...]\n"
+              "\n"
+              "Read and check the case; print it with every value resolved to SI, the material\n"
+              "properties with their sources, and the plan: which physics each stage would run\n"
+              "and why. Writes nothing. Exit status: 0, 64, 65, 66.\n"},
+    {"mesh", "usage: r2i2 mesh CASE_DIR [--set KEY=VALUE ...]\n"
+             "\n"
+             "Mesh only: CASE_DIR/mesh/ gets mesh.png, fields.h5/fields.xdmf with the region\n"
+             "tags and summary.json with the mesh statistics. A run's CASE_DIR/results/ is\n"
+             "left as it is. Exit status: 0, 64, 65, 66, 70 (gmsh failed), 74, 75, 130.\n"},
+    {"sweep", "usage: r2i2 sweep CASE_DIR --param KEY=V1,V2,... [--param ...] [--report KEY ...]\n"
+              "                             [--jobs N] [--force] [--set KEY=VALUE ...]\n"
+              "\n"
+              "Run the case at every point of the grid (the last --param varies fastest), each\n"
+              "point in CASE_DIR/sweep/points/KEY=VALUE/ (CASE_DIR/sweep/NNN links to them);\n"
+              "points done earlier with the same case and values are not run again (--force\n"
+              "reruns them). Table: CASE_DIR/sweep/sweep.csv; --report keys are printed and,\n"
+              "with one --param, plotted. Exit status 1 when a point failed.\n"},
+    {"study", "usage: r2i2 study cooldown CASE_DIR --power P1,P2,... [--jobs N] [--force]\n"
+              "       r2i2 study seal-width CASE_DIR [--power P1,...] [--time T1,...] [--jobs N]\n"
+              "       r2i2 study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--report KEY ...]\n"
+              "\n"
+              "cooldown: heat-up, cool-down and total transition time against heater power.\n"
+              "seal-width: the seal width formed against power and heating time, and the bend\n"
+              "angle it gives. accuracy: a refinement ladder, each quantity's estimated error\n"
+              "and the wall time. See docs/cli.md and docs/accuracy.md.\n"},
+    {"inverse", "usage: r2i2 inverse CASE_DIR [--jobs N] [--set KEY=VALUE ...]\n"
+                "\n"
+                "Design the heater geometry for the case's inverse: targets by basin-hopping;\n"
+                "results in CASE_DIR/inverse/ (docs/inverse.md).\n"},
+};
+
+/* The help of one command (0), or the whole usage for an unknown or missing one. */
+static int print_help(const char *command)
+{
+  for (size_t i = 0; command && i < sizeof command_helps / sizeof command_helps[0]; ++i)
+    if (!strcmp(command, command_helps[i].name)) {
+      fputs(command_helps[i].text, stdout);
+      return 0;
+    }
+  if (command && strcmp(command, "help")) {
+    fprintf(stderr, "r2i2: no command '%s' (expected run, check, mesh, sweep, study or inverse)\n", command);
+    return 64;
+  }
+  fputs(usage_text, stdout);
+  return 0;
+}
 
 enum { MAX_SETS = 128 };
 
@@ -82,11 +151,29 @@ enum { MAX_SETS = 128 };
  * process at once, as the default action would (results.partial/ is then left behind). */
 static volatile sig_atomic_t stop_requested;
 
+/* The folders a run or mesh writes (CASE/results.partial and CASE/results.failed, or the
+ * mesh's): set before the handlers are installed, read only by the handler. A second
+ * signal quits at once, but first renames the partial folder to the failed one with an
+ * INCOMPLETE note (rename, open and write are async-signal-safe), so no results.partial/
+ * is left beside good results; when a failed folder is already there the rename fails
+ * and the next run removes the partial one. */
+static char quit_partial[4096], quit_failed[4096], quit_note[4200];
+
 static void on_stop_signal(int sig)
 {
   static const char note[] = "\nr2i2: stopping at the end of the current phase "
                              "(signal again to quit at once)\n";
+  static const char incomplete[] = "This run did not finish; these files are what it wrote before it stopped.\n"
+                                   "reason: interrupted: a second signal quit at once\n";
   if (stop_requested) {
+    if (quit_partial[0] && rename(quit_partial, quit_failed) == 0) {
+      int fd = open(quit_note, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+      if (fd >= 0) {
+        ssize_t ignored = write(fd, incomplete, sizeof incomplete - 1);
+        (void)ignored;
+        close(fd);
+      }
+    }
     signal(sig, SIG_DFL);
     raise(sig);
     return;
@@ -147,8 +234,7 @@ static int parse_args(int argc, char **argv, cli_args *a)
   for (int i = 1; i < argc; ++i) {
     const char *s = argv[i];
     if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
-      fputs(usage_text, stdout);
-      return 0;
+      return print_help(a->command);
     } else if (!strcmp(s, "--version")) {
       r2i2_versions_write(stdout);
       return 0;
@@ -210,6 +296,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
   }
   if (!a->command)
     return usage_error("%s", "no command given (run, check or mesh)");
+  if (!strcmp(a->command, "help"))
+    return print_help(a->study ? a->study : a->case_dir);
   if (strcmp(a->command, "run") && strcmp(a->command, "check") && strcmp(a->command, "mesh") &&
       strcmp(a->command, "sweep") && strcmp(a->command, "study") && strcmp(a->command, "inverse"))
     return usage_error("unknown command '%s' (expected run, check, mesh, sweep, study or inverse)", a->command);
@@ -270,6 +358,7 @@ int main(int argc, char **argv)
   r2i2_log *log = NULL;
   if (r2i2_log_create(a.verbosity, &log) < 0)
     return fail(R2I2_MEMORY, &a);
+  r2i2_log_set_command(log, argc, argv);
   r2i2_case *c = NULL;
   int rc = r2i2_case_load(a.case_dir, a.nsets, a.sets, log, &c);
   if (rc == 0 && !strcmp(a.command, "check")) {
@@ -286,7 +375,7 @@ int main(int argc, char **argv)
   } else if (rc == 0 && !strcmp(a.command, "sweep")) {
     install_stop_handlers();
     r2i2_sweep_opts so = {.jobs = a.jobs, .nsets = a.nsets, .sets = a.sets, .nreport = a.nreport,
-                          .stop = &stop_requested, .force = a.force};
+                          .stop = &stop_requested, .force = a.force, .strict_report = 1};
     for (int i = 0; i < a.nreport; ++i)
       so.report[i] = a.report[i];
     r2i2_sweep_report sr;
@@ -298,6 +387,10 @@ int main(int argc, char **argv)
       rc = r2i2_error_set(R2I2_NUMERIC, __FILE__, __LINE__, __func__, "%d of %d sweep point(s) failed (see their run.log)",
                           sr.nfailed, sr.npoints);
   } else if (rc == 0) {
+    const char *folder = !strcmp(a.command, "mesh") ? "mesh" : "results";
+    snprintf(quit_partial, sizeof quit_partial, "%s/%s.partial", a.case_dir, folder);
+    snprintf(quit_failed, sizeof quit_failed, "%s/%s.failed", a.case_dir, folder);
+    snprintf(quit_note, sizeof quit_note, "%s/INCOMPLETE", quit_failed);
     install_stop_handlers();
     r2i2_run_opts o = {.progress = a.progress, .mesh_only = !strcmp(a.command, "mesh"), .stop = &stop_requested,
                        .all_physics = a.all_physics, .restart = a.restart};

@@ -5,7 +5,9 @@
  *                      one left by a killed run is removed by open())
  *   results/           the last successful run, touched only by commit()
  *   results.previous/  exists only for the instant between commit()'s two renames
- *   results.failed/    what the last failed run wrote, with INCOMPLETE saying why */
+ *   results.failed/    what the last failed run wrote, with INCOMPLETE saying why;
+ *                      removed by the next successful commit()
+ * A file or link under any of these names is refused, never replaced. */
 #define _XOPEN_SOURCE 700 /* nftw */
 
 #include "io/results.h"
@@ -96,9 +98,24 @@ static int recover_interrupted_commit(const r2i2_results *res)
 
 int r2i2_results_open(const char *case_dir, r2i2_results **res)
 {
+  return r2i2_results_open_named(case_dir, "results", res);
+}
+
+static char *join_suffix(const char *dir, const char *name, const char *suffix)
+{
+  size_t n = strlen(dir) + strlen(name) + strlen(suffix) + 2;
+  char *p = malloc(n);
+  if (p)
+    snprintf(p, n, "%s/%s%s", dir, name, suffix);
+  return p;
+}
+
+int r2i2_results_open_named(const char *case_dir, const char *name, r2i2_results **res)
+{
   R2I2_CHECK(res, R2I2_INTERNAL, "r2i2_results_open: res is NULL");
   *res = NULL;
   R2I2_CHECK(case_dir && case_dir[0], R2I2_USAGE, "results: the case folder name is empty");
+  R2I2_CHECK(name && name[0] && !strchr(name, '/'), R2I2_INTERNAL, "results: bad folder name");
   struct stat st;
   R2I2_CHECK(stat(case_dir, &st) == 0, R2I2_MISSING, "cannot use the case folder '%s': %s",
              case_dir, strerror(errno));
@@ -107,13 +124,20 @@ int r2i2_results_open(const char *case_dir, r2i2_results **res)
 
   r2i2_results *r = calloc(1, sizeof *r);
   R2I2_CHECK(r, R2I2_MEMORY, "out of memory opening the results of '%s'", case_dir);
-  r->partial = join_path(case_dir, "results.partial");
-  r->final = join_path(case_dir, "results");
-  r->previous = join_path(case_dir, "results.previous");
-  r->failed = join_path(case_dir, "results.failed");
+  r->partial = join_suffix(case_dir, name, ".partial");
+  r->final = join_suffix(case_dir, name, "");
+  r->previous = join_suffix(case_dir, name, ".previous");
+  r->failed = join_suffix(case_dir, name, ".failed");
   int rc = 0;
   R2I2_CHECK_GOTO(rc, fail, r->partial && r->final && r->previous && r->failed, R2I2_MEMORY,
                   "out of memory opening the results of '%s'", case_dir);
+  /* a file (or a link) where a results folder goes is the user's, not ours to replace */
+  const char *const dirs[] = {r->final, r->failed, r->previous, r->partial};
+  for (int i = 0; i < 4; ++i)
+    R2I2_CHECK_GOTO(rc, fail, lstat(dirs[i], &st) != 0 || S_ISDIR(st.st_mode), R2I2_IO,
+                    "'%s' is not a folder (a file or a link where r2i2 keeps its results): move it "
+                    "away, r2i2 does not replace it",
+                    dirs[i]);
   R2I2_CALL_GOTO(rc, fail, recover_interrupted_commit(r));
   R2I2_CALL_GOTO(rc, fail, remove_tree(r->partial));
   R2I2_CHECK_GOTO(rc, fail, mkdir(r->partial, 0777) == 0, R2I2_IO,
@@ -154,6 +178,9 @@ int r2i2_results_commit(r2i2_results **res)
     R2I2_CALL_GOTO(rc, done, rename_dir(r->final, r->previous));
   R2I2_CALL_GOTO(rc, done, rename_dir(r->partial, r->final));
   R2I2_CALL_GOTO(rc, done, remove_tree(r->previous));
+  /* what an earlier failed or interrupted run kept is stale beside a success (a restart
+   * read its checkpoint at the start and copied it) */
+  R2I2_CALL_GOTO(rc, done, remove_tree(r->failed));
 done:
   results_free(r);
   return rc;

@@ -4,6 +4,8 @@
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -42,6 +44,7 @@ struct r2i2_scene {
   double wall_before;        /* wall time of the runs this one continues, s */
   double last_ckpt;          /* wall clock of the last checkpoint */
   long polls;                /* r2i2_scene_poll() calls */
+  r2i2_progress *prog;       /* the live progress line of run_stages (NULL outside it) */
   int in_poll;
   double macro_t0;           /* start of the advance call in progress */
   int skip_noted;            /* said once why no stage-boundary checkpoint is written */
@@ -74,6 +77,8 @@ const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, si
 
 int r2i2_scene_output_time(r2i2_scene *s, double t)
 {
+  if (s->prog) /* output times come from inside the physics' step loops: live progress */
+    r2i2_progress_update(s->prog, t - s->stage_start);
   if (s->have_step && s->step_time == t)
     return 0;
   R2I2_CALL(r2i2_fields_begin_step(s->fields, t));
@@ -381,13 +386,22 @@ static void write_all(int fd, const void *data, size_t n)
   }
 }
 
-static _Noreturn void mesh_child(int fd, const r2i2_case *c, r2i2_log *log)
+static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, const r2i2_mesh_opts *mo,
+                                 r2i2_log *log)
 {
+  /* the child dies with its parent: a killed run leaves no gmsh computing on (the check
+   * after prctl covers a parent that died before it) */
+  if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
+    _exit(1);
   signal(SIGINT, SIG_IGN); /* the parent decides; a terminal's Ctrl-C reaches the whole group */
   signal(SIGTERM, SIG_DFL);
+  if (log && r2i2_log_verbosity(log) >= R2I2_LOG_DEBUG)
+    dup2(STDERR_FILENO, STDOUT_FILENO); /* gmsh's chatter (-v) is a log, not a result */
+  if (isatty(STDERR_FILENO))
+    r2i2_log_live_line(log, 2); /* the parent may be drawing its meshing line */
   r2i2_mesh *m = NULL;
   r2i2_ckpt_out o = {0};
-  int64_t rc = r2i2_mesh_generate(&c->layout, &c->mesh, log, &m);
+  int64_t rc = r2i2_mesh_generate(&c->layout, mo, log, &m);
   if (rc == 0)
     rc = mesh_put(&o, m);
   if (rc < 0) {
@@ -409,13 +423,33 @@ static _Noreturn void mesh_child(int fd, const r2i2_case *c, r2i2_log *log)
   _exit(0);
 }
 
+/* Mesh in a child process with these options; *died is set when the child ended without
+ * sending anything (gmsh aborted), so that another algorithm can be tried. */
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died);
+
 static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
 {
   if (!o->stop)
     return r2i2_mesh_generate(&s->c->layout, &s->c->mesh, s->log, &s->mesh);
+  int died = 0;
+  int rc = mesh_in_child(s, o, &s->c->mesh, &died);
+  if (!died || s->c->mesh.algorithm == R2I2_MESH_DELAUNAY)
+    return rc;
+  /* gmsh ended the process with Frontal-Delaunay: once more with its Delaunay algorithm */
+  r2i2_log_warn(s->log, "mesh: %s; trying gmsh's Delaunay algorithm", r2i2_error_message());
+  r2i2_error_clear();
+  r2i2_mesh_opts d = s->c->mesh;
+  d.algorithm = R2I2_MESH_DELAUNAY;
+  return mesh_in_child(s, o, &d, &died);
+}
+
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died)
+{
+  *died = 0;
   int fd[2];
   R2I2_CHECK(pipe(fd) == 0, R2I2_IO, "cannot open a pipe for the meshing process: %s", strerror(errno));
   fflush(NULL);
+  pid_t parent = getpid();
   pid_t pid = fork();
   if (pid < 0) {
     close(fd[0]);
@@ -424,16 +458,32 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   }
   if (pid == 0) {
     close(fd[0]);
-    mesh_child(fd[1], s->c, s->log);
+    mesh_child(fd[1], parent, s->c, mo, s->log);
   }
   close(fd[1]);
   r2i2_ckpt_out buf = {0};
-  int rc = 0, stopped = 0;
+  int rc = 0, stopped = 0, over = 0;
+  double lim = s->c->limits.max_wall_time, mesh0 = r2i2_wall_time(), next_note = 10;
+  r2i2_progress prog;
+  r2i2_progress_init(&prog, o->progress, r2i2_log_verbosity(s->log) < R2I2_LOG_INFO);
+  r2i2_progress_set_log(&prog, s->log);
   for (;;) {
     if (*o->stop) {
       stopped = 1;
       kill(pid, SIGKILL);
       break;
+    }
+    double now = r2i2_wall_time();
+    if (lim > 0 && s->wall_before + now - s->wall0 > lim) { /* gmsh cannot be asked to stop: kill it */
+      over = 1;
+      kill(pid, SIGKILL);
+      break;
+    }
+    r2i2_progress_meshing(&prog, now - mesh0, s->c->limits.triangles_estimate);
+    if (!prog.live && now - mesh0 >= next_note) { /* off a terminal: a note every 10 s, then every minute */
+      r2i2_log_info(s->log, "mesh: gmsh still meshing after %.0f s (about %.3g triangles estimated)", now - mesh0,
+                    s->c->limits.triangles_estimate);
+      next_note = next_note < 60 ? 60 : next_note + 60;
     }
     struct pollfd pf = {fd[0], POLLIN, 0};
     int k = poll(&pf, 1, 50);
@@ -456,9 +506,28 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
   int ws = 0;
   while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
     ;
+  r2i2_progress_meshing_end(&prog);
   if (rc == 0 && stopped)
     rc = r2i2_error_set(R2I2_INTERRUPT, __FILE__, __LINE__, __func__,
                         "interrupted by a signal during meshing (the meshing process was stopped)");
+  if (rc == 0 && over)
+    rc = r2i2_error_set(R2I2_LIMIT, __FILE__, __LINE__, __func__,
+                        "meshing was stopped after %.3g s of wall time, more than limits.max_wall_time = %.6g s "
+                        "(about %.3g triangles were estimated): coarsen mesh.size_min or raise the limit "
+                        "(--set limits.max_wall_time=\"%.0f s\")",
+                        r2i2_wall_time() - mesh0, lim, s->c->limits.triangles_estimate, ceil(2 * lim));
+  if (rc == 0 && buf.len < 2 * sizeof(int64_t)) { /* gmsh ended the process: a mesher failure */
+    *died = 1;
+    char how[64];
+    if (WIFSIGNALED(ws))
+      snprintf(how, sizeof how, "was killed by signal %d (%s)", WTERMSIG(ws), strsignal(WTERMSIG(ws)));
+    else
+      snprintf(how, sizeof how, "exited with status %d", WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
+    rc = r2i2_error_set(R2I2_LIBRARY, __FILE__, __LINE__, __func__,
+                        "gmsh failed to mesh the layout with %s: the meshing process %s before it sent a "
+                        "mesh (run with -v for gmsh's messages; another mesh.size_min may mesh)",
+                        mo->algorithm == R2I2_MESH_DELAUNAY ? "Delaunay" : "Frontal-Delaunay", how);
+  }
   if (rc == 0) {
     r2i2_ckpt_in in = {buf.p, buf.len, 0, "the meshing process"};
     int64_t crc = 0, len = 0;
@@ -690,6 +759,8 @@ int r2i2_scene_poll(r2i2_scene *s)
   const r2i2_run_opts *o = s->o;
   const r2i2_solver_settings *sv = &s->c->solver;
   ++s->polls;
+  if (s->prog)
+    r2i2_progress_step(s->prog);
   int stop = o && o->stop && *o->stop;
   int due = sv->checkpoint_steps > 0 && s->polls % sv->checkpoint_steps == 0;
   int over = 0;
@@ -722,6 +793,8 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
   const r2i2_physics_entry *table = r2i2_physics_table();
   r2i2_progress prog;
   r2i2_progress_init(&prog, o->progress, r2i2_log_verbosity(s->log) < R2I2_LOG_INFO);
+  r2i2_progress_set_log(&prog, s->log);
+  s->prog = &prog; /* until run_stages returns: the physics' polls and outputs update it */
   double t = from->t;
   for (int st = from->stage; st < s->c->nstages; ++st) {
     int resume_mid = st == from->stage && from->mid;
@@ -838,7 +911,8 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
                 old_ckpt);
     }
   }
-  rc = r2i2_results_open(parent, &s.res);
+  /* a mesh preview has its own folder: meshing never replaces a run's results/ */
+  rc = r2i2_results_open_named(parent, o->mesh_only ? "mesh" : "results", &s.res);
   if (rc < 0) {
     free(raw);
     return rc;
@@ -882,8 +956,11 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
   rep->stages_total = o->mesh_only ? 0 : c->nstages;
   if (raw)
     R2I2_CALL_GOTO(rc, fail, checkpoint_restore(&s, &in, &from));
-  if (!o->mesh_only)
-    R2I2_CALL_GOTO(rc, fail, run_stages(&s, o, rep, &from));
+  if (!o->mesh_only) {
+    rc = run_stages(&s, o, rep, &from);
+    s.prog = NULL; /* it pointed into run_stages */
+    R2I2_CALL_GOTO(rc, fail, rc);
+  }
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_total", rep->stages_total));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_int(s.summary, "stages_simulated", rep->stages_simulated));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_bool(s.summary, "complete", rep->stages_simulated == rep->stages_total));

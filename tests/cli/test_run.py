@@ -6,6 +6,7 @@ replacing the first. `--version` names every library."""
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -33,6 +34,10 @@ code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration
                       "--set", "stages[4].duration=0.0005 s"])
 check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
 res = os.path.join(case, "results")
+head = open(os.path.join(res, "run.log")).read().splitlines()[:2]
+check(len(head) == 2 and re.match(r"started: \d{4}-\d\d-\d\d \d\d:\d\d:\d\d [+-]\d{4}$", head[0]) is not None
+      and head[1].startswith("command: ") and "run " + case in head[1] and "'stages[2].duration=0.0005 s'" in head[1],
+      f"run.log starts with the date and the command line ({head})")
 for f in ["run.log", "resolved.yaml", "summary.json", "fields.h5", "fields.xdmf", "mesh.png"]:
     check(os.path.isfile(os.path.join(res, f)), f"results/{f} exists")
 check(not os.path.exists(os.path.join(case, "results.partial")), "no partial folder left behind")
@@ -71,7 +76,29 @@ check(sw["cool"]["set"]["mean"]["value"] > 0 and sw["release"]["set"]["mean"]["v
 # the fields round-trip through meshio, and match the summary
 with meshio.xdmf.TimeSeriesReader(os.path.join(res, "fields.xdmf")) as r:
     points, cells = r.read_points_cells()
+    nsteps = r.num_steps
+    later = [r.read_data(k) for k in range(1, nsteps)]
     t, pd, cd = r.read_data(0)
+# the region tags hold at every step, so they can be shown beside the temperature
+hot = [(tk, cdk) for tk, pdk, cdk in later if "temperature" in pdk]
+check(len(hot) > 0 and all("region" in cdk and np.array_equal(cdk["region"][0], cd["region"][0])
+                           for _, cdk in [(tk, cdk) for tk, pdk, cdk in later]),
+      f"every later step has the region tags, {len(hot)} of them beside the temperature")
+# every field carries its unit: an HDF5 attribute of its dataset and the XDMF attribute's Unit
+import h5py  # noqa: E402
+with h5py.File(os.path.join(res, "fields.h5"), "r") as h5:
+    def unit(path):
+        u = h5[path].attrs.get("unit")
+        return u.decode() if isinstance(u, bytes) else u
+    check(unit("/mesh/coordinates") == "m", "coordinates in m")
+    hot_steps = [k for k in range(nsteps) if "temperature" in h5[f"/steps/{k}/node"]]
+    check(hot_steps and unit(f"/steps/{hot_steps[-1]}/node/temperature") == "K", "temperature in K")
+    check(h5["/steps/1"].attrs.get("time_unit") in ("s", b"s"), "step times in s")
+    units = {f"{c}/{n}": unit(f"/steps/{k}/{c}/{n}") for k in range(nsteps) for c in ("node", "cell")
+             for n in h5[f"/steps/{k}/{c}"]}
+    check(all(u and u != "unknown" for u in units.values()), f"every field of every step has a unit: {units}")
+xdmf = open(os.path.join(res, "fields.xdmf")).read()
+check('Name="temperature" AttributeType="Scalar" Center="Node" Unit="K"' in xdmf, "the XDMF names the temperature's unit")
 tri = cells[0].data
 check(len(points) == s["mesh"]["nodes"], f"meshio reads {len(points)} nodes = summary")
 check(len(tri) == s["mesh"]["triangles"], f"meshio reads {len(tri)} triangles = summary")
@@ -95,14 +122,21 @@ check(abs(s["mesh"]["area"]["heater_top"]["value"] - want_heater) < 1e-11, "summ
 h5 = subprocess.run(["h5dump", "-H", os.path.join(res, "fields.h5")], capture_output=True)
 check(h5.returncode == 0, "h5dump -H fields.h5 exits 0")
 
-# a second run with an override replaces the first; a mesh-only run too
+# a mesh-only run writes CASE/mesh/ and leaves the run's results/ byte for byte as they were
 first_nodes = s["mesh"]["nodes"]
+before = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
+check(any(n.endswith(".csv") for n in before) and "fields.h5" in before, "the run wrote fields and CSVs")
 code, out, err = run(["mesh", case, "--set", "mesh.size_min=1.5 mm", "-q"])
 check(code == 0, "mesh with --set exits 0")
+after = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
+check(after == before, f"r2i2 mesh left results/ as the run wrote it ({len(before)} files)")
+res = os.path.join(case, "mesh")
+check(os.path.exists(os.path.join(res, "mesh.png")), "r2i2 mesh wrote CASE/mesh/mesh.png")
 s2 = json.load(open(os.path.join(res, "summary.json")))
 check(s2["mesh"]["nodes"] < first_nodes, f"coarser size_min gives fewer nodes ({s2['mesh']['nodes']} < {first_nodes})")
 check("size_min: \"0.0015 m\"" in open(os.path.join(res, "resolved.yaml")).read()
       or "size_min: 0.0015 m" in open(os.path.join(res, "resolved.yaml")).read(), "resolved.yaml echoes the override in SI")
 check(not os.path.exists(os.path.join(case, "results.previous")), "previous results removed after commit")
+check(not os.path.exists(os.path.join(case, "mesh.partial")), "no mesh.partial left after the mesh")
 
 finish(tmp)
