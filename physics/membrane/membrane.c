@@ -201,8 +201,10 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
       steps += ceil(c->stages[st].duration / dt);
   steps = fmin(steps, (double)(c->solver.membrane.max_steps - mb->steps));
   double tsteps = steps * r2i2_mem_triangles(mb->m), est = tsteps * L->triangle_step_cost;
-  r2i2_log_info(r2i2_scene_log(scene), "membrane: at most %.4g explicit steps left (step %.3g s), %.3g triangle-steps, "
-                                       "about %.3g s of wall time at %.3g s per triangle-step",
+  r2i2_log_info(r2i2_scene_log(scene), "membrane: at most %.4g explicit steps left (step %.3g s; the stage durations and "
+                                       "solver.membrane.max_steps bound them), %.3g triangle-steps: an upper bound of "
+                                       "%.3g s of wall time at %.3g s per triangle-step (a stage that comes to rest "
+                                       "ends sooner)",
                 steps, dt, tsteps, est, L->triangle_step_cost);
   R2I2_CHECK(L->max_explicit_steps <= 0 || steps <= L->max_explicit_steps, R2I2_LIMIT,
              "membrane: the stages from '%s' on may take %.10g explicit steps (step %.3g s, stage durations up to "

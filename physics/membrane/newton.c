@@ -428,15 +428,16 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
     st->lambda_min = lambda;
     st->lambda_scale = q->dscale;
     memcpy(q->xs, q->x, (size_t)n * sizeof(double));
-    {
-      int lo = getenv("GLO") ? atoi(getenv("GLO")) : 4, hi = getenv("GHI") ? atoi(getenv("GHI")) : 8;
-      if (lr.iterations <= lo / 2)
-        growth = fmin(set->max_growth, growth * growth);
-      else if (lr.iterations <= lo)
-        growth = fmin(set->max_growth, growth * 1.5);
-      else if (lr.iterations >= hi)
-        growth = fmax(1.1, sqrt(growth));
-    }
+    /* the next ratio from this step's effort: up to a dozen iterations a step is
+     * cheaper than more, smaller steps (the converged 28x28 mesh: 7 steps and 127
+     * iterations against 27 and 199 for ratios kept near 4-8 iterations a step, the
+     * same angle to 4e-6 deg; docs/performance.md) */
+    if (lr.iterations <= 6)
+      growth = fmin(set->max_growth, growth * growth);
+    else if (lr.iterations <= 12)
+      growth = fmin(set->max_growth, growth * 1.5);
+    else if (lr.iterations >= 24)
+      growth = fmax(1.1, sqrt(growth));
     if (lam >= 1.0) {
       st->converged = 1;
       break;

@@ -16,8 +16,9 @@
  *   j  hard cases (the explicit solver's test_membrane_stability ones) stay finite and
  *      agree with it: 100 kPa in one load step on a 40 x 20 mm pillow with bending, a
  *      mesh of slivers (aspect 20) at 5 kPa; volumes within 0.5 % of the explicit
- *      solver's, stable minima, the work of a path of five or more load steps = the
- *      stored energy within 1 % (the work is p dV integrated over the levels);
+ *      solver's, stable minima, the work of a path of five or more load steps (the
+ *      slivers' path rises by ratios of 2 at most) = the stored energy within 1 % (the
+ *      work is p dV integrated over the levels: a coarser path integrates it coarser);
  *      and a path that cannot be followed (an iteration budget of 3) stops with a
  *      diagnostic naming the pressure reached, its state finite. */
 #include <stdio.h>
@@ -149,7 +150,7 @@ typedef struct {
   r2i2_mem_status sx;
 } both_methods;
 
-static int solve_both(const r2i2_mem_problem *pb, double p, double first, both_methods *b)
+static int solve_both(const r2i2_mem_problem *pb, double p, double first, double max_growth, both_methods *b)
 {
   memset(b, 0, sizeof *b);
   CHECK_OK(r2i2_mem_create(pb, &b->m));
@@ -161,6 +162,7 @@ static int solve_both(const r2i2_mem_problem *pb, double p, double first, both_m
   r2i2_mem_newton_settings set;
   r2i2_mem_newton_settings_default(&set);
   set.first_fraction = first;
+  set.max_growth = max_growth;
   set.note = print_note;
   CHECK_OK(r2i2_mem_newton_solve(b->q, p, &set, &b->st));
   CHECK_OK(r2i2_mem_relax(b->mx, p, 0, 600000, &b->sx));
@@ -202,7 +204,7 @@ static void balloon(void)
   r2i2_mem_problem pb;
   test_inextensible_problem(&pb, &dm, 5e-3);
   both_methods bm;
-  if (solve_both(&pb, p, 1.0, &bm) < 0) /* an inextensible balloon takes its shape at any pressure */
+  if (solve_both(&pb, p, 1.0, 8.0, &bm) < 0) /* an inextensible balloon takes its shape at any pressure */
     return;
   const r2i2_mem_newton_status st = bm.st;
   double qs[3], ex[3];
@@ -243,7 +245,7 @@ static void tube(void)
   r2i2_mem_problem pb;
   test_inextensible_problem(&pb, &rm, 2e-3);
   both_methods bm;
-  if (solve_both(&pb, p, 1.0, &bm) < 0) /* inextensible: the shape at any pressure */
+  if (solve_both(&pb, p, 1.0, 8.0, &bm) < 0) /* inextensible: the shape at any pressure */
     return;
   const r2i2_mem_newton_status st = bm.st;
   double a[2], b[2], want = 2 * W / M_PI;
@@ -261,7 +263,7 @@ static void tube(void)
   test_mesh_free(&rm);
 }
 
-static void pillow_case(const char *what, const test_mesh *rm, double p, double first)
+static void pillow_case(const char *what, const test_mesh *rm, double p, double first, double max_growth)
 {
   r2i2_mem_problem pb;
   test_sheet_problem(&pb, rm);
@@ -270,7 +272,7 @@ static void pillow_case(const char *what, const test_mesh *rm, double p, double 
   pb.set.ramp_time = 2e-3;
   pb.set.mass_scaling = 5e-7;
   both_methods bm;
-  if (solve_both(&pb, p, first, &bm) < 0)
+  if (solve_both(&pb, p, first, max_growth, &bm) < 0)
     return;
   const r2i2_mem_newton_status st = bm.st;
   r2i2_mem_energy e, ex;
@@ -293,14 +295,14 @@ static void pillow_case(const char *what, const test_mesh *rm, double p, double 
 static void hard_cases(void)
 {
   test_mesh rm = test_rect(0.04, 0.02, 24, 12);
-  pillow_case("sudden 100 kPa", &rm, 100e3, 1.0);
+  pillow_case("sudden 100 kPa", &rm, 100e3, 1.0, 8.0);
   test_mesh sm = test_rect(0.04, 0.02, 24, 12); /* every other column squeezed to its neighbour */
   for (int i = 0; i < sm.nnodes; ++i) {
     int col = i % 25;
     if (col % 2 == 1 && col < 24)
       sm.xy[2 * i] -= 0.95 * (0.04 / 24);
   }
-  pillow_case("slivers", &sm, 5e3, 1.0 / 64.0);
+  pillow_case("slivers", &sm, 5e3, 1.0 / 64.0, 2.0); /* ratios of 2 at most: a path fine enough for its work */
   /* a budget too small to reach the pressure: a diagnostic, the last equilibrium kept */
   r2i2_mem_problem pb;
   test_sheet_problem(&pb, &rm);
