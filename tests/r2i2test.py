@@ -18,10 +18,12 @@ def check(cond, what):
 
 
 def copy_case(name, prefix="r2i2-test-"):
-    """A fresh copy of cases/NAME in a temporary folder: (folder, case directory)."""
+    """A fresh copy of cases/NAME (its inputs) in a temporary folder: (folder, case directory)."""
     tmp = tempfile.mkdtemp(prefix=prefix)
     case = os.path.join(tmp, name)
-    shutil.copytree(os.path.join(SRC, "cases", name), case)
+    # without what runs left in the source tree (a developer's results/ or mesh/)
+    shutil.copytree(os.path.join(SRC, "cases", name), case,
+                    ignore=shutil.ignore_patterns("results", "results.*", "mesh"))
     return tmp, case
 
 
