@@ -21,7 +21,7 @@ struct et_cvode {
   N_Vector y, dky, atol;
   SUNMatrix J;
   SUNLinearSolver LS;
-  int n, initialised, root_on;
+  int n, initialised, nroots;
   et_rhs_fn f;
   et_jac_fn jac;
   et_psetup_fn psetup;
@@ -163,16 +163,16 @@ void et_cvode_destroy(et_cvode **pcv)
   *pcv = NULL;
 }
 
-int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g)
+int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g, int nroots)
 {
   memcpy(N_VGetArrayPointer(cv->y), y0, (size_t)cv->n * sizeof *y0);
   cv->last[0] = 0;
   R2I2_CALL(cv_flag(cv, CVodeReInit(cv->mem, t0, cv->y), "restarting CVODE"));
   R2I2_CALL(cv_flag(cv, CVodeSetStopTime(cv->mem, t_stop), "setting the stop time"));
   cv->g = g;
-  if (g || cv->root_on)
-    R2I2_CALL(cv_flag(cv, CVodeRootInit(cv->mem, g ? 1 : 0, g ? cv_root : NULL), "setting up root finding"));
-  cv->root_on = g != NULL;
+  if (nroots > 0 || cv->nroots > 0)
+    R2I2_CALL(cv_flag(cv, CVodeRootInit(cv->mem, g ? nroots : 0, g ? cv_root : NULL), "setting up root finding"));
+  cv->nroots = g ? nroots : 0;
   return 0;
 }
 
@@ -181,13 +181,16 @@ int et_cvode_stop_time(et_cvode *cv, double t_stop)
   return cv_flag(cv, CVodeSetStopTime(cv->mem, t_stop), "setting the stop time");
 }
 
-int et_cvode_step(et_cvode *cv, double t_stop, double *t, int *root)
+int et_cvode_step(et_cvode *cv, double t_stop, double *t, int *roots)
 {
   sunrealtype tr = 0;
   int flag = CVode(cv->mem, t_stop, cv->y, &tr, CV_ONE_STEP);
   R2I2_CALL(cv_flag(cv, flag, "integrating the heat equation"));
   *t = flag == CV_TSTOP_RETURN ? t_stop : tr;
-  *root = flag == CV_ROOT_RETURN;
+  for (int k = 0; k < ET_NROOTS; ++k)
+    roots[k] = 0;
+  if (flag == CV_ROOT_RETURN)
+    R2I2_CALL(cv_flag(cv, CVodeGetRootInfo(cv->mem, roots), "reading the roots"));
   return 0;
 }
 

@@ -17,6 +17,9 @@
 #define ET_NATURAL_DT0 0.1                 /* K: |dT|^(1/4) regularised below this (convection.c) */
 #define ET_CONTACT_CONDUCTANCE 1e6         /* W/m^2/K, pressed sheets (assumed; 1/600 of h/k of a sheet) */
 enum { ET_NENERGY = 4 };                   /* input, convection, radiation, edge (J) */
+/* roots the integrators watch: 0 the stage's event, 1 the hottest point crossing the flow
+ * onset (heat_up_time / cool_down_time) */
+enum { ET_NROOTS = 2 };
 
 /* P1 geometry of the mesh triangles. */
 typedef struct {
@@ -56,6 +59,7 @@ typedef struct {
 } et_coeffs;
 
 typedef struct et_cvode et_cvode;
+typedef struct et_ida et_ida;
 
 typedef struct {
   int n;
@@ -93,6 +97,22 @@ struct r2i2_et {
   int *rowptr, *colind, *diag;/* nnodes+1, nnz, nnodes */
   int *kmap;                  /* 9 ntri: CSR index of (i, j) */
   double *kval;               /* levels x nnz, W/K */
+  /* `sheet`: consistent (Galerkin) matrices on the same CSR pattern: capacity J/K, the
+   * exposed top and bottom face areas m^2 (2 nnz), radiation sigma_SB eps area W/K^4 and
+   * edge convection W/K; face losses use the group form sum_j A_ij g(T_j) */
+  double *mval, *fval, *rval, *eval;
+  double *jval;               /* nnz: work array for the Jacobian values */
+  double *gnode;              /* 4 nnodes: g_top, g_bottom and their derivatives at the nodes */
+  int noe;                    /* outline edges */
+  int *oe;                    /* 2 noe: their end nodes */
+  double *oelen;              /* noe: their lengths, m */
+  r2i2_spd *mass_spd;         /* the consistent capacity, for y'(t0) at stage starts */
+  double energy_prev[ET_NENERGY]; /* energy integrals of the finished stages (the state holds the present stage's) */
+  double cross_up, cross_down;/* the present stage's first rise / fall of the hottest point through the flow onset */
+  et_ida *ida;                /* `sheet`: the implicit integrator (cv for the others) */
+  double *yp;                 /* neq: y' at a stage start */
+  double *rwork;              /* neq: residual work */
+  long steady_iterations;     /* Newton iterations of steady solves */
   /* per node and level (node-major, node * levels + level): J/K, W/K, W/K^4, W/K, W */
   double *cap, *grad, *gedge, *src;
   double *aface;              /* 2 per node and level: exposed top / bottom face area, m^2 */
@@ -156,6 +176,15 @@ void et_lumped_constants(r2i2_et *et);
 int et_rhs(double t, const double *y, double *ydot, void *user);
 int et_jac(double t, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user);
 int et_jac_nnz(const r2i2_et *et);
+/* `sheet`: residual C y' - f(y) (energy rows y'_e - rate_e) and its Jacobian dF/dy + cj C. */
+int et_res(double t, const double *y, const double *yp, double *r, void *user);
+int et_resjac(double t, double cj, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user);
+/* The Jacobian values (CSR of the node adjacency) of -f + cj C at y into jval; symmetric
+ * 1: the derivatives of the face losses averaged over each pair (the steady Newton
+ * matrix, SPD for CHOLMOD). */
+void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric);
+/* The Joule source at the temperatures of y (the current re-solved when sigma depends on T). */
+int et_current_at(r2i2_et *et, const double *y);
 /* layered: the through-thickness columns of I - gamma J, factored (Thomas) per node */
 int et_psetup(double t, const double *y, double gamma, void *user);
 int et_psolve(const double *r, double *z, void *user);
@@ -188,16 +217,35 @@ int et_cvode_create(int n, int nnz, int ntemps, double rtol, double atol_t, doub
                     double max_step, et_rhs_fn f, et_jac_fn j, et_psetup_fn psetup, et_psolve_fn psolve,
                     void *user, et_cvode **cv);
 void et_cvode_destroy(et_cvode **cv);
-/* Restart at t0 from y0 with stop time t_stop and the root function (NULL: none). */
-int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g);
+/* Restart at t0 from y0 with stop time t_stop and nroots roots of g (NULL: none). */
+int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g, int nroots);
 int et_cvode_stop_time(et_cvode *cv, double t_stop);
-/* One internal step towards t_stop: *t reached, *root 1 when a root stopped it. */
-int et_cvode_step(et_cvode *cv, double t_stop, double *t, int *root);
+/* One internal step towards t_stop: *t reached; roots[ET_NROOTS] +-1 for each root that
+ * stopped it (its direction), 0 otherwise. */
+int et_cvode_step(et_cvode *cv, double t_stop, double *t, int *roots);
 /* State at a time inside the last step (dense output), into y. */
 int et_cvode_state_at(et_cvode *cv, double t, double *y);
 /* Present state (after the last step). */
 const double *et_cvode_state(const et_cvode *cv);
 void et_cvode_stats(const et_cvode *cv, long *steps, long *rhs_evals, long *jac_evals);
+/* The model's integrator (IDA or CVODE) counts since it was created. */
+void et_integrator_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals);
+
+/* the `sheet` integrator (ida.c): IDA BDF on C T' = f(T) with KLU on dF/dy + c_j dF/dy' */
+typedef int (*et_res_fn)(double t, const double *y, const double *yp, double *r, void *user);
+typedef int (*et_resjac_fn)(double t, double cj, const double *y, int64_t *rowptr, int64_t *colind, double *val,
+                            void *user);
+int et_ida_create(int n, int nnz, int ntemps, double rtol, double atol_t, double atol_e, double max_step,
+                  et_res_fn res, et_resjac_fn jac, void *user, et_ida **ida);
+void et_ida_destroy(et_ida **ida);
+/* Restart at t0 from a consistent (y0, yp0) with stop time t_stop and nroots roots of g. */
+int et_ida_restart(et_ida *s, double t0, const double *y0, const double *yp0, double t_stop, et_root_fn g,
+                   int nroots);
+int et_ida_stop_time(et_ida *s, double t_stop);
+int et_ida_step(et_ida *s, double t_stop, double *t, int *roots);
+int et_ida_state_at(et_ida *s, double t, double *y);
+const double *et_ida_state(const et_ida *s);
+void et_ida_stats(const et_ida *s, long *steps, long *res_evals, long *jac_evals);
 
 /* Sort (i, j) pairs (row-major, or column-major for CSC) and drop repeats in place;
  * returns the number left. */

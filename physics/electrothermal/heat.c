@@ -43,6 +43,9 @@ static int outline_edges(r2i2_et *et, int *pairs)
       double len = hypot(m->xy[2 * a] - m->xy[2 * b], m->xy[2 * a + 1] - m->xy[2 * b + 1]);
       et->edge_len[a] += 0.5 * len;
       et->edge_len[b] += 0.5 * len;
+      et->oe[2 * et->noe] = a;
+      et->oe[2 * et->noe + 1] = b;
+      et->oelen[et->noe++] = len;
     }
     k = r;
   }
@@ -58,8 +61,10 @@ int et_sheet_build(r2i2_et *et)
   et->rowptr = calloc(n + 1, sizeof *et->rowptr);
   et->diag = malloc(n * sizeof *et->diag);
   et->kmap = malloc(9 * nt * sizeof *et->kmap);
+  et->oe = malloc(2 * 3 * nt * sizeof *et->oe);
+  et->oelen = malloc(3 * nt * sizeof *et->oelen);
   int rc = 0;
-  R2I2_CHECK_GOTO(rc, done, pairs && et->edge_len && et->rowptr && et->diag && et->kmap, R2I2_MEMORY,
+  R2I2_CHECK_GOTO(rc, done, pairs && et->edge_len && et->rowptr && et->diag && et->kmap && et->oe && et->oelen, R2I2_MEMORY,
                   "cannot allocate the heat model for %d nodes", m->nnodes);
   R2I2_CALL_GOTO(rc, done, outline_edges(et, pairs));
   int np = 0;
@@ -97,6 +102,16 @@ int et_sheet_build(r2i2_et *et)
         }
         et->kmap[9 * t + 3 * i + j] = lo;
       }
+  if (et->fidelity == R2I2_FIDELITY_SHEET) {
+    et->mval = calloc((size_t)nu, sizeof *et->mval);
+    et->fval = calloc(2 * (size_t)nu, sizeof *et->fval);
+    et->rval = calloc((size_t)nu, sizeof *et->rval);
+    et->eval = calloc((size_t)nu, sizeof *et->eval);
+    et->jval = calloc((size_t)nu, sizeof *et->jval);
+    et->gnode = calloc(4 * n, sizeof *et->gnode);
+    R2I2_CHECK_GOTO(rc, done, et->mval && et->fval && et->rval && et->eval && et->jval && et->gnode, R2I2_MEMORY,
+                    "cannot allocate the consistent matrices (%d entries)", nu);
+  }
 done:
   free(pairs);
   return rc;
@@ -110,6 +125,28 @@ void et_sheet_free(r2i2_et *et)
   free(et->diag);
   free(et->kmap);
   free(et->kval);
+  free(et->oe);
+  free(et->oelen);
+  free(et->mval);
+  free(et->fval);
+  free(et->rval);
+  free(et->eval);
+  free(et->jval);
+  free(et->gnode);
+}
+
+/* CSR index of (r, c) on the node adjacency; the pair must be in it. */
+static int csr_index(const r2i2_et *et, int r, int c)
+{
+  int lo = et->rowptr[r], hi = et->rowptr[r + 1] - 1;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    if (et->colind[mid] < c)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
 }
 
 /* The laminate's coefficients on one triangle. */
@@ -219,6 +256,13 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
   memset(et->gedge, 0, nd * sizeof *et->gedge);
   memset(et->gv, 0, nd * sizeof *et->gv);
   memset(et->kval, 0, (size_t)et->rowptr[n] * (size_t)et->levels * sizeof *et->kval);
+  if (et->mval) {
+    size_t nz = (size_t)et->rowptr[n];
+    memset(et->mval, 0, nz * sizeof *et->mval);
+    memset(et->fval, 0, 2 * nz * sizeof *et->fval);
+    memset(et->rval, 0, nz * sizeof *et->rval);
+    memset(et->eval, 0, nz * sizeof *et->eval);
+  }
   if (et->fidelity == R2I2_FIDELITY_LAYERED) {
     layered_coefficients(et, st, &L, h_s, r2i2_material_value(sh, "thermal_conductivity"));
     return;
@@ -229,7 +273,7 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
                  (top && st->prescribed[m->heater_top[t]]) || (bottom && st->prescribed[m->heater_bottom[t]]);
     double *cap = &et->coef.cap[t], *cond = &et->coef.cond[t], *ex = &et->coef.expose[2 * t], *em = &et->coef.emis[t];
     laminate_kernel(&L, top, bottom, inflated && !sealed, side_top, cap, cond, ex, em);
-    double a3 = et->g.area[t] / 3.0;
+    double a3 = et->g.area[t] / 3.0, a12 = et->g.area[t] / 12.0;
     const double *bx = &et->g.gx[3 * t], *by = &et->g.gy[3 * t];
     for (int i = 0; i < 3; ++i) {
       int v = m->tri[3 * t + i];
@@ -237,12 +281,31 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
       et->aface[2 * v] += ex[0] * a3;
       et->aface[2 * v + 1] += ex[1] * a3;
       et->grad[v] += ET_STEFAN_BOLTZMANN * *em * a3;
-      for (int j = 0; j < 3; ++j)
-        et->kval[et->kmap[9 * t + 3 * i + j]] += *cond * et->g.area[t] * (bx[i] * bx[j] + by[i] * by[j]);
+      for (int j = 0; j < 3; ++j) {
+        int k = et->kmap[9 * t + 3 * i + j];
+        double w = (i == j ? 2.0 : 1.0) * a12; /* the P1 mass matrix A/12 (1 + delta_ij) */
+        et->kval[k] += *cond * et->g.area[t] * (bx[i] * bx[j] + by[i] * by[j]);
+        if (!et->mval)
+          continue;
+        et->mval[k] += *cap * w;
+        et->fval[2 * k] += ex[0] * w;
+        et->fval[2 * k + 1] += ex[1] * w;
+        et->rval[k] += ET_STEFAN_BOLTZMANN * *em * w;
+      }
     }
   }
   for (size_t i = 0; i < n; ++i)
     et->gedge[i] = et->h_edge * et->thickness * et->edge_len[i];
+  /* edge convection with the 1D mass matrix len/6 (1 + delta_ij) on the outline edges */
+  double he = et->h_edge * et->thickness;
+  for (int e = 0; et->mval && e < et->noe; ++e) {
+    int a = et->oe[2 * e], b = et->oe[2 * e + 1];
+    double w = he * et->oelen[e] / 6.0;
+    et->eval[et->diag[a]] += 2 * w;
+    et->eval[et->diag[b]] += 2 * w;
+    et->eval[csr_index(et, a, b)] += w;
+    et->eval[csr_index(et, b, a)] += w;
+  }
 }
 
 void et_sources(r2i2_et *et)
@@ -528,5 +591,132 @@ int et_psolve(const double *r, double *z, void *user)
   }
   for (int k = et->neq - ET_NENERGY; k < et->neq; ++k)
     z[k] = r[k];
+  return 0;
+}
+
+/* ---- `sheet` with consistent matrices (integrated by IDA, ida.c) ----
+ * C T' = S(T) - K T - sum_f A_f g_f(T) - R (T^4 - Ta^4) - E (T - Ta), the face losses in
+ * group form (nodal g_f = h_f(T) (T - Ta) times the consistent area matrix A_f), so that
+ * every term is the standard P1 Galerkin one to second order; the row sums of C, A_f, R
+ * and E are the lumped cap, aface, grad and gedge, so the energy totals are unchanged. */
+
+static void face_g(r2i2_et *et, const double *y)
+{
+  double ta = et->t_amb;
+  for (int j = 0; j < et->nnodes; ++j) {
+    double T = y[j], th = T - ta;
+    for (int f = 0; f < 2; ++f) {
+      double dh, h = et_face_h(&et->conv, f, T, ta, &dh, NULL);
+      et->gnode[4 * j + f] = h * th;
+      et->gnode[4 * j + 2 + f] = h + th * dh;
+    }
+  }
+}
+
+/* flux[i] = S_i - (K T)_i - losses_i; rate = input, convection, radiation, edge (W). */
+static void sheet_flux(r2i2_et *et, const double *y, double *flux, double rate[ET_NENERGY])
+{
+  double ta = et->t_amb, ta4 = ta * ta * ta * ta;
+  face_g(et, y);
+  for (int k = 0; k < ET_NENERGY; ++k)
+    rate[k] = 0;
+  for (int i = 0; i < et->nnodes; ++i) {
+    double ku = 0, conv = 0, rad = 0, edge = 0;
+    for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
+      int j = et->colind[p];
+      double T = y[j];
+      ku += et->kval[p] * T;
+      conv += et->fval[2 * p] * et->gnode[4 * j] + et->fval[2 * p + 1] * et->gnode[4 * j + 1];
+      rad += et->rval[p] * (T * T * T * T - ta4);
+      edge += et->eval[p] * (T - ta);
+    }
+    flux[i] = et->src[i] - ku - conv - rad - edge;
+    rate[0] += et->src[i];
+    rate[1] += conv;
+    rate[2] += rad;
+    rate[3] += edge;
+  }
+}
+
+int et_res(double t, const double *y, const double *yp, double *r, void *user)
+{
+  r2i2_et *et = user;
+  int n = et->nnodes;
+  if (et_current_at(et, y) < 0)
+    return -1;
+  double rate[ET_NENERGY];
+  sheet_flux(et, y, r, rate);
+  for (int i = 0; i < n; ++i) {
+    double cy = 0;
+    for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p)
+      cy += et->mval[p] * yp[et->colind[p]];
+    r[i] = cy - r[i];
+  }
+  for (int k = 0; k < ET_NENERGY; ++k)
+    r[n + k] = yp[n + k] - rate[k];
+  return isfinite(rate[1]) && isfinite(rate[2]) ? 0 : 1; /* 1: recoverable, IDA retries smaller */
+}
+
+/* d q_e / d T_e of a heater element under its drive, the derivative the whole heater would
+ * have if it warmed uniformly: + q alpha / f at fixed current (q = J^2 / sigma), - at fixed
+ * voltage (q = V^2 sigma |grad phi_1|^2 with the resistance rising), 0 at fixed power. */
+static inline double joule_slope(r2i2_drive_kind kind, double q, double tcr, double f)
+{
+  double s = q * tcr / f;
+  return kind == R2I2_DRIVE_CURRENT ? s : kind == R2I2_DRIVE_VOLTAGE ? -s : 0.0;
+}
+
+void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric)
+{
+  face_g(et, y);
+  for (int i = 0; i < et->nnodes; ++i)
+    for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
+      int j = et->colind[p];
+      double g0 = et->gnode[4 * j + 2], g1 = et->gnode[4 * j + 3], T = y[j], r4 = 4 * T * T * T;
+      if (symmetric) {
+        double Ti = y[i];
+        g0 = 0.5 * (g0 + et->gnode[4 * i + 2]);
+        g1 = 0.5 * (g1 + et->gnode[4 * i + 3]);
+        r4 = 0.5 * (r4 + 4 * Ti * Ti * Ti);
+      }
+      et->jval[p] = cj * et->mval[p] + et->kval[p] + et->fval[2 * p] * g0 + et->fval[2 * p + 1] * g1 +
+                    et->rval[p] * r4 + et->eval[p];
+    }
+  if (et->stage < 0)
+    return;
+  const r2i2_stage *st = &et->c->stages[et->stage];
+  const int *tri = et->m->tri;
+  for (int h = 0; h < et->nh; ++h) {
+    const et_heater *H = &et->heaters[h];
+    if (H->tcr == 0 || st->drive[h].kind == R2I2_DRIVE_OFF || st->drive[h].kind == R2I2_DRIVE_POWER)
+      continue;
+    double v2 = H->voltage * H->voltage;
+    for (int e = 0; e < H->ne; ++e) {
+      int t = H->elem[e];
+      double Te = (y[tri[3 * t]] + y[tri[3 * t + 1]] + y[tri[3 * t + 2]]) / 3.0;
+      double f = fmax(1.0 + H->tcr * (Te - H->t_ref), 0.01);
+      double c = joule_slope(st->drive[h].kind, v2 * H->q_unit[e], H->tcr, f) * et->g.area[t] / 9.0;
+      for (int k = 0; k < 9; ++k)
+        et->jval[et->kmap[9 * t + k]] -= c;
+    }
+  }
+}
+
+int et_resjac(double t, double cj, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user)
+{
+  r2i2_et *et = user;
+  int n = et->nnodes, nz = et->rowptr[n];
+  et_sheet_jacobian(et, cj, y, 0);
+  for (int i = 0; i <= n; ++i)
+    rowptr[i] = et->rowptr[i];
+  for (int p = 0; p < nz; ++p) {
+    colind[p] = et->colind[p];
+    val[p] = et->jval[p];
+  }
+  for (int e = 0; e < ET_NENERGY; ++e) {
+    colind[nz + e] = n + e;
+    val[nz + e] = cj;
+    rowptr[n + e + 1] = nz + e + 1;
+  }
   return 0;
 }

@@ -17,6 +17,8 @@ static const char *fidelity_name(r2i2_fidelity f)
   return f == R2I2_FIDELITY_LUMPED ? "lumped" : f == R2I2_FIDELITY_SHEET ? "sheet" : "layered";
 }
 
+static int steady_matrix(r2i2_et *et);
+
 static int alloc_arrays(r2i2_et *et)
 {
   size_t n = (size_t)et->nnodes, nt = (size_t)et->ntri, nh = (size_t)et->nh, neq = (size_t)et->neq;
@@ -42,7 +44,9 @@ static int alloc_arrays(r2i2_et *et)
   et->lh_rad = calloc(nh + 1, sizeof(double));
   et->y = calloc(neq, sizeof(double));
   et->ys = calloc(neq, sizeof(double));
-  R2I2_CHECK(et->pa && et->pm && et->pc && et->gv && et->cap && et->aface && et->grad && et->gedge && et->src && et->temperature && et->coef.cap &&
+  et->yp = calloc(neq, sizeof(double));
+  et->rwork = calloc(neq, sizeof(double));
+  R2I2_CHECK(et->yp && et->rwork && et->pa && et->pm && et->pc && et->gv && et->cap && et->aface && et->grad && et->gedge && et->src && et->temperature && et->coef.cap &&
                  et->coef.cond && et->coef.expose && et->coef.emis && et->tel && et->joule && et->lc && et->la &&
                  et->lh_rad && et->y && et->ys,
              R2I2_MEMORY, "cannot allocate the electrothermal model (%d nodes)", et->nnodes);
@@ -90,9 +94,22 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   et_sheet_coefficients(et, 0);
   et_lumped_constants(et);
   int layered = et->fidelity == R2I2_FIDELITY_LAYERED;
-  R2I2_CALL_GOTO(rc, fail, et_cvode_create(et->neq, et_jac_nnz(et), et->neq - ET_NENERGY, ts->rtol, ts->atol,
-                                           1e-9, ts->max_step, et_rhs, layered ? NULL : et_jac,
-                                           layered ? et_psetup : NULL, layered ? et_psolve : NULL, et, &et->cv));
+  /* the energy integrals restart at 0 every stage; their absolute tolerance is the heat a
+   * temperature error of atol over the whole laminate stands for, so that they weigh in
+   * the error norm alike in every stage */
+  double ctot = 0;
+  for (int i = 0; i < et->neq - ET_NENERGY; ++i)
+    ctot += et->fidelity == R2I2_FIDELITY_LUMPED ? et->lc[i] : et->cap[i];
+  double atol_e = ts->atol * (ctot > 0 ? ctot : 1.0);
+  if (et->fidelity == R2I2_FIDELITY_SHEET) {
+    R2I2_CALL_GOTO(rc, fail, steady_matrix(et));
+    R2I2_CALL_GOTO(rc, fail, et_ida_create(et->neq, et->rowptr[et->nnodes] + ET_NENERGY, et->neq - ET_NENERGY,
+                                           ts->rtol, ts->atol, atol_e, ts->max_step, et_res, et_resjac, et, &et->ida));
+  } else {
+    R2I2_CALL_GOTO(rc, fail, et_cvode_create(et->neq, et_jac_nnz(et), et->neq - ET_NENERGY, ts->rtol, ts->atol,
+                                             atol_e, ts->max_step, et_rhs, layered ? NULL : et_jac,
+                                             layered ? et_psetup : NULL, layered ? et_psolve : NULL, et, &et->cv));
+  }
   r2i2_log_info(log, "electrothermal: fidelity %s, %d unknowns, %d heater(s)", fidelity_name(et->fidelity),
                 et->neq - ET_NENERGY, et->nh);
   for (int h = 0; h < et->nh; ++h)
@@ -112,6 +129,8 @@ void r2i2_et_destroy(r2i2_et **pet)
     return;
   r2i2_et *et = *pet;
   et_cvode_destroy(&et->cv);
+  et_ida_destroy(&et->ida);
+  r2i2_spd_destroy(&et->mass_spd);
   if (et->heaters)
     for (int h = 0; h < et->nh; ++h)
       et_heater_free(&et->heaters[h]);
@@ -120,7 +139,7 @@ void r2i2_et_destroy(r2i2_et **pet)
   et_sheet_free(et);
   double *arrays[] = {et->cap, et->aface, et->grad, et->gedge, et->src, et->temperature, et->coef.cap, et->coef.cond,
                       et->coef.expose, et->coef.emis, et->tel, et->joule, et->lc, et->la, et->lh_rad, et->y, et->ys,
-                      et->gv, et->pa, et->pm, et->pc};
+                      et->gv, et->pa, et->pm, et->pc, et->yp, et->rwork};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k)
     free(arrays[k]);
   r2i2_spd_destroy(&et->steady_spd);
@@ -164,10 +183,55 @@ static int update_current(r2i2_et *et, const double *y, int force)
   return 0;
 }
 
+int et_current_at(r2i2_et *et, const double *y)
+{
+  if (et->fidelity == R2I2_FIDELITY_LUMPED || et->stage < 0)
+    return 0;
+  const r2i2_stage *st = &et->c->stages[et->stage];
+  int changed = 0;
+  for (int h = 0; h < et->nh; ++h) {
+    et_heater *H = &et->heaters[h];
+    if (H->tcr == 0 || st->drive[h].kind == R2I2_DRIVE_OFF)
+      continue;
+    et_element_temperatures(et, y, et_heater_level(et, h));
+    et_heater_sigma(H, et->tel, NULL);
+    R2I2_CALL(et_heater_solve(et, h));
+    et->resolves++;
+    et_heater_drive(H, &st->drive[h]);
+    changed = 1;
+  }
+  if (changed)
+    et_sources(et);
+  return 0;
+}
+
+/* g[0]: the stage's event (inactive, 1, without one); g[1]: the hottest point against the
+ * flow onset, whose crossings are the reported heat-up and cool-down times. */
 static int root_fn(double t, const double *y, double *g, void *user)
 {
   r2i2_et *et = user;
-  g[0] = et_max_temperature(et, y, NULL) - et->threshold;
+  double tmax = et_max_temperature(et, y, NULL);
+  g[0] = et->threshold > 0 ? tmax - et->threshold : 1.0;
+  g[1] = tmax - et->t_flow;
+  return 0;
+}
+
+/* y'(t0) of the implicit sheet system: C y' = f(y), solved with the consistent capacity. */
+static int initial_slope(r2i2_et *et, double t0)
+{
+  int n = et->nnodes;
+  memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
+  R2I2_CHECK(et_res(t0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
+             "stage '%s': the heat equation cannot be evaluated at its start", et->c->stages[et->stage].name);
+  double *val = r2i2_spd_values(et->mass_spd);
+  for (int p = 0; p < et->steady_nnz; ++p)
+    val[p] = et->mval[et->steady_map[p]];
+  for (int i = 0; i < et->neq; ++i)
+    et->rwork[i] = -et->rwork[i];
+  R2I2_CALL(r2i2_spd_factor(et->mass_spd, "the heat capacity matrix"));
+  R2I2_CALL(r2i2_spd_solve(et->mass_spd, et->rwork, et->yp));
+  for (int k = 0; k < ET_NENERGY; ++k)
+    et->yp[n + k] = et->rwork[n + k];
   return 0;
 }
 
@@ -213,8 +277,17 @@ static int begin_stage(r2i2_et *et, int stage, double t0, double t1)
   et->event_fired = 0;
   et->t = t0;
   et->t_sample = t0;
-  R2I2_CALL(et_cvode_restart(et->cv, t0, et->y, t1, et->threshold > 0 ? root_fn : NULL));
-  return 0;
+  et->cross_up = et->cross_down = NAN;
+  int n = et->neq - ET_NENERGY;
+  for (int k = 0; k < ET_NENERGY; ++k) {
+    et->energy_prev[k] += et->y[n + k];
+    et->y[n + k] = 0;
+  }
+  if (et->ida) {
+    R2I2_CALL(initial_slope(et, t0));
+    return et_ida_restart(et->ida, t0, et->y, et->yp, t1, root_fn, ET_NROOTS);
+  }
+  return et_cvode_restart(et->cv, t0, et->y, t1, root_fn, ET_NROOTS);
 }
 
 void r2i2_et_defer_set_event(r2i2_et *et, int defer) { et->defer_set = defer; }
@@ -269,26 +342,33 @@ int r2i2_et_advance(r2i2_et *et, int stage, double t0, double t1, double *t_end)
       return 0;
     }
   } else {
-    R2I2_CALL(et_cvode_stop_time(et->cv, t1));
+    R2I2_CALL(et->ida ? et_ida_stop_time(et->ida, t1) : et_cvode_stop_time(et->cv, t1));
   }
   double interval = et->sample_interval > 0 ? et->sample_interval : et->c->stages[stage].duration / 200.0;
   double t = t0;
   while (t < t1) {
-    int root = 0;
-    R2I2_CALL(et_cvode_step(et->cv, t1, &t, &root));
-    const double *y = et_cvode_state(et->cv);
+    int roots[ET_NROOTS];
+    R2I2_CALL(et->ida ? et_ida_step(et->ida, t1, &t, roots) : et_cvode_step(et->cv, t1, &t, roots));
+    const double *y = et->ida ? et_ida_state(et->ida) : et_cvode_state(et->cv);
     R2I2_CALL(check_health(et, y, t));
     while (et->t_sample + interval < t - 1e-12 * interval) {
       et->t_sample += interval;
-      R2I2_CALL(et_cvode_state_at(et->cv, et->t_sample, et->ys));
+      R2I2_CALL(et->ida ? et_ida_state_at(et->ida, et->t_sample, et->ys)
+                        : et_cvode_state_at(et->cv, et->t_sample, et->ys));
       R2I2_CALL(emit(et, et->t_sample, et->ys));
     }
     memcpy(et->y, y, (size_t)et->neq * sizeof *y);
-    if (root) {
+    if (roots[1] > 0 && isnan(et->cross_up))
+      et->cross_up = t;
+    if (roots[1] < 0 && isnan(et->cross_down))
+      et->cross_down = t;
+    if (roots[0]) {
       et->event_fired = 1;
       break;
     }
-    R2I2_CALL(update_current(et, et->y, 0));
+    /* sheet: the residual holds the exact source; this sets it (and the heaters' R, V,
+     * I) at the accepted state for the outputs. The others re-solve to sigma_tolerance. */
+    R2I2_CALL(et->ida ? et_current_at(et, et->y) : update_current(et, et->y, 0));
   }
   et->t = t;
   *t_end = t;
@@ -298,8 +378,8 @@ int r2i2_et_advance(r2i2_et *et, int stage, double t0, double t1, double *t_end)
   return 0;
 }
 
-/* Newton on the steady sheet equations with the SPD solver; sigma(T) by an outer
- * fixed point until the conductances settle to 1e-10. */
+/* The upper-triangle pattern of the node adjacency, for the steady Newton matrix and the
+ * consistent capacity (both SPD, both CHOLMOD, one analysis each per mesh). */
 static int steady_matrix(r2i2_et *et)
 {
   int n = et->nnodes, nnz = 0;
@@ -308,7 +388,7 @@ static int steady_matrix(r2i2_et *et)
   et->steady_map = malloc((size_t)et->rowptr[n] * sizeof *et->steady_map);
   int rc = 0;
   R2I2_CHECK_GOTO(rc, done, colptr && rowind && et->steady_map, R2I2_MEMORY, "cannot allocate the steady solver");
-  /* the conductance is symmetric: column j of its upper triangle is row j up to j */
+  /* the matrices are symmetric: column j of the upper triangle is row j up to j */
   for (int j = 0; j < n; ++j) {
     for (int k = et->rowptr[j]; k < et->rowptr[j + 1]; ++k)
       if (et->colind[k] <= j) {
@@ -318,74 +398,56 @@ static int steady_matrix(r2i2_et *et)
     colptr[j + 1] = nnz;
   }
   et->steady_nnz = nnz;
-  rc = r2i2_spd_create(n, colptr, rowind, &et->steady_spd);
+  R2I2_CALL_GOTO(rc, done, r2i2_spd_create(n, colptr, rowind, &et->steady_spd));
+  rc = r2i2_spd_create(n, colptr, rowind, &et->mass_spd);
 done:
   free(colptr);
   free(rowind);
   return rc;
 }
 
+/* Newton on the steady sheet equations f(T) = 0 (the residual of the transient model with
+ * T' = 0, so the same consistent matrices and the exact sigma(T) source): the matrix is
+ * the Jacobian with the face-loss derivatives averaged over each pair of nodes and the
+ * Joule slope of a uniformly warming heater (joule_slope in heat.c), SPD for CHOLMOD;
+ * the residual is exact, so the iteration converges to the discrete steady state. */
 int r2i2_et_steady(r2i2_et *et, int stage)
 {
   R2I2_CHECK(et->fidelity == R2I2_FIDELITY_SHEET, R2I2_USAGE, "the steady solve is for the 'sheet' fidelity");
   R2I2_CHECK(stage >= 0 && stage < et->c->nstages, R2I2_USAGE, "no stage %d", stage);
-  if (!et->steady_spd)
-    R2I2_CALL(steady_matrix(et));
   R2I2_CALL(begin_stage(et, stage, 0.0, 1.0));
-  int n = et->nnodes, nnz = et->steady_nnz;
-  double *r = malloc((size_t)n * sizeof *r), *dT = malloc((size_t)n * sizeof *dT);
-  int rc = 0;
-  R2I2_CHECK_GOTO(rc, done, r && dT, R2I2_MEMORY, "cannot allocate the steady solve");
-  double ta = et->t_amb, ta4 = ta * ta * ta * ta;
-  for (int outer = 0; outer < 100; ++outer) {
-    double step = 0;
-    for (int it = 0; it < 50; ++it) {
-      double *val = r2i2_spd_values(et->steady_spd);
-      for (int k = 0; k < n; ++k) {
-        double T = et->y[k], ku = 0;
-        for (int p = et->rowptr[k]; p < et->rowptr[k + 1]; ++p)
-          ku += et->kval[p] * et->y[et->colind[p]];
-        double dq;
-        r[k] = et->src[k] - ku - et_conv_loss(et, k, T, &dq) - et->gedge[k] * (T - ta) -
-               et->grad[k] * (T * T * T * T - ta4);
-      }
-      for (int p = 0, col = 0; p < nnz && col < n; ++col)
-        for (; p < nnz && et->steady_map[p] < et->rowptr[col + 1]; ++p) {
-          int k = et->steady_map[p];
-          val[p] = et->kval[k];
-          if (k == et->diag[col]) {
-            double T = et->y[col], dq;
-            et_conv_loss(et, col, T, &dq);
-            val[p] += dq + et->gedge[col] + 4.0 * et->grad[col] * T * T * T;
-          }
-        }
-      R2I2_CALL_GOTO(rc, done, r2i2_spd_factor(et->steady_spd, "the steady heat equations"));
-      R2I2_CALL_GOTO(rc, done, r2i2_spd_solve(et->steady_spd, r, dT));
-      step = 0;
-      for (int k = 0; k < n; ++k) {
-        et->y[k] += dT[k];
-        step = fmax(step, fabs(dT[k]));
-      }
-      R2I2_CHECK_GOTO(rc, done, isfinite(step), R2I2_NUMERIC, "the steady heat solve diverged");
-      if (step < 1e-10 * ta)
-        break;
+  int n = et->nnodes, nnz = et->steady_nnz, rc = 0;
+  double *dT = et->ys, ta = et->t_amb, step = INFINITY;
+  memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
+  int it = 0;
+  for (; it < 200 && !(step < 1e-10 * ta); ++it) {
+    R2I2_CHECK(et_res(0.0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
+               "stage '%s': the steady heat equations cannot be evaluated", et->c->stages[stage].name);
+    for (int k = 0; k < n; ++k)
+      et->rwork[k] = -et->rwork[k];
+    et_sheet_jacobian(et, 0.0, et->y, 1);
+    double *val = r2i2_spd_values(et->steady_spd);
+    for (int p = 0; p < nnz; ++p)
+      val[p] = et->jval[et->steady_map[p]];
+    R2I2_CALL(r2i2_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+    R2I2_CALL(r2i2_spd_solve(et->steady_spd, et->rwork, dT));
+    step = 0;
+    for (int k = 0; k < n; ++k) {
+      et->y[k] += dT[k];
+      step = fmax(step, fabs(dT[k]));
     }
-    double change = 0;
-    for (int h = 0; h < et->nh; ++h) {
-      double ch = 0;
-      et_element_temperatures(et, et->y, 0);
-      et_heater_sigma(&et->heaters[h], et->tel, &ch);
-      change = fmax(change, ch);
-    }
-    if (change < 1e-10)
-      break;
-    R2I2_CALL_GOTO(rc, done, update_current(et, et->y, 1));
+    R2I2_CHECK(isfinite(step), R2I2_NUMERIC, "stage '%s': the steady heat solve diverged", et->c->stages[stage].name);
+    R2I2_CALL(check_health(et, et->y, 0.0));
   }
+  R2I2_CHECK(step < 1e-10 * ta, R2I2_NUMERIC,
+             "stage '%s': the steady heat solve did not converge in %d Newton iterations (last step %.3g K)",
+             et->c->stages[stage].name, it, step);
+  R2I2_CALL(et_current_at(et, et->y));
+  et->steady_iterations += it;
   et_temperature_from_state(et, et->y);
+  /* the jump to the steady state is not integrated: the energy account restarts from it */
+  et->stored_stage0 = et_stored(et, et->y);
   et->stage = -1; /* the next advance restarts from this state */
-done:
-  free(r);
-  free(dT);
   return rc;
 }
 
@@ -434,16 +496,33 @@ void r2i2_et_energy_get(const r2i2_et *et, r2i2_et_energy *e)
 {
   const double *y = et->t_last_sample > et->t ? et->ys : et->y;
   int n = et->neq - ET_NENERGY;
-  e->input = y[n];
-  e->convection = y[n + 1];
-  e->radiation = y[n + 2];
-  e->edge = y[n + 3];
+  e->input = et->energy_prev[0] + y[n];
+  e->convection = et->energy_prev[1] + y[n + 1];
+  e->radiation = et->energy_prev[2] + y[n + 2];
+  e->edge = et->energy_prev[3] + y[n + 3];
   e->stored = et->stored_prev + (et->stage >= 0 ? et_stored(et, y) - et->stored_stage0 : et_stored(et, y));
 }
 
 void r2i2_et_stats(const r2i2_et *et, long *steps, long *jac_evals, long *current_solves)
 {
   long nf;
-  et_cvode_stats(et->cv, steps, &nf, jac_evals);
+  if (et->ida)
+    et_ida_stats(et->ida, steps, &nf, jac_evals);
+  else
+    et_cvode_stats(et->cv, steps, &nf, jac_evals);
   *current_solves = et->resolves;
+}
+
+void et_integrator_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals)
+{
+  if (et->ida)
+    et_ida_stats(et->ida, steps, res_evals, jac_evals);
+  else
+    et_cvode_stats(et->cv, steps, res_evals, jac_evals);
+}
+
+void r2i2_et_crossings(const r2i2_et *et, double *up, double *down)
+{
+  *up = et->cross_up;
+  *down = et->cross_down;
 }

@@ -398,7 +398,7 @@ static int write(r2i2_scene *scene, void *content)
   R2I2_CALL(r2i2_summary_number(sm, "electrothermal.energy.balance_error", e.input > 0 ? err / e.input : err,
                                 e.input > 0 ? "1" : "J"));
   long steps, nf, nj;
-  et_cvode_stats(s->et->cv, &steps, &nf, &nj);
+  et_integrator_stats(s->et, &steps, &nf, &nj);
   if (s->cv_saved_valid) {
     steps = s->cv_saved[0];
     nf = s->cv_saved[1];
@@ -489,7 +489,7 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
     R2I2_CALL(r2i2_ckpt_put_doubles(o, per[k], (size_t)ns));
   R2I2_CALL(put_ints(o, s->ran, (size_t)ns));
   long cs[3];
-  et_cvode_stats(et->cv, &cs[0], &cs[1], &cs[2]);
+  et_integrator_stats(et, &cs[0], &cs[1], &cs[2]);
   if (s->cv_saved_valid)
     memcpy(cs, s->cv_saved, sizeof cs);
   for (int k = 0; k < 3; ++k)

@@ -48,7 +48,10 @@ int main(void)
            peak, e.input, e.stored, e.convection, e.radiation, e.edge, err);
     CHECK_REL(e.input, 1.3 * 20, 1e-9);
     CHECK(fabs(err) < 5e-3);
-    CHECK(e.radiation > 0 && e.edge > 0 && e.convection > 0);
+    /* the heat has not reached the outline (diffusion length sqrt(k t / rho c) = 2.4 mm at
+     * 45 s, the outline 13.5 mm from the strip): the edge loss is nil to round-off and
+     * the small dip of the consistent capacity ahead of the front (below ambient) */
+    CHECK(e.radiation > 0 && e.convection > 0 && fabs(e.edge) < 1e-6 * e.input);
     t = t_end;
     CHECK_OK(r2i2_et_advance(f.et, 2, t, t + 30, &t_end));
     printf("until hot: stopped after %.4f s at T_max %.4f K (want 393.15)\n", t_end - t, tmax_of(&f));

@@ -7,7 +7,11 @@
  *    must fall when the cells are halved (second order in dz at fixed t).
  * 2. Thin limit: with 20 um sheets the through-thickness drop vanishes, and the layered
  *    interface temperature must match the `sheet` model at every node within 0.5 % of the
- *    peak rise. */
+ *    peak rise. The heater covers the whole sheet (uniform source, faces convecting and
+ *    radiating, edges insulated), so neither model has an in-plane gradient and the
+ *    comparison holds the through-thickness model alone: the in-plane discretisations
+ *    differ (`sheet` uses consistent matrices, `layered` lumped ones) and are verified
+ *    on their own (test_et_fin, test_et_strip). */
 #include "check.h"
 #include "et_fixture.h"
 
@@ -30,14 +34,15 @@ static const char *const slab_yaml =
 
 static const char *const thin_yaml =
     "schema: 1\nname: thin\ngeometry:\n  units: mm\n"
-    "  outline: {shape: rectangle, size: [30, 16], seal_width: 2 mm}\n"
+    "  outline: {shape: rectangle, size: [16, 8], seal_width: 1 mm}\n"
     "  heaters:\n"
-    "    - name: strip\n      side: top\n      shape: strip\n      from: [-8, 0]\n      to: [8, 0]\n      width: 3 mm\n"
-    "      electrodes:\n        - {name: w, segment: [[-8, -1.5], [-8, 1.5]]}\n"
-    "        - {name: e, segment: [[8, -1.5], [8, 1.5]]}\n"
+    "    - name: sheet\n      side: top\n      shape: rectangle\n      size: [16, 8]\n"
+    "      electrodes:\n        - {name: w, segment: [[-8, -4], [-8, 4]]}\n"
+    "        - {name: e, segment: [[8, -4], [8, 4]]}\n"
     "materials:\n  overrides:\n    sheet: {thickness: 0.02 mm}\n"
-    "mesh: {size_max: 2 mm, size_min: 0.6 mm}\n"
-    "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {strip: 0.4 W}, duration: 8 s}\n"
+    "    heater: {tcr: 0 1/K}\n    environment: {convection_edge: 0 W/m^2/K}\n"
+    "mesh: {size_max: 2 mm, size_min: 2 mm}\n"
+    "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {sheet: 0.2 W}, duration: 8 s}\n"
     "outputs: [temperature]\n";
 
 static double slab_error(int cells, double *got, double *want)

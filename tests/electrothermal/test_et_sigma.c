@@ -1,13 +1,15 @@
-/* sigma(T) coupling of the current, re-solved to a tolerance (solver.electrothermal.
- * sigma_tolerance), in the `sheet` model. A 20 mm square heater covering the whole
- * laminate, current driven, no radiation and no edge loss: the temperature stays uniform,
- * R(theta) = R0 (1 + alpha' theta) exactly, and the FEM model must follow DESIGN.md
- * section 6: theta(t) = theta_inf (1 - exp(-t/tau)), theta_inf = I^2 R0 / (H - I^2 R0 alpha'),
+/* sigma(T) coupling of the current in the `sheet` model: the current is re-solved at the
+ * temperatures of every residual evaluation (exact source) and the Joule slope is in the
+ * Jacobian. A 20 mm square heater covering the whole laminate, current driven, no
+ * radiation and no edge loss: the temperature stays uniform, R(theta) = R0 (1 + alpha'
+ * theta) exactly, and the FEM model must follow DESIGN.md section 6:
+ * theta(t) = theta_inf (1 - exp(-t/tau)), theta_inf = I^2 R0 / (H - I^2 R0 alpha'),
  * tau = C / (H - I^2 R0 alpha'), with C, H, R0 computed here from the cards. The
- * resistance rise is large (I^2 R0 alpha' / H = 0.37), so a lagged source shows.
- * Required: within 0.5 % at tau/2, tau, 3 tau at the default tolerance 1e-3; the error
- * must shrink with the tolerance (1e-2 > 4 x 1e-3, and > 1e-4), and be below 5e-4 at 1e-5
- * (the floor of the scheme: the source is frozen within each integrator step). */
+ * resistance rise is large (I^2 R0 alpha' / H = 0.37), so a lagged source would show
+ * (the previous scheme, re-solving after steps to sigma_tolerance, had an error floor of
+ * 2e-4). Required at tau/2, tau, 3 tau: the error follows the integrator's tolerance
+ * (below 1e-4 at rtol 1e-6, below 1e-6 at rtol 1e-8), and R(T) costs no more than 1.5x
+ * the steps of the same run with tcr 0 (against its own exponential). */
 #include "check.h"
 #include "et_fixture.h"
 
@@ -23,51 +25,58 @@ static const char *const yaml =
     "mesh: {size_max: 4 mm, size_min: 4 mm}\n"
     "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {sq: 3.9 A}, duration: 1000 s}\n"
     "outputs: [temperature]\n"
-    "solver:\n  electrothermal: {fidelity: sheet, rtol: 1e-8, atol: 1e-6 K}\n";
+    "solver:\n  electrothermal: {fidelity: sheet, atol: 1e-6 K}\n";
+
+/* Max relative error of theta at tau/2, tau, 3 tau; *steps the integrator's steps. */
+static double run(const char *rtol, int tcr_on, long *steps)
+{
+  char s1[96];
+  snprintf(s1, sizeof s1, "solver.electrothermal.rtol=%s", rtol);
+  /* max_step off the step sizes' way, so that the tolerance alone sets them */
+  const char *sets[] = {s1, "solver.electrothermal.max_step=1000 s", "materials.overrides.heater.tcr=0 1/K"};
+  et_fix f;
+  double err = 0;
+  CHECK_OK(et_fix_open(&f, yaml, tcr_on ? 2 : 3, sets));
+  if (!f.et) {
+    et_fix_close(&f);
+    return NAN;
+  }
+  const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *ht = &f.c->materials[R2I2_CARD_HEATER],
+                      *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
+  double A = 4e-4, ta = r2i2_material_value(env, "ambient_temperature"), I = 3.9;
+  double C = A * (2 * r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") *
+                      r2i2_material_value(sh, "thickness") +
+                  r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"));
+  double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom"));
+  double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
+  double R0 = r2i2_material_value(ht, "sheet_resistance") * f0, al = al0 / f0; /* one square */
+  double D = H - I * I * R0 * al, th_inf = I * I * R0 / D, tau = C / D;
+  double t = 0, t_end;
+  const double times[] = {0.5 * tau, tau, 3 * tau};
+  for (int j = 0; j < 3; ++j) {
+    CHECK_OK(r2i2_et_advance(f.et, 0, t, times[j], &t_end));
+    t = t_end;
+    double want = th_inf * (1 - exp(-times[j] / tau)), worst = 0;
+    for (int i = 0; i < r2i2_et_nnodes(f.et); ++i)
+      worst = fmax(worst, fabs((r2i2_et_temperature(f.et)[i] - ta) / want - 1));
+    err = fmax(err, worst);
+  }
+  long nj, nc;
+  r2i2_et_stats(f.et, steps, &nj, &nc);
+  printf("tcr %s, rtol %s: theta_inf %.5g K, tau %.5g s, gain/H %.3f; max rel. error %.3e; %ld steps, %ld current "
+         "solves\n",
+         tcr_on ? "on" : "0", rtol, th_inf, tau, I * I * R0 * al / H, err, *steps, nc);
+  et_fix_close(&f);
+  return err;
+}
 
 int main(void)
 {
-  const char *tols[] = {"1e-2", "1e-3", "1e-4", "1e-5"};
-  double err[4] = {0};
-  for (int k = 0; k < 4; ++k) {
-    char set[96];
-    snprintf(set, sizeof set, "solver.electrothermal.sigma_tolerance=%s", tols[k]);
-    const char *sets[] = {set};
-    et_fix f;
-    CHECK_OK(et_fix_open(&f, yaml, 1, sets));
-    if (!f.et) {
-      et_fix_close(&f);
-      continue;
-    }
-    const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *ht = &f.c->materials[R2I2_CARD_HEATER],
-                        *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double A = 4e-4, ta = r2i2_material_value(env, "ambient_temperature"), I = 3.9;
-    double C = A * (2 * r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") *
-                        r2i2_material_value(sh, "thickness") +
-                    r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"));
-    double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom"));
-    double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
-    double R0 = r2i2_material_value(ht, "sheet_resistance") * f0, al = al0 / f0; /* one square */
-    double D = H - I * I * R0 * al, th_inf = I * I * R0 / D, tau = C / D;
-    double t = 0, t_end;
-    const double times[] = {0.5 * tau, tau, 3 * tau};
-    for (int j = 0; j < 3; ++j) {
-      CHECK_OK(r2i2_et_advance(f.et, 0, t, times[j], &t_end));
-      t = t_end;
-      double want = th_inf * (1 - exp(-times[j] / tau)), worst = 0;
-      for (int i = 0; i < r2i2_et_nnodes(f.et); ++i)
-        worst = fmax(worst, fabs((r2i2_et_temperature(f.et)[i] - ta) / want - 1));
-      err[k] = fmax(err[k], worst);
-    }
-    long ns, nj, nc;
-    r2i2_et_stats(f.et, &ns, &nj, &nc);
-    printf("sigma_tolerance %s: theta_inf %.5g K, tau %.5g s, gain/H %.3f; max rel. error %.3e; %ld steps, %ld "
-           "current solves\n",
-           tols[k], th_inf, tau, I * I * R0 * al / H, err[k], ns, nc);
-    et_fix_close(&f);
-  }
-  CHECK(err[1] < 5e-3);
-  CHECK(err[0] > 4 * err[1] && err[0] > err[2]); /* proportional to the tolerance above the floor */
-  CHECK(err[3] < 5e-4);
+  long s6, s8, s0;
+  double e6 = run("1e-6", 1, &s6), e8 = run("1e-8", 1, &s8), e0 = run("1e-6", 0, &s0);
+  CHECK(e6 < 1e-4);
+  CHECK(e8 < 1e-6);
+  CHECK(e0 < 1e-4);
+  CHECK(s6 <= 1.5 * s0); /* sigma(T) in the residual and the Jacobian: no extra steps */
   return check_result("test_et_sigma");
 }
