@@ -67,6 +67,9 @@ int r2i2_et_heater_state(const r2i2_et *et, int h, r2i2_et_heater *out);
 void r2i2_et_energy_get(const r2i2_et *et, r2i2_et_energy *e);
 /* Integrator steps, Jacobian evaluations and current re-solves so far. */
 void r2i2_et_stats(const r2i2_et *et, long *steps, long *jac_evals, long *current_solves);
+/* Temperature at the point (x, y), m, from a quadratic fitted to the nodes around it
+ * (probe.c); R2I2_USAGE outside the mesh. */
+int r2i2_et_probe(const r2i2_et *et, double x, double y, double *T);
 /* The present stage's first times (s, absolute) at which the hottest point rose / fell
  * through the flow onset, from the integrator's root finding; NAN when it did not. */
 void r2i2_et_crossings(const r2i2_et *et, double *up, double *down);

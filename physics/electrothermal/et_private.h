@@ -247,6 +247,10 @@ int et_ida_state_at(et_ida *s, double t, double *y);
 const double *et_ida_state(const et_ida *s);
 void et_ida_stats(const et_ida *s, long *steps, long *res_evals, long *jac_evals);
 
+/* probes (probe.c): the node field T at (px, py) in triangle tri, from a quadratic fitted
+ * to the nodes of the patch around the triangle (exact for quadratics). */
+double et_point_value(const r2i2_et *et, const double *T, int tri, double px, double py);
+
 /* Sort (i, j) pairs (row-major, or column-major for CSC) and drop repeats in place;
  * returns the number left. */
 int et_sort_unique_pairs(int *pairs, int np, int column_major);

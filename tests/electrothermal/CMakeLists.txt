@@ -3,6 +3,7 @@
 r2i2_test(test_et_resistance LABEL verification SOURCES test_et_resistance.c)
 r2i2_test(test_et_lumped LABEL verification SOURCES test_et_lumped.c)
 r2i2_test(test_et_fin LABEL verification SOURCES test_et_fin.c)
+r2i2_test(test_et_strip LABEL verification SOURCES test_et_strip.c)
 r2i2_test(test_et_energy LABEL verification SOURCES test_et_energy.c)
 r2i2_test(test_et_layered LABEL verification SOURCES test_et_layered.c)
 r2i2_test(test_et_natural LABEL verification SOURCES test_et_natural.c)

@@ -1,4 +1,7 @@
-/* A heated strip in a sheet against the fin solution of DESIGN.md section 6:
+/* A heated strip in a sheet against the fin solution of DESIGN.md section 6 (and, second,
+ * with the heater's own sheet conductance G_h = 1.46e-4 W/K added on the strip, the
+ * two-conductance fin: inside q/H + A cosh(m1 x), m1 = sqrt(H / (G + G_h)), outside
+ * B cosh(m2 (X - |x|)), m2 = sqrt(H / G), temperature and flux continuous at the edge):
  * G theta'' - H theta + q 1{|x| < w/2} = 0 with G = 2 k h (heater sheet conductance 0),
  * H = h_top + h_bottom (emissivities 0), q = P / (L w) (tcr 0: uniform current). The
  * heater spans the whole 4 mm height of a 20 mm wide sheet with insulated edges
@@ -25,37 +28,43 @@ static const char *const yaml =
     "outputs: [temperature]\n";
 
 /* Maximum nodal error relative to the peak rise, for element size h_mm. */
-static double fin_error(double h_mm, double *peak)
+static double fin_error(double h_mm, int heater_conductance, double *peak)
 {
   char s1[64], s2[64];
   snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
   snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
-  const char *sets[] = {s1, s2};
+  const char *sets[] = {s1, s2, "materials.overrides.heater.sheet_conductance=1.46e-4 W/K"};
   et_fix f;
   double err = NAN;
-  CHECK_OK(et_fix_open(&f, yaml, 2, sets));
+  CHECK_OK(et_fix_open(&f, yaml, heater_conductance ? 3 : 2, sets));
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
     double G = 2 * r2i2_material_value(sh, "thermal_conductivity") * r2i2_material_value(sh, "thickness");
+    double Gh = r2i2_material_value(&f.c->materials[R2I2_CARD_HEATER], "sheet_conductance");
     double H = r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom");
     double ta = r2i2_material_value(env, "ambient_temperature");
-    double w = 2e-3, X = 10e-3, q = 0.0137 / (4e-3 * w), m = sqrt(H / G), a = w / 2;
-    double A = -(q / H) / (cosh(m * a) + sinh(m * a) / tanh(m * (X - a)));
-    double B = -A * sinh(m * a) / sinh(m * (X - a));
-    double inf0 = q / H * (1 - exp(-m * a)), fin0 = q / H + A;
-    CHECK_REL(fin0, inf0, 1e-4); /* the finite sheet is wide enough to be the fin of section 6 */
+    double w = 2e-3, X = 10e-3, q = 0.0137 / (4e-3 * w), m1 = sqrt(H / (G + Gh)), m2 = sqrt(H / G), a = w / 2;
+    /* q/H + A cosh(m1 a) = B cosh(m2 (X - a)),  (G + Gh) m1 A sinh(m1 a) = -G m2 B sinh(m2 (X - a)) */
+    double c1 = cosh(m1 * a), s1h = (G + Gh) * m1 * sinh(m1 * a), c2 = cosh(m2 * (X - a)),
+           s2h = G * m2 * sinh(m2 * (X - a));
+    double A = -(q / H) / (c1 + s1h * c2 / s2h), B = -A * s1h / s2h;
+    double fin0 = q / H + A;
+    if (!heater_conductance) {
+      double inf0 = q / H * (1 - exp(-m2 * a));
+      CHECK_REL(fin0, inf0, 1e-4); /* the finite sheet is wide enough to be the fin of section 6 */
+    }
     CHECK_OK(r2i2_et_steady(f.et, 0));
     const double *T = r2i2_et_temperature(f.et);
     err = 0;
     for (int i = 0; i < f.m->nnodes; ++i) {
       double x = fabs(f.m->xy[2 * i]);
-      double want = x < a ? q / H + A * cosh(m * x) : B * cosh(m * (X - x));
+      double want = x < a ? q / H + A * cosh(m1 * x) : B * cosh(m2 * (X - x));
       err = fmax(err, fabs(T[i] - ta - want));
     }
     *peak = fin0;
     err /= fin0;
-    printf("h = %.3g mm: %d nodes, peak rise %.6g K (section 6: %.6g K), max error %.3e of the peak\n", h_mm,
-           f.m->nnodes, fin0, inf0, err);
+    printf("G_h = %.3g W/K, h = %.3g mm: %d nodes, peak rise %.6g K, max nodal error %.3e of the peak\n", Gh, h_mm,
+           f.m->nnodes, fin0, err);
   }
   et_fix_close(&f);
   return err;
@@ -65,13 +74,15 @@ int main(void)
 {
   double peak, e[3];
   const double h[3] = {0.4, 0.2, 0.1};
-  for (int k = 0; k < 3; ++k)
-    e[k] = fin_error(h[k], &peak);
-  CHECK(e[2] < 0.01);
-  for (int k = 0; k < 2; ++k) {
-    double ratio = e[k] / e[k + 1];
-    printf("error ratio %.3g -> %.3g mm: %.3f\n", h[k], h[k + 1], ratio);
-    CHECK(ratio > 3.0 && ratio < 5.5);
+  for (int gh = 0; gh < 2; ++gh) {
+    for (int k = 0; k < 3; ++k)
+      e[k] = fin_error(h[k], gh, &peak);
+    CHECK(e[2] < 0.01);
+    for (int k = 0; k < 2; ++k) {
+      double ratio = e[k] / e[k + 1];
+      printf("error ratio %.3g -> %.3g mm: %.3f\n", h[k], h[k + 1], ratio);
+      CHECK(ratio > 3.0 && ratio < 5.5);
+    }
   }
   return check_result("test_et_fin");
 }
