@@ -65,8 +65,10 @@ const double *r2i2_et_joule(const r2i2_et *et);
 double r2i2_et_face_temperature(const r2i2_et *et, int node, int face);
 int r2i2_et_heater_state(const r2i2_et *et, int h, r2i2_et_heater *out);
 void r2i2_et_energy_get(const r2i2_et *et, r2i2_et_energy *e);
-/* Integrator steps, Jacobian evaluations and current re-solves so far. */
+/* Integrator steps, Jacobian evaluations and current re-solves so far (all stages). */
 void r2i2_et_stats(const r2i2_et *et, long *steps, long *jac_evals, long *current_solves);
+/* Integrator steps and current solves of the present (or last) stage. */
+void r2i2_et_stage_stats(const r2i2_et *et, long *steps, long *current_solves);
 /* Temperature at the point (x, y), m, from a quadratic fitted to the nodes around it
  * (probe.c); R2I2_USAGE outside the mesh. */
 int r2i2_et_probe(const r2i2_et *et, double x, double y, double *T);

@@ -113,6 +113,9 @@ struct r2i2_et {
   double *yp;                 /* neq: y' at a stage start */
   double *rwork;              /* neq: residual work */
   long steady_iterations;     /* Newton iterations of steady solves */
+  long stat_prev[3];          /* integrator steps, residual and Jacobian evaluations of the finished
+                               * stages (a restart zeroes the integrator's own counters) */
+  long resolves_stage0;       /* current solves at the present stage's start */
   /* per node and level (node-major, node * levels + level): J/K, W/K, W/K^4, W/K, W */
   double *cap, *grad, *gedge, *src;
   double *aface;              /* 2 per node and level: exposed top / bottom face area, m^2 */
@@ -228,8 +231,9 @@ int et_cvode_state_at(et_cvode *cv, double t, double *y);
 /* Present state (after the last step). */
 const double *et_cvode_state(const et_cvode *cv);
 void et_cvode_stats(const et_cvode *cv, long *steps, long *rhs_evals, long *jac_evals);
-/* The model's integrator (IDA or CVODE) counts since it was created. */
+/* The model's integrator (IDA or CVODE) counts since it was created / in the present stage. */
 void et_integrator_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals);
+void et_integrator_stage_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals);
 
 /* the `sheet` integrator (ida.c): IDA BDF on C T' = f(T) with KLU on dF/dy + c_j dF/dy' */
 typedef int (*et_res_fn)(double t, const double *y, const double *yp, double *r, void *user);

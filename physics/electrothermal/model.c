@@ -278,6 +278,11 @@ static int begin_stage(r2i2_et *et, int stage, double t0, double t1)
   et->t = t0;
   et->t_sample = t0;
   et->cross_up = et->cross_down = NAN;
+  long now[3];
+  et_integrator_stage_stats(et, &now[0], &now[1], &now[2]);
+  for (int k = 0; k < 3; ++k)
+    et->stat_prev[k] += now[k];
+  et->resolves_stage0 = et->resolves;
   int n = et->neq - ET_NENERGY;
   for (int k = 0; k < ET_NENERGY; ++k) {
     et->energy_prev[k] += et->y[n + k];
@@ -506,19 +511,31 @@ void r2i2_et_energy_get(const r2i2_et *et, r2i2_et_energy *e)
 void r2i2_et_stats(const r2i2_et *et, long *steps, long *jac_evals, long *current_solves)
 {
   long nf;
-  if (et->ida)
-    et_ida_stats(et->ida, steps, &nf, jac_evals);
-  else
-    et_cvode_stats(et->cv, steps, &nf, jac_evals);
+  et_integrator_stats(et, steps, &nf, jac_evals);
   *current_solves = et->resolves;
 }
 
-void et_integrator_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals)
+void et_integrator_stage_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals)
 {
   if (et->ida)
     et_ida_stats(et->ida, steps, res_evals, jac_evals);
   else
     et_cvode_stats(et->cv, steps, res_evals, jac_evals);
+}
+
+void et_integrator_stats(const r2i2_et *et, long *steps, long *res_evals, long *jac_evals)
+{
+  et_integrator_stage_stats(et, steps, res_evals, jac_evals);
+  *steps += et->stat_prev[0];
+  *res_evals += et->stat_prev[1];
+  *jac_evals += et->stat_prev[2];
+}
+
+void r2i2_et_stage_stats(const r2i2_et *et, long *steps, long *current_solves)
+{
+  long nr, nj;
+  et_integrator_stage_stats(et, steps, &nr, &nj);
+  *current_solves = et->resolves - et->resolves_stage0;
 }
 
 void r2i2_et_crossings(const r2i2_et *et, double *up, double *down)

@@ -30,6 +30,7 @@ typedef struct {
   int *hstage;
   /* per stage */
   double *peak, *heat_up, *cool_down, *start_tmax;
+  double *stage_steps, *stage_solves; /* integrator steps and current solves per stage */
   int *ran;
   double last_t, last_tmax;
   double last_field_t;        /* time of the last field output */
@@ -92,9 +93,11 @@ static int setup(r2i2_scene *scene, void **content)
   s->heat_up = calloc((size_t)ns, sizeof(double));
   s->cool_down = calloc((size_t)ns, sizeof(double));
   s->start_tmax = calloc((size_t)ns, sizeof(double));
+  s->stage_steps = calloc((size_t)ns, sizeof(double));
+  s->stage_solves = calloc((size_t)ns, sizeof(double));
   s->ran = calloc((size_t)ns, sizeof(int));
   s->cand = malloc((size_t)m->ntri * sizeof(int));
-  R2I2_CHECK_GOTO(rc, fail, s->peak && s->heat_up && s->cool_down && s->start_tmax && s->ran && s->cand,
+  R2I2_CHECK_GOTO(rc, fail, s->peak && s->heat_up && s->cool_down && s->start_tmax && s->stage_steps && s->stage_solves && s->ran && s->cand,
                   R2I2_MEMORY, "cannot allocate the electrothermal outputs");
   for (int i = 0; i < ns; ++i)
     s->heat_up[i] = s->cool_down[i] = NAN;
@@ -155,15 +158,7 @@ static int sample_cb(void *ctx, int stage, double t, const double *T)
     s->last_t = t;
     s->last_tmax = tmax;
   }
-  int powered = 0;
-  for (int h = 0; h < nh; ++h)
-    powered |= c->stages[stage].drive[h].kind != R2I2_DRIVE_OFF;
-  double t0 = r2i2_scene_stage_start(s->scene);
-  /* crossing times of the flow onset by the hottest point, linear between samples */
-  if (powered && isnan(s->heat_up[stage]) && tmax >= tflow && s->nsample_stage > 0)
-    s->heat_up[stage] = s->last_t + (tflow - s->last_tmax) / (tmax - s->last_tmax) * (t - s->last_t) - t0;
-  if (!powered && isnan(s->cool_down[stage]) && s->start_tmax[stage] >= tflow && tmax <= tflow && s->nsample_stage > 0)
-    s->cool_down[stage] = s->last_t + (s->last_tmax - tflow) / (s->last_tmax - tmax) * (t - s->last_t) - t0;
+  (void)tflow;
   s->peak[stage] = fmax(s->peak[stage], tmax);
   s->last_t = t;
   s->last_tmax = tmax;
@@ -277,29 +272,59 @@ static int trace_profile(et_scene *s, int h, const char *stage_name)
   int tri = locate(m, s->cand, ncand, cx, cy, T, &tc);
   if (tri < 0 || (m->heater_top[tri] != h && m->heater_bottom[tri] != h))
     return 1;
+  /* walk out from the centre both ways in steps of L / 4000; the heater's edge is located
+   * to a step, and where the field falls through the flow onset the crossing is found by
+   * bisection on the P1 field (linear on each element, so the crossing is the discrete
+   * solution's own, not a multiple of the step) */
   double ds = L / (PROFILE_SAMPLES - 1), width = 0, edge[2] = {NAN, NAN}, trace[2] = {0, 0};
+  double tflow = s->et->t_flow;
+  int hot0 = tc >= tflow;
   for (int dir = 0; dir < 2; ++dir) {
-    int inside = 1, hot = 1;
+    int inside = 1, hot = hot0;
+    double sgn = dir ? -1.0 : 1.0, prev = 0;
     for (int k = 1; k < PROFILE_SAMPLES / 2; ++k) {
-      double sgn = dir ? -1.0 : 1.0, sk = sgn * k * ds, v;
-      int t = locate(m, s->cand, ncand, cx + sk * dx, cy + sk * dy, T, &v);
-      if (t < 0)
+      double sk = k * ds, v;
+      int t = locate(m, s->cand, ncand, cx + sgn * sk * dx, cy + sgn * sk * dy, T, &v);
+      if (t < 0) {
+        if (hot)
+          width += prev; /* hot up to the outline */
         break;
+      }
       if (inside && m->heater_top[t] != h && m->heater_bottom[t] != h) {
         inside = 0;
-        trace[dir] = (k - 0.5) * ds;
-        locate(m, s->cand, ncand, cx + sgn * trace[dir] * dx, cy + sgn * trace[dir] * dy, T, &edge[dir]);
+        double lo = prev, hi = sk, vm; /* the heater's edge is an element edge: bisect onto it */
+        for (int it = 0; it < 50; ++it) {
+          double mid = 0.5 * (lo + hi);
+          int tm = locate(m, s->cand, ncand, cx + sgn * mid * dx, cy + sgn * mid * dy, T, &vm);
+          if (tm < 0 || (m->heater_top[tm] != h && m->heater_bottom[tm] != h))
+            hi = mid;
+          else
+            lo = mid;
+        }
+        trace[dir] = 0.5 * (lo + hi);
+        double pe = cx + sgn * trace[dir] * dx, qe = cy + sgn * trace[dir] * dy;
+        int te = locate(m, s->cand, ncand, pe, qe, T, &edge[dir]);
+        if (te >= 0)
+          edge[dir] = et_point_value(s->et, T, te, pe, qe);
       }
-      if (hot && v >= s->et->t_flow)
-        width += ds;
-      else
+      if (hot && v < tflow) {
+        double lo = prev, hi = sk;
+        for (int it = 0; it < 50; ++it) {
+          double mid = 0.5 * (lo + hi), vm;
+          if (locate(m, s->cand, ncand, cx + sgn * mid * dx, cy + sgn * mid * dy, T, &vm) < 0 || vm < tflow)
+            hi = mid;
+          else
+            lo = mid;
+        }
+        width += 0.5 * (lo + hi);
         hot = 0;
+      }
+      prev = sk;
       if (!inside && !hot)
         break;
     }
   }
-  if (tc >= s->et->t_flow)
-    width += ds;
+  tc = et_point_value(s->et, T, tri, cx, cy);
   char key[512];
   const char *hn = c->layout.heaters[h].name;
   r2i2_summary *sm = r2i2_scene_summary(s->scene);
@@ -323,7 +348,22 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
   R2I2_CALL(r2i2_et_advance(s->et, stage, t0, t1, t_end));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)r2i2_et_nnodes(s->et) * sizeof(double));
   const r2i2_stage *st = &c->stages[stage];
-  double stage_end = r2i2_scene_stage_start(scene) + st->duration;
+  double start = r2i2_scene_stage_start(scene), stage_end = start + st->duration;
+  /* the crossings of the flow onset by the hottest point, from the integrator's root
+   * finding (exact to its tolerance, not between samples) */
+  int powered = 0;
+  for (int h = 0; h < c->layout.nheaters; ++h)
+    powered |= st->drive[h].kind != R2I2_DRIVE_OFF;
+  double up, down, tflow = s->et->t_flow;
+  r2i2_et_crossings(s->et, &up, &down);
+  if (powered && isnan(s->heat_up[stage]))
+    s->heat_up[stage] = s->start_tmax[stage] >= tflow ? 0.0 : up - start;
+  if (!powered && isnan(s->cool_down[stage]) && s->start_tmax[stage] >= tflow)
+    s->cool_down[stage] = down - start;
+  long steps, solves;
+  r2i2_et_stage_stats(s->et, &steps, &solves);
+  s->stage_steps[stage] = (double)steps;
+  s->stage_solves[stage] = (double)solves;
   if (*t_end < t1 || t1 >= stage_end - 1e-9 * st->duration) {
     R2I2_CALL(write_fields(s, *t_end));
     for (int h = 0; h < c->layout.nheaters; ++h)
@@ -386,6 +426,10 @@ static int write(r2i2_scene *scene, void *content)
     R2I2_CALL(r2i2_summary_number(sm, key, s->heat_up[st], "s"));
     snprintf(key, sizeof key, "stages.%s.electrothermal.cool_down_time", n);
     R2I2_CALL(r2i2_summary_number(sm, key, s->cool_down[st], "s"));
+    snprintf(key, sizeof key, "stages.%s.electrothermal.steps", n);
+    R2I2_CALL(r2i2_summary_int(sm, key, (long)s->stage_steps[st]));
+    snprintf(key, sizeof key, "stages.%s.electrothermal.current_solves", n);
+    R2I2_CALL(r2i2_summary_int(sm, key, (long)s->stage_solves[st]));
   }
   r2i2_et_energy e;
   r2i2_et_energy_get(s->et, &e);
@@ -433,6 +477,8 @@ static void destroy(void **content)
   free(s->heat_up);
   free(s->cool_down);
   free(s->start_tmax);
+  free(s->stage_steps);
+  free(s->stage_solves);
   free(s->ran);
   free(s->cand);
   free(s);
@@ -484,8 +530,8 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   R2I2_CALL(r2i2_ckpt_put_doubles(o, s->ht, (size_t)s->nhist));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, s->htmax, (size_t)s->nhist));
   R2I2_CALL(put_ints(o, s->hstage, (size_t)s->nhist));
-  const double *per[4] = {s->peak, s->heat_up, s->cool_down, s->start_tmax};
-  for (int k = 0; k < 4; ++k)
+  const double *per[6] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves};
+  for (int k = 0; k < 6; ++k)
     R2I2_CALL(r2i2_ckpt_put_doubles(o, per[k], (size_t)ns));
   R2I2_CALL(put_ints(o, s->ran, (size_t)ns));
   long cs[3];
@@ -554,8 +600,8 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   R2I2_CALL(r2i2_ckpt_get_doubles(in, s->ht, (size_t)nh, "the T_max history"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, s->htmax, (size_t)nh, "the T_max history"));
   R2I2_CALL(get_ints(in, s->hstage, (size_t)nh, "the T_max history"));
-  double *per[4] = {s->peak, s->heat_up, s->cool_down, s->start_tmax};
-  for (int k = 0; k < 4; ++k)
+  double *per[6] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves};
+  for (int k = 0; k < 6; ++k)
     R2I2_CALL(r2i2_ckpt_get_doubles(in, per[k], (size_t)ns, "the per-stage results"));
   R2I2_CALL(get_ints(in, s->ran, (size_t)ns, "the per-stage results"));
   for (int k = 0; k < 3; ++k) {
