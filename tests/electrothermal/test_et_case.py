@@ -77,6 +77,47 @@ try:
             powers = [float(np.sum(np.array(h[n]).ravel() * area)) for n in joules]
             print("integral of joule_heat per output:", ["%.9g" % v for v in powers])
             check(any(abs(v - 1.5) < 1.5e-9 for v in powers), "sum q A = P at the end of heating")
+            # width_above_flow_onset against the P1 field of fields.h5 at the end of heating,
+            # crossed here independently (bisection on the line x = 0 through the strip):
+            # it must agree to 1e-9 m, i.e. not be a multiple of a sampling step
+            step = min(h["steps"].values(), key=lambda g: abs(g.attrs["time"] - 30.0))
+            T = np.array(step["node"]["temperature"])
+            tflow = 165.0 + 273.15
+
+            def p1(y):
+                a, b, c = p[:, 0, :2], p[:, 1, :2], p[:, 2, :2]
+                d = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+                l1 = ((0 - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (y - a[:, 1])) / d
+                l2 = ((b[:, 0] - a[:, 0]) * (y - a[:, 1]) - (0 - a[:, 0]) * (b[:, 1] - a[:, 1])) / d
+                k = np.nonzero((l1 >= -1e-9) & (l2 >= -1e-9) & (l1 + l2 <= 1 + 1e-9))[0][0]
+                v = tri[k]
+                return (1 - l1[k] - l2[k]) * T[v[0]] + l1[k] * T[v[1]] + l2[k] * T[v[2]]
+
+            width = 0.0
+            for sgn in (1, -1):
+                lo, hi = 0.0, 0.02
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (mid, hi) if p1(sgn * mid) >= tflow else (lo, mid)
+                width += 0.5 * (lo + hi)
+            got = heat["strip"]["width_above_flow_onset"]["value"]
+            print("width above the flow onset: summary %.9g m, P1 field crossed here %.9g m" % (got, width))
+            check(abs(got - width) < 1e-9, "width_above_flow_onset is the P1 field's crossing")
+    # heat-up and cool-down times come from root finding, not from the samples: the same
+    # with 3 s and 0.1 s output intervals
+    times = []
+    for oi in ("3 s", "0.1 s"):
+        r = subprocess.run([R2I2, "-q", "run", case, "--set", "mesh.size_min=0.6 mm", "--set",
+                            "solver.output_interval=" + oi], capture_output=True, text=True)
+        check(r.returncode == 0, "output_interval %s: exit status %d: %s" % (oi, r.returncode, r.stderr))
+        e = json.load(open(os.path.join(res, "summary.json")))
+        times.append((e["stages"]["heat"]["electrothermal"]["heat_up_time"]["value"],
+                      e["stages"]["cool"]["electrothermal"]["cool_down_time"]["value"]))
+        steps = [e["stages"][n]["electrothermal"]["steps"] for n in ("heat", "cool")]
+        check(sum(steps) == e["electrothermal"]["solver"]["steps"], "steps per stage add up to the total")
+    print("heat-up, cool-down with 3 s / 0.1 s samples:", times)
+    check(abs(times[0][0] - times[1][0]) < 1e-6 and abs(times[0][1] - times[1][1]) < 1e-6,
+          "crossing times do not depend on the sampling")
 
     # natural convection on both faces: the resolved correlation is echoed in run.log
     # (L = A/P = 3600 mm^2 / 240 mm = 15 mm), the air tables in resolved.yaml, and the
