@@ -24,3 +24,6 @@ properties:
   emissivity:
     value: 0.9
     source: "tables: polymer fabrics 0.88-0.95"
+  max_temperature:
+    value: 450 degC
+    source: "assumed: nylon 6,6 and TPU decompose from about 350-400 degC (TGA onsets in polymer handbooks); past this the run stops, as the laminate would not survive"

@@ -8,7 +8,7 @@
 #include "physics/electrothermal/spd.h"
 
 #define ET_STEFAN_BOLTZMANN 5.670374419e-8 /* W/m^2/K^4, CODATA 2018 (exact) */
-#define ET_RUNAWAY_TEMPERATURE 1000.0      /* K: a temperature the laminate never survives */
+#define ET_RUNAWAY_TEMPERATURE 1000.0      /* K: the limit when the sheet card gives no max_temperature */
 #define ET_GRAVITY 9.80665                  /* m/s^2, standard gravity */
 #define ET_NATURAL_C_UP 0.54               /* Nu = C Ra^(1/4), heated plate facing up (Incropera eq. 9.30) */
 #define ET_NATURAL_C_DOWN 0.27             /* heated plate facing down (Incropera eq. 9.32) */
@@ -91,6 +91,8 @@ struct r2i2_et {
   et_geometry g;
   et_heater *heaters;
   double t_amb, t_flow;
+  double t_limit;             /* K: the run stops above it (sheet card max_temperature) */
+  char t_limit_source[280];   /* its source, for the message */
   double h_edge, thickness;   /* edge convection and laminate thickness */
   double *edge_len;           /* nnodes: half the outline edge length at each node, m */
   /* the sheet model: CSR conductance on the node adjacency */

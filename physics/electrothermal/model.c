@@ -74,6 +74,10 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   et->h_edge = r2i2_material_value(env, "convection_edge");
   et->thickness = 2 * r2i2_material_value(&c->materials[R2I2_CARD_SHEET], "thickness");
   et->t_flow = r2i2_material_value(&c->materials[R2I2_CARD_BOND], "flow_onset");
+  const r2i2_property *tl = r2i2_material_prop(&c->materials[R2I2_CARD_SHEET], "max_temperature");
+  et->t_limit = tl ? tl->value : ET_RUNAWAY_TEMPERATURE;
+  snprintf(et->t_limit_source, sizeof et->t_limit_source, "%s",
+           tl ? tl->source : "no max_temperature on the sheet card: the built-in limit");
   et->ncell = et->fidelity == R2I2_FIDELITY_LAYERED ? ts->layers : 0;
   et->levels = et->fidelity == R2I2_FIDELITY_LAYERED ? 2 * ts->layers + 2 : 1;
   et->h_contact = ET_CONTACT_CONDUCTANCE;
@@ -320,16 +324,27 @@ static int check_health(r2i2_et *et, const double *y, double t)
     }
   if (et->fidelity != R2I2_FIDELITY_LUMPED)
     at /= et->levels;
-  if (tmax < ET_RUNAWAY_TEMPERATURE)
+  if (tmax < et->t_limit)
     return 0;
   const r2i2_stage *st = &et->c->stages[et->stage];
+  char where[160];
   if (et->fidelity == R2I2_FIDELITY_LUMPED)
-    R2I2_FAIL(R2I2_NUMERIC, "stage '%s': heater '%s' reached %.6g K at t = %.6g s (above %.0f K): thermal runaway",
-              st->name, et->c->layout.heaters[at].name, tmax, t, ET_RUNAWAY_TEMPERATURE);
+    snprintf(where, sizeof where, "heater '%s'", et->c->layout.heaters[at].name);
+  else
+    snprintf(where, sizeof where, "node %d at (%.3f, %.3f) mm", at, 1e3 * et->m->xy[2 * at],
+             1e3 * et->m->xy[2 * at + 1]);
+  R2I2_CHECK(!isnan(tmax), R2I2_NUMERIC, "stage '%s': the temperature of %s is not a number at t = %.6g s: the "
+             "integration diverged", st->name, where, t);
+  /* what drives it there: a current drive with a positive tcr can run away */
+  int current_tcr = 0;
+  for (int h = 0; h < et->nh; ++h)
+    current_tcr |= st->drive[h].kind == R2I2_DRIVE_CURRENT && et->heaters[h].tcr > 0;
   R2I2_FAIL(R2I2_NUMERIC,
-            "stage '%s': node %d at (%.3f, %.3f) mm reached %.6g K at t = %.6g s (above %.0f K): thermal runaway or "
-            "divergence; lower the drive (a current drive runs away when I^2 R0 alpha exceeds the heater's losses)",
-            st->name, at, 1e3 * et->m->xy[2 * at], 1e3 * et->m->xy[2 * at + 1], tmax, t, ET_RUNAWAY_TEMPERATURE);
+            "stage '%s': %s reached %.6g K at t = %.6g s, above the sheet's max_temperature %.6g K (%s); the laminate "
+            "does not survive this drive%s. Lower the drive, or raise materials.overrides.sheet.max_temperature to go on",
+            st->name, where, tmax, t, et->t_limit, et->t_limit_source,
+            current_tcr ? " (a current drive with a positive tcr runs away when I^2 R0 alpha exceeds the heater's losses)"
+                        : "");
 }
 
 int r2i2_et_advance(r2i2_et *et, int stage, double t0, double t1, double *t_end)

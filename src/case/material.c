@@ -20,6 +20,7 @@ static const r2i2_prop_def sheet_props[] = {
     {"thermal_conductivity", R2I2_Q_CONDUCTIVITY, SCALAR, 1e-3, 1e3, 1, "through- and in-plane conductivity"},
     {"specific_heat", R2I2_Q_SPECIFIC_HEAT, SCALAR, 1.0, 1e5, 1, "specific heat capacity"},
     {"emissivity", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 1.0, 1, "thermal emissivity of the face"},
+    {"max_temperature", R2I2_Q_TEMPERATURE, SCALAR, 1.0, TMAX, 0, "the electrothermal run stops above it (the laminate does not survive)"},
     {NULL, 0, 0, 0, 0, 0, NULL}};
 
 static const r2i2_prop_def heater_props[] = {

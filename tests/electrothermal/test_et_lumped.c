@@ -69,8 +69,46 @@ int main(void)
     long ns, nj, nc;
     r2i2_et_stats(f.et, &ns, &nj, &nc);
     printf("sheet: %ld steps, %ld Jacobians, %ld current solves: %s\n", ns, nj, nc, r2i2_error_message());
-    CHECK(rc == R2I2_NUMERIC && strstr(r2i2_error_message(), "thermal runaway"));
+    CHECK(rc == R2I2_NUMERIC && strstr(r2i2_error_message(), "above the sheet's max_temperature") &&
+          strstr(r2i2_error_message(), "runs away"));
     r2i2_error_clear();
+  }
+  et_fix_close(&f);
+
+  /* constant power, tcr 0: no runaway, only too hot. The message names the card's limit
+   * and its source and says how to raise it; raised to 1500 K the same stage runs. */
+  static const char *const hot_yaml =
+      "schema: 1\nname: hot\ngeometry:\n  units: mm\n"
+      "  outline: {shape: rectangle, size: [30, 12], seal_width: 2 mm}\n"
+      "  heaters:\n"
+      "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n"
+      "      width: 3 mm\n      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"
+      "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"
+      "materials:\n  overrides:\n    heater: {tcr: 0 1/K}\n"
+      "mesh: {size_max: 2 mm, size_min: 1 mm}\n"
+      "stages:\n  - {name: burn, pressure: -80 kPa, heaters: {strip: 6 W}, duration: 20 s}\n"
+      "outputs: [temperature]\n";
+  CHECK_OK(et_fix_open(&f, hot_yaml, 0, NULL));
+  if (f.et) {
+    double t_end;
+    int rc = r2i2_et_advance(f.et, 0, 0, 20, &t_end);
+    printf("6 W, tcr 0: %s\n", r2i2_error_message());
+    CHECK(rc == R2I2_NUMERIC && strstr(r2i2_error_message(), "max_temperature 723.15 K (assumed: nylon 6,6") &&
+          strstr(r2i2_error_message(), "materials.overrides.sheet.max_temperature") &&
+          !strstr(r2i2_error_message(), "runs away"));
+    r2i2_error_clear();
+  }
+  et_fix_close(&f);
+  const char *raise[] = {"materials.overrides.sheet.max_temperature=1500 K"};
+  CHECK_OK(et_fix_open(&f, hot_yaml, 1, raise));
+  if (f.et) {
+    double t_end;
+    CHECK_OK(r2i2_et_advance(f.et, 0, 0, 20, &t_end));
+    double tmax = 0;
+    for (int i = 0; i < r2i2_et_nnodes(f.et); ++i)
+      tmax = fmax(tmax, r2i2_et_temperature(f.et)[i]);
+    printf("6 W with max_temperature 1500 K: T_max %.1f K after 20 s\n", tmax);
+    CHECK(tmax > 723.15 && tmax < 1500);
   }
   et_fix_close(&f);
   return check_result("test_et_lumped");
