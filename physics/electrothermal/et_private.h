@@ -115,6 +115,7 @@ struct r2i2_et {
   double *yp;                 /* neq: y' at a stage start */
   double *rwork;              /* neq: residual work */
   long steady_iterations;     /* Newton iterations of steady solves */
+  double steady_rate[ET_NENERGY]; /* W: the energy rates at the steady state of an until: steady stage */
   long stat_prev[3];          /* integrator steps, residual and Jacobian evaluations of the finished
                                * stages (a restart zeroes the integrator's own counters) */
   long resolves_stage0;       /* current solves at the present stage's start */

@@ -347,11 +347,15 @@ static int check_health(r2i2_et *et, const double *y, double t)
                         : "");
 }
 
+static int advance_steady(r2i2_et *et, int stage, double t0, double t1, double *t_end);
+
 int r2i2_et_advance(r2i2_et *et, int stage, double t0, double t1, double *t_end)
 {
   *t_end = t1;
   R2I2_CHECK(stage >= 0 && stage < et->c->nstages && t1 >= t0, R2I2_USAGE, "bad stage %d or interval [%g, %g]",
              stage, t0, t1);
+  if (et->c->stages[stage].until == R2I2_UNTIL_STEADY)
+    return advance_steady(et, stage, t0, t1, t_end);
   if (stage != et->stage || fabs(t0 - et->t) > 1e-12 * fmax(1.0, fabs(t0))) {
     R2I2_CALL(begin_stage(et, stage, t0, t1));
     R2I2_CALL(emit(et, t0, et->y));
@@ -431,11 +435,12 @@ done:
  * the Jacobian with the face-loss derivatives averaged over each pair of nodes and the
  * Joule slope of a uniformly warming heater (joule_slope in heat.c), SPD for CHOLMOD;
  * the residual is exact, so the iteration converges to the discrete steady state. */
-int r2i2_et_steady(r2i2_et *et, int stage)
+static int steady_solve(r2i2_et *et, int stage, double t0)
 {
-  R2I2_CHECK(et->fidelity == R2I2_FIDELITY_SHEET, R2I2_USAGE, "the steady solve is for the 'sheet' fidelity");
-  R2I2_CHECK(stage >= 0 && stage < et->c->nstages, R2I2_USAGE, "no stage %d", stage);
-  R2I2_CALL(begin_stage(et, stage, 0.0, 1.0));
+  R2I2_CHECK(et->fidelity == R2I2_FIDELITY_SHEET, R2I2_CASE,
+             "stage '%s': the steady state (until: steady) is solved for the 'sheet' fidelity only (this case has %s)",
+             et->c->stages[stage].name, fidelity_name(et->fidelity));
+  R2I2_CALL(begin_stage(et, stage, t0, t0 + 1.0));
   int n = et->nnodes, nnz = et->steady_nnz, rc = 0;
   double *dT = et->ys, ta = et->t_amb, step = INFINITY;
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
@@ -465,10 +470,51 @@ int r2i2_et_steady(r2i2_et *et, int stage)
   R2I2_CALL(et_current_at(et, et->y));
   et->steady_iterations += it;
   et_temperature_from_state(et, et->y);
-  /* the jump to the steady state is not integrated: the energy account restarts from it */
+  /* the jump to the steady state is not integrated: the energy account restarts from it,
+   * and while the stage holds it the energies grow at the steady rates */
   et->stored_stage0 = et_stored(et, et->y);
-  et->stage = -1; /* the next advance restarts from this state */
+  R2I2_CHECK(et_res(t0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC, "stage '%s': the steady state cannot be "
+             "evaluated", et->c->stages[stage].name);
+  for (int k = 0; k < ET_NENERGY; ++k)
+    et->steady_rate[k] = -et->rwork[n + k];
+  r2i2_log_info(et->log, "electrothermal: stage '%s': steady state in %d Newton iterations (last step %.2e K)",
+                et->c->stages[stage].name, it, step);
   return rc;
+}
+
+int r2i2_et_steady(r2i2_et *et, int stage)
+{
+  R2I2_CHECK(stage >= 0 && stage < et->c->nstages, R2I2_USAGE, "no stage %d", stage);
+  R2I2_CALL(steady_solve(et, stage, 0.0));
+  et->stage = -1; /* the next advance restarts from this state */
+  return 0;
+}
+
+/* until: steady: the steady state at the stage start, held over [t0, t1] (samples at the
+ * interval, the energy integrals growing at the steady rates). */
+static int advance_steady(r2i2_et *et, int stage, double t0, double t1, double *t_end)
+{
+  if (stage != et->stage || fabs(t0 - et->t) > 1e-12 * fmax(1.0, fabs(t0))) {
+    R2I2_CALL(steady_solve(et, stage, t0));
+    R2I2_CALL(emit(et, t0, et->y));
+  }
+  int n = et->neq - ET_NENERGY;
+  double interval = et->sample_interval > 0 ? et->sample_interval : et->c->stages[stage].duration / 200.0;
+  memcpy(et->ys, et->y, (size_t)et->neq * sizeof *et->ys);
+  while (et->t_sample + interval < t1 - 1e-12 * interval) {
+    et->t_sample += interval;
+    for (int k = 0; k < ET_NENERGY; ++k)
+      et->ys[n + k] = et->y[n + k] + et->steady_rate[k] * (et->t_sample - t0);
+    R2I2_CALL(emit(et, et->t_sample, et->ys));
+  }
+  for (int k = 0; k < ET_NENERGY; ++k)
+    et->y[n + k] += et->steady_rate[k] * (t1 - t0);
+  et->t = t1;
+  *t_end = t1;
+  et_temperature_from_state(et, et->y);
+  R2I2_CALL(emit(et, t1, et->y));
+  et_temperature_from_state(et, et->y);
+  return 0;
 }
 
 int r2i2_et_nnodes(const r2i2_et *et) { return et->nnodes; }

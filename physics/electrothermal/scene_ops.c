@@ -367,8 +367,17 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
   if (*t_end < t1 || t1 >= stage_end - 1e-9 * st->duration) {
     R2I2_CALL(write_fields(s, *t_end));
     for (int h = 0; h < c->layout.nheaters; ++h)
-      if (st->drive[h].kind != R2I2_DRIVE_OFF)
+      if (st->drive[h].kind != R2I2_DRIVE_OFF) {
         R2I2_CALL(trace_profile(s, h, st->name));
+        /* the heater at the stage end (at the steady state for until: steady) */
+        r2i2_et_heater hs;
+        char key[512];
+        R2I2_CALL(r2i2_et_heater_state(s->et, h, &hs));
+        snprintf(key, sizeof key, "stages.%s.electrothermal.%s.power", st->name, c->layout.heaters[h].name);
+        R2I2_CALL(r2i2_summary_number(r2i2_scene_summary(scene), key, hs.power, "W"));
+        snprintf(key, sizeof key, "stages.%s.electrothermal.%s.resistance", st->name, c->layout.heaters[h].name);
+        R2I2_CALL(r2i2_summary_number(r2i2_scene_summary(scene), key, hs.resistance, "ohm"));
+      }
     if (s->et->event_fired)
       r2i2_log_info(r2i2_scene_log(scene), "electrothermal: stage '%s' event at t = %.4f s (max T %.2f K)", st->name,
                     *t_end, s->last_tmax);

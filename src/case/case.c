@@ -275,7 +275,7 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
       st->prescribed[h] = 1;
     }
   }
-  static const char *const untils[] = {"duration", "set", "released", "converged", "cooled", "hot", NULL};
+  static const char *const untils[] = {"duration", "set", "released", "converged", "cooled", "hot", "steady", NULL};
   int until = 0, found_until = 0, found_dur = 0;
   snprintf(sub, sizeof sub, "%s.until", path);
   R2I2_CALL(r2i2_read_enum(s, "until", sub, R2I2_OPTIONAL, untils, &until, &found_until));
@@ -285,10 +285,14 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
                                R2I2_OPTIONAL, &st->duration, &found_dur));
   if (!found_dur)
     R2I2_CALL(r2i2_reader_fail(s, sub, "missing: every stage needs a duration (with 'until', the longest it may last)"));
+  snprintf(sub, sizeof sub, "%s.until_temperature", path);
   if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
-    snprintf(sub, sizeof sub, "%s.until_temperature", path);
     R2I2_CALL(r2i2_read_quantity(rd, s, "until_temperature", sub, R2I2_Q_TEMPERATURE, (r2i2_range){1, 2000, 0, 0},
                                  R2I2_REQUIRED, &st->until_temperature, NULL));
+  } else if (r2i2_node_get(s, "until_temperature")) {
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "until_temperature"), sub,
+                               "until_temperature needs 'until: hot' or 'until: cooled' (this stage has until: %s)",
+                               untils[until]));
   }
   (void)found_until;
   R2I2_CALL(r2i2_reader_close_map(s, path, (const char *const[]){"name", "pressure", "heaters", "sealed", "duration",

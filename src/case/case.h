@@ -28,7 +28,8 @@ typedef enum {
   R2I2_UNTIL_RELEASED,      /* every reheated seal has released */
   R2I2_UNTIL_CONVERGED,     /* the membrane is at rest */
   R2I2_UNTIL_COOLED,        /* the interface everywhere below until_temperature */
-  R2I2_UNTIL_HOT            /* the interface somewhere above until_temperature */
+  R2I2_UNTIL_HOT,           /* the interface somewhere above until_temperature */
+  R2I2_UNTIL_STEADY         /* electrothermal steady state, held for the duration */
 } r2i2_until;
 
 typedef struct {

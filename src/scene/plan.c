@@ -76,6 +76,9 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     } else if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
       et = 1;
       snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "the stage ends on a temperature event");
+    } else if (st->until == R2I2_UNTIL_STEADY) {
+      et = 1;
+      snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "the stage asks for the thermal steady state");
     } else {
       snprintf(p->why[R2I2_PHYS_ELECTROTHERMAL], 256, "%s",
                heated_before ? "no heater driven and nothing asks for temperatures"

@@ -81,5 +81,12 @@ int main(void)
     CHECK_ABS(tmax_of(&f), onset, 0.05);
   }
   et_fix_close(&f);
+
+  /* until_temperature on a stage without a temperature event: the message says what the
+   * key needs, not that it is unknown */
+  const char *bad[] = {"stages[0].until_temperature=100 degC"};
+  CHECK_FAILS(et_fix_open(&f, yaml, 1, bad), R2I2_CASE, "until_temperature needs 'until: hot' or 'until: cooled'");
+  r2i2_error_clear();
+  et_fix_close(&f);
   return check_result("test_et_energy");
 }

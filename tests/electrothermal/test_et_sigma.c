@@ -70,8 +70,49 @@ static double run(const char *rtol, int tcr_on, long *steps)
   return err;
 }
 
+/* until: steady under three drives against the lumped balance of section 6 (the square is
+ * uniform, so the FEM steady state is the lumped one): current I: theta = I^2 R0 / (H -
+ * I^2 R0 alpha'); voltage V: H alpha' theta^2 + H theta - V^2 / R0 = 0; power P: theta =
+ * P / H. Within 1e-9 relative, in at most 60 Newton iterations. */
+static void steady(const char *drive, int kind)
+{
+  char s1[96];
+  snprintf(s1, sizeof s1, "stages[0].heaters.sq=%s", drive);
+  const char *sets[] = {s1, "stages[0].until=steady"};
+  et_fix f;
+  CHECK_OK(et_fix_open(&f, yaml, 2, sets));
+  if (f.et) {
+    const r2i2_material *ht = &f.c->materials[R2I2_CARD_HEATER], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
+    double A = 4e-4, ta = r2i2_material_value(env, "ambient_temperature"), x = f.c->stages[0].drive[0].value;
+    double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom"));
+    double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
+    double R0 = r2i2_material_value(ht, "sheet_resistance") * f0, al = al0 / f0, want;
+    if (kind == 0)
+      want = x * x * R0 / (H - x * x * R0 * al);
+    else if (kind == 1)
+      want = (-H + sqrt(H * H + 4 * H * al * x * x / R0)) / (2 * H * al);
+    else
+      want = x / H;
+    double t_end;
+    CHECK_OK(r2i2_et_advance(f.et, 0, 0, 1000, &t_end));
+    double worst = 0;
+    for (int i = 0; i < r2i2_et_nnodes(f.et); ++i)
+      worst = fmax(worst, fabs((r2i2_et_temperature(f.et)[i] - ta) / want - 1));
+    long ns, nc;
+    r2i2_et_stage_stats(f.et, &ns, &nc);
+    printf("until: steady at %s: theta %.6g K, max rel. error %.2e, %ld current solves, %ld steps\n", drive, want,
+           worst, nc, ns);
+    CHECK(worst < 1e-9);
+    CHECK(ns == 0 && nc <= 60);
+  }
+  et_fix_close(&f);
+}
+
 int main(void)
 {
+  steady("3.9 A", 0);
+  steady("0.2 V", 1);
+  steady("1.9 W", 2);
   long s6, s8, s0;
   double e6 = run("1e-6", 1, &s6), e8 = run("1e-8", 1, &s8), e0 = run("1e-6", 0, &s0);
   CHECK(e6 < 1e-4);
