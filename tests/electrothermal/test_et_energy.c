@@ -82,6 +82,49 @@ int main(void)
   }
   et_fix_close(&f);
 
+  /* accuracy does not depend on a stage's place: the same 10 s heat-up from ambient as the
+   * first stage, and as the fourth after 20 s heating, 25 s cooling and an unpowered
+   * until: steady stage (which returns the laminate to ambient exactly) must give the same
+   * temperatures (the energy integrals restart per stage, so the error norm is the same);
+   * the earlier cumulative integrals made the fifth stage of a schedule 0.6 K off at rtol
+   * 1e-8 */
+  static const char *const place_yaml =
+      "schema: 1\nname: place\ngeometry:\n  units: mm\n"
+      "  outline: {shape: rectangle, size: [40, 30], seal_width: 3 mm}\n"
+      "  heaters:\n"
+      "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n      width: 3 mm\n"
+      "      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"
+      "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"
+      "mesh: {size_max: 2 mm, size_min: 0.4 mm}\n"
+      "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {strip: 1.3 W}, duration: 20 s}\n"
+      "  - {name: cool, pressure: -80 kPa, duration: 25 s}\n"
+      "  - {name: rest, pressure: -80 kPa, until: steady, duration: 1 s}\n"
+      "  - {name: again, pressure: -80 kPa, heaters: {strip: 1.3 W}, duration: 10 s}\n"
+      "outputs: [temperature]\n"
+      "solver:\n  electrothermal: {rtol: 1e-8}\n";
+  et_fix a, b;
+  CHECK_OK(et_fix_open(&a, place_yaml, 0, NULL));
+  CHECK_OK(et_fix_open(&b, place_yaml, 0, NULL));
+  if (a.et && b.et) {
+    double t_end, ta = r2i2_material_value(&a.c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature"), far = 0;
+    CHECK_OK(r2i2_et_advance(a.et, 3, 0, 10, &t_end));
+    CHECK_OK(r2i2_et_advance(b.et, 0, 0, 20, &t_end));
+    CHECK_OK(r2i2_et_advance(b.et, 1, 20, 45, &t_end));
+    CHECK_OK(r2i2_et_advance(b.et, 2, 45, 46, &t_end));
+    for (int i = 0; i < b.m->nnodes; ++i)
+      far = fmax(far, fabs(r2i2_et_temperature(b.et)[i] - ta));
+    CHECK_OK(r2i2_et_advance(b.et, 3, 46, 56, &t_end));
+    double diff = 0;
+    for (int i = 0; i < a.m->nnodes; ++i)
+      diff = fmax(diff, fabs(r2i2_et_temperature(a.et)[i] - r2i2_et_temperature(b.et)[i]));
+    printf("stage place: after the steady rest max |T - Ta| = %.2e K; 10 s heat-up first and fourth differ by %.2e K "
+           "at most (T_max %.4f K)\n", far, diff, tmax_of(&a));
+    CHECK(far < 1e-9);
+    CHECK(diff < 1e-6);
+  }
+  et_fix_close(&a);
+  et_fix_close(&b);
+
   /* until_temperature on a stage without a temperature event: the message says what the
    * key needs, not that it is unknown */
   const char *bad[] = {"stages[0].until_temperature=100 degC"};
