@@ -462,8 +462,8 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
       step = fmax(step, fabs(dT[k]));
     }
     R2I2_CHECK(isfinite(step), R2I2_NUMERIC, "stage '%s': the steady heat solve diverged", et->c->stages[stage].name);
-    R2I2_CALL(check_health(et, et->y, 0.0));
   }
+  R2I2_CALL(check_health(et, et->y, t0)); /* the steady state itself, not the Newton iterates */
   R2I2_CHECK(step < 1e-10 * ta, R2I2_NUMERIC,
              "stage '%s': the steady heat solve did not converge in %d Newton iterations (last step %.3g K)",
              et->c->stages[stage].name, it, step);

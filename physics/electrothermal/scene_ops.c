@@ -31,6 +31,7 @@ typedef struct {
   /* per stage */
   double *peak, *heat_up, *cool_down, *start_tmax;
   double *stage_steps, *stage_solves; /* integrator steps and current solves per stage */
+  double *event_time;         /* stage start to its until: hot / cooled / set event, s (NAN: none) */
   int *ran;
   double last_t, last_tmax;
   double last_field_t;        /* time of the last field output */
@@ -95,12 +96,13 @@ static int setup(r2i2_scene *scene, void **content)
   s->start_tmax = calloc((size_t)ns, sizeof(double));
   s->stage_steps = calloc((size_t)ns, sizeof(double));
   s->stage_solves = calloc((size_t)ns, sizeof(double));
+  s->event_time = calloc((size_t)ns, sizeof(double));
   s->ran = calloc((size_t)ns, sizeof(int));
   s->cand = malloc((size_t)m->ntri * sizeof(int));
-  R2I2_CHECK_GOTO(rc, fail, s->peak && s->heat_up && s->cool_down && s->start_tmax && s->stage_steps && s->stage_solves && s->ran && s->cand,
+  R2I2_CHECK_GOTO(rc, fail, s->peak && s->heat_up && s->cool_down && s->start_tmax && s->stage_steps && s->stage_solves && s->event_time && s->ran && s->cand,
                   R2I2_MEMORY, "cannot allocate the electrothermal outputs");
   for (int i = 0; i < ns; ++i)
-    s->heat_up[i] = s->cool_down[i] = NAN;
+    s->heat_up[i] = s->cool_down[i] = s->event_time[i] = NAN;
   R2I2_CALL_GOTO(rc, fail, r2i2_et_create(c, m, r2i2_scene_log(scene), &s->et));
   R2I2_CALL_GOTO(rc, fail, r2i2_store_publish(r2i2_scene_store(scene), "temperature", R2I2_ON_NODES, 1, &s->store_t));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)m->nnodes * sizeof(double));
@@ -153,8 +155,10 @@ static int sample_cb(void *ctx, int stage, double t, const double *T)
   if (stage != s->cur_stage) {
     s->cur_stage = stage;
     s->nsample_stage = 0;
-    s->ran[stage] = 1;
-    s->start_tmax[stage] = s->peak[stage] = tmax;
+    if (!s->ran[stage]) {
+      s->ran[stage] = 1;
+      s->start_tmax[stage] = s->peak[stage] = tmax;
+    }
     s->last_t = t;
     s->last_tmax = tmax;
   }
@@ -345,6 +349,16 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
   const r2i2_case *c = r2i2_scene_case(scene);
   s->cv_saved_valid = 0;
   r2i2_et_defer_set_event(s->et, r2i2_scene_runs(scene, stage, R2I2_PHYS_SEAL));
+  if (!s->ran[stage]) {
+    /* the stage's start state is the previous stage's end (its sample there is not
+     * repeated): a stage that ends at once still reports */
+    const double *T = r2i2_et_temperature(s->et);
+    double tmax = -INFINITY;
+    for (int i = 0; i < r2i2_et_nnodes(s->et); ++i)
+      tmax = fmax(tmax, T[i]);
+    s->ran[stage] = 1;
+    s->start_tmax[stage] = s->peak[stage] = tmax;
+  }
   R2I2_CALL(r2i2_et_advance(s->et, stage, t0, t1, t_end));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)r2i2_et_nnodes(s->et) * sizeof(double));
   const r2i2_stage *st = &c->stages[stage];
@@ -378,6 +392,8 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
         snprintf(key, sizeof key, "stages.%s.electrothermal.%s.resistance", st->name, c->layout.heaters[h].name);
         R2I2_CALL(r2i2_summary_number(r2i2_scene_summary(scene), key, hs.resistance, "ohm"));
       }
+    if (s->et->event_fired)
+      s->event_time[stage] = *t_end - start;
     if (s->et->event_fired)
       r2i2_log_info(r2i2_scene_log(scene), "electrothermal: stage '%s' event at t = %.4f s (max T %.2f K)", st->name,
                     *t_end, s->last_tmax);
@@ -435,6 +451,8 @@ static int write(r2i2_scene *scene, void *content)
     R2I2_CALL(r2i2_summary_number(sm, key, s->heat_up[st], "s"));
     snprintf(key, sizeof key, "stages.%s.electrothermal.cool_down_time", n);
     R2I2_CALL(r2i2_summary_number(sm, key, s->cool_down[st], "s"));
+    snprintf(key, sizeof key, "stages.%s.electrothermal.event_time", n);
+    R2I2_CALL(r2i2_summary_number(sm, key, s->event_time[st], "s"));
     snprintf(key, sizeof key, "stages.%s.electrothermal.steps", n);
     R2I2_CALL(r2i2_summary_int(sm, key, (long)s->stage_steps[st]));
     snprintf(key, sizeof key, "stages.%s.electrothermal.current_solves", n);
@@ -488,6 +506,7 @@ static void destroy(void **content)
   free(s->start_tmax);
   free(s->stage_steps);
   free(s->stage_solves);
+  free(s->event_time);
   free(s->ran);
   free(s->cand);
   free(s);
@@ -539,8 +558,8 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   R2I2_CALL(r2i2_ckpt_put_doubles(o, s->ht, (size_t)s->nhist));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, s->htmax, (size_t)s->nhist));
   R2I2_CALL(put_ints(o, s->hstage, (size_t)s->nhist));
-  const double *per[6] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves};
-  for (int k = 0; k < 6; ++k)
+  const double *per[7] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves, s->event_time};
+  for (int k = 0; k < 7; ++k)
     R2I2_CALL(r2i2_ckpt_put_doubles(o, per[k], (size_t)ns));
   R2I2_CALL(put_ints(o, s->ran, (size_t)ns));
   long cs[3];
@@ -609,8 +628,8 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   R2I2_CALL(r2i2_ckpt_get_doubles(in, s->ht, (size_t)nh, "the T_max history"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, s->htmax, (size_t)nh, "the T_max history"));
   R2I2_CALL(get_ints(in, s->hstage, (size_t)nh, "the T_max history"));
-  double *per[6] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves};
-  for (int k = 0; k < 6; ++k)
+  double *per[7] = {s->peak, s->heat_up, s->cool_down, s->start_tmax, s->stage_steps, s->stage_solves, s->event_time};
+  for (int k = 0; k < 7; ++k)
     R2I2_CALL(r2i2_ckpt_get_doubles(in, per[k], (size_t)ns, "the per-stage results"));
   R2I2_CALL(get_ints(in, s->ran, (size_t)ns, "the per-stage results"));
   for (int k = 0; k < 3; ++k) {

@@ -1,3 +1,17 @@
+/* r2i2 — the cool-down study: per drive value of the case's heater, the heat-up time,
+ * the steady peak temperature and seal width, and the time to cool to a temperature.
+ *
+ * Two sweeps over the drive of the first heating stage:
+ *   transient (CASE/sweep/NNN): the schedule as written up to the cooling stage after
+ *     the heating, that stage made `until: cooled` at the cool-down temperature, the
+ *     points stopped before the first inflation after the heating;
+ *   steady (CASE/sweep-steady/NNN): the heating stage made `until: steady`, stopped
+ *     after it (one Newton solve per point).
+ * The cool-down temperature is the cooling stage's until_temperature when it has one
+ * (the case or --set 'stages[K].until_temperature=60 degC' gives it), else the seal's set
+ * temperature for a full bond under the case's peel load, else the flow onset. A point
+ * that fails is marked in the table, the CSV and the plot with its reason, and the study
+ * returns R2I2_NUMERIC after writing them when any point failed. */
 #include "study/cooldown.h"
 
 #include <errno.h>
@@ -10,186 +24,333 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "io/summary.h"
+#include "physics/seal/seal.h"
 #include "plot/plot.h"
 #include "study/study.h"
 
-enum { MAX_POWERS = 64, NQ = 4 };
+enum { MAX_DRIVES = 64, NQ = 8 };
 
-/* "1,3,5,7 W" -> "1 W,3 W,5 W,7 W" with every value checked as a power. */
-static int expand_powers(const char *text, char *out, size_t n, double *si, int *count)
+/* "1,3,5,7 W" (or V, or A): the values in SI and their kind, from the unit of each (a
+ * value without a unit takes the last one's); all values must be of one kind. */
+static int expand_drives(const char *text, double *si, r2i2_drive_kind *kind, char unit_out[8], int *count)
 {
   char buf[1024];
   R2I2_CHECK(strlen(text) < sizeof buf, R2I2_USAGE, "--power '%s': too long", text);
   snprintf(buf, sizeof buf, "%s", text);
-  char *items[MAX_POWERS];
+  char *items[MAX_DRIVES];
   int k = 0;
   char *save = NULL;
   for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-    R2I2_CHECK(k < MAX_POWERS, R2I2_USAGE, "--power '%s': more than %d values", text, MAX_POWERS);
+    R2I2_CHECK(k < MAX_DRIVES, R2I2_USAGE, "--power '%s': more than %d values", text, MAX_DRIVES);
     while (*t == ' ')
       ++t;
     items[k++] = t;
   }
   R2I2_CHECK(k >= 1, R2I2_USAGE, "--power '%s': no values", text);
-  /* the unit of the last value */
   char *end = NULL;
   (void)strtod(items[k - 1], &end);
   const char *unit = end;
   while (*unit == ' ')
     ++unit;
-  R2I2_CHECK(*unit, R2I2_UNIT, "--power '%s': \"%s\" has no unit; write powers such as \"1,3,5 W\"", text, items[k - 1]);
-  size_t len = 0;
+  R2I2_CHECK(*unit, R2I2_UNIT, "--power '%s': \"%s\" has no unit; write drives such as \"1,3,5 W\", \"0.5,1 V\" or "
+             "\"2,3 A\"", text, items[k - 1]);
+  static const r2i2_quantity qs[3] = {R2I2_Q_POWER, R2I2_Q_VOLTAGE, R2I2_Q_CURRENT};
+  static const r2i2_drive_kind ks[3] = {R2I2_DRIVE_POWER, R2I2_DRIVE_VOLTAGE, R2I2_DRIVE_CURRENT};
+  static const char *const us[3] = {"W", "V", "A"};
+  int which = -1;
   for (int i = 0; i < k; ++i) {
-    char v[128];
+    char v[160];
     char *e = NULL;
     (void)strtod(items[i], &e);
     while (e && *e == ' ')
       ++e;
     snprintf(v, sizeof v, "%s%s%s", items[i], e && *e ? "" : " ", e && *e ? "" : unit);
-    if (r2i2_quantity_parse(v, R2I2_Q_POWER, &si[i]) < 0)
-      return r2i2_error_prefix(R2I2_UNIT, "--power '%s': ", text);
-    int w = snprintf(out + len, len < n ? n - len : 0, "%s%s", i ? "," : "", v);
-    R2I2_CHECK(w >= 0 && len + (size_t)w < n, R2I2_USAGE, "--power '%s': too long", text);
-    len += (size_t)w;
+    int got = -1;
+    for (int q = 0; q < 3 && got < 0; ++q)
+      if (r2i2_quantity_parse(v, qs[q], &si[i]) == 0)
+        got = q;
+    r2i2_error_clear();
+    R2I2_CHECK(got >= 0, R2I2_UNIT, "--power '%s': \"%s\" is not a power, voltage or current", text, v);
+    R2I2_CHECK(which < 0 || got == which, R2I2_USAGE, "--power '%s': \"%s\" is a %s, the others %ss: one kind of "
+               "drive per study", text, v, got == 0 ? "power" : got == 1 ? "voltage" : "current",
+               which == 0 ? "power" : which == 1 ? "voltage" : "current");
+    R2I2_CHECK(si[i] > 0, R2I2_USAGE, "--power '%s': \"%s\" must be positive", text, v);
+    which = got;
   }
+  *kind = ks[which];
+  snprintf(unit_out, 8, "%s", us[which]);
   *count = k;
   return 0;
 }
 
-int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_sweep_opts *o, r2i2_log *log,
-                        r2i2_sweep_report *rep)
+/* The reason a point failed: the `reason:` line its INCOMPLETE note holds. */
+static void failure_reason(const char *case_dir, const char *folder, int k, int status, char *out, size_t n)
 {
-  /* which stage heats, which heater, which stage cools */
+  char path[1400], line[2048];
+  snprintf(path, sizeof path, "%s/%s/%03d/results.failed/INCOMPLETE", case_dir, folder, k);
+  snprintf(out, n, "exit status %d (no INCOMPLETE note in %s/%03d/results.failed)", status, folder, k);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return;
+  while (fgets(line, sizeof line, f))
+    if (!strncmp(line, "reason: ", 8)) {
+      line[strcspn(line, "\n")] = 0;
+      snprintf(out, n, "%.*s", (int)n - 1, line + 8);
+      break;
+    }
+  fclose(f);
+}
+
+typedef struct {
+  int heat, cool, heater;
+  char heat_name[64], cool_name[64], heater_name[64], stop[96];
+  double t_cool;             /* K */
+  double cool_duration;      /* s: the cooling stage's longest */
+  int keep_until;            /* the cooling stage ends on until: set (the seal decides): left as it is */
+  char t_cool_from[320];     /* where it came from */
+} cooldown_plan;
+
+static int plan_study(const char *case_dir, const r2i2_sweep_opts *o, r2i2_log *log, cooldown_plan *p)
+{
+  memset(p, 0, sizeof *p);
   r2i2_case *c = NULL;
   R2I2_CALL(r2i2_case_load(case_dir, o->nsets, o->sets, log, &c));
-  int heat = -1, heater = -1, rc = 0;
-  for (int s = 0; s < c->nstages && heat < 0; ++s)
+  int rc = 0;
+  p->heat = p->heater = -1;
+  for (int s = 0; s < c->nstages && rc == 0; ++s)
     for (int h = 0; h < c->layout.nheaters; ++h)
       if (c->stages[s].drive[h].kind != R2I2_DRIVE_OFF) {
-        if (heat < 0) {
-          heat = s;
-          heater = h;
-        } else {
+        if (p->heat < 0) {
+          p->heat = s;
+          p->heater = h;
+        } else if (s == p->heat) {
           rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
                               "%s: stage '%s' drives more than one heater; study cooldown varies one (use sweep)",
                               c->file, c->stages[s].name);
         }
       }
-  if (rc == 0 && heat < 0)
+  if (rc == 0 && p->heat < 0)
     rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__, "%s: no stage drives a heater: nothing to study",
                         c->file);
-  if (rc == 0 && heat + 1 >= c->nstages)
+  if (rc == 0 && p->heat + 1 >= c->nstages)
     rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
                         "%s: the heating stage '%s' is the last one; a cool-down study needs a stage after it",
-                        c->file, c->stages[heat].name);
-  if (rc < 0) {
-    r2i2_case_destroy(&c);
-    return rc;
+                        c->file, c->stages[p->heat].name);
+  if (rc == 0) {
+    p->cool = p->heat + 1;
+    const r2i2_stage *cs = &c->stages[p->cool];
+    for (int h = 0; h < c->layout.nheaters && rc == 0; ++h)
+      if (cs->drive[h].kind != R2I2_DRIVE_OFF)
+        rc = r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__,
+                            "%s: stage '%s' after the heating drives heater '%s'; the cool-down stage must be "
+                            "unpowered", c->file, cs->name, c->layout.heaters[h].name);
   }
-  char hs[64], cs[64], hn[64], stop[96] = "";
-  snprintf(hs, sizeof hs, "%s", c->stages[heat].name);
-  snprintf(cs, sizeof cs, "%s", c->stages[heat + 1].name);
-  snprintf(hn, sizeof hn, "%s", c->layout.heaters[heater].name);
-  /* the transition times are over once the laminate has cooled under vacuum: the points
-   * stop before the first inflation after the heating (no membrane is built for them) */
-  for (int s = heat + 2; s < c->nstages && !stop[0]; ++s)
-    if (c->stages[s].pressure > 0)
-      snprintf(stop, sizeof stop, "stop_after=%s", c->stages[s - 1].name);
+  if (rc == 0) {
+    const r2i2_stage *cs = &c->stages[p->cool];
+    snprintf(p->heat_name, sizeof p->heat_name, "%s", c->stages[p->heat].name);
+    snprintf(p->cool_name, sizeof p->cool_name, "%s", cs->name);
+    snprintf(p->heater_name, sizeof p->heater_name, "%s", c->layout.heaters[p->heater].name);
+    p->cool_duration = cs->duration;
+    r2i2_seal_params sp;
+    double ts = NAN;
+    if (r2i2_seal_params_from_case(c, &sp) == 0)
+      ts = r2i2_seal_set_temperature(&sp, 1.0);
+    r2i2_error_clear();
+    p->keep_until = cs->until == R2I2_UNTIL_SET;
+    if (cs->until == R2I2_UNTIL_COOLED) {
+      p->t_cool = cs->until_temperature;
+      snprintf(p->t_cool_from, sizeof p->t_cool_from, "stage '%s' until_temperature", cs->name);
+    } else if (isfinite(ts)) {
+      p->t_cool = ts;
+      if (p->keep_until)
+        snprintf(p->t_cool_from, sizeof p->t_cool_from, "stage '%s' ends on until: set, which the seal physics decides; "
+                 "a full bond sets below this under the peel load %.4g J/m^2", cs->name, sp.load);
+      else
+        snprintf(p->t_cool_from, sizeof p->t_cool_from, "the seal's set temperature (full bond, peel load %.4g J/m^2)",
+                 sp.load);
+    } else {
+      p->t_cool = r2i2_material_value(&c->materials[R2I2_CARD_BOND], "flow_onset");
+      snprintf(p->t_cool_from, sizeof p->t_cool_from, "the bond's flow onset (the seal sets at no temperature of its "
+               "peel table)");
+    }
+    /* the transition times are over once the laminate has cooled under vacuum: the
+     * points stop before the first inflation after the heating */
+    snprintf(p->stop, sizeof p->stop, "stop_after=%s", p->cool_name);
+  }
   r2i2_case_destroy(&c);
+  return rc;
+}
 
-  char values[2048], param[2200];
-  double P[MAX_POWERS];
-  int np = 0;
-  R2I2_CALL(expand_powers(powers, values, sizeof values, P, &np));
-  snprintf(param, sizeof param, "stages[%d].heaters.%s=%s", heat, hn, values);
-  char keys[NQ][200];
-  snprintf(keys[0], sizeof keys[0], "stages.%s.electrothermal.heat_up_time", hs);
-  snprintf(keys[1], sizeof keys[1], "stages.%s.electrothermal.cool_down_time", cs);
-  snprintf(keys[2], sizeof keys[2], "seal.formation.set_after_power_off");
-  snprintf(keys[3], sizeof keys[3], "seal.formation.total");
-  static const char *const labels[NQ] = {"heat-up (to the flow onset)", "cool-down (below the flow onset)",
-                                         "set after power off", "total: power on to set"};
-  r2i2_sweep_opts so = *o;
-  const char *sets[R2I2_STUDY_MAX_SETS];
-  if (stop[0]) {
-    R2I2_CHECK(o->nsets < R2I2_STUDY_MAX_SETS, R2I2_USAGE, "study cooldown: too many --set options (at most %d)",
-               R2I2_STUDY_MAX_SETS - 1);
-    for (int i = 0; i < o->nsets; ++i)
-      sets[i] = o->sets[i];
-    sets[o->nsets] = stop;
-    so.nsets = o->nsets + 1;
-    so.sets = sets;
-    r2i2_log_info(log, "study cooldown: every point runs with %s (the later stages do not change the transition "
-                  "times)", stop);
+/* One sweep over the drives: point k runs with sets[k] (after the options' sets). */
+static int run_points(const char *case_dir, const r2i2_sweep_opts *o, const char *folder, int np,
+                      char (*sets)[4][200], int nsets, r2i2_log *log, int *status, r2i2_sweep_report *rep)
+{
+  r2i2_sweep_point pts[MAX_DRIVES];
+  for (int k = 0; k < np; ++k) {
+    pts[k].nsets = nsets;
+    for (int j = 0; j < nsets; ++j)
+      pts[k].sets[j] = sets[k][j];
   }
-  so.nreport = NQ;
-  for (int q = 0; q < NQ; ++q)
-    so.report[q] = keys[q];
-  const char *params[1] = {param};
-  R2I2_CALL(r2i2_sweep_run(case_dir, 1, params, &so, log, rep));
+  r2i2_sweep_opts so = *o;
+  so.folder = folder;
+  so.nreport = 0;
+  return r2i2_sweep_points(case_dir, np, pts, &so, log, status, rep);
+}
+
+int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_sweep_opts *o, r2i2_log *log,
+                        r2i2_sweep_report *rep)
+{
+  cooldown_plan p;
+  R2I2_CALL(plan_study(case_dir, o, log, &p));
+  double x[MAX_DRIVES];
+  r2i2_drive_kind kind;
+  char unit[8];
+  int np = 0;
+  R2I2_CALL(expand_drives(drives, x, &kind, unit, &np));
+  static char sets[MAX_DRIVES][4][200];
+  for (int k = 0; k < np; ++k) {
+    snprintf(sets[k][0], sizeof sets[k][0], "stages[%d].heaters.%s=%.17g %s", p.heat, p.heater_name, x[k], unit);
+    snprintf(sets[k][1], sizeof sets[k][1], "%s", p.stop);
+    snprintf(sets[k][2], sizeof sets[k][2], "stages[%d].until=cooled", p.cool);
+    snprintf(sets[k][3], sizeof sets[k][3], "stages[%d].until_temperature=%.17g K", p.cool, p.t_cool);
+  }
+  r2i2_log_info(log, "study cooldown: cool-down to %.2f K (%.2f degC), from %s; every point runs with %s (the later "
+                "stages do not change the transition times)", p.t_cool, p.t_cool - 273.15, p.t_cool_from, p.stop);
+  int st_tr[MAX_DRIVES], st_ss[MAX_DRIVES];
+  R2I2_CALL(run_points(case_dir, o, "sweep", np, sets, p.keep_until ? 2 : 4, log, st_tr, rep));
+  for (int k = 0; k < np; ++k) {
+    snprintf(sets[k][1], sizeof sets[k][1], "stages[%d].until=steady", p.heat);
+    snprintf(sets[k][2], sizeof sets[k][2], "stop_after=%s", p.heat_name);
+  }
+  r2i2_sweep_report rs;
+  R2I2_CALL(run_points(case_dir, o, "sweep-steady", np, sets, 3, log, st_ss, &rs));
+  rep->nrun += rs.nrun;
+  rep->nreused += rs.nreused;
+  rep->nfailed += rs.nfailed;
+  rep->npoints += rs.npoints;
   if (!rep->root)
     return 0; /* rank 0 writes the study's table */
 
-  /* the study's own table and figure */
-  double y[NQ][MAX_POWERS];
-  int have[NQ] = {0};
+  /* per point: heat-up, cool-down (transient); steady peak, width, power, resistance */
+  char keys[NQ][200];
+  snprintf(keys[0], sizeof keys[0], "stages.%s.electrothermal.heat_up_time", p.heat_name);
+  snprintf(keys[1], sizeof keys[1], "stages.%s.end", p.cool_name); /* minus its start, below */
+  snprintf(keys[2], sizeof keys[2], "stages.%s.electrothermal.peak_temperature", p.heat_name);
+  snprintf(keys[3], sizeof keys[3], "stages.%s.electrothermal.%s.width_above_flow_onset", p.heat_name, p.heater_name);
+  snprintf(keys[4], sizeof keys[4], "stages.%s.electrothermal.%s.power", p.heat_name, p.heater_name);
+  snprintf(keys[5], sizeof keys[5], "stages.%s.electrothermal.%s.resistance", p.heat_name, p.heater_name);
+  /* the seal's own times when the case runs the seal (transient points) */
+  snprintf(keys[6], sizeof keys[6], "seal.formation.set_after_power_off");
+  snprintf(keys[7], sizeof keys[7], "seal.formation.total");
+  static double y[NQ][MAX_DRIVES];
+  static char why[MAX_DRIVES][600];
+  int nbad = 0;
   for (int k = 0; k < np; ++k) {
-    char path[1300];
-    snprintf(path, sizeof path, "%s/sweep/%03d/results/summary.json", case_dir, k);
-    r2i2_scalar_list l;
-    int ok = r2i2_summary_read_scalars(path, &l) == 0;
-    r2i2_error_clear();
+    why[k][0] = 0;
     for (int q = 0; q < NQ; ++q) {
-      const r2i2_scalar *x = ok ? r2i2_scalar_find(&l, keys[q]) : NULL;
-      y[q][k] = x ? x->value : NAN;
-      have[q] |= x && isfinite(x->value);
+      int steady = q >= 2 && q < 6, status = steady ? st_ss[k] : st_tr[k];
+      y[q][k] = NAN;
+      if (status)
+        continue;
+      char path[1400];
+      snprintf(path, sizeof path, "%s/%s/%03d/results/summary.json", case_dir, steady ? "sweep-steady" : "sweep", k);
+      r2i2_scalar_list l;
+      if (r2i2_summary_read_scalars(path, &l) == 0) {
+        const r2i2_scalar *s = r2i2_scalar_find(&l, keys[q]);
+        y[q][k] = s ? s->value : NAN;
+        if (q == 1) {
+          /* the cooling stage ran from its start to its event: end - start, when it
+           * ended before its duration */
+          char sk[200];
+          snprintf(sk, sizeof sk, "stages.%s.start", p.cool_name);
+          const r2i2_scalar *t0 = r2i2_scalar_find(&l, sk);
+          y[q][k] = t0 && y[q][k] - t0->value < p.cool_duration * (1 - 1e-12) ? y[q][k] - t0->value : NAN;
+        }
+        r2i2_scalar_list_free(&l);
+      }
+      r2i2_error_clear();
     }
-    if (ok)
-      r2i2_scalar_list_free(&l);
+    if (st_tr[k] || st_ss[k]) {
+      char r[560];
+      failure_reason(case_dir, st_tr[k] ? "sweep" : "sweep-steady", k, st_tr[k] ? st_tr[k] : st_ss[k], r, sizeof r);
+      snprintf(why[k], sizeof why[k], "%s run failed: %s", st_tr[k] ? "transient" : "steady", r);
+      ++nbad;
+    } else if (isnan(y[1][k])) {
+      snprintf(why[k], sizeof why[k], "stage '%s' ran its whole duration: the laminate did not cool %s",
+               p.cool_name, p.keep_until ? "until the seal set" : "to the threshold");
+    } else if (isnan(y[0][k])) {
+      snprintf(why[k], sizeof why[k], "the hottest point never reached the flow onset in stage '%s'", p.heat_name);
+    }
   }
+
   char path[1300];
   snprintf(path, sizeof path, "%s/sweep/cooldown.csv", case_dir);
   FILE *f = fopen(path, "w");
   R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(f, "power [W],heat_up [s],cool_down [s],set_after_power_off [s],total [s]\n");
-  printf("\ncool-down study of heater '%s' (stage '%s' heats, '%s' cools)\n", hn, hs, cs);
-  printf("%10s %14s %14s %14s %14s\n", "power [W]", "heat-up [s]", "cool-down [s]", "set after [s]", "total [s]");
-  int missing[NQ] = {0};
+  fprintf(f, "drive [%s],heat_up [s],cool_down [s],steady_peak [K],steady_width_above_flow_onset [m],"
+          "steady_power [W],steady_resistance [ohm],set_after_power_off [s],total [s],cool_down_threshold [K],status,"
+          "note\n", unit);
+  printf("\ncool-down study of heater '%s' (stage '%s' heats, '%s' cools to %.2f K = %.2f degC, from %s)\n",
+         p.heater_name, p.heat_name, p.cool_name, p.t_cool, p.t_cool - 273.15, p.t_cool_from);
+  printf("%10s %12s %14s %14s %16s %8s\n", unit[0] == 'W' ? "power [W]" : unit[0] == 'V' ? "voltage [V]" : "current [A]",
+         "heat-up [s]", "cool-down [s]", "steady T [K]", "steady width [mm]", "status");
   for (int k = 0; k < np; ++k) {
-    fprintf(f, "%.10g", P[k]);
-    printf("%10.4g", P[k]);
+    int bad = st_tr[k] || st_ss[k];
+    fprintf(f, "%.10g", x[k]);
+    printf("%10.4g", x[k]);
+    static const int widths[4] = {12, 14, 14, 16};
     for (int q = 0; q < NQ; ++q) {
-      if (isfinite(y[q][k])) {
+      if (isfinite(y[q][k]))
         fprintf(f, ",%.10g", y[q][k]);
-        printf(" %14.4g", y[q][k]);
-      } else {
+      else
         fprintf(f, ",");
-        printf(" %14s", "-");
-        missing[q] = 1;
+      int failed_q = q < 2 || q >= 6 ? st_tr[k] : st_ss[k]; /* the sweep this column comes from failed */
+      if (q < 4) {
+        if (isfinite(y[q][k]))
+          printf(" %*.*f", widths[q], q == 2 ? 2 : 3, q == 3 ? 1e3 * y[q][k] : y[q][k]);
+        else
+          printf(" %*s", widths[q], failed_q ? "FAILED" : "-");
       }
     }
-    fputc('\n', f);
-    printf("\n");
+    char note[640];
+    snprintf(note, sizeof note, "%.600s", why[k]);
+    for (char *c = note; *c; ++c)
+      if (*c == '"')
+        *c = '\'';
+    fprintf(f, ",%.10g,%s,\"%s\"\n", p.t_cool, bad ? "failed" : "ok", note);
+    printf(" %8s\n", bad ? "FAILED" : "ok");
   }
-  /* why a time is missing: say it once under the table */
-  if (missing[0])
-    printf("heat-up -: the heater never reached the flow onset in stage '%s'\n", hs);
-  if (missing[1])
-    printf("cool-down -: stage '%s' ended (e.g. on until: set) before the laminate cooled below the flow onset\n", cs);
-  if (missing[2] || missing[3])
-    printf("set -: the seal did not set (or the case does not ask for seal outputs)\n");
+  for (int k = 0; k < np; ++k)
+    if (why[k][0])
+      printf("  %.4g %s: %s\n", x[k], unit, why[k]);
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
-  r2i2_series ser[NQ];
+
+  /* the figure: failed points marked (the threshold and the failed drives in the title) */
+  static const char *const labels[2] = {"heat-up (to the flow onset)", "cool-down (to the threshold)"};
+  r2i2_series ser[2];
   int ns = 0;
-  for (int q = 0; q < NQ; ++q)
-    if (have[q])
-      ser[ns++] = (r2i2_series){np, P, y[q], labels[q], 1};
-  if (ns > 0) {
-    snprintf(path, sizeof path, "%s/sweep/cooldown.png", case_dir);
-    char title[256];
-    snprintf(title, sizeof title, "transition times against the power of heater '%s'", hn);
-    r2i2_plot_opts po = {title, "heater power [W]", "time [s]", 0, 0, 0, 0};
-    R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
+  for (int q = 0; q < 2; ++q) {
+    int any = 0;
+    for (int k = 0; k < np; ++k)
+      any |= isfinite(y[q][k]);
+    if (any)
+      ser[ns++] = (r2i2_series){np, x, y[q], labels[q], 1};
   }
+  char title[512], failed[256] = "";
+  size_t len = 0;
+  for (int k = 0; k < np && len < sizeof failed; ++k)
+    if (st_tr[k] || st_ss[k])
+      len += (size_t)snprintf(failed + len, sizeof failed - len, "%s%.4g", len ? ", " : "", x[k]);
+  snprintf(title, sizeof title, "heater '%s': cool-down to %.1f degC%s%s%s", p.heater_name, p.t_cool - 273.15,
+           nbad ? "; FAILED at " : "", failed, nbad ? (unit[0] == 'W' ? " W" : unit[0] == 'V' ? " V" : " A") : "");
+  char xl[64];
+  snprintf(xl, sizeof xl, "heater %s [%s]", unit[0] == 'W' ? "power" : unit[0] == 'V' ? "voltage" : "current", unit);
+  snprintf(path, sizeof path, "%s/sweep/cooldown.png", case_dir);
+  r2i2_plot_opts po = {title, xl, "time [s]", 0, 0, 0, 0};
+  if (ns > 0)
+    R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
+  (void)kind;
+  R2I2_CHECK(nbad == 0, R2I2_NUMERIC, "study cooldown: %d of %d drive values failed (marked in the table, %s/sweep/"
+             "cooldown.csv and the plot)", nbad, np, case_dir);
   return 0;
 }
