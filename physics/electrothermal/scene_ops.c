@@ -543,8 +543,10 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->y, (size_t)et->neq));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->temperature, (size_t)et->nnodes));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->joule, (size_t)et->ntri));
-  double v[8] = {et->stored_stage0, et->stored_prev, et->stage, et->t, et->event_fired, et->t_sample,
-                 et->t_last_sample, (double)et->resolves};
+  double v[18] = {et->stored_stage0, et->stored_prev, et->stage, et->t, et->event_fired, et->t_sample,
+                  et->t_last_sample, (double)et->resolves, et->energy_prev[0], et->energy_prev[1],
+                  et->energy_prev[2], et->energy_prev[3], (double)et->stat_prev[0], (double)et->stat_prev[1],
+                  (double)et->stat_prev[2], (double)et->resolves_stage0, et->cross_up, et->cross_down};
   R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
   for (int h = 0; h < et->nh; ++h) {
     const et_heater *H = &et->heaters[h];
@@ -579,8 +581,15 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->y, (size_t)et->neq, "the electrothermal state"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->temperature, (size_t)et->nnodes, "the temperatures"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->joule, (size_t)et->ntri, "the Joule heat"));
-  double v[8];
+  double v[18];
   R2I2_CALL(r2i2_ckpt_get(in, v, sizeof v, "the electrothermal clock"));
+  for (int k = 0; k < ET_NENERGY; ++k)
+    et->energy_prev[k] = v[8 + k];
+  for (int k = 0; k < 3; ++k)
+    et->stat_prev[k] = (long)v[12 + k];
+  et->resolves_stage0 = (long)v[15];
+  et->cross_up = v[16];
+  et->cross_down = v[17];
   et->stored_stage0 = v[0];
   et->stored_prev = v[1];
   et->stage = (int)v[2];
@@ -636,6 +645,7 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
     int64_t c;
     R2I2_CALL(r2i2_ckpt_get_i64(in, &c, "the integrator counts"));
     s->cv_saved[k] = (long)c;
+    et->stat_prev[k] = (long)c; /* the integrator starts afresh: the totals so far are all in the past */
   }
   s->cv_saved_valid = 1;
   int64_t off;
