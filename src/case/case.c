@@ -437,7 +437,7 @@ static void solver_defaults(r2i2_solver_settings *s)
   s->checkpoint_interval = 30.0;
   s->checkpoint_steps = 0;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, {R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_CONSTANT},
-                                       1e-3, 1e-6, 1e-3, 0.5, 4};
+                                       1e-3, 1e-6, 1e-3, 0.5, 4, 1};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
                                           R2I2_CHAMBERS_CONNECTED, 1, 0};
@@ -505,8 +505,11 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                                  R2I2_OPTIONAL, &s->thermal.max_step, NULL));
     R2I2_CALL(r2i2_read_int(t, "layers", "solver.electrothermal.layers", R2I2_OPTIONAL, 1, 64, &layers, NULL));
     s->thermal.layers = (int)layers;
+    long order = s->thermal.order;
+    R2I2_CALL(r2i2_read_int(t, "order", "solver.electrothermal.order", R2I2_OPTIONAL, 1, 2, &order, NULL));
+    s->thermal.order = (int)order;
     R2I2_CALL(r2i2_reader_close_map(t, "solver.electrothermal",
-                                    (const char *const[]){"fidelity", "convection", "sigma_tolerance", "rtol", "atol", "max_step", "layers", NULL}));
+                                    (const char *const[]){"fidelity", "convection", "sigma_tolerance", "rtol", "atol", "max_step", "layers", "order", NULL}));
   }
   r2i2_node *se = r2i2_node_get(sv, "seal");
   if (se) {

@@ -86,6 +86,7 @@ typedef struct {
   double atol;              /* absolute temperature tolerance, K */
   double max_step;          /* s */
   int layers;               /* through-thickness cells per sheet for "layered" */
+  int order;                /* "sheet" heat elements: 1 linear, 2 quadratic */
 } r2i2_thermal_settings;
 
 typedef struct {
