@@ -97,7 +97,13 @@ struct r2i2_et {
   double *edge_len;           /* nnodes: half the outline edge length at each node, m */
   /* the sheet model: CSR conductance on the node adjacency */
   int *rowptr, *colind, *diag;/* nnodes+1, nnz, nnodes */
-  int *kmap;                  /* 9 ntri: CSR index of (i, j) */
+  int *kmap;                  /* npe^2 ntri: CSR index of (i, j) */
+  /* heat elements (`sheet`): order 1 (P1, the mesh nodes) or 2 (P2: the mesh nodes, then a
+   * dof at every edge's middle); the other fidelities are P1 */
+  int order, npe;             /* order, dofs per triangle (3 or 6) */
+  int nd;                     /* heat dofs per level: nnodes (P1) or nnodes + nedge (P2) */
+  int *tdof;                  /* npe ntri: the triangles' dofs (vertices, then edges (v_k, v_k+1)) */
+  int nedge, *edge_v;         /* P2: edges and their end nodes (sorted (min, max)) */
   double *kval;               /* levels x nnz, W/K */
   /* `sheet`: consistent (Galerkin) matrices on the same CSR pattern: capacity J/K, the
    * exposed top and bottom face areas m^2 (2 nnz), radiation sigma_SB eps area W/K^4 and
@@ -167,6 +173,8 @@ int et_heater_solve(r2i2_et *et, int h);
 void et_heater_drive(et_heater *H, const r2i2_drive *d);
 
 /* heat (heat.c) */
+/* The heat dofs of `order` (1 | 2) on the mesh: tdof, nd, the P2 edges. */
+int et_dofs_build(r2i2_et *et, int order);
 int et_sheet_build(r2i2_et *et);
 void et_sheet_free(r2i2_et *et);
 /* Coefficients and nodal sums for a stage's contact state. */
@@ -255,7 +263,8 @@ const double *et_ida_state(const et_ida *s);
 void et_ida_stats(const et_ida *s, long *steps, long *res_evals, long *jac_evals);
 
 /* probes (probe.c): the node field T at (px, py) in triangle tri, from a quadratic fitted
- * to the nodes of the patch around the triangle (exact for quadratics). */
+ * to the nodes of the patch around the triangle (exact for quadratics); with P2 heat
+ * elements the state's own quadratic field (T unused). */
 double et_point_value(const r2i2_et *et, const double *T, int tri, double px, double py);
 
 /* Sort (i, j) pairs (row-major, or column-major for CSC) and drop repeats in place;

@@ -52,15 +52,87 @@ static int outline_edges(r2i2_et *et, int *pairs)
   return 0;
 }
 
+static int cmp_triple(const void *a, const void *b)
+{
+  const int *p = a, *q = b;
+  if (p[0] != q[0])
+    return p[0] < q[0] ? -1 : 1;
+  return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+int et_dofs_build(r2i2_et *et, int order)
+{
+  const r2i2_mesh *m = et->m;
+  size_t nt = (size_t)m->ntri;
+  et->order = order;
+  et->npe = order == 2 ? 6 : 3;
+  et->tdof = malloc((size_t)et->npe * nt * sizeof *et->tdof);
+  R2I2_CHECK(et->tdof, R2I2_MEMORY, "cannot allocate the element dofs of %d triangles", m->ntri);
+  for (size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+      et->tdof[et->npe * t + k] = m->tri[3 * t + k];
+  et->nd = m->nnodes;
+  if (order != 2)
+    return 0;
+  /* P2: a dof at the middle of every edge, numbered after the vertices in the order of
+   * the sorted (min, max) vertex pairs; local node 3 + k sits on edge (v_k, v_k+1) */
+  int *tr = malloc(3 * 3 * nt * sizeof *tr);
+  R2I2_CHECK(tr, R2I2_MEMORY, "cannot allocate the edges of %d triangles", m->ntri);
+  for (size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = m->tri[3 * t + k], b = m->tri[3 * t + (k + 1) % 3], *e = &tr[3 * (3 * t + k)];
+      e[0] = a < b ? a : b;
+      e[1] = a < b ? b : a;
+      e[2] = (int)(3 * t + (size_t)k);
+    }
+  qsort(tr, 3 * nt, 3 * sizeof *tr, cmp_triple);
+  int ne = 0;
+  for (size_t k = 0; k < 3 * nt; ++k)
+    ne += k == 0 || tr[3 * k] != tr[3 * (k - 1)] || tr[3 * k + 1] != tr[3 * (k - 1) + 1];
+  et->nedge = ne;
+  et->edge_v = malloc(2 * (size_t)ne * sizeof *et->edge_v);
+  if (!et->edge_v) {
+    free(tr);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d edges", ne);
+  }
+  for (size_t k = 0, id = (size_t)-1; k < 3 * nt; ++k) {
+    if (k == 0 || tr[3 * k] != tr[3 * (k - 1)] || tr[3 * k + 1] != tr[3 * (k - 1) + 1]) {
+      ++id;
+      et->edge_v[2 * id] = tr[3 * k];
+      et->edge_v[2 * id + 1] = tr[3 * k + 1];
+    }
+    int t = tr[3 * k + 2] / 3, kk = tr[3 * k + 2] % 3;
+    et->tdof[6 * t + 3 + kk] = m->nnodes + (int)id;
+  }
+  free(tr);
+  et->nd = m->nnodes + ne;
+  return 0;
+}
+
+/* The midpoint dof of the edge (a, b) (P2). */
+static int edge_dof(const r2i2_et *et, int a, int b)
+{
+  int lo = 0, hi = et->nedge - 1, x = a < b ? a : b, y = a < b ? b : a;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    const int *e = &et->edge_v[2 * mid];
+    if (e[0] < x || (e[0] == x && e[1] < y))
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return et->nnodes + lo;
+}
+
 int et_sheet_build(r2i2_et *et)
 {
   const r2i2_mesh *m = et->m;
-  size_t n = (size_t)m->nnodes, nt = (size_t)m->ntri;
-  int *pairs = malloc(2 * 9 * nt * sizeof *pairs);
+  size_t n = (size_t)m->nnodes, nt = (size_t)m->ntri, nd = (size_t)et->nd, pe = (size_t)et->npe;
+  int *pairs = malloc(2 * (pe * pe > 9 ? pe * pe : 9) * nt * sizeof *pairs);
   et->edge_len = calloc(n, sizeof *et->edge_len);
-  et->rowptr = calloc(n + 1, sizeof *et->rowptr);
-  et->diag = malloc(n * sizeof *et->diag);
-  et->kmap = malloc(9 * nt * sizeof *et->kmap);
+  et->rowptr = calloc(nd + 1, sizeof *et->rowptr);
+  et->diag = malloc(nd * sizeof *et->diag);
+  et->kmap = malloc(pe * pe * nt * sizeof *et->kmap);
   et->oe = malloc(2 * 3 * nt * sizeof *et->oe);
   et->oelen = malloc(3 * nt * sizeof *et->oelen);
   int rc = 0;
@@ -69,10 +141,10 @@ int et_sheet_build(r2i2_et *et)
   R2I2_CALL_GOTO(rc, done, outline_edges(et, pairs));
   int np = 0;
   for (size_t t = 0; t < nt; ++t)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        pairs[2 * np] = m->tri[3 * t + i];
-        pairs[2 * np + 1] = m->tri[3 * t + j];
+    for (size_t i = 0; i < pe; ++i)
+      for (size_t j = 0; j < pe; ++j) {
+        pairs[2 * np] = et->tdof[pe * t + i];
+        pairs[2 * np + 1] = et->tdof[pe * t + j];
         ++np;
       }
   int nu = et_sort_unique_pairs(pairs, np, 0);
@@ -83,16 +155,16 @@ int et_sheet_build(r2i2_et *et)
     et->colind[k] = pairs[2 * k + 1];
     et->rowptr[pairs[2 * k] + 1]++;
   }
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = 0; i < nd; ++i)
     et->rowptr[i + 1] += et->rowptr[i];
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = 0; i < nd; ++i)
     for (int k = et->rowptr[i]; k < et->rowptr[i + 1]; ++k)
       if (et->colind[k] == (int)i)
         et->diag[i] = k;
   for (size_t t = 0; t < nt; ++t)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        int r = m->tri[3 * t + i], col = m->tri[3 * t + j], lo = et->rowptr[r], hi = et->rowptr[r + 1] - 1;
+    for (size_t i = 0; i < pe; ++i)
+      for (size_t j = 0; j < pe; ++j) {
+        int r = et->tdof[pe * t + i], col = et->tdof[pe * t + j], lo = et->rowptr[r], hi = et->rowptr[r + 1] - 1;
         while (lo < hi) {
           int mid = (lo + hi) / 2;
           if (et->colind[mid] < col)
@@ -100,7 +172,7 @@ int et_sheet_build(r2i2_et *et)
           else
             hi = mid;
         }
-        et->kmap[9 * t + 3 * i + j] = lo;
+        et->kmap[pe * pe * t + pe * i + j] = lo;
       }
   if (et->fidelity == R2I2_FIDELITY_SHEET) {
     et->mval = calloc((size_t)nu, sizeof *et->mval);
@@ -108,7 +180,7 @@ int et_sheet_build(r2i2_et *et)
     et->rval = calloc((size_t)nu, sizeof *et->rval);
     et->eval = calloc((size_t)nu, sizeof *et->eval);
     et->jval = calloc((size_t)nu, sizeof *et->jval);
-    et->gnode = calloc(4 * n, sizeof *et->gnode);
+    et->gnode = calloc(4 * nd, sizeof *et->gnode);
     R2I2_CHECK_GOTO(rc, done, et->mval && et->fval && et->rval && et->eval && et->jval && et->gnode, R2I2_MEMORY,
                     "cannot allocate the consistent matrices (%d entries)", nu);
   }
@@ -133,6 +205,8 @@ void et_sheet_free(r2i2_et *et)
   free(et->eval);
   free(et->jval);
   free(et->gnode);
+  free(et->tdof);
+  free(et->edge_v);
 }
 
 /* CSR index of (r, c) on the node adjacency; the pair must be in it. */
@@ -228,6 +302,41 @@ static void layered_coefficients(r2i2_et *et, const r2i2_stage *st, const et_lam
     }
 }
 
+/* P2 on a straight triangle: stiffness S = int grad phi_a . grad phi_b, mass
+ * M = int phi_a phi_b and w = int phi_a, by the 6-point degree-4 rule (exact for both);
+ * local nodes 0-2 the vertices, 3 + k the middle of edge (v_k, v_k+1). */
+static void p2_element(const double *gx, const double *gy, double area, double S[36], double M[36], double w[6])
+{
+  static const double qa = 0.445948490915965, qb = 0.108103018168070, qc = 0.091576213509771, qd = 0.816847572980459;
+  static const double qw1 = 0.223381589678011, qw2 = 0.109951743655322;
+  const double L[6][3] = {{qb, qa, qa}, {qa, qb, qa}, {qa, qa, qb}, {qd, qc, qc}, {qc, qd, qc}, {qc, qc, qd}};
+  const double W[6] = {qw1, qw1, qw1, qw2, qw2, qw2};
+  memset(S, 0, 36 * sizeof *S);
+  memset(M, 0, 36 * sizeof *M);
+  memset(w, 0, 6 * sizeof *w);
+  for (int q = 0; q < 6; ++q) {
+    const double *l = L[q];
+    double phi[6], dx[6], dy[6];
+    for (int k = 0; k < 3; ++k) {
+      int k1 = (k + 1) % 3;
+      phi[k] = l[k] * (2 * l[k] - 1);
+      dx[k] = (4 * l[k] - 1) * gx[k];
+      dy[k] = (4 * l[k] - 1) * gy[k];
+      phi[3 + k] = 4 * l[k] * l[k1];
+      dx[3 + k] = 4 * (l[k] * gx[k1] + l[k1] * gx[k]);
+      dy[3 + k] = 4 * (l[k] * gy[k1] + l[k1] * gy[k]);
+    }
+    double wq = W[q] * area;
+    for (int a = 0; a < 6; ++a) {
+      w[a] += wq * phi[a];
+      for (int b = 0; b < 6; ++b) {
+        S[6 * a + b] += wq * (dx[a] * dx[b] + dy[a] * dy[b]);
+        M[6 * a + b] += wq * phi[a] * phi[b];
+      }
+    }
+  }
+}
+
 void et_sheet_coefficients(r2i2_et *et, int stage)
 {
   const r2i2_case *c = et->c;
@@ -249,15 +358,15 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
       side_top = c->layout.heaters[h].side == R2I2_SIDE_TOP;
       break;
     }
-  size_t n = (size_t)m->nnodes, nd = n * (size_t)et->levels;
+  size_t n = (size_t)m->nnodes, nd = (size_t)et->nd * (size_t)et->levels;
   memset(et->cap, 0, nd * sizeof *et->cap);
   memset(et->aface, 0, 2 * nd * sizeof *et->aface);
   memset(et->grad, 0, nd * sizeof *et->grad);
   memset(et->gedge, 0, nd * sizeof *et->gedge);
-  memset(et->gv, 0, nd * sizeof *et->gv);
-  memset(et->kval, 0, (size_t)et->rowptr[n] * (size_t)et->levels * sizeof *et->kval);
+  memset(et->gv, 0, n * (size_t)et->levels * sizeof *et->gv);
+  memset(et->kval, 0, (size_t)et->rowptr[et->nd] * (size_t)et->levels * sizeof *et->kval);
   if (et->mval) {
-    size_t nz = (size_t)et->rowptr[n];
+    size_t nz = (size_t)et->rowptr[et->nd];
     memset(et->mval, 0, nz * sizeof *et->mval);
     memset(et->fval, 0, 2 * nz * sizeof *et->fval);
     memset(et->rval, 0, nz * sizeof *et->rval);
@@ -275,6 +384,26 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
     laminate_kernel(&L, top, bottom, inflated && !sealed, side_top, cap, cond, ex, em);
     double a3 = et->g.area[t] / 3.0, a12 = et->g.area[t] / 12.0;
     const double *bx = &et->g.gx[3 * t], *by = &et->g.gy[3 * t];
+    if (et->npe == 6) {
+      double S[36], M[36], w[6];
+      p2_element(bx, by, et->g.area[t], S, M, w);
+      for (int i = 0; i < 6; ++i) {
+        int v = et->tdof[6 * t + i];
+        et->cap[v] += *cap * w[i];
+        et->aface[2 * v] += ex[0] * w[i];
+        et->aface[2 * v + 1] += ex[1] * w[i];
+        et->grad[v] += ET_STEFAN_BOLTZMANN * *em * w[i];
+        for (int j = 0; j < 6; ++j) {
+          int k = et->kmap[36 * t + 6 * i + j];
+          et->kval[k] += *cond * S[6 * i + j];
+          et->mval[k] += *cap * M[6 * i + j];
+          et->fval[2 * k] += ex[0] * M[6 * i + j];
+          et->fval[2 * k + 1] += ex[1] * M[6 * i + j];
+          et->rval[k] += ET_STEFAN_BOLTZMANN * *em * M[6 * i + j];
+        }
+      }
+      continue;
+    }
     for (int i = 0; i < 3; ++i) {
       int v = m->tri[3 * t + i];
       et->cap[v] += *cap * a3;
@@ -298,7 +427,16 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
     et->gedge[i] = et->h_edge * et->thickness * et->edge_len[i];
   /* edge convection with the 1D mass matrix len/6 (1 + delta_ij) on the outline edges */
   double he = et->h_edge * et->thickness;
-  for (int e = 0; et->mval && e < et->noe; ++e) {
+  for (int e = 0; et->npe == 6 && e < et->noe; ++e) {
+    /* P2: the 1D quadratic mass len/30 [4 2 -1; 2 16 2; -1 2 4] on (a, middle, b) */
+    int d[3] = {et->oe[2 * e], edge_dof(et, et->oe[2 * e], et->oe[2 * e + 1]), et->oe[2 * e + 1]};
+    static const double M1[9] = {4, 2, -1, 2, 16, 2, -1, 2, 4};
+    double w = he * et->oelen[e] / 30.0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        et->eval[csr_index(et, d[i], d[j])] += w * M1[3 * i + j];
+  }
+  for (int e = 0; et->mval && et->npe == 3 && e < et->noe; ++e) {
     int a = et->oe[2 * e], b = et->oe[2 * e + 1];
     double w = he * et->oelen[e] / 6.0;
     et->eval[et->diag[a]] += 2 * w;
@@ -311,7 +449,7 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
 void et_sources(r2i2_et *et)
 {
   const r2i2_mesh *m = et->m;
-  memset(et->src, 0, (size_t)m->nnodes * (size_t)et->levels * sizeof *et->src);
+  memset(et->src, 0, (size_t)et->nd * (size_t)et->levels * sizeof *et->src);
   memset(et->joule, 0, (size_t)m->ntri * sizeof *et->joule);
   for (int h = 0; h < et->nh; ++h) {
     const et_heater *H = &et->heaters[h];
@@ -321,8 +459,12 @@ void et_sources(r2i2_et *et)
       int t = H->elem[e];
       double q = v2 * H->q_unit[e];
       et->joule[t] += q;
-      for (int k = 0; k < 3; ++k)
-        et->src[m->tri[3 * t + k] * nl + lev] += q * et->g.area[t] / 3.0;
+      if (et->npe == 6) /* P2: the integral of a vertex function is 0, of an edge function A/3 */
+        for (int k = 3; k < 6; ++k)
+          et->src[et->tdof[6 * t + k]] += q * et->g.area[t] / 3.0;
+      else
+        for (int k = 0; k < 3; ++k)
+          et->src[m->tri[3 * t + k] * nl + lev] += q * et->g.area[t] / 3.0;
     }
   }
 }
@@ -535,7 +677,7 @@ double et_stored(const r2i2_et *et, const double *y)
     for (int h = 0; h < et->nh; ++h)
       s += et->lc[h] * (y[h] - et->t_amb);
   else
-    for (int i = 0; i < et->nnodes * et->levels; ++i)
+    for (int i = 0; i < et->nd * et->levels; ++i)
       s += et->cap[i] * (y[i] - et->t_amb);
   return s;
 }
@@ -603,7 +745,7 @@ int et_psolve(const double *r, double *z, void *user)
 static void face_g(r2i2_et *et, const double *y)
 {
   double ta = et->t_amb;
-  for (int j = 0; j < et->nnodes; ++j) {
+  for (int j = 0; j < et->nd; ++j) {
     double T = y[j], th = T - ta;
     for (int f = 0; f < 2; ++f) {
       double dh, h = et_face_h(&et->conv, f, T, ta, &dh, NULL);
@@ -620,7 +762,7 @@ static void sheet_flux(r2i2_et *et, const double *y, double *flux, double rate[E
   face_g(et, y);
   for (int k = 0; k < ET_NENERGY; ++k)
     rate[k] = 0;
-  for (int i = 0; i < et->nnodes; ++i) {
+  for (int i = 0; i < et->nd; ++i) {
     double ku = 0, conv = 0, rad = 0, edge = 0;
     for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
       int j = et->colind[p];
@@ -641,7 +783,7 @@ static void sheet_flux(r2i2_et *et, const double *y, double *flux, double rate[E
 int et_res(double t, const double *y, const double *yp, double *r, void *user)
 {
   r2i2_et *et = user;
-  int n = et->nnodes;
+  int n = et->nd;
   if (et_current_at(et, y) < 0)
     return -1;
   double rate[ET_NENERGY];
@@ -669,7 +811,7 @@ static inline double joule_slope(r2i2_drive_kind kind, double q, double tcr, dou
 void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric)
 {
   face_g(et, y);
-  for (int i = 0; i < et->nnodes; ++i)
+  for (int i = 0; i < et->nd; ++i)
     for (int p = et->rowptr[i]; p < et->rowptr[i + 1]; ++p) {
       int j = et->colind[p];
       double g0 = et->gnode[4 * j + 2], g1 = et->gnode[4 * j + 3], T = y[j], r4 = 4 * T * T * T;
@@ -696,8 +838,13 @@ void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric)
       double Te = (y[tri[3 * t]] + y[tri[3 * t + 1]] + y[tri[3 * t + 2]]) / 3.0;
       double f = fmax(1.0 + H->tcr * (Te - H->t_ref), 0.01);
       double c = joule_slope(st->drive[h].kind, v2 * H->q_unit[e], H->tcr, f) * et->g.area[t] / 9.0;
-      for (int k = 0; k < 9; ++k)
-        et->jval[et->kmap[9 * t + k]] -= c;
+      if (et->npe == 6) /* the source sits on the edge dofs (A/3 each), T_e on the vertices */
+        for (int i = 3; i < 6; ++i)
+          for (int j = 0; j < 3; ++j)
+            et->jval[et->kmap[36 * t + 6 * i + j]] -= c;
+      else
+        for (int k = 0; k < 9; ++k)
+          et->jval[et->kmap[9 * t + k]] -= c;
     }
   }
 }
@@ -705,7 +852,7 @@ void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric)
 int et_resjac(double t, double cj, const double *y, int64_t *rowptr, int64_t *colind, double *val, void *user)
 {
   r2i2_et *et = user;
-  int n = et->nnodes, nz = et->rowptr[n];
+  int n = et->nd, nz = et->rowptr[n];
   et_sheet_jacobian(et, cj, y, 0);
   for (int i = 0; i <= n; ++i)
     rowptr[i] = et->rowptr[i];

@@ -22,7 +22,7 @@ static int steady_matrix(r2i2_et *et);
 static int alloc_arrays(r2i2_et *et)
 {
   size_t n = (size_t)et->nnodes, nt = (size_t)et->ntri, nh = (size_t)et->nh, neq = (size_t)et->neq;
-  size_t nd = n * (size_t)et->levels;
+  size_t nd = (size_t)et->nd * (size_t)et->levels;
   et->cap = calloc(nd, sizeof(double));
   et->aface = calloc(2 * nd, sizeof(double));
   et->grad = calloc(nd, sizeof(double));
@@ -82,8 +82,12 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   et->levels = et->fidelity == R2I2_FIDELITY_LAYERED ? 2 * ts->layers + 2 : 1;
   et->h_contact = ET_CONTACT_CONDUCTANCE;
   et->sigma_tol = ts->sigma_tol;
-  et->neq = (et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nnodes * et->levels) + ET_NENERGY;
   int rc = 0;
+  R2I2_CHECK_GOTO(rc, fail, ts->order == 1 || et->fidelity == R2I2_FIDELITY_SHEET, R2I2_CASE,
+                  "solver.electrothermal.order %d is built for the 'sheet' fidelity only (this case has %s)", ts->order,
+                  fidelity_name(et->fidelity));
+  R2I2_CALL_GOTO(rc, fail, et_dofs_build(et, ts->order));
+  et->neq = (et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nd * et->levels) + ET_NENERGY;
   et->heaters = calloc((size_t)et->nh, sizeof *et->heaters);
   R2I2_CHECK_GOTO(rc, fail, et->heaters, R2I2_MEMORY, "cannot allocate %d heaters", et->nh);
   R2I2_CALL_GOTO(rc, fail, alloc_arrays(et));
@@ -107,7 +111,7 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   double atol_e = ts->atol * (ctot > 0 ? ctot : 1.0);
   if (et->fidelity == R2I2_FIDELITY_SHEET) {
     R2I2_CALL_GOTO(rc, fail, steady_matrix(et));
-    R2I2_CALL_GOTO(rc, fail, et_ida_create(et->neq, et->rowptr[et->nnodes] + ET_NENERGY, et->neq - ET_NENERGY,
+    R2I2_CALL_GOTO(rc, fail, et_ida_create(et->neq, et->rowptr[et->nd] + ET_NENERGY, et->neq - ET_NENERGY,
                                            ts->rtol, ts->atol, atol_e, ts->max_step, et_res, et_resjac, et, &et->ida));
   } else {
     R2I2_CALL_GOTO(rc, fail, et_cvode_create(et->neq, et_jac_nnz(et), et->neq - ET_NENERGY, ts->rtol, ts->atol,
@@ -223,7 +227,7 @@ static int root_fn(double t, const double *y, double *g, void *user)
 /* y'(t0) of the implicit sheet system: C y' = f(y), solved with the consistent capacity. */
 static int initial_slope(r2i2_et *et, double t0)
 {
-  int n = et->nnodes;
+  int n = et->nd;
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
   R2I2_CHECK(et_res(t0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
              "stage '%s': the heat equation cannot be evaluated at its start", et->c->stages[et->stage].name);
@@ -330,9 +334,15 @@ static int check_health(r2i2_et *et, const double *y, double t)
   char where[160];
   if (et->fidelity == R2I2_FIDELITY_LUMPED)
     snprintf(where, sizeof where, "heater '%s'", et->c->layout.heaters[at].name);
-  else
+  else if (at < et->nnodes)
     snprintf(where, sizeof where, "node %d at (%.3f, %.3f) mm", at, 1e3 * et->m->xy[2 * at],
              1e3 * et->m->xy[2 * at + 1]);
+  else { /* a P2 edge dof: the middle of its edge */
+    const int *e = &et->edge_v[2 * (at - et->nnodes)];
+    const double *p = et->m->xy;
+    snprintf(where, sizeof where, "the middle of edge (%d, %d) at (%.3f, %.3f) mm", e[0], e[1],
+             0.5e3 * (p[2 * e[0]] + p[2 * e[1]]), 0.5e3 * (p[2 * e[0] + 1] + p[2 * e[1] + 1]));
+  }
   R2I2_CHECK(!isnan(tmax), R2I2_NUMERIC, "stage '%s': the temperature of %s is not a number at t = %.6g s: the "
              "integration diverged", st->name, where, t);
   /* what drives it there: a current drive with a positive tcr can run away */
@@ -406,7 +416,7 @@ int r2i2_et_advance(r2i2_et *et, int stage, double t0, double t1, double *t_end)
  * consistent capacity (both SPD, both CHOLMOD, one analysis each per mesh). */
 static int steady_matrix(r2i2_et *et)
 {
-  int n = et->nnodes, nnz = 0;
+  int n = et->nd, nnz = 0;
   int *colptr = calloc((size_t)n + 1, sizeof *colptr);
   int *rowind = malloc((size_t)et->rowptr[n] * sizeof *rowind);
   et->steady_map = malloc((size_t)et->rowptr[n] * sizeof *et->steady_map);
@@ -441,7 +451,7 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
              "stage '%s': the steady state (until: steady) is solved for the 'sheet' fidelity only (this case has %s)",
              et->c->stages[stage].name, fidelity_name(et->fidelity));
   R2I2_CALL(begin_stage(et, stage, t0, t0 + 1.0));
-  int n = et->nnodes, nnz = et->steady_nnz, rc = 0;
+  int n = et->nd, nnz = et->steady_nnz, rc = 0;
   double *dT = et->ys, ta = et->t_amb, step = INFINITY;
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
   int it = 0;

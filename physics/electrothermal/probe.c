@@ -1,4 +1,5 @@
-/* r2i2 electrothermal — temperatures at points between the nodes.
+/* r2i2 electrothermal — temperatures at points between the nodes (P2: the quadratic
+ * field of the state itself; P1: the recovery below).
  *
  * Linear interpolation of the P1 field loses the curvature between nodes: at the centre of
  * a heated trace (T'' ~ m^2 theta, m = sqrt(H/G) ~ 300 1/m) a point 0.25 mm from the nearest
@@ -51,10 +52,27 @@ static int solve6(double A[6][6], double b[6])
   return 1;
 }
 
+/* P2: the quadratic field itself (the state's vertex and edge dofs) at the point. */
+static double p2_value(const r2i2_et *et, int tri, double l1, double l2)
+{
+  double l[3] = {1 - l1 - l2, l1, l2}, v = 0;
+  const int *d = &et->tdof[6 * tri];
+  for (int k = 0; k < 3; ++k)
+    v += l[k] * (2 * l[k] - 1) * et->y[d[k]] + 4 * l[k] * l[(k + 1) % 3] * et->y[d[3 + k]];
+  return v;
+}
+
 double et_point_value(const r2i2_et *et, const double *T, int tri, double px, double py)
 {
   const r2i2_mesh *m = et->m;
   const int *v = &m->tri[3 * tri];
+  if (et->npe == 6) {
+    double x0 = m->xy[2 * v[0]], y0 = m->xy[2 * v[0] + 1];
+    double x1 = m->xy[2 * v[1]] - x0, y1 = m->xy[2 * v[1] + 1] - y0;
+    double x2 = m->xy[2 * v[2]] - x0, y2 = m->xy[2 * v[2] + 1] - y0;
+    double d = x1 * y2 - x2 * y1, qx = px - x0, qy = py - y0;
+    return p2_value(et, tri, (qx * y2 - x2 * qy) / d, (x1 * qy - qx * y1) / d);
+  }
   int patch[PATCH_MAX], np = 0;
   for (int k = 0; k < 3; ++k)
     for (int p = et->rowptr[v[k]]; p < et->rowptr[v[k] + 1] && np < PATCH_MAX; ++p) {

@@ -9,7 +9,8 @@
  *   inside  theta = q/H + A cosh(m x),  outside theta = B cosh(m (X - |x|)),
  * which agrees with the infinite fin of section 6 to 1e-4 here. The steady sheet model
  * (Newton + CHOLMOD) must match within 1 % and converge at second order: the maximum
- * nodal error falls by about 4 per halving of the element size. */
+ * nodal error falls by about 4 per halving of the element size; with P2 elements
+ * (solver.electrothermal.order 2) by about 8. */
 #include "check.h"
 #include "et_fixture.h"
 
@@ -28,15 +29,16 @@ static const char *const yaml =
     "outputs: [temperature]\n";
 
 /* Maximum nodal error relative to the peak rise, for element size h_mm. */
-static double fin_error(double h_mm, int heater_conductance, double *peak)
+static double fin_error(double h_mm, int heater_conductance, int order, double *peak)
 {
-  char s1[64], s2[64];
+  char s1[64], s2[64], s3[64];
   snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
   snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
-  const char *sets[] = {s1, s2, "materials.overrides.heater.sheet_conductance=1.46e-4 W/K"};
+  snprintf(s3, sizeof s3, "solver.electrothermal.order=%d", order);
+  const char *sets[] = {s1, s2, s3, "materials.overrides.heater.sheet_conductance=1.46e-4 W/K"};
   et_fix f;
   double err = NAN;
-  CHECK_OK(et_fix_open(&f, yaml, heater_conductance ? 3 : 2, sets));
+  CHECK_OK(et_fix_open(&f, yaml, heater_conductance ? 4 : 3, sets));
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
     double G = 2 * r2i2_material_value(sh, "thermal_conductivity") * r2i2_material_value(sh, "thickness");
@@ -63,8 +65,8 @@ static double fin_error(double h_mm, int heater_conductance, double *peak)
     }
     *peak = fin0;
     err /= fin0;
-    printf("G_h = %.3g W/K, h = %.3g mm: %d nodes, peak rise %.6g K, max nodal error %.3e of the peak\n", Gh, h_mm,
-           f.m->nnodes, fin0, err);
+    printf("P%d, G_h = %.3g W/K, h = %.3g mm: %d nodes, peak rise %.6g K, max nodal error %.3e of the peak\n", order,
+           Gh, h_mm, f.m->nnodes, fin0, err);
   }
   et_fix_close(&f);
   return err;
@@ -76,13 +78,28 @@ int main(void)
   const double h[3] = {0.4, 0.2, 0.1};
   for (int gh = 0; gh < 2; ++gh) {
     for (int k = 0; k < 3; ++k)
-      e[k] = fin_error(h[k], gh, &peak);
+      e[k] = fin_error(h[k], gh, 1, &peak);
     CHECK(e[2] < 0.01);
     for (int k = 0; k < 2; ++k) {
       double ratio = e[k] / e[k + 1];
       printf("error ratio %.3g -> %.3g mm: %.3f\n", h[k], h[k + 1], ratio);
       CHECK(ratio > 3.0 && ratio < 5.5);
     }
+  }
+  /* P2 (solver.electrothermal.order 2): third order at the nodes, the error falls by about
+   * 8 per halving (measured 7.6, 7.5 and, with G_h, 5.6, 8.7: each ratio above 5 and the
+   * two together above 40, an order of at least 2.66) */
+  const double h2[3] = {0.4, 0.2, 0.1};
+  for (int gh = 0; gh < 2; ++gh) {
+    for (int k = 0; k < 3; ++k)
+      e[k] = fin_error(h2[k], gh, 2, &peak);
+    for (int k = 0; k < 2; ++k) {
+      double ratio = e[k] / e[k + 1];
+      printf("P2 error ratio %.3g -> %.3g mm: %.3f\n", h2[k], h2[k + 1], ratio);
+      CHECK(ratio > 5.0 && ratio < 12.0);
+    }
+    CHECK(e[0] / e[2] > 40.0);
+    CHECK(e[2] < 1e-6);
   }
   return check_result("test_et_fin");
 }
