@@ -478,6 +478,13 @@ void et_element_temperatures(r2i2_et *et, const double *T, int level)
 {
   const int *tri = et->m->tri;
   int nl = et->levels;
+  if (et->npe == 6) { /* the mean of the quadratic field over the triangle: its edge dofs' mean */
+    for (int t = 0; t < et->ntri; ++t) {
+      const int *d = &et->tdof[6 * t + 3];
+      et->tel[t] = (T[d[0]] + T[d[1]] + T[d[2]]) / 3.0;
+    }
+    return;
+  }
   for (int t = 0; t < et->ntri; ++t)
     et->tel[t] = (T[tri[3 * t] * nl + level] + T[tri[3 * t + 1] * nl + level] + T[tri[3 * t + 2] * nl + level]) / 3.0;
 }
@@ -835,12 +842,13 @@ void et_sheet_jacobian(r2i2_et *et, double cj, const double *y, int symmetric)
     double v2 = H->voltage * H->voltage;
     for (int e = 0; e < H->ne; ++e) {
       int t = H->elem[e];
-      double Te = (y[tri[3 * t]] + y[tri[3 * t + 1]] + y[tri[3 * t + 2]]) / 3.0;
+      const int *td = et->npe == 6 ? &et->tdof[6 * t + 3] : &tri[3 * t];
+      double Te = (y[td[0]] + y[td[1]] + y[td[2]]) / 3.0;
       double f = fmax(1.0 + H->tcr * (Te - H->t_ref), 0.01);
       double c = joule_slope(st->drive[h].kind, v2 * H->q_unit[e], H->tcr, f) * et->g.area[t] / 9.0;
-      if (et->npe == 6) /* the source sits on the edge dofs (A/3 each), T_e on the vertices */
+      if (et->npe == 6) /* the source and T_e (their mean) both on the edge dofs */
         for (int i = 3; i < 6; ++i)
-          for (int j = 0; j < 3; ++j)
+          for (int j = 3; j < 6; ++j)
             et->jval[et->kmap[36 * t + 6 * i + j]] -= c;
       else
         for (int k = 0; k < 9; ++k)

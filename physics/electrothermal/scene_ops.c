@@ -224,6 +224,17 @@ static int locate(const r2i2_mesh *m, const int *cand, int ncand, double px, dou
   return -1;
 }
 
+/* The temperature field at p as the model holds it: linear on the vertices for P1, the
+ * quadratic field for P2 heat elements; the triangle, or -1 when p is outside. */
+static int field_at(const et_scene *s, const int *cand, int ncand, double px, double py, double *value)
+{
+  const r2i2_mesh *m = r2i2_scene_mesh(s->scene);
+  int t = locate(m, cand, ncand, px, py, r2i2_et_temperature(s->et), value);
+  if (t >= 0 && s->et->npe == 6)
+    *value = et_point_value(s->et, NULL, t, px, py);
+  return t;
+}
+
 /* Across a trace at mid-length: the temperature at its centre and edges and the width
  * above the flow onset, on the line through the heater's centroid along its minor
  * principal axis. Skipped (returns 1) when the centroid lies off the heater. */
@@ -273,7 +284,7 @@ static int trace_profile(et_scene *s, int h, const char *stage_name)
       s->cand[ncand++] = t;
   }
   double tc;
-  int tri = locate(m, s->cand, ncand, cx, cy, T, &tc);
+  int tri = field_at(s, s->cand, ncand, cx, cy, &tc);
   if (tri < 0 || (m->heater_top[tri] != h && m->heater_bottom[tri] != h))
     return 1;
   /* walk out from the centre both ways in steps of L / 4000; the heater's edge is located
@@ -288,7 +299,7 @@ static int trace_profile(et_scene *s, int h, const char *stage_name)
     double sgn = dir ? -1.0 : 1.0, prev = 0;
     for (int k = 1; k < PROFILE_SAMPLES / 2; ++k) {
       double sk = k * ds, v;
-      int t = locate(m, s->cand, ncand, cx + sgn * sk * dx, cy + sgn * sk * dy, T, &v);
+      int t = field_at(s, s->cand, ncand, cx + sgn * sk * dx, cy + sgn * sk * dy, &v);
       if (t < 0) {
         if (hot)
           width += prev; /* hot up to the outline */
@@ -315,7 +326,7 @@ static int trace_profile(et_scene *s, int h, const char *stage_name)
         double lo = prev, hi = sk;
         for (int it = 0; it < 50; ++it) {
           double mid = 0.5 * (lo + hi), vm;
-          if (locate(m, s->cand, ncand, cx + sgn * mid * dx, cy + sgn * mid * dy, T, &vm) < 0 || vm < tflow)
+          if (field_at(s, s->cand, ncand, cx + sgn * mid * dx, cy + sgn * mid * dy, &vm) < 0 || vm < tflow)
             hi = mid;
           else
             lo = mid;

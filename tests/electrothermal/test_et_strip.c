@@ -9,7 +9,8 @@
  * the Richardson extrapolation (order 2) of the 0.5 and 0.25 mm values, the 0.5 mm mesh
  * must be within 0.08 K at the centre (measured 0.04 K; the lumped matrices of earlier
  * versions were 0.66 K low in the nodal peak there, and linear interpolation to (0, 0)
- * costs another 0.5 K) and within 0.8 K in the mean (measured 0.57 K). */
+ * costs another 0.5 K) and within 0.8 K in the mean (measured 0.57 K). Then P2 elements
+ * (solver.electrothermal.order 2) at 2 and 1 mm against that extrapolation (below). */
 #include "check.h"
 #include "et_fixture.h"
 
@@ -42,15 +43,16 @@ static double at_point(const r2i2_mesh *m, const double *T, double px, double py
   return NAN;
 }
 
-static void strip(double h_mm, double *centre, double *mean)
+static void strip(double h_mm, int order, double *centre, double *mean)
 {
-  char s1[64], s2[64];
+  char s1[64], s2[64], s3[64];
   snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
   snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
-  const char *sets[] = {s1, s2};
+  snprintf(s3, sizeof s3, "solver.electrothermal.order=%d", order);
+  const char *sets[] = {s1, s2, s3};
   et_fix f;
   *centre = *mean = NAN;
-  CHECK_OK(et_fix_open(&f, yaml, 2, sets));
+  CHECK_OK(et_fix_open(&f, yaml, 3, sets));
   if (f.et) {
     CHECK_OK(r2i2_et_steady(f.et, 0));
     const double *T = r2i2_et_temperature(f.et);
@@ -63,13 +65,26 @@ static void strip(double h_mm, double *centre, double *mean)
       double a = 0.5 * ((p[2 * v[1]] - p[2 * v[0]]) * (p[2 * v[2] + 1] - p[2 * v[0] + 1]) -
                         (p[2 * v[2]] - p[2 * v[0]]) * (p[2 * v[1] + 1] - p[2 * v[0] + 1]));
       area += a;
-      sum += a * (T[v[0]] + T[v[1]] + T[v[2]]) / 3;
+      /* the mean of the field over the triangle: the vertices' mean (P1), the edge
+       * middles' (P2: sampled by the probe there) */
+      if (order == 2) {
+        double e = 0, val;
+        for (int k = 0; k < 3; ++k) {
+          const int a0 = v[k], a1 = v[(k + 1) % 3];
+          CHECK_OK(r2i2_et_probe(f.et, 0.5 * (p[2 * a0] + p[2 * a1]), 0.5 * (p[2 * a0 + 1] + p[2 * a1 + 1]), &val));
+          e += val;
+        }
+        sum += a * e / 3;
+      } else {
+        sum += a * (T[v[0]] + T[v[1]] + T[v[2]]) / 3;
+      }
     }
     double linear = at_point(f.m, T, 0, 0);
     CHECK_OK(r2i2_et_probe(f.et, 0, 0, centre));
     printf("  T(0, 0) by linear interpolation %.6f K, by the probe (quadratic patch fit) %.6f K\n", linear, *centre);
     *mean = sum / area;
-    printf("h = %.3g mm: %d nodes, T(0, 0) = %.6f K, heater mean %.6f K\n", h_mm, f.m->nnodes, *centre, *mean);
+    printf("P%d, h = %.3g mm: %d nodes, T(0, 0) = %.6f K, heater mean %.6f K\n", order, h_mm, f.m->nnodes, *centre,
+           *mean);
   }
   et_fix_close(&f);
 }
@@ -79,7 +94,7 @@ int main(void)
   const double h[3] = {1, 0.5, 0.25};
   double c[3], m[3];
   for (int k = 0; k < 3; ++k)
-    strip(h[k], &c[k], &m[k]);
+    strip(h[k], 1, &c[k], &m[k]);
   double rc = (c[1] - c[0]) / (c[2] - c[1]), rm = (m[1] - m[0]) / (m[2] - m[1]);
   double cx = c[2] + (c[2] - c[1]) / 3, mx = m[2] + (m[2] - m[1]) / 3; /* Richardson, order 2 */
   printf("difference ratios: T(0, 0) %.3f, heater mean %.3f\n", rc, rm);
@@ -89,5 +104,19 @@ int main(void)
   CHECK(rm > 3.0 && rm < 6.5);
   CHECK(fabs(cx - c[1]) < 0.08);
   CHECK(fabs(mx - m[1]) < 0.8);
+  /* P2 at 2 and 1 mm against the same extrapolation: at 1 mm (4 440 nodes, 17 k dofs)
+   * within 0.02 K at the centre and 0.05 K in the mean (measured 0.0015 and 0.021 K, the
+   * extrapolation itself being good to ~0.01 K), and the mean's error falling by more
+   * than 4 from 2 mm (measured 7.6, third order) */
+  double ec[2], em[2];
+  for (int k = 0; k < 2; ++k) {
+    double c2, m2;
+    strip(2.0 / (1 + k), 2, &c2, &m2);
+    ec[k] = c2 - cx;
+    em[k] = m2 - mx;
+    printf("P2 at %g mm: T(0, 0) off by %.4f K, heater mean off by %.4f K\n", 2.0 / (1 + k), ec[k], em[k]);
+  }
+  CHECK(fabs(ec[1]) < 0.02 && fabs(em[1]) < 0.05);
+  CHECK(fabs(em[0]) > 4 * fabs(em[1]));
   return check_result("test_et_strip");
 }
