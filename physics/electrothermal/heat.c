@@ -661,7 +661,9 @@ static inline double reported(const r2i2_et *et, const double *y, int i)
 
 double et_max_temperature(const r2i2_et *et, const double *y, int *where)
 {
-  int n = et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nnodes, at = 0;
+  /* P2: the edge middles are nodes of the quadratic field too (the peak of a trace is
+   * often nearer one of them than a vertex); `where` may then be an edge dof >= nnodes */
+  int n = et->fidelity == R2I2_FIDELITY_LUMPED ? et->nh : et->nd, at = 0;
   double tmax = -INFINITY;
   for (int i = 0; i < n; ++i) {
     double v = reported(et, y, i);
