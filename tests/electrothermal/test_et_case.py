@@ -119,6 +119,23 @@ try:
     check(abs(times[0][0] - times[1][0]) < 1e-6 and abs(times[0][1] - times[1][1]) < 1e-6,
           "crossing times do not depend on the sampling")
 
+    # P2 heat elements through the whole run (fields, CSV, trace profile, summary): the
+    # input is still P t, the balance closes, the peak is within 1 K of the P1 run at 0.6 mm
+    p1_peak = d["stages"]["heat"]["electrothermal"]["peak_temperature"]["value"]
+    r = subprocess.run([R2I2, "-q", "run", case, "--set", "mesh.size_min=1 mm", "--set",
+                        "solver.electrothermal.order=2"], capture_output=True, text=True)
+    check(r.returncode == 0, "order 2: exit status %d: %s" % (r.returncode, r.stderr))
+    e2 = json.load(open(os.path.join(res, "summary.json")))
+    en = e2["electrothermal"]["energy"]
+    p2_peak = e2["stages"]["heat"]["electrothermal"]["peak_temperature"]["value"]
+    print("order 2: energy in %.9g J, balance %.3g, peak %.3f K (P1 at 0.6 mm %.3f K)" % (
+        en["input"]["value"], en["balance_error"]["value"], p2_peak, p1_peak))
+    check(abs(en["input"]["value"] - 45.0) < 1e-6 and abs(en["balance_error"]["value"]) < 5e-3, "order 2: energy")
+    check(abs(p2_peak - p1_peak) < 1.0, "order 2: the peak agrees with P1")
+    r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.electrothermal.order=2", "--set",
+                        "solver.electrothermal.fidelity=layered"], capture_output=True, text=True)
+    check(r.returncode != 0 and "'sheet' fidelity only" in r.stderr, "order 2 with layered is refused")
+
     # natural convection on both faces: the resolved correlation is echoed in run.log
     # (L = A/P = 3600 mm^2 / 240 mm = 15 mm), the air tables in resolved.yaml, and the
     # energy balance still closes
