@@ -10,7 +10,8 @@
 # 1. The heat-strip schedule of issue 21 (60 mm square, 30 x 4 mm strip, R_s 0.05 ohm/sq,
 #    h = 10 W/m^2K per face, no radiation, insulated outline; stages: steady at 1.5 W,
 #    cool to 60 degC, heat until 170 degC, a 10 s pulse, cool to 60 degC), with constant R
-#    (tcr 0) and with R(T), on a ladder of meshes: T at the strip centre in the steady
+#    (tcr 0) and with R(T), on a ladder of meshes with P1 and P2 heat elements
+#    (solver.electrothermal.order): T at the strip centre in the steady
 #    stage (probe), the width above the flow onset there, the event times, T at the centre
 #    after the pulse, integrator steps, median wall time of RUNS runs (whole `r2i2 run`,
 #    mesh included). Errors against the reference: uniform 0.25 mm (67 k nodes), rtol
@@ -105,15 +106,18 @@ for tcr in "0 1/K" "0.0039 1/K"; do
   echo
   echo "| mesh (size_min / size_max / grading) | rtol | nodes | T centre steady [K] | width > onset [mm] | cool1 [s] | hot 170 [s] | T centre pulse [K] | cool2 [s] | steps | max error [K, s, mm] | wall median [s] |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-  for m in "0.25/3/6" "0.35/1.5/3" "0.5/1/3" "0.25/1/4"; do
+  # order:mesh:rtol; P2 (solver.electrothermal.order 2) needs no tighter rtol than 1e-5
+  for row in 1:0.25/3/6:1e-6 1:0.25/3/6:1e-5 1:0.35/1.5/3:1e-6 1:0.35/1.5/3:1e-5 1:0.5/1/3:1e-6 1:0.5/1/3:1e-5 \
+             1:0.25/1/4:1e-6 1:0.25/1/4:1e-5 2:1.5/3/6:1e-5 2:1/3/6:1e-5 2:0.7/3/6:1e-5 2:0.7/2/4:1e-5; do
+    IFS=: read -r order m rt <<< "$row"
     IFS=/ read -r hmin hmax grad <<< "$m"
-    for rt in 1e-6 1e-5; do
-      rm -f "$tmp/sched/rows"
-      for ((k = 0; k < runs; ++k)); do
-        run_one "$tmp/sched" "$r2i2" "materials.overrides.heater.tcr=$tcr" "mesh.size_min=$hmin mm" \
-          "mesh.size_max=$hmax mm" "mesh.grading=$grad mm" "solver.electrothermal.rtol=$rt"
-      done
-      $py - "$tmp/sched/rows" "$m" "$rt" "$ref" <<'PY'
+    rm -f "$tmp/sched/rows"
+    for ((k = 0; k < runs; ++k)); do
+      run_one "$tmp/sched" "$r2i2" "materials.overrides.heater.tcr=$tcr" "mesh.size_min=$hmin mm" \
+        "mesh.size_max=$hmax mm" "mesh.grading=$grad mm" "solver.electrothermal.rtol=$rt" \
+        "solver.electrothermal.order=$order"
+    done
+    $py - "$tmp/sched/rows" "P$order $m" "$rt" "$ref" <<'PY'
 import statistics, sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
 r = rows[-1]
@@ -123,7 +127,6 @@ print("| %s mm | %s | %d | %.3f | %.4f | %.3f | %.3f | %.3f | %.3f | %d | %.3f |
     sys.argv[2], sys.argv[3], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], err,
     statistics.median(x[0] for x in rows)))
 PY
-    done
   done
 done
 
