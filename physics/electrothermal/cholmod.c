@@ -41,6 +41,10 @@ int r2i2_spd_create(int n, const int *colptr, const int *rowind, r2i2_spd **out)
   cholmod_start(&s->common);
   s->common.print = 0;
   s->common.error_handler = NULL;
+  /* simplicial LL^T: the heater and laminate matrices of a 2D mesh factor as fast without
+   * the supernodal BLAS calls, and threaded OpenBLAS spins on both cores for these sizes
+   * (P2 heat strip with R(T), a current solve per residual: 1.15 s CPU for 0.75 s wall) */
+  s->common.supernodal = CHOLMOD_SIMPLICIAL;
   int nnz = colptr[n], rc = 0;
   s->A = cholmod_allocate_sparse((size_t)n, (size_t)n, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &s->common);
   R2I2_CALL_GOTO(rc, fail, cholmod_status(s, "allocating the matrix"));
