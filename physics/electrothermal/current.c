@@ -202,6 +202,7 @@ void et_heater_free(et_heater *H)
   free(H->phi);
   free(H->sigma);
   free(H->q_unit);
+  free(H->pw);
   memset(H, 0, sizeof *H);
 }
 
@@ -211,6 +212,43 @@ static inline double sheet_conductance(const et_heater *H, double T)
 {
   double f = 1.0 + H->tcr * (T - H->t_ref);
   return 1.0 / (H->rs0 * (f > 0.01 ? f : 0.01));
+}
+
+/* P2 heat elements: sigma(T(x)) at the 6 quadrature points of the quadratic field y; the
+ * element conductance is their mean (the P1 potential's gradient is constant on the
+ * element, so this is the exact conductance of the element at fixed field), and the
+ * Joule heat sigma(T(x)) |grad phi|^2 is distributed on the element's dofs by
+ * pw_a = int sigma(T) phi_a / sigma_e (sum_a pw_a = A, so sum q A = V I still holds). */
+int et_heater_sigma_p2(et_heater *H, const r2i2_et *et, const double *y)
+{
+  if (!H->pw) {
+    H->pw = malloc(6 * (size_t)H->ne * sizeof *H->pw);
+    R2I2_CHECK(H->pw, R2I2_MEMORY, "cannot allocate the P2 Joule weights of %d triangles", H->ne);
+  }
+  double L[6][3], W[6];
+  et_p2_rule(L, W);
+  for (int e = 0; e < H->ne; ++e) {
+    int t = H->elem[e];
+    const int *d = &et->tdof[6 * t];
+    double area = et->g.area[t], sbar = 0, acc[6] = {0};
+    for (int q = 0; q < 6; ++q) {
+      double phi[6], T = 0;
+      for (int k = 0; k < 3; ++k) {
+        phi[k] = L[q][k] * (2 * L[q][k] - 1);
+        phi[3 + k] = 4 * L[q][k] * L[q][(k + 1) % 3];
+      }
+      for (int a = 0; a < 6; ++a)
+        T += phi[a] * y[d[a]];
+      double sq = sheet_conductance(H, T) * W[q];
+      sbar += sq;
+      for (int a = 0; a < 6; ++a)
+        acc[a] += sq * phi[a];
+    }
+    H->sigma[e] = sbar;
+    for (int a = 0; a < 6; ++a)
+      H->pw[6 * e + a] = area * acc[a] / sbar;
+  }
+  return 0;
 }
 
 void et_heater_sigma(et_heater *H, const double *tel, double *max_change)

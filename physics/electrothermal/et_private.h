@@ -41,6 +41,7 @@ typedef struct {
   double *rhs, *x, *phi;
   double *sigma;      /* ne: the conductance used in the last solve, S per square */
   double *q_unit;     /* ne: Joule heat per area at 1 V, W/m^2 */
+  double *pw;         /* 6 ne, P2 with tcr != 0: the element's Joule heat per unit q on its dofs (NULL: A/3 on the edges) */
   double r_unit;      /* ohm at the last solve */
   double r_squares;   /* R / R_s at uniform sigma: the number of squares */
   double joule_unit;  /* sum q_unit A at the last solve, W at 1 V */
@@ -168,6 +169,10 @@ int et_heater_build(r2i2_et *et, int h);
 void et_heater_free(et_heater *H);
 /* Conductances from the element temperatures tel (NULL: reference temperature). */
 void et_heater_sigma(et_heater *H, const double *tel, double *max_change);
+/* P2: the conductances and Joule weights from sigma(T) at the quadrature points of y. */
+int et_heater_sigma_p2(et_heater *H, const r2i2_et *et, const double *y);
+/* The 6-point degree-4 triangle rule: barycentrics L and weights W (sum 1). */
+void et_p2_rule(double L[6][3], double W[6]);
 int et_heater_solve(r2i2_et *et, int h);
 /* Voltage, current and power for a drive at the last solve's resistance. */
 void et_heater_drive(et_heater *H, const r2i2_drive *d);

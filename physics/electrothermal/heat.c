@@ -305,12 +305,20 @@ static void layered_coefficients(r2i2_et *et, const r2i2_stage *st, const et_lam
 /* P2 on a straight triangle: stiffness S = int grad phi_a . grad phi_b, mass
  * M = int phi_a phi_b and w = int phi_a, by the 6-point degree-4 rule (exact for both);
  * local nodes 0-2 the vertices, 3 + k the middle of edge (v_k, v_k+1). */
-static void p2_element(const double *gx, const double *gy, double area, double S[36], double M[36], double w[6])
+void et_p2_rule(double L[6][3], double W[6])
 {
   static const double qa = 0.445948490915965, qb = 0.108103018168070, qc = 0.091576213509771, qd = 0.816847572980459;
   static const double qw1 = 0.223381589678011, qw2 = 0.109951743655322;
-  const double L[6][3] = {{qb, qa, qa}, {qa, qb, qa}, {qa, qa, qb}, {qd, qc, qc}, {qc, qd, qc}, {qc, qc, qd}};
-  const double W[6] = {qw1, qw1, qw1, qw2, qw2, qw2};
+  const double l[6][3] = {{qb, qa, qa}, {qa, qb, qa}, {qa, qa, qb}, {qd, qc, qc}, {qc, qd, qc}, {qc, qc, qd}};
+  const double w[6] = {qw1, qw1, qw1, qw2, qw2, qw2};
+  memcpy(L, l, sizeof l);
+  memcpy(W, w, sizeof w);
+}
+
+static void p2_element(const double *gx, const double *gy, double area, double S[36], double M[36], double w[6])
+{
+  double L[6][3], W[6];
+  et_p2_rule(L, W);
   memset(S, 0, 36 * sizeof *S);
   memset(M, 0, 36 * sizeof *M);
   memset(w, 0, 6 * sizeof *w);
@@ -459,7 +467,10 @@ void et_sources(r2i2_et *et)
       int t = H->elem[e];
       double q = v2 * H->q_unit[e];
       et->joule[t] += q;
-      if (et->npe == 6) /* P2: the integral of a vertex function is 0, of an edge function A/3 */
+      if (et->npe == 6 && H->pw) /* P2, sigma(T): by sigma(T(x)) phi_a */
+        for (int k = 0; k < 6; ++k)
+          et->src[et->tdof[6 * t + k]] += q * H->pw[6 * e + k];
+      else if (et->npe == 6) /* P2: the integral of a vertex function is 0, of an edge function A/3 */
         for (int k = 3; k < 6; ++k)
           et->src[et->tdof[6 * t + k]] += q * et->g.area[t] / 3.0;
       else

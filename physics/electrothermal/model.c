@@ -179,7 +179,10 @@ static int update_current(r2i2_et *et, const double *y, int force)
     if (!force && H->tcr != 0)
       et_heater_sigma(H, et->tel, &change);
     if (force || change > et->sigma_tol) {
-      et_heater_sigma(H, et->tel, NULL);
+      if (et->npe == 6 && H->tcr != 0)
+        R2I2_CALL(et_heater_sigma_p2(H, et, y));
+      else
+        et_heater_sigma(H, et->tel, NULL);
       R2I2_CALL(et_heater_solve(et, h));
       et->resolves++;
       changed = 1;
@@ -201,8 +204,12 @@ int et_current_at(r2i2_et *et, const double *y)
     et_heater *H = &et->heaters[h];
     if (H->tcr == 0 || st->drive[h].kind == R2I2_DRIVE_OFF)
       continue;
-    et_element_temperatures(et, y, et_heater_level(et, h));
-    et_heater_sigma(H, et->tel, NULL);
+    if (et->npe == 6) {
+      R2I2_CALL(et_heater_sigma_p2(H, et, y));
+    } else {
+      et_element_temperatures(et, y, et_heater_level(et, h));
+      et_heater_sigma(H, et->tel, NULL);
+    }
     R2I2_CALL(et_heater_solve(et, h));
     et->resolves++;
     et_heater_drive(H, &st->drive[h]);
