@@ -311,7 +311,7 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
       st->prescribed[h] = 1;
     }
   }
-  static const char *const untils[] = {"duration", "set", "released", "converged", "cooled", "hot", NULL};
+  static const char *const untils[] = {"duration", "set", "released", "converged", "cooled", "hot", "steady", NULL};
   int until = 0, found_until = 0, found_dur = 0;
   snprintf(sub, sizeof sub, "%s.until", path);
   R2I2_CALL(r2i2_read_enum(s, "until", sub, R2I2_OPTIONAL, untils, &until, &found_until));
@@ -323,10 +323,14 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
     R2I2_CALL(r2i2_reader_misspelt(s, "duration", sub));
   if (!found_dur)
     R2I2_CALL(r2i2_reader_fail(s, sub, "missing: every stage needs a duration (with 'until', the longest it may last)"));
+  snprintf(sub, sizeof sub, "%s.until_temperature", path);
   if (st->until == R2I2_UNTIL_COOLED || st->until == R2I2_UNTIL_HOT) {
-    snprintf(sub, sizeof sub, "%s.until_temperature", path);
     R2I2_CALL(r2i2_read_quantity(rd, s, "until_temperature", sub, R2I2_Q_TEMPERATURE, (r2i2_range){1, 2000, 0, 0},
                                  R2I2_REQUIRED, &st->until_temperature, NULL));
+  } else if (r2i2_node_get(s, "until_temperature")) {
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(s, "until_temperature"), sub,
+                               "until_temperature needs 'until: hot' or 'until: cooled' (this stage has until: %s)",
+                               untils[until]));
   }
   (void)found_until;
   R2I2_CALL(r2i2_reader_close_map(s, path, (const char *const[]){"name", "pressure", "heaters", "sealed", "duration",
@@ -473,7 +477,7 @@ static void solver_defaults(r2i2_solver_settings *s)
   s->checkpoint_interval = 30.0;
   s->checkpoint_steps = 0;
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, {R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_CONSTANT},
-                                       1e-3, 1e-6, 1e-3, 0.5, 4};
+                                       1e-3, 1e-6, 1e-3, 0.5, 4, 1};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
                                           R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1};
@@ -541,8 +545,11 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                                  R2I2_OPTIONAL, &s->thermal.max_step, NULL));
     R2I2_CALL(r2i2_read_int(t, "layers", "solver.electrothermal.layers", R2I2_OPTIONAL, 1, 64, &layers, NULL));
     s->thermal.layers = (int)layers;
+    long order = s->thermal.order;
+    R2I2_CALL(r2i2_read_int(t, "order", "solver.electrothermal.order", R2I2_OPTIONAL, 1, 2, &order, NULL));
+    s->thermal.order = (int)order;
     R2I2_CALL(r2i2_reader_close_map(t, "solver.electrothermal",
-                                    (const char *const[]){"fidelity", "convection", "sigma_tolerance", "rtol", "atol", "max_step", "layers", NULL}));
+                                    (const char *const[]){"fidelity", "convection", "sigma_tolerance", "rtol", "atol", "max_step", "layers", "order", NULL}));
   }
   r2i2_node *se = r2i2_node_get(sv, "seal");
   if (se) {
