@@ -98,7 +98,7 @@ static int heater_pattern(et_heater *H, const r2i2_mesh *m)
       }
   }
   H->nnz = nu;
-  rc = r2i2_spd_create(H->nfree, colptr, rowind, &H->spd);
+  rc = r2i2_la_spd_create(H->nfree, colptr, rowind, R2I2_LA_SPD_SIMPLICIAL, &H->spd);
   free(rowind);
 done:
   free(pairs);
@@ -189,7 +189,7 @@ int et_heater_build(r2i2_et *et, int h)
 
 void et_heater_free(et_heater *H)
 {
-  r2i2_spd_destroy(&H->spd);
+  r2i2_la_spd_destroy(&H->spd);
   free(H->node);
   free(H->local);
   free(H->elem);
@@ -272,7 +272,7 @@ int et_heater_solve(r2i2_et *et, int h)
   et_heater *H = &et->heaters[h];
   const r2i2_mesh *m = et->m;
   const et_geometry *g = &et->g;
-  double *val = r2i2_spd_values(H->spd);
+  double *val = r2i2_la_spd_values(H->spd);
   memset(val, 0, (size_t)H->nnz * sizeof *val);
   memset(H->rhs, 0, (size_t)H->nfree * sizeof *H->rhs);
   for (int e = 0; e < H->ne; ++e) {
@@ -294,8 +294,8 @@ int et_heater_solve(r2i2_et *et, int h)
       }
     }
   }
-  R2I2_CALL(r2i2_spd_factor(H->spd, et->c->layout.heaters[h].name));
-  R2I2_CALL(r2i2_spd_solve(H->spd, H->rhs, H->x));
+  R2I2_CALL(r2i2_la_spd_factor(H->spd, et->c->layout.heaters[h].name));
+  R2I2_CALL(r2i2_la_spd_solve(H->spd, H->rhs, H->x));
   for (int i = 0; i < H->nn; ++i)
     H->phi[i] = H->dof[i] < 0 ? H->bc[i] : H->x[H->dof[i]];
   /* current into the positive electrode (the reaction there) and the Joule heat */

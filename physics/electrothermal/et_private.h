@@ -5,7 +5,7 @@
 #include <stdint.h>
 
 #include "physics/electrothermal/electrothermal.h"
-#include "physics/electrothermal/spd.h"
+#include "la/spd.h"
 
 #define ET_STEFAN_BOLTZMANN 5.670374419e-8 /* W/m^2/K^4, CODATA 2018 (exact) */
 #define ET_RUNAWAY_TEMPERATURE 1000.0      /* K: the limit when the sheet card gives no max_temperature */
@@ -37,7 +37,7 @@ typedef struct {
   double *bc;         /* nn: Dirichlet value at unit voltage (1 positive, 0 negative) */
   int *positive;      /* nn: 1 on a positive electrode node */
   int *emap;          /* 9 ne: index into the SPD values of (i, j), or -1 */
-  r2i2_spd *spd;
+  r2i2_la_spd *spd;
   double *rhs, *x, *phi;
   double *sigma;      /* ne: the conductance used in the last solve, S per square */
   double *q_unit;     /* ne: Joule heat per area at 1 V, W/m^2 */
@@ -115,7 +115,7 @@ struct r2i2_et {
   int noe;                    /* outline edges */
   int *oe;                    /* 2 noe: their end nodes */
   double *oelen;              /* noe: their lengths, m */
-  r2i2_spd *mass_spd;         /* the consistent capacity, for y'(t0) at stage starts */
+  r2i2_la_spd *mass_spd;         /* the consistent capacity, for y'(t0) at stage starts */
   double energy_prev[ET_NENERGY]; /* energy integrals of the finished stages (the state holds the present stage's) */
   double cross_up, cross_down;/* the present stage's first rise / fall of the hottest point through the flow onset */
   et_ida *ida;                /* `sheet`: the implicit integrator (cv for the others) */
@@ -153,7 +153,7 @@ struct r2i2_et {
   double t_last_sample;       /* last sample time emitted (-inf: none) */
   long resolves;              /* current re-solves for sigma(T) */
   double *ys;                 /* neq: state at a sample time */
-  r2i2_spd *steady_spd;       /* Newton matrix of the steady solve (built on first use) */
+  r2i2_la_spd *steady_spd;       /* Newton matrix of the steady solve (built on first use) */
   int *steady_map;            /* its values: index into the CSR conductance */
   int steady_nnz;
   et_cvode *cv;

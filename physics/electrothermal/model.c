@@ -138,7 +138,7 @@ void r2i2_et_destroy(r2i2_et **pet)
   r2i2_et *et = *pet;
   et_cvode_destroy(&et->cv);
   et_ida_destroy(&et->ida);
-  r2i2_spd_destroy(&et->mass_spd);
+  r2i2_la_spd_destroy(&et->mass_spd);
   if (et->heaters)
     for (int h = 0; h < et->nh; ++h)
       et_heater_free(&et->heaters[h]);
@@ -150,7 +150,7 @@ void r2i2_et_destroy(r2i2_et **pet)
                       et->gv, et->pa, et->pm, et->pc, et->yp, et->rwork};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k)
     free(arrays[k]);
-  r2i2_spd_destroy(&et->steady_spd);
+  r2i2_la_spd_destroy(&et->steady_spd);
   free(et->steady_map);
   free(et);
   *pet = NULL;
@@ -238,13 +238,13 @@ static int initial_slope(r2i2_et *et, double t0)
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
   R2I2_CHECK(et_res(t0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
              "stage '%s': the heat equation cannot be evaluated at its start", et->c->stages[et->stage].name);
-  double *val = r2i2_spd_values(et->mass_spd);
+  double *val = r2i2_la_spd_values(et->mass_spd);
   for (int p = 0; p < et->steady_nnz; ++p)
     val[p] = et->mval[et->steady_map[p]];
   for (int i = 0; i < et->neq; ++i)
     et->rwork[i] = -et->rwork[i];
-  R2I2_CALL(r2i2_spd_factor(et->mass_spd, "the heat capacity matrix"));
-  R2I2_CALL(r2i2_spd_solve(et->mass_spd, et->rwork, et->yp));
+  R2I2_CALL(r2i2_la_spd_factor(et->mass_spd, "the heat capacity matrix"));
+  R2I2_CALL(r2i2_la_spd_solve(et->mass_spd, et->rwork, et->yp));
   for (int k = 0; k < ET_NENERGY; ++k)
     et->yp[n + k] = et->rwork[n + k];
   return 0;
@@ -439,8 +439,8 @@ static int steady_matrix(r2i2_et *et)
     colptr[j + 1] = nnz;
   }
   et->steady_nnz = nnz;
-  R2I2_CALL_GOTO(rc, done, r2i2_spd_create(n, colptr, rowind, &et->steady_spd));
-  rc = r2i2_spd_create(n, colptr, rowind, &et->mass_spd);
+  R2I2_CALL_GOTO(rc, done, r2i2_la_spd_create(n, colptr, rowind, R2I2_LA_SPD_SIMPLICIAL, &et->steady_spd));
+  rc = r2i2_la_spd_create(n, colptr, rowind, R2I2_LA_SPD_SIMPLICIAL, &et->mass_spd);
 done:
   free(colptr);
   free(rowind);
@@ -468,11 +468,11 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
     for (int k = 0; k < n; ++k)
       et->rwork[k] = -et->rwork[k];
     et_sheet_jacobian(et, 0.0, et->y, 1);
-    double *val = r2i2_spd_values(et->steady_spd);
+    double *val = r2i2_la_spd_values(et->steady_spd);
     for (int p = 0; p < nnz; ++p)
       val[p] = et->jval[et->steady_map[p]];
-    R2I2_CALL(r2i2_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
-    R2I2_CALL(r2i2_spd_solve(et->steady_spd, et->rwork, dT));
+    R2I2_CALL(r2i2_la_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+    R2I2_CALL(r2i2_la_spd_solve(et->steady_spd, et->rwork, dT));
     step = 0;
     for (int k = 0; k < n; ++k) {
       et->y[k] += dT[k];

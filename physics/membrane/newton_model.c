@@ -269,7 +269,7 @@ int r2i2_mem_newton_create(r2i2_mem *m, r2i2_mem_newton **out)
   if (rc == 0)
     rc = build_shift(q);
   if (rc == 0)
-    rc = r2i2_la_spd_create(q->n, q->colp, q->rowi, 1, &q->spd);
+    rc = r2i2_la_spd_create(q->n, q->colp, q->rowi, R2I2_LA_SPD_SUPERNODAL, &q->spd);
   if (rc < 0) {
     r2i2_mem_newton_destroy(&q);
     return r2i2_error_trace(rc, __FILE__, __LINE__, __func__);

@@ -1,4 +1,4 @@
-/* r2i2 la — the one file that talks to CHOLMOD for the membrane's Newton solver.
+/* r2i2 la — the one file that talks to CHOLMOD.
  * CHOLMOD reports through cholmod_common.status and an error handler; both are
  * translated to r2i2 codes here. */
 #include "la/spd.h"
@@ -37,7 +37,7 @@ static int library_status(r2i2_la_spd *s, const char *what)
   R2I2_FAIL(R2I2_LIBRARY, "%s: CHOLMOD status %d", what, st);
 }
 
-int r2i2_la_spd_create(int n, const int *colptr, const int *rowind, int supernodal, r2i2_la_spd **out)
+int r2i2_la_spd_create(int n, const int *colptr, const int *rowind, r2i2_la_spd_kind kind, r2i2_la_spd **out)
 {
   *out = NULL;
   R2I2_CHECK(n > 0, R2I2_INTERNAL, "an SPD system needs at least one unknown");
@@ -50,8 +50,10 @@ int r2i2_la_spd_create(int n, const int *colptr, const int *rowind, int supernod
   s->common.print = 0;
   s->common.error_handler = NULL;
   s->common.quick_return_if_not_posdef = 1; /* not positive definite: stop at the pivot */
-  if (supernodal)
+  if (kind == R2I2_LA_SPD_SUPERNODAL)
     s->common.supernodal = CHOLMOD_SUPERNODAL;
+  else if (kind == R2I2_LA_SPD_SIMPLICIAL)
+    s->common.supernodal = CHOLMOD_SIMPLICIAL;
 
   int nnz = colptr[n], rc = 0;
   s->A = cholmod_allocate_sparse((size_t)n, (size_t)n, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &s->common);
