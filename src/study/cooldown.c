@@ -2,10 +2,10 @@
  * the steady peak temperature and seal width, and the time to cool to a temperature.
  *
  * Two sweeps over the drive of the first heating stage:
- *   transient (CASE/sweep/NNN): the schedule as written up to the cooling stage after
+ *   transient (CASE/study-cooldown/NNN): the schedule as written up to the cooling stage after
  *     the heating, that stage made `until: cooled` at the cool-down temperature, the
  *     points stopped before the first inflation after the heating;
- *   steady (CASE/sweep-steady/NNN): the heating stage made `until: steady`, stopped
+ *   steady (CASE/study-cooldown-steady/NNN): the heating stage made `until: steady`, stopped
  *     after it (one Newton solve per point).
  * The cool-down temperature is the cooling stage's until_temperature when it has one
  * (the case or --set 'stages[K].until_temperature=60 degC' gives it), else the seal's set
@@ -217,13 +217,13 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   r2i2_log_info(log, "study cooldown: cool-down to %.2f K (%.2f degC), from %s; every point runs with %s (the later "
                 "stages do not change the transition times)", p.t_cool, p.t_cool - 273.15, p.t_cool_from, p.stop);
   int st_tr[MAX_DRIVES], st_ss[MAX_DRIVES];
-  R2I2_CALL(run_points(case_dir, o, "sweep", np, sets, p.keep_until ? 2 : 4, log, st_tr, rep));
+  R2I2_CALL(run_points(case_dir, o, "study-cooldown", np, sets, p.keep_until ? 2 : 4, log, st_tr, rep));
   for (int k = 0; k < np; ++k) {
     snprintf(sets[k][1], sizeof sets[k][1], "stages[%d].until=steady", p.heat);
     snprintf(sets[k][2], sizeof sets[k][2], "stop_after=%s", p.heat_name);
   }
   r2i2_sweep_report rs;
-  R2I2_CALL(run_points(case_dir, o, "sweep-steady", np, sets, 3, log, st_ss, &rs));
+  R2I2_CALL(run_points(case_dir, o, "study-cooldown-steady", np, sets, 3, log, st_ss, &rs));
   rep->nrun += rs.nrun;
   rep->nreused += rs.nreused;
   rep->nfailed += rs.nfailed;
@@ -253,7 +253,7 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
       if (status)
         continue;
       char path[1400];
-      snprintf(path, sizeof path, "%s/%s/%03d/results/summary.json", case_dir, steady ? "sweep-steady" : "sweep", k);
+      snprintf(path, sizeof path, "%s/%s/%03d/results/summary.json", case_dir, steady ? "study-cooldown-steady" : "study-cooldown", k);
       r2i2_scalar_list l;
       if (r2i2_summary_read_scalars(path, &l) == 0) {
         const r2i2_scalar *s = r2i2_scalar_find(&l, keys[q]);
@@ -272,7 +272,7 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
     }
     if (st_tr[k] || st_ss[k]) {
       char r[560];
-      failure_reason(case_dir, st_tr[k] ? "sweep" : "sweep-steady", k, st_tr[k] ? st_tr[k] : st_ss[k], r, sizeof r);
+      failure_reason(case_dir, st_tr[k] ? "study-cooldown" : "study-cooldown-steady", k, st_tr[k] ? st_tr[k] : st_ss[k], r, sizeof r);
       snprintf(why[k], sizeof why[k], "%s run failed: %s", st_tr[k] ? "transient" : "steady", r);
       ++nbad;
     } else if (isnan(y[1][k])) {
@@ -284,7 +284,7 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   }
 
   char path[1300];
-  snprintf(path, sizeof path, "%s/sweep/cooldown.csv", case_dir);
+  snprintf(path, sizeof path, "%s/study-cooldown/cooldown.csv", case_dir);
   FILE *f = fopen(path, "w");
   R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
   fprintf(f, "drive [%s],heat_up [s],cool_down [s],steady_peak [K],steady_width_above_flow_onset [m],"
@@ -345,12 +345,12 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
            nbad ? "; FAILED at " : "", failed, nbad ? (unit[0] == 'W' ? " W" : unit[0] == 'V' ? " V" : " A") : "");
   char xl[64];
   snprintf(xl, sizeof xl, "heater %s [%s]", unit[0] == 'W' ? "power" : unit[0] == 'V' ? "voltage" : "current", unit);
-  snprintf(path, sizeof path, "%s/sweep/cooldown.png", case_dir);
+  snprintf(path, sizeof path, "%s/study-cooldown/cooldown.png", case_dir);
   r2i2_plot_opts po = {title, xl, "time [s]", 0, 0, 0, 0};
   if (ns > 0)
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   (void)kind;
-  R2I2_CHECK(nbad == 0, R2I2_NUMERIC, "study cooldown: %d of %d drive values failed (marked in the table, %s/sweep/"
+  R2I2_CHECK(nbad == 0, R2I2_NUMERIC, "study cooldown: %d of %d drive values failed (marked in the table, %s/study-cooldown/"
              "cooldown.csv and the plot)", nbad, np, case_dir);
   return 0;
 }

@@ -67,7 +67,7 @@ int r2i2_study_run(const char *case_dir, const r2i2_study_args *a, const r2i2_sw
   r2i2_sweep_report sr;
   R2I2_CALL(r2i2_study_cooldown(case_dir, a->power, o, log, &sr));
   if (sr.root)
-    printf("%d power(s): %d run, %d done earlier, %d failed; table in %s/sweep/cooldown.csv, plot cooldown.png\n",
+    printf("%d power(s): %d run, %d done earlier, %d failed; table in %s/study-cooldown/cooldown.csv, plot cooldown.png\n",
            sr.npoints, sr.nrun, sr.nreused, sr.nfailed, case_dir);
   return 0;
 }
