@@ -431,7 +431,7 @@ static int write_plot(et_scene *s)
     ser[ns++] = (r2i2_series){cnt, &s->ht[first], &s->htmax[first], c->stages[st].name, 0};
   }
   char path[1200];
-  r2i2_plot_opts o = {"electrothermal: hottest temperature per stage", "time [s]", "T_max [K]", 0, 0, 0, 0};
+  r2i2_plot_opts o = {"electrothermal: hottest temperature per stage", "time [s]", "T_max [K]", 0, 0, 0, 0, 0};
   int rc = ns ? r2i2_plot_lines(r2i2_scene_path(s->scene, "temperature_max.png", path, sizeof path), &o, ns, ser) : 0;
   free(ser);
   return rc;

@@ -196,7 +196,7 @@ int r2i2_seal_width_write(r2i2_seal_width *W, r2i2_scene *scene)
     r2i2_series ser[2] = {{P->nst, smm, wmm, "set seal width", 1}, {2, nom_s, nom_w, "heater trace width", 0}};
     snprintf(title, sizeof title, "widest set seal across heater '%s' (end of stage '%s')", L->heaters[h].name,
              P->stage);
-    r2i2_plot_opts o = {title, "arc length along the centreline [mm]", "width [mm]", 0, 0, 0, 0};
+    r2i2_plot_opts o = {title, "arc length along the centreline [mm]", "width [mm]", 0, 0, 0, 0, 1};
     snprintf(name, sizeof name, "seal_width_%s.png", L->heaters[h].name);
     int rc = r2i2_plot_lines(r2i2_scene_path(scene, name, path, sizeof path), &o, P->nominal > 0 ? 2 : 1, ser);
     free(smm);

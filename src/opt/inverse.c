@@ -1218,7 +1218,7 @@ static int write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     char yl[200];
     snprintf(path, sizeof path, "%s/history.png", ic->out);
     snprintf(yl, sizeof yl, "%s [%s]", sp->measure, surf ? "deg^2" : "deg");
-    r2i2_plot_opts po = {"r2i2 inverse: every design the search asked for", "call [-]", yl, 0, 0, 0, 0};
+    r2i2_plot_opts po = {"r2i2 inverse: every design the search asked for", "call [-]", yl, 0, 0, 0, 0, 0};
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   }
 

@@ -566,6 +566,8 @@ int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
       ymin = fmin(ymin, y);
       ymax = fmax(ymax, y);
     }
+  if (found && o->y_from_zero && !o->logy && ymin > 0)
+    ymin = 0;
   usable_range(&xmin, &xmax, found, o->logx);
   usable_range(&ymin, &ymax, found, o->logy);
   if (found && !o->logx)

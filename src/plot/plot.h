@@ -17,6 +17,7 @@ typedef struct {
   const char *ylabel;
   int width, height;   /* pixels; 0 for 900 x 600 */
   int logx, logy;
+  int y_from_zero;     /* 1: the y axis starts at 0 (a quantity whose size is the point, e.g. a width) */
 } r2i2_plot_opts;
 
 /* The ranges are padded so that no line or marker sits on the frame, markers at the

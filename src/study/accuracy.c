@@ -262,7 +262,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     if (ns > 0) {
       snprintf(path, sizeof path, "%s/study-accuracy/accuracy.png", case_dir);
       r2i2_plot_opts po = {"what accuracy costs in time", "wall time of the run [s]", "estimated relative error [1]",
-                           0, 0, 1, 1};
+                           0, 0, 1, 1, 0};
       R2I2_CALL_GOTO(rc, done, r2i2_plot_lines(path, &po, ns, ser));
     }
   }

@@ -346,7 +346,7 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   char xl[64];
   snprintf(xl, sizeof xl, "heater %s [%s]", unit[0] == 'W' ? "power" : unit[0] == 'V' ? "voltage" : "current", unit);
   snprintf(path, sizeof path, "%s/study-cooldown/cooldown.png", case_dir);
-  r2i2_plot_opts po = {title, xl, "time [s]", 0, 0, 0, 0};
+  r2i2_plot_opts po = {title, xl, "time [s]", 0, 0, 0, 0, 0};
   if (ns > 0)
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   (void)kind;

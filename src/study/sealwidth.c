@@ -205,7 +205,7 @@ int r2i2_study_seal_width(const char *case_dir, const r2i2_study_args *a, const 
     snprintf(path, sizeof path, "%s/study-seal-width/seal_width.png", case_dir);
     char title[200];
     snprintf(title, sizeof title, "%s seal width formed under heater '%s'", w.width_kind, w.heater_name);
-    r2i2_plot_opts po = {title, "heater power [W]", "seal width [mm]", 0, 0, 0, 0};
+    r2i2_plot_opts po = {title, "heater power [W]", "seal width [mm]", 0, 0, 0, 0, 1};
     rc = r2i2_plot_lines(path, &po, ns, ser);
     if (rc == 0 && w.bend) {
       ns = 0;
@@ -220,7 +220,7 @@ int r2i2_study_seal_width(const char *case_dir, const r2i2_study_args *a, const 
         ser[ns++] = (r2i2_series){2, nx, by, "prescribed nominal seal", 0};
       snprintf(path, sizeof path, "%s/study-seal-width/bend_angle.png", case_dir);
       r2i2_plot_opts pb = {"bend angle with the seal that formed", "heater power [W]", "bend angle (deflection) [deg]",
-                           0, 0, 0, 0};
+                           0, 0, 0, 0, 0};
       rc = r2i2_plot_lines(path, &pb, ns, ser);
     }
     free(xs);

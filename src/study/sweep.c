@@ -534,7 +534,7 @@ static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, 
     report_png_name(o->report[r], name, sizeof name);
     snprintf(path, sizeof path, "%s/%s/%s", case_dir, folder_of(o), name);
     r2i2_series ser = {m, xm, ym, NULL, 1};
-    r2i2_plot_opts po = {"r2i2 sweep", xl, yl, 0, 0, 0, 0};
+    r2i2_plot_opts po = {"r2i2 sweep", xl, yl, 0, 0, 0, 0, 0};
     rc = r2i2_plot_lines(path, &po, 1, &ser);
   }
   free(xs);

@@ -32,6 +32,32 @@ static long count_colour(const char *png, int k)
   return n;
 }
 
+/* The mean row (0 at the top) of the pixels of palette colour k; -1 when there are none. */
+static double mean_row_of_colour(const char *png, int k)
+{
+  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return -1;
+  }
+  unsigned char want[3];
+  r2i2_plot_palette_colour(k, want);
+  double sum = 0;
+  long n = 0;
+  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int rgb[3];
+      png_pixel(s, x, y, rgb);
+      if (colour_distance(rgb, want) <= 24) {
+        sum += y;
+        ++n;
+      }
+    }
+  cairo_surface_destroy(s);
+  return n ? sum / n : -1;
+}
+
 /* Columns holding palette colour k in rows from row0 down: lo..hi of the first and last,
  * and the widest run of empty ones between them. */
 typedef struct {
@@ -107,7 +133,7 @@ static void figure_quality(void)
     y[i] = 1 + 0.1 * i;
   }
   r2i2_series gap = {M, x, y, NULL, 0};
-  r2i2_plot_opts o = {"gap", "s [mm]", "w [mm]", 640, 480, 0, 0};
+  r2i2_plot_opts o = {"gap", "s [mm]", "w [mm]", 640, 480, 0, 0, 0};
   CHECK_OK(r2i2_plot_lines("gap.png", &o, 1, &gap));
   colour_span c = colour_columns("gap.png", 0);
   printf("gap: series in columns %d..%d, widest empty run %d px\n", c.lo, c.hi, c.widest_gap);
@@ -163,7 +189,7 @@ int main(void)
   y1[5] = NAN;
   y1[10] = INFINITY;
   r2i2_series s[2] = {{N, x, y0, "linear [K]", 0}, {N, x, y1, "quadratic [K]", 1}};
-  r2i2_plot_opts o = {"Peak temperature", "time [s]", "temperature [K]", 640, 480, 0, 0};
+  r2i2_plot_opts o = {"Peak temperature", "time [s]", "temperature [K]", 640, 480, 0, 0, 0};
   long w, h;
   CHECK_OK(r2i2_plot_lines("lines.png", &o, 2, s));
   CHECK(png_size("lines.png", &w, &h));
@@ -189,16 +215,25 @@ int main(void)
   /* Constant data on log axes, with zero and negative values that log axes skip. */
   double cx[4] = {0.0, 1e-3, 2e-3, -1.0}, cy[4] = {5.0, 5.0, 5.0, 5.0};
   r2i2_series c = {4, cx, cy, "constant", 1};
-  r2i2_plot_opts lo = {"constant", "x [m]", "y [1]", 320, 240, 1, 1};
+  r2i2_plot_opts lo = {"constant", "x [m]", "y [1]", 320, 240, 1, 1, 0};
   CHECK_OK(r2i2_plot_lines("constant_log.png", &lo, 1, &c));
   CHECK(png_size("constant_log.png", &w, &h) && w == 320 && h == 240);
   CHECK(count_colour("constant_log.png", 0) > 20);
-  r2i2_plot_opts li = {"constant", "x [m]", "y [1]", 0, 0, 0, 0};
+  r2i2_plot_opts li = {"constant", "x [m]", "y [1]", 0, 0, 0, 0, 0};
   CHECK_OK(r2i2_plot_lines("constant.png", &li, 1, &c));
   CHECK(count_colour("constant.png", 0) > 400);
+  /* y_from_zero: the axis starts at 0, so the constant 5 is drawn near the top of the plot
+   * (the padded range [0, 5.2]) instead of in its middle (the range 5 +- 0.5) */
+  r2i2_plot_opts z = li;
+  z.y_from_zero = 1;
+  CHECK_OK(r2i2_plot_lines("constant_zero.png", &z, 1, &c));
+  double mid = mean_row_of_colour("constant.png", 0), top = mean_row_of_colour("constant_zero.png", 0);
+  printf("constant 5: line at row %.1f of 600 with the padded range, %.1f with y from 0\n", mid, top);
+  CHECK(mid > 200 && mid < 400);
+  CHECK(top > 0 && top < 150);
 
   /* Errors. */
-  r2i2_plot_opts tiny = {NULL, NULL, NULL, 10, 10, 0, 0};
+  r2i2_plot_opts tiny = {NULL, NULL, NULL, 10, 10, 0, 0, 0};
   CHECK_FAILS(r2i2_plot_lines("tiny.png", &tiny, 1, &c), R2I2_USAGE, "size 10 x 10 pixels");
   CHECK_FAILS(r2i2_plot_lines("no_such_dir/x.png", NULL, 1, &c), R2I2_IO, "no_such_dir/x.png");
   r2i2_series broken = {3, NULL, cy, NULL, 0};
