@@ -24,6 +24,7 @@ packages=(gcc make cmake pkg-config
           libsundials-dev libsuitesparse-dev libgsl-dev libhdf5-dev hdf5-tools
           libgmsh-dev libgeos-dev libyaml-dev libcjson-dev libcairo2-dev
           python3 python3-meshio python3-h5py
+          libopenblas0-pthread   # the BLAS behind CHOLMOD's supernodal factor (the membrane's Newton solver)
           libopenmpi-dev openmpi-bin)   # optional for the build: sweeps across MPI ranks
 # test mode also fuzzes (clang's libFuzzer) and runs valgrind memcheck
 if [ "$mode" = test ]; then
