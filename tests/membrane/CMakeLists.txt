@@ -55,4 +55,7 @@ if(NOT R2I2_SANITIZE)
   r2i2_script_test(test_membrane_converged_bend LABEL regression TIMEOUT 900
     COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_converged_bend.py)
   set_tests_properties(test_membrane_converged_bend PROPERTIES PROCESSORS 2)
+  # the same mesh on the quasi-static solver (about 2-3 min on one core)
+  r2i2_script_test(test_membrane_converged_quasistatic LABEL regression TIMEOUT 1200
+    COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_converged_quasistatic.py)
 endif()

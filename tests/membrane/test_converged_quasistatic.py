@@ -1,0 +1,39 @@
+"""The quasi-static solver on the converged 28x28 mesh: `r2i2 run
+cases/bend-diamond-28x28-converged --set solver.membrane.method=quasistatic` (1 / 0.35 mm,
+58 533 unknowns; about 2-3 min on one core) must land on the explicit slow-loading answer
+of the same mesh within the issue's 0.3 deg: 97.2450 deg included, 96.5662 deg on the arm
+axis (test_membrane_converged_bend measures them on every run; docs/membrane.md, "The
+bending actuator on the quasi-static path": 97.2466 / 96.5678 deg measured, 0.0016 deg
+apart), converged at the stage pressure, a stable minimum (lowest Hessian eigenvalue > 0)
+and with the symmetric design's small twist (< 2 deg; 0.73 deg). A wrong Hessian term, a
+path that takes another branch or a certificate that says yes to a saddle fails it."""
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
+
+EXPLICIT_INCLUDED, EXPLICIT_AXIS = 97.2450, 96.5662  # deg, the same mesh's explicit slow-loading answer
+
+tmp, case = copy_case("bend-diamond-28x28-converged")
+r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.method=quasistatic"],
+                   capture_output=True, text=True)
+check(r.returncode == 0, "r2i2 run exits 0 " + r.stderr[-300:])
+d = json.load(open(os.path.join(case, "results/summary.json")))
+m, s = d["membrane"], d["stages"]["inflate"]["membrane"]
+inc = m["bend_angle"]["included"]["value"]
+axis = m["bend_angle"]["axis_included"]["value"]
+print("quasi-static: included %.4f deg (explicit %.4f), arm axis %.4f deg (explicit %.4f); %d load steps, %d "
+      "iterations, %d factorisations; lowest eigenvalue %.4g N/m"
+      % (inc, EXPLICIT_INCLUDED, axis, EXPLICIT_AXIS, s["load_steps"], s["newton_iterations"],
+         s["hessian"]["factorizations"], s["lowest_eigenvalue"]["value"]))
+check(s["method"] == "quasistatic", "the stage ran the quasi-static solver")
+check(m["converged"] is True, "converged at the stage pressure")
+check(s["stable"] is True and s["lowest_eigenvalue"]["value"] > 0, "a stable minimum")
+check(abs(inc - EXPLICIT_INCLUDED) < 0.3, "included angle within 0.3 deg of the explicit answer")
+check(abs(axis - EXPLICIT_AXIS) < 0.3, "arm-axis angle within 0.3 deg of the explicit answer")
+twist = m["twist_angle"]["value"] if isinstance(m["twist_angle"], dict) else m["twist_angle"]
+check(abs(twist) < 2.0, "small twist of the symmetric design (%.3f deg)" % twist)
+finish(tmp)
