@@ -9,7 +9,7 @@
 #include "study/sweep.h"
 
 /* powers: "1,3,5,7 W", "0.4,0.6 V" or "2,3 A" (a value without a unit takes the unit of
- * the last one). Writes CASE/sweep/cooldown.csv and cooldown.png and prints the table;
+ * the last one). Writes CASE/study-cooldown/cooldown.csv and cooldown.png and prints the table;
  * R2I2_NUMERIC after writing them when any point failed (each marked with its reason). */
 int r2i2_study_cooldown(const char *case_dir, const char *powers, const r2i2_sweep_opts *o, r2i2_log *log,
                         r2i2_sweep_report *rep);
