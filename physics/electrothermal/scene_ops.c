@@ -163,6 +163,7 @@ static int sample_cb(void *ctx, int stage, double t, const double *T)
     s->last_tmax = tmax;
   }
   (void)tflow;
+  r2i2_scene_progress_quantity(s->scene, t, "T_max", tmax, " K");
   s->peak[stage] = fmax(s->peak[stage], tmax);
   s->last_t = t;
   s->last_tmax = tmax;

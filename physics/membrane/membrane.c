@@ -50,7 +50,10 @@ typedef struct {
 
 static int mem_hook(void *ctx, r2i2_mem *m)
 {
-  (void)m;
+  const double *rows = NULL;
+  int nrow = r2i2_mem_history(m, &rows); /* rows of (step, time, pressure, residual, KE/IE) */
+  if (nrow > 0)
+    r2i2_scene_progress_quantity(ctx, NAN, "residual", rows[5 * (nrow - 1) + 3], "");
   return r2i2_scene_poll(ctx);
 }
 

@@ -33,6 +33,7 @@ void r2i2_progress_begin(r2i2_progress *p, int index, int count, const char *sta
   p->duration = duration;
   p->t = -1;
   p->steps = 0;
+  p->qname = NULL;
   p->wall_start = r2i2_wall_time();
   p->last_print = 0;
 }
@@ -59,6 +60,8 @@ const char *r2i2_progress_text(const r2i2_progress *p, double wall, char *buf, s
     len += (size_t)snprintf(buf + len, n - len, "  wall %s", w);
   if (p->steps > 0 && len < n)
     len += (size_t)snprintf(buf + len, n - len, "  %ld step%s", p->steps, p->steps == 1 ? "" : "s");
+  if (p->qname && len < n)
+    len += (size_t)snprintf(buf + len, n - len, "  %s %.4g%s", p->qname, p->qvalue, p->qunit ? p->qunit : "");
   /* the rate so far, once a twentieth of the stage and 2 s of wall are behind: an estimate
    * of the wall time to the stage's end (its end at the latest, with until) */
   double frac = p->duration > 0 && p->t >= 0 ? p->t / p->duration : 0;
@@ -79,6 +82,13 @@ static void draw(r2i2_progress *p, double now)
   fprintf(stderr, "\r\033[K%s", line);
   fflush(stderr);
   r2i2_log_live_line(p->log, 1);
+}
+
+void r2i2_progress_quantity(r2i2_progress *p, const char *name, double value, const char *unit)
+{
+  p->qname = name;
+  p->qvalue = value;
+  p->qunit = unit;
 }
 
 void r2i2_progress_update(r2i2_progress *p, double t)

@@ -754,6 +754,15 @@ const char *r2i2_scene_restart_path(const r2i2_scene *s, const char *name, char 
 
 double r2i2_scene_wall_used(const r2i2_scene *s) { return s->wall_before + r2i2_wall_time() - s->wall0; }
 
+void r2i2_scene_progress_quantity(r2i2_scene *s, double t, const char *name, double value, const char *unit)
+{
+  if (!s->prog)
+    return;
+  r2i2_progress_quantity(s->prog, name, value, unit);
+  if (isfinite(t))
+    r2i2_progress_update(s->prog, t - s->stage_start);
+}
+
 int r2i2_scene_poll(r2i2_scene *s)
 {
   const r2i2_run_opts *o = s->o;

@@ -68,6 +68,9 @@ int r2i2_scene_output_time(r2i2_scene *s, double t);
  * this step when the stage runs it alone; also writes the periodic checkpoints
  * (solver.checkpoint_steps, solver.checkpoint_interval). */
 int r2i2_scene_poll(r2i2_scene *s);
+/* A physics' measure of its progress for the live line (progress.h), at case time t
+ * (NAN: no time to report); name and unit are static strings. */
+void r2i2_scene_progress_quantity(r2i2_scene *s, double t, const char *name, double value, const char *unit);
 /* 1 while r2i2_scene_poll() writes a checkpoint from inside the current step loop. */
 int r2i2_scene_in_poll(const r2i2_scene *s);
 /* Wall time used by the run so far, s, including the runs a restart continues. */

@@ -3,7 +3,8 @@
 simulated time before the stage's end, the wall time), each frame cleared before any
 other text, so no log line runs into it; not on a terminal, no control characters and
 one line per stage. Run on heat-strip-30x4 (two 30 s electrothermal stages) through a
-pseudo-terminal."""
+pseudo-terminal: the frames show the hottest temperature; and on the membrane tests'
+pillow, whose frames show the relaxation's residual."""
 import os
 import pty
 import re
@@ -42,6 +43,32 @@ check(not any("  wall " in s and "\n" in s.split("  wall ", 1)[1].split("s", 1)[
               if s.startswith("\x1b[Kr2i2: stage ") and "/2 '" in s),
       "no text runs into a live frame (each is cleared first)")
 check(re.search(r"r2i2: stage 'heat': simulated \(simulated 30 s, wall", tty) is not None, "the stage's end line")
+# the physics' own measure in the line: the hottest temperature of the electrothermal stages
+tmax = [float(v) for v in re.findall(r"\r\x1b\[Kr2i2: stage \d/2 '\w+'[^\r]*  T_max ([0-9.]+) K", tty)]
+check(len(tmax) > 0 and all(293 <= v < 1000 for v in tmax), f"frames show T_max in K ({tmax[:4]})")
+
+# a membrane stage shows its residual (the pillow of the membrane tests)
+pil = os.path.join(tmp, "pillow")
+import shutil  # noqa: E402
+shutil.copytree(os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests/membrane/data/pillow"), pil)
+master, slave = pty.openpty()
+p = subprocess.Popen([R2I2, "run", pil, "--set", "solver.membrane.ramp_time=20 ms"], stdout=subprocess.DEVNULL,
+                     stderr=slave, stdin=subprocess.DEVNULL)
+os.close(slave)
+chunks = []
+while True:
+    try:
+        data = os.read(master, 65536)
+    except OSError:
+        break
+    if not data:
+        break
+    chunks.append(data)
+p.wait(timeout=120)
+os.close(master)
+tty = b"".join(chunks).decode(errors="replace")
+res = re.findall(r"\r\x1b\[Kr2i2: stage 1/1 'inflate'[^\r]*  residual ([0-9.e+-]+)", tty)
+check(p.returncode == 0 and len(res) > 0, f"a membrane frame shows the residual ({res[:3]})")
 
 # not a terminal: no control characters, one line per stage
 q = subprocess.run(args, capture_output=True, text=True, timeout=120)
