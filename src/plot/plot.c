@@ -620,8 +620,9 @@ static int class_present(int k, int ntri, const int *tri_class)
   return 0;
 }
 
-static void mesh_legend(cairo_t *cr, double x, double y, int nclasses,
-                        const char *const *class_names, int ntri, const int *tri_class)
+/* The classes present, a row each; returns the rows drawn. */
+static int mesh_legend(cairo_t *cr, double x, double y, int nclasses,
+                       const char *const *class_names, int ntri, const int *tri_class)
 {
   set_font(cr, 12, 0);
   int row = 0;
@@ -639,6 +640,7 @@ static void mesh_legend(cairo_t *cr, double x, double y, int nclasses,
     draw_text(cr, x + 22, cy + 7, 0.0, 0.5, class_names[k]);
     ++row;
   }
+  return row;
 }
 
 static int nodes_finite(const double *xy, int n, const int *v)
@@ -675,9 +677,25 @@ static int check_mesh(const char *png_path, int nnodes, const double *xy, int nt
   return 0;
 }
 
+/* The point marker: a white disc ringed in black with a black centre, r pixels. */
+static void draw_point_marker(cairo_t *cr, double x, double y, double r)
+{
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, x, y, r, 0, 2 * plot_pi);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 2.0);
+  cairo_stroke(cr);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, x, y, 0.35 * r, 0, 2 * plot_pi);
+  cairo_fill(cr);
+}
+
 int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const double *xy,
                    int ntri, const int *tri, const int *tri_class, int nclasses,
-                   const char *const *class_names, int nseg, const int *seg, int draw_edges)
+                   const char *const *class_names, int nseg, const int *seg, int draw_edges,
+                   const double *mark, const char *mark_label)
 {
   R2I2_CHECK(png_path && png_path[0], R2I2_INTERNAL, "r2i2_plot_mesh: no file name");
   R2I2_CALL(check_mesh(png_path, nnodes, xy, ntri, tri, tri_class, nclasses, nseg, seg));
@@ -713,6 +731,11 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
     for (int k = 0; k < nclasses; ++k)
       if (class_names[k] && class_present(k, ntri, tri_class))
         legend_w = fmax(legend_w, 22 + text_width(cr, class_names[k]) + 20);
+  }
+  const int marked = mark && mark_label && isfinite(mark[0]) && isfinite(mark[1]);
+  if (marked) {
+    set_font(cr, 12, 0);
+    legend_w = fmax(legend_w, 22 + text_width(cr, mark_label) + 20);
   }
   plot_axis ax, ay;
   linear_axis(&ax, xmin, xmax, 6, 0);
@@ -775,9 +798,18 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
     }
     cairo_stroke(cr);
   }
+  if (marked)
+    draw_point_marker(cr, s * mark[0], -s * mark[1], 6.0);
   cairo_restore(cr);
-  if (legend_w > 0)
-    mesh_legend(cr, width - right - legend_w + 16, r.y0, nclasses, class_names, ntri, tri_class);
+  if (legend_w > 0) {
+    int rows = mesh_legend(cr, width - right - legend_w + 16, r.y0, nclasses, class_names, ntri, tri_class);
+    if (marked) {
+      double lx = width - right - legend_w + 16, ly = r.y0 + rows * 22;
+      draw_point_marker(cr, lx + 7, ly + 7, 6.0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_text(cr, lx + 22, ly + 7, 0.0, 0.5, mark_label);
+    }
+  }
   R2I2_CALL(finish_png(cr, surf, png_path));
   return 0;
 }

@@ -31,10 +31,12 @@ int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
 
 /* Triangles filled by a class per triangle (colour from a fixed palette, legend from
  * class_names), edges drawn when draw_edges; marked segments drawn thick (2*nseg node
- * pairs, may be 0). Coordinates in m, labelled in mm. */
+ * pairs, may be 0); a point marked (mark = [x, y], NULL: none) with its legend label.
+ * Coordinates in m, labelled in mm. */
 int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const double *xy,
                    int ntri, const int *tri, const int *tri_class, int nclasses,
-                   const char *const *class_names, int nseg, const int *seg, int draw_edges);
+                   const char *const *class_names, int nseg, const int *seg, int draw_edges,
+                   const double *mark, const char *mark_label);
 
 /* Colour k of the fixed palette (series k, mesh class k), as 8-bit sRGB; k wraps. */
 void r2i2_plot_palette_colour(int k, unsigned char rgb[3]);

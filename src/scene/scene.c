@@ -122,7 +122,10 @@ static int write_mesh_outputs(r2i2_scene *s)
            m->min_angle);
   R2I2_CALL_GOTO(rc, done, r2i2_plot_mesh(r2i2_results_path(s->res, "mesh.png", path, sizeof path), title,
                                           m->nnodes, m->xy, m->ntri, m->tri, cls, CLS_COUNT, names, m->nedges,
-                                          m->edges, m->ntri < 40000));
+                                          m->edges, m->ntri < 40000,
+                                          s->c->layout.has_inlet ? (double[2]){s->c->layout.inlet.x, s->c->layout.inlet.y}
+                                                                 : NULL,
+                                          "inlet"));
   char h5[1200], xdmf[1200];
   R2I2_CALL_GOTO(rc, done, r2i2_fields_create(r2i2_results_path(s->res, "fields.h5", h5, sizeof h5),
                                               r2i2_results_path(s->res, "fields.xdmf", xdmf, sizeof xdmf), 2,

@@ -69,7 +69,7 @@ int main(void)
   const double area[4] = {1e-4, 3e-4, 3e-4, 1e-4}; /* m^2, sum 0.04 * 0.02 */
 
   CHECK_OK(r2i2_plot_mesh("mesh_plain.png", "four regions", 5, xy, 4, tri, cls, NCLASS, NULL,
-                          0, NULL, 0));
+                          0, NULL, 0, NULL, NULL));
   long w, h;
   CHECK(png_size("mesh_plain.png", &w, &h) && w == 900 && h == 600);
   cairo_surface_t *s = NULL;
@@ -110,7 +110,7 @@ int main(void)
    * the black, text and frame, is the same in both). */
   const int seg[4] = {0, 1, 1, 2};
   CHECK_OK(r2i2_plot_mesh("mesh_seg.png", "four regions", 5, xy, 4, tri, cls, NCLASS, NULL, 2,
-                          seg, 0));
+                          seg, 0, NULL, NULL));
   scan_result f;
   s = NULL;
   CHECK(scan("mesh_seg.png", &s, &f));
@@ -121,18 +121,32 @@ int main(void)
   /* Legend, edges, segments and an unused NaN node: still written at full size. */
   const char *names[NCLASS] = {"film", "seal", "electrode", "air"};
   CHECK_OK(r2i2_plot_mesh("mesh_full.png", "heat seal: regions", 6, xy, 4, tri, cls, NCLASS,
-                          names, 2, seg, 1));
+                          names, 2, seg, 1, NULL, NULL));
   CHECK(png_size("mesh_full.png", &w, &h) && w == 900 && h == 600);
+
+  /* A marked point (the inlet): a black-ringed disc there and its copy in a legend row.
+   * Exactly black are the cores of the 2 px ring and the centre dot, about 35 pixels each
+   * copy (the antialiased rim and the legend text are grey): more than 50 in all. */
+  const double at[2] = {0.03, 0.015};
+  CHECK_OK(r2i2_plot_mesh("mesh_mark.png", "heat seal: regions", 6, xy, 4, tri, cls, NCLASS, names, 2, seg, 1, at,
+                          "inlet"));
+  scan_result fm, mk;
+  CHECK(scan("mesh_full.png", &s, &fm));
+  cairo_surface_destroy(s);
+  CHECK(scan("mesh_mark.png", &s, &mk));
+  cairo_surface_destroy(s);
+  printf("black pixels: %ld without the marked point, %ld with it\n", fm.black, mk.black);
+  CHECK(mk.black - fm.black > 50);
 
   /* Errors name the triangle, the value and the range. */
   const int badcls[4] = {0, 1, 7, 3};
-  CHECK_FAILS(r2i2_plot_mesh("bad.png", NULL, 5, xy, 4, tri, badcls, NCLASS, names, 0, NULL, 0),
+  CHECK_FAILS(r2i2_plot_mesh("bad.png", NULL, 5, xy, 4, tri, badcls, NCLASS, names, 0, NULL, 0, NULL, NULL),
               R2I2_INTERNAL, "triangle 2 has class 7, expected 0 to 3");
   const int badseg[2] = {0, 9};
-  CHECK_FAILS(r2i2_plot_mesh("bad.png", NULL, 5, xy, 4, tri, cls, NCLASS, names, 1, badseg, 0),
+  CHECK_FAILS(r2i2_plot_mesh("bad.png", NULL, 5, xy, 4, tri, cls, NCLASS, names, 1, badseg, 0, NULL, NULL),
               R2I2_INTERNAL, "segment 0 uses node 9");
   CHECK_FAILS(r2i2_plot_mesh("no_such_dir/m.png", NULL, 5, xy, 4, tri, NULL, 0, NULL, 0, NULL,
-                             0),
+                             0, NULL, NULL),
               R2I2_IO, "no_such_dir/m.png");
   return check_result("test_plot_mesh");
 }
