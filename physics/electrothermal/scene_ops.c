@@ -416,9 +416,20 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
 static int write_plot(et_scene *s)
 {
   const r2i2_case *c = r2i2_scene_case(s->scene);
-  r2i2_series *ser = calloc((size_t)c->nstages, sizeof *ser);
-  R2I2_CHECK(ser, R2I2_MEMORY, "cannot allocate the plot series");
-  int ns = 0;
+  /* a curve per stage, and a level line per stage that ends on a temperature: its
+   * until_temperature (until: cooled | hot), or, for until: set, the hottest temperature
+   * when the seal physics declared the seal set (the set temperature, reached first at
+   * the hottest point) */
+  r2i2_series *ser = calloc(2 * (size_t)c->nstages, sizeof *ser);
+  double *lev = calloc(4 * (size_t)c->nstages, sizeof *lev);
+  char(*lab)[128] = calloc((size_t)c->nstages, sizeof *lab);
+  if (!ser || !lev || !lab) {
+    free(ser);
+    free(lev);
+    free(lab);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the plot series");
+  }
+  int ns = 0, nl = 0;
   for (int st = 0; st < c->nstages; ++st) {
     int first = -1, cnt = 0;
     for (int i = 0; i < s->nhist; ++i)
@@ -430,11 +441,33 @@ static int write_plot(et_scene *s)
     if (cnt < 1)
       continue;
     ser[ns++] = (r2i2_series){cnt, &s->ht[first], &s->htmax[first], c->stages[st].name, 0};
+    const r2i2_stage *sg = &c->stages[st];
+    double level = NAN;
+    if (sg->until == R2I2_UNTIL_COOLED || sg->until == R2I2_UNTIL_HOT) {
+      level = sg->until_temperature;
+      snprintf(lab[nl], sizeof lab[nl], "'%s' ends at %.1f K (until: %s)", sg->name, level,
+               sg->until == R2I2_UNTIL_HOT ? "hot" : "cooled");
+    } else if (sg->until == R2I2_UNTIL_SET && cnt > 1 && s->ht[first + cnt - 1] - s->ht[first] < 0.999 * sg->duration) {
+      /* ended before its duration: by the seal physics' set event */
+      level = s->htmax[first + cnt - 1];
+      snprintf(lab[nl], sizeof lab[nl], "'%s' ends: seal set, T_max %.1f K", sg->name, level);
+    }
+    if (isfinite(level) && cnt > 1) {
+      double *q = &lev[4 * nl];
+      q[0] = s->ht[first];
+      q[1] = s->ht[first + cnt - 1];
+      q[2] = q[3] = level;
+      ++nl;
+    }
   }
+  for (int k = 0; k < nl; ++k)
+    ser[ns++] = (r2i2_series){2, &lev[4 * k], &lev[4 * k + 2], lab[k], 0};
   char path[1200];
   r2i2_plot_opts o = {"electrothermal: hottest temperature per stage", "time [s]", "T_max [K]", 0, 0, 0, 0, 0};
   int rc = ns ? r2i2_plot_lines(r2i2_scene_path(s->scene, "temperature_max.png", path, sizeof path), &o, ns, ser) : 0;
   free(ser);
+  free(lev);
+  free(lab);
   return rc;
 }
 
