@@ -45,6 +45,6 @@ c = subprocess.run([R2I2, "study", "cooldown", ser, "--power", "1.5,2 W", "--set
 d = subprocess.run(mpi + [R2I2, "study", "cooldown", par, "--power", "1.5,2 W", "--set", "stages[0].duration=8 s",
                           "--set", "mesh.size_min=1 mm"], capture_output=True, text=True, timeout=120)
 check(c.returncode == 0 and d.returncode == 0, f"the cool-down study runs serially and on 2 ranks ({d.stderr[-200:]})")
-check(open(os.path.join(ser, "sweep", "cooldown.csv")).read() == open(os.path.join(par, "sweep", "cooldown.csv")).read(),
+check(open(os.path.join(ser, "study-cooldown", "cooldown.csv")).read() == open(os.path.join(par, "study-cooldown", "cooldown.csv")).read(),
       "and gives the same cooldown.csv")
 finish(tmp)
