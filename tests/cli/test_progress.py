@@ -17,22 +17,27 @@ from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 tmp, case = copy_case("heat-strip-30x4", "r2i2-progress-")
 args = [R2I2, "run", case, "--set", "mesh.size_min=0.5 mm"]
 
-master, slave = pty.openpty()
-p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=slave, stdin=subprocess.DEVNULL)
-os.close(slave)
-chunks = []
-while True:
-    try:
-        data = os.read(master, 65536)
-    except OSError:  # EIO: the other end closed
-        break
-    if not data:
-        break
-    chunks.append(data)
-p.wait(timeout=120)
-os.close(master)
-tty = b"".join(chunks).decode(errors="replace")
-check(p.returncode == 0, f"the run on a terminal exits 0 ({p.returncode})")
+def run_on_tty(argv):
+    """Run argv with stderr on a pseudo-terminal: (exit status, what the terminal got)."""
+    master, slave = pty.openpty()
+    p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=slave, stdin=subprocess.DEVNULL)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 65536)
+        except OSError:  # EIO: the other end closed
+            break
+        if not data:
+            break
+        chunks.append(data)
+    p.wait(timeout=120)
+    os.close(master)
+    return p.returncode, b"".join(chunks).decode(errors="replace")
+
+
+rc, tty = run_on_tty(args)
+check(rc == 0, f"the run on a terminal exits 0 ({rc})")
 frames = re.findall(r"\r\x1b\[Kr2i2: stage (\d)/2 '(\w+)'  t ([0-9.e+-]+) / 30 s  wall [0-9.]+ s", tty)
 check(any(float(t) < 30 for _, _, t in frames),
       f"a frame from inside a stage, before its end ({frames[:4]})")
@@ -51,24 +56,9 @@ check(len(tmax) > 0 and all(293 <= v < 1000 for v in tmax), f"frames show T_max 
 pil = os.path.join(tmp, "pillow")
 import shutil  # noqa: E402
 shutil.copytree(os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests/membrane/data/pillow"), pil)
-master, slave = pty.openpty()
-p = subprocess.Popen([R2I2, "run", pil, "--set", "solver.membrane.ramp_time=20 ms"], stdout=subprocess.DEVNULL,
-                     stderr=slave, stdin=subprocess.DEVNULL)
-os.close(slave)
-chunks = []
-while True:
-    try:
-        data = os.read(master, 65536)
-    except OSError:
-        break
-    if not data:
-        break
-    chunks.append(data)
-p.wait(timeout=120)
-os.close(master)
-tty = b"".join(chunks).decode(errors="replace")
+rc, tty = run_on_tty([R2I2, "run", pil, "--set", "solver.membrane.ramp_time=20 ms"])
 res = re.findall(r"\r\x1b\[Kr2i2: stage 1/1 'inflate'[^\r]*  residual ([0-9.e+-]+)", tty)
-check(p.returncode == 0 and len(res) > 0, f"a membrane frame shows the residual ({res[:3]})")
+check(rc == 0 and len(res) > 0, f"a membrane frame shows the residual ({res[:3]})")
 
 # not a terminal: no control characters, one line per stage
 q = subprocess.run(args, capture_output=True, text=True, timeout=120)

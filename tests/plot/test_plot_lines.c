@@ -10,8 +10,9 @@
 
 /* Pixels within 24 levels (of 255) of palette colour k: the antialiased core of a 2 px
  * line is within a few levels of its colour, the white background and grey grid are
- * more than 100 levels away from every palette entry used here. */
-static long count_colour(const char *png, int k)
+ * more than 100 levels away from every palette entry used here. Their count (-1 when
+ * the file does not read) and, in *mean_row (may be NULL), their mean row (0 at the top). */
+static long colour_pixels(const char *png, int k, double *mean_row)
 {
   cairo_surface_t *s = cairo_image_surface_create_from_png(png);
   if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
@@ -21,42 +22,24 @@ static long count_colour(const char *png, int k)
   unsigned char want[3];
   r2i2_plot_palette_colour(k, want);
   long n = 0;
-  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      int rgb[3];
-      png_pixel(s, x, y, rgb);
-      n += colour_distance(rgb, want) <= 24;
-    }
-  cairo_surface_destroy(s);
-  return n;
-}
-
-/* The mean row (0 at the top) of the pixels of palette colour k; -1 when there are none. */
-static double mean_row_of_colour(const char *png, int k)
-{
-  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(s);
-    return -1;
-  }
-  unsigned char want[3];
-  r2i2_plot_palette_colour(k, want);
-  double sum = 0;
-  long n = 0;
+  double rows = 0;
   int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       int rgb[3];
       png_pixel(s, x, y, rgb);
       if (colour_distance(rgb, want) <= 24) {
-        sum += y;
         ++n;
+        rows += y;
       }
     }
   cairo_surface_destroy(s);
-  return n ? sum / n : -1;
+  if (mean_row)
+    *mean_row = n ? rows / n : -1;
+  return n;
 }
+
+static long count_colour(const char *png, int k) { return colour_pixels(png, k, NULL); }
 
 /* Columns holding palette colour k in rows from row0 down: lo..hi of the first and last,
  * and the widest run of empty ones between them. */
@@ -227,7 +210,9 @@ int main(void)
   r2i2_plot_opts z = li;
   z.y_from_zero = 1;
   CHECK_OK(r2i2_plot_lines("constant_zero.png", &z, 1, &c));
-  double mid = mean_row_of_colour("constant.png", 0), top = mean_row_of_colour("constant_zero.png", 0);
+  double mid = -1, top = -1;
+  colour_pixels("constant.png", 0, &mid);
+  colour_pixels("constant_zero.png", 0, &top);
   printf("constant 5: line at row %.1f of 600 with the padded range, %.1f with y from 0\n", mid, top);
   CHECK(mid > 200 && mid < 400);
   CHECK(top > 0 && top < 150);
