@@ -31,6 +31,24 @@ static void note(const r2i2_mem_newton_settings *set, const char *fmt, ...)
   set->note(set->note_ctx, buf);
 }
 
+/* q->x = the model's current positions */
+static void load_positions(r2i2_mem_newton *q)
+{
+  const r2i2_mem *m = q->m;
+  for (int d = 0; d < q->nd; ++d) {
+    q->x[3 * d] = m->x[d];
+    q->x[3 * d + 1] = m->y[d];
+    q->x[3 * d + 2] = m->z[d];
+  }
+}
+
+/* The force scale of the residual at level pressure p: |p| A, not below 1e-3 of the
+ * path's largest pressure (the levels near rest) */
+static double level_scale(const r2i2_mem_newton *q, double p, double pmax)
+{
+  return fmax(fabs(p), 1e-3 * pmax) * q->area;
+}
+
 /* ---- Newton at one load level ---- */
 
 typedef struct {
@@ -113,19 +131,16 @@ static int newton_level(r2i2_mem_newton *q, double p, double pscale, double tol,
 
 /* After a converged level (its Hessian assembled at q->x): the unshifted factorisation
  * decides stability; the lowest eigenvalue comes from inverse iteration. */
-static int certify(r2i2_mem_newton *q, int eigen_iterations, r2i2_mem_newton_status *st, int *stable, double *lambda,
-                   double *sigma)
+static int certify(r2i2_mem_newton *q, int eigen_iterations, r2i2_mem_newton_status *st, int *stable, double *lambda)
 {
   int pd = 0;
   R2I2_CALL(r2i2_mem_newton_factor(q, 0.0, R2I2_NEWTON_SHIFT_UNIFORM, &pd, st));
   *stable = pd;
-  *sigma = 0.0;
   if (!pd) { /* a uniform shift that factors, for the eigenvector of H */
     double s = 1e-6;
     for (int tries = 0; tries < 30 && !pd; ++tries, s *= 4.0)
       R2I2_CALL(r2i2_mem_newton_factor(q, s, R2I2_NEWTON_SHIFT_UNIFORM, &pd, st));
     R2I2_CHECK(pd, R2I2_NUMERIC, "membrane quasi-static: the Hessian is too indefinite to factor with a shift");
-    *sigma = s / 4.0;
   }
   *lambda = NAN;
   if (eigen_iterations > 0 || !*stable)
@@ -192,30 +207,16 @@ static void write_back(r2i2_mem_newton *q, const double *x, double p)
 
 int r2i2_mem_newton_gradient(r2i2_mem_newton *q, double p, double *grad, double *energy)
 {
-  const r2i2_mem *m = q->m;
-  for (int d = 0; d < q->nd; ++d) {
-    q->x[3 * d] = m->x[d];
-    q->x[3 * d + 1] = m->y[d];
-    q->x[3 * d + 2] = m->z[d];
-  }
+  load_positions(q);
   *energy = r2i2_mem_newton_energy(q, q->x, p, grad, NULL);
   return 0;
 }
 
 double r2i2_mem_newton_hessian_error(r2i2_mem_newton *q, double p, double h)
 {
-  const r2i2_mem *m = q->m;
   const int n = q->n;
-  for (int d = 0; d < q->nd; ++d) {
-    q->x[3 * d] = m->x[d];
-    q->x[3 * d + 1] = m->y[d];
-    q->x[3 * d + 2] = m->z[d];
-  }
-  unsigned long s = 7919u;
-  for (int i = 0; i < n; ++i) { /* a fixed pseudo-random direction on the free coordinates */
-    s = s * 6364136223846793005ul + 1442695040888963407ul;
-    q->v[i] = q->fixed[i] ? 0.0 : (double)(s >> 11) / 9007199254740992.0 - 0.5;
-  }
+  load_positions(q);
+  r2i2_mem_newton_random_free(q, 7919u, q->v); /* a fixed direction on the free coordinates */
   r2i2_mem_newton_energy(q, q->x, p, q->g, q->hv);
   r2i2_mem_newton_hess_mult(q, q->v, q->w);
   for (int i = 0; i < n; ++i)
@@ -235,28 +236,21 @@ double r2i2_mem_newton_hessian_error(r2i2_mem_newton *q, double p, double h)
 
 int r2i2_mem_newton_certify(r2i2_mem_newton *q, double p, int eigen_iterations, r2i2_mem_newton_status *st)
 {
-  const r2i2_mem *m = q->m;
   double t_start = r2i2_newton_clock();
   memset(st, 0, sizeof *st);
   st->lambda_min = NAN;
   st->p_bifurcation = NAN;
   for (int i = 0; i < q->n; ++i)
     st->unknowns += !q->fixed[i];
-  for (int d = 0; d < q->nd; ++d) {
-    q->x[3 * d] = m->x[d];
-    q->x[3 * d + 1] = m->y[d];
-    q->x[3 * d + 2] = m->z[d];
-  }
+  load_positions(q);
   double t0 = r2i2_newton_clock();
   double pi = r2i2_mem_newton_energy(q, q->x, p, q->g, q->hv);
   st->t_assembly = r2i2_newton_clock() - t0;
   R2I2_CHECK(isfinite(pi), R2I2_NUMERIC, "membrane: the state to certify has a non-finite energy");
   st->energy = pi;
   st->residual = r2i2_newton_norm2(q->g, q->n) / (fabs(p) * (q->area > 0 ? q->area : 1.0));
-  double sigma = 0.0;
-  R2I2_CALL(certify(q, eigen_iterations, st, &st->stable, &st->lambda_min, &sigma));
+  R2I2_CALL(certify(q, eigen_iterations, st, &st->stable, &st->lambda_min));
   st->lambda_scale = q->dscale;
-  st->converged = 1;
   st->factor_nnz = r2i2_la_spd_factor_nnz(q->spd);
   st->t_total = r2i2_newton_clock() - t_start;
   return 0;
@@ -289,14 +283,10 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
                "membrane: the quasi-static solver holds every chamber at the applied pressure; chamber %d keeps "
                "trapped gas (an inlet cut it off); use solver.membrane.method: explicit for this stage",
                c);
-  for (int d = 0; d < q->nd; ++d) {
-    q->x[3 * d] = m->x[d];
-    q->x[3 * d + 1] = m->y[d];
-    q->x[3 * d + 2] = m->z[d];
-  }
+  load_positions(q);
   const double p0 = m->pres;
-  const double pscale = fmax(fabs(p), fabs(p0)) * (q->area > 0 ? q->area : 1.0);
-  R2I2_CHECK(pscale > 0 && q->area > 0, R2I2_CASE, "membrane quasi-static: no pressure and no pressurised area to load the sheets");
+  const double pmax = fmax(fabs(p), fabs(p0));
+  R2I2_CHECK(pmax > 0 && q->area > 0, R2I2_CASE, "membrane quasi-static: no pressure and no pressurised area to load the sheets");
   double lam = 0.0, growth = 2.0;      /* load fraction reached, next ratio */
   double first = p0 == 0.0 ? set->first_fraction : 1.0; /* the first level's fraction */
   int tried_whole = first >= 1.0;
@@ -335,7 +325,7 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
     /* the first level from rest finds the shape (an inextensible sheet takes nearly its
      * whole shape at any pressure): it may take several times the iterations of a step */
     const int max_it = lam == 0.0 ? 5 * set->max_iterations : set->max_iterations;
-    R2I2_CALL(newton_level(q, pn, fmax(fabs(pn), 1e-3 * pscale / q->area) * q->area, tol, max_it, set, st, &lr));
+    R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, max_it, set, st, &lr));
     if (!lr.converged) { /* cut the step: back to the last equilibrium, a smaller ratio */
       st->cut_steps++;
       memcpy(q->x, q->xs, (size_t)n * sizeof(double));
@@ -364,9 +354,9 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
     /* on the path, the last Newton step's unshifted LL^T (a step away from the
      * equilibrium) stands for its inertia; the final state is certified at itself */
     int stable = lr.factored_unshifted && !final && lr.iterations > 0;
-    double lambda = NAN, sigma = 0.0;
+    double lambda = NAN;
     if (!stable)
-      R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda, &sigma));
+      R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda));
     for (int sw = 0; !stable && sw < 3; ++sw) {
       if (st->bifurcations == 0)
         st->p_bifurcation = pn;
@@ -383,7 +373,7 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
           q->x[i] = q->xs[i] + s * eps * q->v[i];
         q->tau = 0.0;
         level_result lb;
-        R2I2_CALL(newton_level(q, pn, fmax(fabs(pn), 1e-3 * pscale / q->area) * q->area, tol, set->max_iterations,
+        R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, set->max_iterations,
                                set, st, &lb));
         if (lb.converged && lb.energy < best) {
           best = lb.energy;
@@ -405,8 +395,8 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
            pn, lambda, way > 0 ? "+" : "-", 1e3 * (pi_saddle - best));
       double pi = r2i2_mem_newton_energy(q, q->x, pn, q->g, q->hv);
       lr.energy = pi;
-      lr.residual = r2i2_newton_norm2(q->g, n) / (fmax(fabs(pn), 1e-3 * pscale / q->area) * q->area);
-      R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda, &sigma));
+      lr.residual = r2i2_newton_norm2(q->g, n) / (level_scale(q, pn, pmax));
+      R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda));
     }
     /* the tangent and dV/dp at this equilibrium (from the factor of H when stable) */
     double vn = q->vol, sn = NAN;

@@ -68,7 +68,8 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
 /* The stability of the current state of m at pressure p (e.g. the explicit solver's
  * equilibrium): the Hessian assembled there, factored without a shift (positive
  * definite: stable), the lowest eigenvalue by eigen_iterations inverse iterations, the
- * residual |grad Pi| / (p A). Positions are not changed. */
+ * residual |grad Pi| / (p A). Positions are not changed; st->converged stays 0 (nothing
+ * was solved: the residual says how near an equilibrium the state is). */
 int r2i2_mem_newton_certify(r2i2_mem_newton *q, double p, int eigen_iterations, r2i2_mem_newton_status *st);
 
 /* The energy Pi, its gradient (3 ndof, fixed coordinates zero) at the current positions

@@ -469,17 +469,23 @@ int r2i2_mem_newton_apply_inverse(r2i2_mem_newton *q, const double *b, double *x
   return rc;
 }
 
+void r2i2_mem_newton_random_free(const r2i2_mem_newton *q, unsigned long seed, double *v)
+{
+  unsigned long s = seed;
+  for (int i = 0; i < q->n; ++i) { /* a 64-bit linear congruential sequence, top 53 bits */
+    s = s * 6364136223846793005ul + 1442695040888963407ul;
+    v[i] = q->fixed[i] ? 0.0 : (double)(s >> 11) / 9007199254740992.0 - 0.5;
+  }
+}
+
 /* The lowest eigenvalue of H (and its eigenvector in q->v) by inverse iteration with
- * the factor of H + sigma I (sigma = shift dscale, 0 when H itself factored). */
+ * the last factor: of H itself, or of H + sigma I (the same eigenvectors) when H is
+ * indefinite. */
 int r2i2_mem_newton_lowest_eigen(r2i2_mem_newton *q, int iters, double *lambda, r2i2_mem_newton_status *st)
 {
   double t0 = r2i2_newton_clock();
   const int n = q->n;
-  unsigned long s = 2385u;
-  for (int i = 0; i < n; ++i) { /* a fixed pseudo-random start (deterministic) */
-    s = s * 6364136223846793005ul + 1442695040888963407ul;
-    q->v[i] = q->fixed[i] ? 0.0 : (double)(s >> 11) / 9007199254740992.0 - 0.5;
-  }
+  r2i2_mem_newton_random_free(q, 2385u, q->v); /* a fixed start: the same bits every run */
   double nv = r2i2_newton_norm2(q->v, n), lam = NAN;
   for (int i = 0; i < n; ++i)
     q->v[i] /= nv;

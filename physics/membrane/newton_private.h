@@ -45,6 +45,9 @@ void r2i2_mem_newton_hess_mult(const r2i2_mem_newton *q, const double *x, double
 int r2i2_mem_newton_factor(r2i2_mem_newton *q, double tau, int kind, int *posdef, r2i2_mem_newton_status *st);
 /* x = F^-1 b with the last factor, fixed coordinates zero */
 int r2i2_mem_newton_apply_inverse(r2i2_mem_newton *q, const double *b, double *x, r2i2_mem_newton_status *st);
+/* v (n long) = a deterministic pseudo-random vector in [-1/2, 1/2) on the free
+ * coordinates, 0 on the fixed ones. */
+void r2i2_mem_newton_random_free(const r2i2_mem_newton *q, unsigned long seed, double *v);
 /* The lowest eigenvalue of H and its eigenvector (q->v) by inverse iteration with the
  * last factor. */
 int r2i2_mem_newton_lowest_eigen(r2i2_mem_newton *q, int iters, double *lambda, r2i2_mem_newton_status *st);
