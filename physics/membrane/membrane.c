@@ -656,7 +656,9 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
     R2I2_CALL(rq);
     newton = rq == 0;
     mb->last_quasistatic = newton;
-    mb->certified = newton;
+    /* only the target pressure's equilibrium is certified at itself: a path that stopped
+     * short carries no stability claim */
+    mb->certified = newton && mb->nst.converged;
   }
   if (!newton) {
     mb->in_relax = 1;
