@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "mesh/locate.h"
 #include "physics/electrothermal/et_private.h"
 
 enum { PATCH_MAX = 96 };
@@ -107,18 +108,12 @@ double et_point_value(const r2i2_et *et, const double *T, int tri, double px, do
 
 int r2i2_et_probe(const r2i2_et *et, double x, double y, double *T)
 {
-  const r2i2_mesh *m = et->m;
-  for (int t = 0; t < m->ntri; ++t) {
-    const int *v = &m->tri[3 * t];
-    double x0 = m->xy[2 * v[0]], y0 = m->xy[2 * v[0] + 1];
-    double x1 = m->xy[2 * v[1]] - x0, y1 = m->xy[2 * v[1] + 1] - y0;
-    double x2 = m->xy[2 * v[2]] - x0, y2 = m->xy[2 * v[2] + 1] - y0;
-    double d = x1 * y2 - x2 * y1, qx = x - x0, qy = y - y0;
-    double l1 = (qx * y2 - x2 * qy) / d, l2 = (x1 * qy - qx * y1) / d, tol = -1e-9;
-    if (l1 >= tol && l2 >= tol && l1 + l2 <= 1 - tol) {
-      *T = et_point_value(et, et->temperature, t, x, y);
-      return 0;
-    }
-  }
-  R2I2_FAIL(R2I2_USAGE, "the point (%.4g, %.4g) mm is outside the mesh", 1e3 * x, 1e3 * y);
+  r2i2_locator *loc = NULL;
+  R2I2_CALL(r2i2_locator_create(et->m, &loc));
+  double bary[3];
+  int t = r2i2_locator_find(loc, x, y, bary);
+  r2i2_locator_destroy(&loc);
+  R2I2_CHECK(t >= 0, R2I2_USAGE, "the point (%.4g, %.4g) mm is outside the mesh", 1e3 * x, 1e3 * y);
+  *T = et_point_value(et, et->temperature, t, x, y);
+  return 0;
 }
