@@ -8,14 +8,18 @@
 #include "check.h"
 #include "et_fixture.h"
 
+/* the 40 x 30 mm sheet with a 20 x 3 mm strip heater both cases below use */
+#define STRIP_SHEET                                                                                             \
+  "geometry:\n  units: mm\n"                                                                                    \
+  "  outline: {shape: rectangle, size: [40, 30], seal_width: 3 mm}\n"                                          \
+  "  heaters:\n"                                                                                               \
+  "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n      width: 3 mm\n" \
+  "      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"                               \
+  "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"                                                     \
+  "mesh: {size_max: 2 mm, size_min: 0.4 mm}\n"
+
 static const char *const yaml =
-    "schema: 1\nname: energy\ngeometry:\n  units: mm\n"
-    "  outline: {shape: rectangle, size: [40, 30], seal_width: 3 mm}\n"
-    "  heaters:\n"
-    "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n      width: 3 mm\n"
-    "      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"
-    "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"
-    "mesh: {size_max: 2 mm, size_min: 0.4 mm}\n"
+    "schema: 1\nname: energy\n" STRIP_SHEET
     "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {strip: 1.3 W}, duration: 20 s}\n"
     "  - {name: cool, pressure: -80 kPa, duration: 25 s}\n"
     "  - {name: hot, pressure: -80 kPa, heaters: {strip: 1.3 W}, until: hot, until_temperature: 120 degC, duration: 30 s}\n"
@@ -89,13 +93,7 @@ int main(void)
    * the earlier cumulative integrals made the fifth stage of a schedule 0.6 K off at rtol
    * 1e-8 */
   static const char *const place_yaml =
-      "schema: 1\nname: place\ngeometry:\n  units: mm\n"
-      "  outline: {shape: rectangle, size: [40, 30], seal_width: 3 mm}\n"
-      "  heaters:\n"
-      "    - name: strip\n      side: top\n      shape: strip\n      from: [-10, 0]\n      to: [10, 0]\n      width: 3 mm\n"
-      "      electrodes:\n        - {name: w, segment: [[-10, -1.5], [-10, 1.5]]}\n"
-      "        - {name: e, segment: [[10, -1.5], [10, 1.5]]}\n"
-      "mesh: {size_max: 2 mm, size_min: 0.4 mm}\n"
+      "schema: 1\nname: place\n" STRIP_SHEET
       "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {strip: 1.3 W}, duration: 20 s}\n"
       "  - {name: cool, pressure: -80 kPa, duration: 25 s}\n"
       "  - {name: rest, pressure: -80 kPa, until: steady, duration: 1 s}\n"
