@@ -450,7 +450,7 @@ static int write_plot(et_scene *s)
     } else if (sg->until == R2I2_UNTIL_SET && cnt > 1 && s->ht[first + cnt - 1] - s->ht[first] < 0.999 * sg->duration) {
       /* ended before its duration: by the seal physics' set event */
       level = s->htmax[first + cnt - 1];
-      snprintf(lab[nl], sizeof lab[nl], "'%s' ends: seal set, T_max %.1f K", sg->name, level);
+      snprintf(lab[nl], sizeof lab[nl], "'%s' ended early (until: set): T_max %.1f K", sg->name, level);
     }
     if (isfinite(level) && cnt > 1) {
       double *q = &lev[4 * nl];
