@@ -201,7 +201,7 @@ static void write_back(r2i2_mem_newton *q, const double *x, double p)
     m->vx[d] = m->vy[d] = m->vz[d] = 0.0;
   }
   m->ke = 0.0;
-  m->contact = p < 0 && m->nc > 0;
+  m->contact = 0; /* positive pressures only: the sheets are apart */
   r2i2_mem_refresh(m, p);
 }
 
@@ -286,7 +286,10 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
   load_positions(q);
   const double p0 = m->pres;
   const double pmax = fmax(fabs(p), fabs(p0));
-  R2I2_CHECK(pmax > 0 && q->area > 0, R2I2_CASE, "membrane quasi-static: no pressure and no pressurised area to load the sheets");
+  R2I2_CHECK(p > 0 && p0 >= 0 && q->area > 0, R2I2_CASE,
+             "membrane quasi-static: inflation only (stage pressure %.6g Pa from %.6g Pa, pressurised area %.3g m^2): "
+             "vacuum and the sheets pressed together are the explicit solver's",
+             p, p0, q->area);
   double lam = 0.0, growth = 2.0;      /* load fraction reached, next ratio */
   double first = p0 == 0.0 ? set->first_fraction : 1.0; /* the first level's fraction */
   int tried_whole = first >= 1.0;

@@ -3,13 +3,13 @@
  * the slow-loading path by continuation in pressure, and certified a stable minimum (or
  * not) by the inertia and the lowest eigenvalue of its Hessian.
  *
- *   Pi(x) = U_membrane + U_bending + U_contact - sum_c p_c V_c
+ *   Pi(x) = U_membrane + U_bending - sum_c p_c V_c
  *
- * over the model model.c builds (elements, hinges, chambers, contact pairs). The
+ * over the model model.c builds (elements, hinges, chambers), at positive pressures. The
  * explicit solver's force is -grad Pi; hessian.h has the second derivatives.
  * Free devices are held by six constraints that remove the rigid motions only (one node
  * fixed, a second kept on the line through it, a third in the plane). Not covered (a
- * clear R2I2_CASE error): cohesive seal pairs and chambers holding trapped gas.
+ * clear R2I2_CASE error): vacuum (contact), cohesive seal pairs and chambers holding trapped gas.
  * docs/membrane.md, "Quasi-static solver", has the method and its verification. */
 #ifndef R2I2_PHYSICS_MEMBRANE_NEWTON_H
 #define R2I2_PHYSICS_MEMBRANE_NEWTON_H

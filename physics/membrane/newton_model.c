@@ -1,7 +1,6 @@
 /* r2i2 membrane — the quasi-static solver's model (newton_private.h): the pattern of
  * the Hessian (once per model), the rigid-motion constraints, the tension shift, and the
- * energy with its gradient and Hessian in one pass over elements, hinges and contact
- * pairs (the kernels of hessian.h), factored and solved through src/la/spd. */
+ * energy with its gradient and Hessian in one pass over elements and hinges (the kernels of hessian.h), factored and solved through src/la/spd. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,7 +56,7 @@ static int build_pattern(r2i2_mem_newton *q)
 {
   const r2i2_mem *m = q->m;
   const int nd = q->nd;
-  size_t np = 3 * (size_t)m->ne + 6 * (size_t)m->nh + (size_t)m->nc, c = 0;
+  size_t np = 3 * (size_t)m->ne + 6 * (size_t)m->nh, c = 0;
   node_pair *pr = malloc((np + 1) * sizeof *pr);
   R2I2_CHECK(pr, R2I2_MEMORY, "cannot allocate %zu node pairs", np);
   int bad = 0;
@@ -70,10 +69,6 @@ static int build_pattern(r2i2_mem_newton *q)
     int k = item_pairs(&m->hn[4 * h], 4, &pr[c]);
     bad = k < 0;
     c += k > 0 ? (size_t)k : 0;
-  }
-  for (int k = 0; k < m->nc && !bad; ++k) {
-    int dd[2] = {m->ct[k], m->cb[k]};
-    c += (size_t)item_pairs(dd, 2, &pr[c]);
   }
   if (bad) {
     free(pr);
@@ -122,8 +117,7 @@ static int build_pattern(r2i2_mem_newton *q)
   /* the pair ranks of every item */
   q->erank = malloc((3 * (size_t)m->ne + 1) * sizeof(int));
   q->hrank = malloc((6 * (size_t)m->nh + 1) * sizeof(int));
-  q->crank = malloc(((size_t)m->nc + 1) * sizeof(int));
-  R2I2_CHECK(q->erank && q->hrank && q->crank, R2I2_MEMORY, "cannot allocate the item pair ranks");
+  R2I2_CHECK(q->erank && q->hrank, R2I2_MEMORY, "cannot allocate the item pair ranks");
   for (int e = 0; e < m->ne; ++e) {
     const int *n = &m->en[3 * e];
     for (int a = 0, k = 0; a < 3; ++a)
@@ -136,8 +130,6 @@ static int build_pattern(r2i2_mem_newton *q)
       for (int b = a + 1; b < 4; ++b)
         q->hrank[6 * h + k++] = rank_of(q, n[a], n[b]);
   }
-  for (int k = 0; k < m->nc; ++k)
-    q->crank[k] = rank_of(q, m->ct[k], m->cb[k]);
   return 0;
 }
 
@@ -220,7 +212,7 @@ void r2i2_mem_newton_destroy(r2i2_mem_newton **pq)
   if (!pq || !*pq)
     return;
   r2i2_mem_newton *q = *pq;
-  void *arrays[] = {q->fixed, q->lowp, q->lowi, q->colp, q->rowi, q->diag, q->erank, q->hrank, q->crank, q->hv, q->lap,
+  void *arrays[] = {q->fixed, q->lowp, q->lowi, q->colp, q->rowi, q->diag, q->erank, q->hrank, q->hv, q->lap,
                     q->x, q->xs, q->xt, q->g, q->d, q->gv, q->t, q->v, q->w, q->tan};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i)
     free(arrays[i]);
@@ -332,7 +324,7 @@ double r2i2_mem_newton_energy(r2i2_mem_newton *q, const double *x, double p, dou
   }
   if (vals)
     memset(vals, 0, (size_t)q->colp[n] * sizeof(double));
-  double um = 0, ub = 0, uc = 0, vol = 0;
+  double um = 0, ub = 0, vol = 0;
   for (int e = 0; e < m->ne; ++e) {
     const int *dof = &m->en[3 * e];
     double xe[3][3], ge[3][3], He[9][9];
@@ -381,25 +373,6 @@ double r2i2_mem_newton_energy(r2i2_mem_newton *q, const double *x, double p, dou
       ub += 0.5 * m->hk[h] * th * th;
     }
   }
-  if (p < 0) /* vacuum: the sheets kept apart by the explicit solver's penalty */
-    for (int k = 0; k < m->nc; ++k) {
-      int dt = m->ct[k], db = m->cb[k];
-      double gap = x[3 * dt + 2] - x[3 * db + 2];
-      if (gap >= 0)
-        continue;
-      uc += 0.5 * m->ck[k] * gap * gap;
-      if (g) {
-        g[3 * dt + 2] += m->ck[k] * gap;
-        g[3 * db + 2] -= m->ck[k] * gap;
-      }
-      if (vals) {
-        int dof[2] = {dt, db};
-        double H[36] = {0};
-        H[2 * 6 + 2] = H[5 * 6 + 5] = m->ck[k];
-        H[2 * 6 + 5] = H[5 * 6 + 2] = -m->ck[k];
-        add_item(q, vals, dof, 2, &q->crank[k], H);
-      }
-    }
   q->vol = vol;
   if (g)
     for (int i = 0; i < n; ++i)
@@ -418,7 +391,7 @@ double r2i2_mem_newton_energy(r2i2_mem_newton *q, const double *x, double p, dou
       if (q->fixed[i])
         vals[q->diag[i]] = q->dscale;
   }
-  double pi = um + ub + uc - p * vol;
+  double pi = um + ub - p * vol;
   return isfinite(pi) ? pi : NAN;
 }
 

@@ -19,7 +19,7 @@ struct r2i2_mem_newton {
   int *lowp, *lowi;            /* node j's neighbours i < j: lowi[lowp[j] .. lowp[j+1]-1], sorted */
   int *colp, *rowi;            /* the Hessian's upper triangle, compressed columns */
   int *diag;                   /* n: where each diagonal entry is */
-  int *erank, *hrank, *crank;  /* per item pair (a < b): rank of the lower node among the upper's */
+  int *erank, *hrank;          /* per item pair (a < b): rank of the lower node among the upper's */
   int nnz;
   double *hv;                  /* nnz: the assembled Hessian (upper triangle) */
   double *lap;                 /* nnz: the stiffness of a unit isotropic tension on the flat sheets (the shift) */
