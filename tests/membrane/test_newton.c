@@ -1,7 +1,8 @@
 /* The quasi-static solver (physics/membrane/newton.h) against the analytic checks and
  * the explicit solver on the same meshes:
- *   g  the assembled gradient of the whole model against differences of its energy, and
- *      the energy against the explicit solver's energies at the same state;
+ *   g  the assembled Hessian of the whole model against differences of its gradient,
+ *      the energy against the explicit solver's energies at the same state, and the
+ *      stability certificate saying no for a flat pillow under pressure (a saddle);
  *   h  Hencky's clamped disc (w0 = 0.6320 a q^(1/3), nu = 0.38): the explicit solver's
  *      answer on the same mesh within 0.5 %, the theory within 2 % (16 rings, as
  *      test_hencky), and a stable minimum;
@@ -84,6 +85,24 @@ static void gradient_check(void)
   double herr = r2i2_mem_newton_hessian_error(q, p, 1e-9);
   fprintf(stderr, "gradient: assembled Hessian against differences of the gradient: %.2e\n", herr);
   CHECK(herr < 1e-6);
+  r2i2_mem_newton_destroy(&q);
+  r2i2_mem_destroy(&m);
+  /* the certificate can say no: the flat pillow under pressure without bending has no
+   * out-of-plane stiffness, and the pressure's Hessian (no diagonal blocks) makes it
+   * indefinite, so it is not a stable minimum and its lowest eigenvalue is negative */
+  pb.bending = 0;
+  pb.set.imperfection = 0;
+  CHECK_OK(r2i2_mem_create(&pb, &m));
+  CHECK_OK(r2i2_mem_newton_create(m, &q));
+  if (q) {
+    r2i2_mem_newton_status cs;
+    CHECK_OK(r2i2_mem_newton_certify(q, p, 30, &cs));
+    fprintf(stderr, "certificate of the flat pillow at %.0f Pa: stable %d, lowest eigenvalue %.3g N/m\n", p,
+            cs.stable, cs.lambda_min);
+    CHECK(!cs.stable);
+    CHECK(cs.lambda_min < 0);
+    CHECK(!cs.converged);
+  }
   r2i2_mem_newton_destroy(&q);
   r2i2_mem_destroy(&m);
   free(g);
