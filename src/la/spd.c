@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <omp.h>
 #include <suitesparse/cholmod.h>
 
 #include "core/error.h"
@@ -92,9 +93,22 @@ void r2i2_la_spd_destroy(r2i2_la_spd **ps)
 
 double *r2i2_la_spd_values(r2i2_la_spd *s) { return s->A->x; }
 
+/* CHOLMOD's supernodal factorisation opens an OpenMP team of a fixed four threads for
+ * the assembly of every large supernode (CHOLMOD_OMP_NUM_THREADS, whatever the machine
+ * has): on two cores thousands of such teams a factorisation cost more in fork, join and
+ * spinning than the copies they share (measured: docs/performance.md). Its OpenMP
+ * regions run serially here; the BLAS does the arithmetic. */
+static void factorize_serial(r2i2_la_spd *s)
+{
+  int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(0);
+  cholmod_factorize(s->A, s->L, &s->common);
+  omp_set_max_active_levels(levels);
+}
+
 int r2i2_la_spd_try_factor(r2i2_la_spd *s, int *posdef, int *minor)
 {
-  cholmod_factorize(s->A, s->L, &s->common);
+  factorize_serial(s);
   R2I2_CALL(library_status(s, "factoring the matrix"));
   *posdef = s->common.status != CHOLMOD_NOT_POSDEF && s->L->minor >= (size_t)s->n;
   if (minor)
