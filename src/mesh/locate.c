@@ -124,6 +124,38 @@ int r2i2_locator_find(const r2i2_locator *L, double x, double y, double bary[3])
   return -1;
 }
 
+/* the point of segment a-b nearest to p, as the parameter along it */
+static double segment_param(const double *a, const double *b, double x, double y)
+{
+  double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
+  double s = l2 > 0 ? ((x - a[0]) * ex + (y - a[1]) * ey) / l2 : 0.0;
+  return s < 0 ? 0 : s > 1 ? 1 : s;
+}
+
+int r2i2_locator_nearest(const r2i2_locator *L, double x, double y, double bary[3])
+{
+  int t = r2i2_locator_find(L, x, y, bary);
+  if (t >= 0)
+    return t;
+  const r2i2_mesh *m = L->m;
+  double best = INFINITY;
+  for (int q = 0; q < m->ntri; ++q)
+    for (int e = 0; e < 3; ++e) {
+      int ia = m->tri[3 * q + e], ib = m->tri[3 * q + (e + 1) % 3];
+      const double *a = &m->xy[2 * ia], *b = &m->xy[2 * ib];
+      double s = segment_param(a, b, x, y);
+      double dx = a[0] + s * (b[0] - a[0]) - x, dy = a[1] + s * (b[1] - a[1]) - y, d2 = dx * dx + dy * dy;
+      if (d2 < best) {
+        best = d2;
+        t = q;
+        bary[e] = 1.0 - s;
+        bary[(e + 1) % 3] = s;
+        bary[(e + 2) % 3] = 0.0;
+      }
+    }
+  return t;
+}
+
 int r2i2_locator_sample(const r2i2_locator *L, const double *f, double x, double y, double *value)
 {
   double w[3];

@@ -1,5 +1,8 @@
 /* Point location: linear fields are interpolated exactly (P1 reproduces them), every
- * node is found, and points outside the outline are reported as outside. */
+ * node is found, points outside the outline are reported as outside, and the nearest
+ * point of the mesh to an outside point is its projection on the outline (the
+ * interpolation of x and y there gives the projection: 60 mm, y; x, -30 mm). */
+#include <math.h>
 #include <stdlib.h>
 
 #include "check.h"
@@ -44,6 +47,24 @@ int main(void)
     double w[3];
     CHECK(r2i2_locator_find(loc, 0.0601, 0.0, w) == -1);
     CHECK(r2i2_locator_find(loc, 0.0, -0.031, w) == -1);
+    const double outside[2][4] = {{0.0601, 0.0123, 0.06, 0.0123}, {-0.0217, -0.031, -0.0217, -0.03}};
+    for (int k = 0; k < 2; ++k) {
+      int t = r2i2_locator_nearest(loc, outside[k][0], outside[k][1], w);
+      CHECK(t >= 0);
+      if (t < 0)
+        continue;
+      const int *v = &m->tri[3 * t];
+      double px = 0, py = 0;
+      for (int a = 0; a < 3; ++a) {
+        px += w[a] * m->xy[2 * v[a]];
+        py += w[a] * m->xy[2 * v[a] + 1];
+      }
+      CHECK_ABS(px, outside[k][2], 1e-12);
+      CHECK_ABS(py, outside[k][3], 1e-12);
+    }
+    int t_in = r2i2_locator_find(loc, 0.01, 0.005, w);
+    double w2[3];
+    CHECK(r2i2_locator_nearest(loc, 0.01, 0.005, w2) == t_in); /* inside: the triangle under it */
     free(f);
   }
   r2i2_locator_destroy(&loc);
