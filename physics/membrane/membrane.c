@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "io/fields.h"
 #include "io/summary.h"
+#include "mesh/locate.h"
 #include "physics/membrane/curvature.h"
 #include "physics/membrane/measures.h"
 #include "physics/membrane/newton.h"
@@ -18,6 +19,14 @@
 #include "physics/seal/seal.h"
 #include "scene/progress.h"
 #include "scene/scene.h"
+
+/* What the nested iteration's coarse levels did (solver.membrane.coarse_levels). */
+typedef struct {
+  int levels;                     /* coarse levels used (0: the path ran on the case mesh) */
+  int iterations, factorizations, bifurcations;
+  double p_bifurcation;           /* the first unstable equilibrium on the coarse path, Pa */
+  double wall;                    /* s: meshing, building and solving the coarse levels */
+} coarse_stats;
 
 typedef struct {
   r2i2_mem *m;
@@ -45,6 +54,7 @@ typedef struct {
   r2i2_mem_newton *nw;            /* the quasi-static solver on m (built when a stage uses it) */
   r2i2_mem_newton_status nst;     /* its last solve or stability check */
   int last_quasistatic;           /* the last stage's equilibrium came from it */
+  coarse_stats coarse;            /* its last nested iteration (levels 0: none) */
   int certified;                  /* nst holds a stability check of the last state */
 } membrane;
 
@@ -127,10 +137,10 @@ static int membrane_setup(r2i2_scene *scene, void **content)
 /* The seal pattern of stage st: perimeter and pre-patterned seals (fused, 1), the heaters
  * the stage prescribes and the cells the seal physics has marked set (fused, 1; with
  * solver.seal.mode = cohesive these heater seals are cohesive, 2). */
-static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
+static void seals_on(r2i2_scene *scene, int st, const r2i2_mesh *mesh, const r2i2_locator *scene_mesh,
+                     unsigned char *sealed)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
-  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   const r2i2_stage *stage = &c->stages[st];
   const double *set = r2i2_store_get(r2i2_scene_store(scene), "seal_set", R2I2_ON_CELLS, 1);
   const int heat = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE ? 2 : 1;
@@ -139,10 +149,22 @@ static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
     int ht = mesh->heater_top[t], hb = mesh->heater_bottom[t];
     if (!s && stage->prescribed && ((ht >= 0 && stage->prescribed[ht]) || (hb >= 0 && stage->prescribed[hb])))
       s = heat;
-    if (!s && set && set[t] > 0.5)
+    int ts = t; /* the scene mesh's triangle under this one's centroid */
+    if (set && scene_mesh) {
+      const int *v = &mesh->tri[3 * t];
+      double w[3];
+      ts = r2i2_locator_nearest(scene_mesh, (mesh->xy[2 * v[0]] + mesh->xy[2 * v[1]] + mesh->xy[2 * v[2]]) / 3.0,
+                                (mesh->xy[2 * v[0] + 1] + mesh->xy[2 * v[1] + 1] + mesh->xy[2 * v[2] + 1]) / 3.0, w);
+    }
+    if (!s && set && ts >= 0 && set[ts] > 0.5)
       s = heat;
     sealed[t] = (unsigned char)s;
   }
+}
+
+static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
+{
+  seals_on(scene, st, r2i2_scene_mesh(scene), NULL, sealed);
 }
 
 /* Does the seal pattern want (stage_seals) need a new solver? Fused mode: any change.
@@ -251,10 +273,12 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   return 0;
 }
 
-static int build_solver(r2i2_scene *scene, membrane *mb)
+/* The membrane problem of the case on a mesh of its layout with the seal pattern sealed
+ * (fused laminate where 1); cover (ntri) and inlet (2) are the caller's storage. */
+static int case_problem(r2i2_scene *scene, const r2i2_mesh *mesh, const unsigned char *sealed, unsigned char *cover,
+                        double *inlet, int say, r2i2_mem_problem *pp)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
-  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   const r2i2_material *sheet = &c->materials[R2I2_CARD_SHEET];
   r2i2_mem_problem p;
   r2i2_mem_problem_default(&p);
@@ -262,7 +286,7 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
   p.xy = mesh->xy;
   p.ntri = mesh->ntri;
   p.tri = mesh->tri;
-  p.sealed = mb->want;
+  p.sealed = sealed;
   p.E = r2i2_material_value(sheet, "youngs_modulus");
   p.nu = r2i2_material_value(sheet, "poisson_ratio");
   p.thickness = r2i2_material_value(sheet, "thickness");
@@ -279,19 +303,19 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
                ht->card);
     int ntop = 0, nbot = 0;
     for (int t = 0; t < mesh->ntri; ++t) {
-      mb->cover[t] = (unsigned char)((mesh->heater_top[t] >= 0 ? 1 : 0) | (mesh->heater_bottom[t] >= 0 ? 2 : 0));
+      cover[t] = (unsigned char)((mesh->heater_top[t] >= 0 ? 1 : 0) | (mesh->heater_bottom[t] >= 0 ? 2 : 0));
       ntop += mesh->heater_top[t] >= 0;
       nbot += mesh->heater_bottom[t] >= 0;
     }
-    p.cover = mb->cover;
+    p.cover = cover;
     double eh = p.lam_E * p.lam_h, es = p.E * p.thickness;
-    r2i2_log_info(r2i2_scene_log(scene),
+    if (say)
+      r2i2_log_info(r2i2_scene_log(scene),
                   "membrane: heater laminate on %d top and %d bottom triangles: heater E h = %.4g N/m (the sheet's "
                   "%.4g N/m, +%.1f %%), bending stiffness %.4g N m (sheet %.4g N m), %.4g kg/m^2",
                   ntop, nbot, eh, es, 100.0 * eh / es, r2i2_mem_laminate_bending(&p, 1, 1, 0),
                   r2i2_mem_laminate_bending(&p, 1, 0, 0), p.lam_areal_mass);
   }
-  double inlet[2];
   if (p.set.chambers == R2I2_CHAMBERS_INLET) {
     R2I2_CHECK(c->layout.has_inlet, R2I2_CASE,
                "solver.membrane.chambers = inlet needs geometry.inlet (the point where the gas enters); add "
@@ -310,6 +334,17 @@ static int build_solver(r2i2_scene *scene, membrane *mb)
     }
     p.rayleigh_alpha = 2.0 * M_PI * 30.0 / (xmax - xmin);
   }
+  *pp = p;
+  return 0;
+}
+
+static int build_solver(r2i2_scene *scene, membrane *mb)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_mem_problem p;
+  double inlet[2];
+  R2I2_CALL(case_problem(scene, mesh, mb->want, mb->cover, inlet, 1, &p));
   r2i2_mem_newton_destroy(&mb->nw);
   r2i2_mem_destroy(&mb->m);
   /* cohesive heater seals (want = 2): their own pattern and the strength per node */
@@ -458,6 +493,16 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
     R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "bifurcations"), ns->bifurcations));
     if (ns->bifurcations > 0)
       R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bifurcation_pressure"), ns->p_bifurcation, "Pa"));
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "coarse.levels"), mb->coarse.levels));
+    if (mb->coarse.levels > 0) {
+      R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "coarse.newton_iterations"), mb->coarse.iterations));
+      R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "coarse.factorizations"), mb->coarse.factorizations));
+      R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "coarse.bifurcations"), mb->coarse.bifurcations));
+      if (mb->coarse.bifurcations > 0)
+        R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "coarse.bifurcation_pressure"),
+                                      mb->coarse.p_bifurcation, "Pa"));
+      R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "coarse.wall_time"), mb->coarse.wall, "s"));
+    }
   }
   R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "steps"), st->steps));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
@@ -528,6 +573,100 @@ static const char *quasistatic_limit(const membrane *mb, double p)
 
 static void log_note(void *ctx, const char *msg) { r2i2_log_info(ctx, "%s", msg); }
 
+/* Nested iteration (solver.membrane.coarse_levels = L, a stage that starts from rest):
+ * the layout meshed with its element sizes doubled L times, the load path from rest
+ * followed on the coarsest mesh, its shape carried to the next finer mesh
+ * (r2i2_mem_take_shape) and Newton at the stage pressure there, and so on; the case
+ * mesh's model gets the finest level's shape. A level that does not converge ends the
+ * nesting with a warning (mb->coarse.levels = 0): the path is then followed on the case
+ * mesh. */
+static int coarse_path(r2i2_scene *scene, membrane *mb, int st, double p, const r2i2_mem_newton_settings *set)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  r2i2_log *log = r2i2_scene_log(scene);
+  const int levels = c->solver.membrane.coarse_levels;
+  double t0 = r2i2_wall_time();
+  mb->coarse = (coarse_stats){0};
+  mb->coarse.p_bifurcation = NAN;
+  r2i2_mesh *prev_mesh = NULL, *cmesh = NULL;
+  r2i2_mem *prev = NULL, *cm = NULL;
+  r2i2_mem_newton *cq = NULL;
+  r2i2_locator *loc = NULL;
+  unsigned char *sealed = NULL, *cover = NULL;
+  int rc = 0, done = 0;
+  R2I2_CALL_GOTO(rc, out, r2i2_locator_create(mesh, &loc));
+  for (int k = levels; k >= 1; --k) {
+    r2i2_mesh_opts o = c->mesh;
+    o.size_max *= ldexp(1.0, k);
+    o.size_min *= ldexp(1.0, k);
+    int mr = r2i2_scene_mesh_layout(scene, &o, &cmesh);
+    if (mr == R2I2_LIBRARY || mr == R2I2_GEOMETRY || mr == R2I2_INTERNAL) { /* gmsh could not mesh it so coarse */
+      r2i2_log_warn(log, "membrane: nested iteration: the layout does not mesh with element sizes x%g (%s); the load "
+                         "path is followed on the case mesh",
+                    ldexp(1.0, k), r2i2_error_message());
+      r2i2_error_clear();
+      goto out;
+    }
+    R2I2_CALL_GOTO(rc, out, mr);
+    free(sealed);
+    free(cover);
+    sealed = malloc((size_t)cmesh->ntri);
+    cover = calloc((size_t)cmesh->ntri, 1);
+    R2I2_CHECK_GOTO(rc, out, sealed && cover, R2I2_MEMORY, "cannot allocate a coarse seal pattern");
+    seals_on(scene, st, cmesh, loc, sealed);
+    r2i2_mem_problem pc;
+    double inlet[2];
+    R2I2_CALL_GOTO(rc, out, case_problem(scene, cmesh, sealed, cover, inlet, 0, &pc));
+    R2I2_CALL_GOTO(rc, out, r2i2_mem_create(&pc, &cm));
+    if (prev)
+      R2I2_CALL_GOTO(rc, out, r2i2_mem_take_shape(cm, prev, prev_mesh));
+    R2I2_CALL_GOTO(rc, out, r2i2_mem_newton_create(cm, &cq));
+    r2i2_mem_newton_settings cs = *set;
+    cs.note = NULL; /* the coarse path's steps stay out of run.log; its summary line says what it did */
+    r2i2_mem_newton_status ns;
+    int r = r2i2_mem_newton_solve(cq, p, &cs, &ns);
+    if (r == R2I2_NUMERIC || (r == 0 && !ns.converged)) {
+      r2i2_log_warn(log, "membrane: nested iteration: level %d (element sizes x%g, %d triangles) did not reach %.6g Pa "
+                         "(%s); the load path is followed on the case mesh",
+                    k, ldexp(1.0, k), cmesh->ntri, p, r == 0 ? "the path stopped" : r2i2_error_message());
+      r2i2_error_clear();
+      goto out;
+    }
+    R2I2_CALL_GOTO(rc, out, r);
+    mb->coarse.iterations += ns.iterations;
+    mb->coarse.factorizations += ns.factorizations;
+    mb->coarse.bifurcations += ns.bifurcations;
+    if (!isfinite(mb->coarse.p_bifurcation))
+      mb->coarse.p_bifurcation = ns.p_bifurcation;
+    r2i2_log_info(log, "membrane: nested iteration: level %d (element sizes x%g: %d triangles, %d unknowns): %s in %d "
+                       "load step%s, %d Newton iterations, %d factorisations, %.2f s",
+                  k, ldexp(1.0, k), cmesh->ntri, ns.unknowns, k == levels ? "the load path from rest" : "Newton at the stage pressure",
+                  ns.load_steps, ns.load_steps == 1 ? "" : "s", ns.iterations, ns.factorizations, ns.t_total);
+    r2i2_mem_newton_destroy(&cq);
+    r2i2_mem_destroy(&prev);
+    r2i2_mesh_destroy(&prev_mesh);
+    prev = cm;
+    prev_mesh = cmesh;
+    cm = NULL;
+    cmesh = NULL;
+  }
+  R2I2_CALL_GOTO(rc, out, r2i2_mem_take_shape(mb->m, prev, prev_mesh));
+  done = 1;
+out:
+  mb->coarse.levels = done ? levels : 0;
+  mb->coarse.wall = r2i2_wall_time() - t0;
+  r2i2_mem_newton_destroy(&cq);
+  r2i2_mem_destroy(&cm);
+  r2i2_mem_destroy(&prev);
+  r2i2_mesh_destroy(&cmesh);
+  r2i2_mesh_destroy(&prev_mesh);
+  r2i2_locator_destroy(&loc);
+  free(sealed);
+  free(cover);
+  return rc;
+}
+
 /* The equilibrium at pressure p by Newton with load continuation, its stability
  * certified; the status in the explicit solver's terms for the rest of the physics. */
 static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
@@ -544,7 +683,27 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   set.note = log_note;
   set.note_ctx = log;
   r2i2_mem_newton_status *ns = &mb->nst;
-  int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+  int rc = 1;
+  mb->coarse.levels = 0;
+  if (c->solver.membrane.coarse_levels > 0 && r2i2_mem_at_rest_flat(mb->m)) {
+    R2I2_CALL(coarse_path(scene, mb, (int)(stage - c->stages), p, &set));
+    if (mb->coarse.levels > 0) { /* the case mesh from the carried shape, at the stage pressure */
+      rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+      if (rc == R2I2_NUMERIC) {
+        r2i2_log_warn(log, "membrane: stage '%s': %s on the case mesh; the load path is followed there from rest "
+                           "instead",
+                      stage->name, r2i2_error_message());
+        r2i2_error_clear();
+        mb->coarse.levels = 0;
+        R2I2_CALL(build_solver(scene, mb));
+        R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
+        rc = 1;
+      } else
+        R2I2_CALL(rc);
+    }
+  }
+  if (rc != 0)
+    rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
   if (rc == R2I2_NUMERIC) { /* the path cannot be followed: the explicit solver goes on from its last equilibrium */
     r2i2_log_warn(log, "membrane: stage '%s': %s; the explicit solver takes the stage from there", stage->name,
                   r2i2_error_message());

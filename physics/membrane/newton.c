@@ -63,6 +63,7 @@ static int newton_level(r2i2_mem_newton *q, double p, double pscale, double tol,
   const int n = q->n;
   *lr = (level_result){0, 0, 0, NAN, NAN};
   q->tref = fabs(p) * sqrt(q->area > 0 ? q->area : 1e-4);
+  double shrink = 4.0; /* the next iteration's first shift: the last one over this */
   for (int it = 0; it <= max_it; ++it) {
     double t0 = r2i2_newton_clock();
     double pi = r2i2_mem_newton_energy(q, q->x, p, q->g, q->hv);
@@ -81,15 +82,17 @@ static int newton_level(r2i2_mem_newton *q, double p, double pscale, double tol,
     lr->iterations++;
     st->iterations++;
     /* the modified Hessian: the smallest tension shift (up by tens) that factors */
-    double tau = q->tau > 0 ? q->tau / 4.0 : 0.0;
-    int pd = 0;
+    double tau = q->tau > 0 ? q->tau / shrink : 0.0;
+    int pd = 0, first_failed = 0;
     for (int tries = 0; tries < 30; ++tries) {
       if (tau > 0 && tau < 1e-8)
         tau = 1e-8;
       R2I2_CALL(r2i2_mem_newton_factor(q, tau, R2I2_NEWTON_SHIFT_TENSION, &pd, st));
       if (pd)
         break;
-      tau = tau > 0 ? 10.0 * tau : 1e-8;
+      first_failed |= tries == 0;
+      /* a bold first try that failed: the last shift over 4 next, then up by tens */
+      tau = tries == 0 && shrink > 4.0 && q->tau > 0 ? q->tau / 4.0 : tau > 0 ? 10.0 * tau : 1e-8;
     }
     R2I2_CHECK(pd, R2I2_NUMERIC,
                "membrane quasi-static: no tension shift up to %.3g N/m makes the Hessian positive definite at %.6g Pa",
@@ -102,6 +105,9 @@ static int newton_level(r2i2_mem_newton *q, double p, double pscale, double tol,
     double slope = r2i2_newton_dot(q->g, q->d, n);
     if (!(slope < 0))
       return 0;
+    /* the quadratic model's decrease along the step, with the unshifted Hessian */
+    r2i2_mem_newton_hess_mult(q, q->d, q->t);
+    double predicted = slope + 0.5 * r2i2_newton_dot(q->d, q->t, n), actual = NAN;
     /* backtracking on Pi (Armijo), with round-off room near the minimum */
     double alpha = 1.0, eround = 1e-12 * (fabs(pi) + fabs(p * q->vol));
     /* a full step whose predicted decrease is below the energy's round-off: accepted
@@ -118,12 +124,18 @@ static int newton_level(r2i2_mem_newton *q, double p, double pscale, double tol,
       st->t_assembly += r2i2_newton_clock() - t0;
       if (isfinite(pt) && pt <= pi + 1e-4 * alpha * slope + eround) {
         accepted = 1;
+        actual = pt - pi;
         break;
       }
       alpha *= 0.5;
     }
     if (!accepted)
       return 0;
+    /* the shift follows the model's quality, as a trust region's radius would: a full
+     * step that achieved most of the predicted decrease lets the next try a much smaller
+     * shift; a poor or shortened one keeps it near */
+    double rho = isfinite(actual) && predicted < 0 ? actual / predicted : 1.0;
+    shrink = alpha < 1.0 || rho < 0.25 ? 2.0 : rho < 0.75 || first_failed ? 4.0 : 32.0;
     memcpy(q->x, q->xt, (size_t)n * sizeof(double));
   }
   return 0;
@@ -327,8 +339,18 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
     const double tol = final ? set->residual_tol : fmax(set->residual_tol, set->path_tol);
     /* the first level from rest finds the shape (an inextensible sheet takes nearly its
      * whole shape at any pressure): it may take several times the iterations of a step */
-    const int max_it = lam == 0.0 ? 5 * set->max_iterations : set->max_iterations;
+    const int at_load = p0 == p; /* Newton at the stage pressure from a given shape (nested iteration) */
+    const int max_it = lam == 0.0 && !at_load ? 5 * set->max_iterations : 2 * set->max_iterations;
     R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, max_it, set, st, &lr));
+    if (!lr.converged && at_load) { /* no load step to cut: the caller follows the path instead */
+      write_back(q, q->xs, p);
+      st->cut_steps++;
+      st->t_total = r2i2_newton_clock() - t_start;
+      R2I2_FAIL(R2I2_NUMERIC,
+                "membrane quasi-static: Newton at %.6g Pa from the given shape did not converge in %d iterations "
+                "(residual %.3e)",
+                p, lr.iterations, lr.residual);
+    }
     if (!lr.converged) { /* cut the step: back to the last equilibrium, a smaller ratio */
       st->cut_steps++;
       memcpy(q->x, q->xs, (size_t)n * sizeof(double));
@@ -409,6 +431,10 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
       sn = r2i2_newton_dot(q->gv, q->tan, n);
       have_tangent = isfinite(sn);
     }
+    note(set, "membrane quasi-static: load step %d at %.6g Pa: %s in %d Newton iterations (%d factorisations so far), "
+              "residual %.3e, %.2f s so far",
+         st->load_steps + 1, pn, stable ? "a stable equilibrium" : "an equilibrium, not stable,", lr.iterations,
+         st->factorizations, lr.residual, r2i2_newton_clock() - t_start);
     m->work += level_work(pl, pn, vl, vn, sl, sn);
     pl = pn;
     vl = vn;

@@ -14,6 +14,7 @@
 #ifndef R2I2_PHYSICS_MEMBRANE_NEWTON_H
 #define R2I2_PHYSICS_MEMBRANE_NEWTON_H
 
+#include "mesh/mesh.h"
 #include "physics/membrane/solver.h"
 
 typedef struct {
@@ -64,6 +65,16 @@ void r2i2_mem_newton_destroy(r2i2_mem_newton **q);
  * equilibrium. Not converged or not stable are statuses, not errors. */
 int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settings *set,
                           r2i2_mem_newton_status *st);
+
+/* Nested iteration: the shape of from (a model of the same layout and seals on another
+ * mesh, from_mesh its planar mesh) given to `to`: each planar node takes the linear
+ * interpolant of from's top and bottom sheets at its flat position (the nearest point of
+ * from's mesh for a node just outside it; a fused node the mean of the two sheets, a
+ * clamped one its rest position);
+ * velocities zero; the pressure, the pressure work and the dissipation become from's. */
+int r2i2_mem_take_shape(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *from_mesh);
+/* 1 while m is as built: no pressure applied, no step taken, no work done. */
+int r2i2_mem_at_rest_flat(const r2i2_mem *m);
 
 /* The stability of the current state of m at pressure p (e.g. the explicit solver's
  * equilibrium): the Hessian assembled there, factored without a shift (positive

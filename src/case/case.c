@@ -480,7 +480,7 @@ static void solver_defaults(r2i2_solver_settings *s)
                                        1e-3, 1e-6, 1e-3, 0.5, 4, 1};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                          R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1};
+                                          R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0};
 }
 
 /* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map
@@ -570,7 +570,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   if (m) {
     r2i2_membrane_settings *ms = &s->membrane;
     int v = (int)ms->damping;
-    long th = ms->threads, steps = ms->max_steps, inc = ms->increments;
+    long th = ms->threads, steps = ms->max_steps, inc = ms->increments, lev = ms->coarse_levels;
     R2I2_CALL(r2i2_reader_expect_map(m, "solver.membrane"));
     R2I2_CALL(r2i2_read_enum(m, "damping", "solver.membrane.damping", R2I2_OPTIONAL, (const char *const[]){"kinetic", "rayleigh", NULL}, &v, NULL));
     ms->damping = (r2i2_damping)v;
@@ -597,6 +597,8 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     ms->method = (r2i2_membrane_method)v;
     R2I2_CALL(r2i2_read_bool(m, "bending", "solver.membrane.bending", R2I2_OPTIONAL, &ms->bending, NULL));
     R2I2_CALL(r2i2_read_bool(m, "certify", "solver.membrane.certify", R2I2_OPTIONAL, &ms->certify, NULL));
+    R2I2_CALL(r2i2_read_int(m, "coarse_levels", "solver.membrane.coarse_levels", R2I2_OPTIONAL, 0, 3, &lev, NULL));
+    ms->coarse_levels = (int)lev;
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
     if (ms->heater_laminate && !isfinite(r2i2_material_value(ht, "youngs_modulus")))
       R2I2_CALL(r2i2_reader_fail(r2i2_node_get(m, "heater_laminate"), "solver.membrane.heater_laminate",
@@ -606,7 +608,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
                                                           "energy_tol", "imperfection", "max_steps", "threads", "chambers", "increments",
-                                                          "heater_laminate", "method", "bending", "certify", NULL}));
+                                                          "heater_laminate", "method", "bending", "certify", "coarse_levels", NULL}));
   }
   R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "checkpoint_interval", "checkpoint_steps", "electrothermal", "seal", "membrane", NULL}));
   return 0;

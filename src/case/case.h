@@ -121,6 +121,9 @@ typedef struct {
                              * (for membrane-theory verification) */
   int certify;              /* 1: an explicit equilibrium's stability is checked by the
                              * quasi-static solver's Hessian (docs/membrane.md) */
+  int coarse_levels;        /* quasi-static nested iteration: the load path on a mesh this
+                             * many halvings coarser, its shape carried level by level to
+                             * the case mesh (0: the path on the case mesh itself) */
 } r2i2_membrane_settings;
 
 typedef struct {

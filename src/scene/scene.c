@@ -428,25 +428,37 @@ static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, const
 
 /* Mesh in a child process with these options; *died is set when the child ended without
  * sending anything (gmsh aborted), so that another algorithm can be tried. */
-static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died);
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, r2i2_log *log,
+                         r2i2_mesh **out, int *died);
 
-static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o)
+/* The layout meshed with mo into *out (its log lines to log), in a child process when the
+ * run can be stopped (gmsh can end the process it runs in), with gmsh's Delaunay algorithm
+ * once more when Frontal-Delaunay ends the child. */
+static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, r2i2_log *log,
+                         r2i2_mesh **out)
 {
-  if (!o->stop)
-    return r2i2_mesh_generate(&s->c->layout, &s->c->mesh, s->log, &s->mesh);
+  if (!o || !o->stop)
+    return r2i2_mesh_generate(&s->c->layout, mo, log, out);
   int died = 0;
-  int rc = mesh_in_child(s, o, &s->c->mesh, &died);
-  if (!died || s->c->mesh.algorithm == R2I2_MESH_DELAUNAY)
+  int rc = mesh_in_child(s, o, mo, log, out, &died);
+  if (!died || mo->algorithm == R2I2_MESH_DELAUNAY)
     return rc;
   /* gmsh ended the process with Frontal-Delaunay: once more with its Delaunay algorithm */
   r2i2_log_warn(s->log, "mesh: %s; trying gmsh's Delaunay algorithm", r2i2_error_message());
   r2i2_error_clear();
-  r2i2_mesh_opts d = s->c->mesh;
+  r2i2_mesh_opts d = *mo;
   d.algorithm = R2I2_MESH_DELAUNAY;
-  return mesh_in_child(s, o, &d, &died);
+  return mesh_in_child(s, o, &d, log, out, &died);
 }
 
-static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, int *died)
+int r2i2_scene_mesh_layout(r2i2_scene *s, const r2i2_mesh_opts *mo, r2i2_mesh **out)
+{
+  *out = NULL;
+  return generate_mesh(s, s->o, mo, NULL, out);
+}
+
+static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, r2i2_log *log,
+                         r2i2_mesh **out, int *died)
 {
   *died = 0;
   int fd[2];
@@ -461,7 +473,7 @@ static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_
   }
   if (pid == 0) {
     close(fd[0]);
-    mesh_child(fd[1], parent, s->c, mo, s->log);
+    mesh_child(fd[1], parent, s->c, mo, log);
   }
   close(fd[1]);
   r2i2_ckpt_out buf = {0};
@@ -544,7 +556,7 @@ static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_
     else if (rc == 0 && crc < 0)
       rc = r2i2_error_set((int)crc, __FILE__, __LINE__, __func__, "%.*s", (int)len, (const char *)in.p + in.pos);
     else if (rc == 0)
-      rc = mesh_get(&in, &s->mesh);
+      rc = mesh_get(&in, out);
   }
   r2i2_ckpt_out_free(&buf);
   return rc;
@@ -946,7 +958,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
 
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "before meshing"));
   double tm = r2i2_wall_time();
-  R2I2_CALL_GOTO(rc, fail, generate_mesh(&s, o));
+  R2I2_CALL_GOTO(rc, fail, generate_mesh(&s, o, &s.c->mesh, s.log, &s.mesh));
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "after meshing"));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "mesh.wall_time", r2i2_wall_time() - tm, "s"));
   rep->nodes = s.mesh->nnodes;

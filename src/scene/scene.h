@@ -43,6 +43,10 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
 /* For physics modules. */
 const r2i2_case *r2i2_scene_case(const r2i2_scene *s);
 const r2i2_mesh *r2i2_scene_mesh(const r2i2_scene *s);
+/* The case's layout meshed with other options (the quasi-static solver's coarse levels),
+ * the way the case mesh is (a child process where the run can be stopped, the Delaunay
+ * fallback); quiet: its mesh line is not logged. The caller destroys *out. */
+int r2i2_scene_mesh_layout(r2i2_scene *s, const r2i2_mesh_opts *mo, r2i2_mesh **out);
 r2i2_store *r2i2_scene_store(r2i2_scene *s);
 r2i2_log *r2i2_scene_log(r2i2_scene *s);
 r2i2_fields *r2i2_scene_fields(r2i2_scene *s);

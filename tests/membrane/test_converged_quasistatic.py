@@ -1,12 +1,19 @@
 """The quasi-static solver on the converged 28x28 mesh: `r2i2 run
 cases/bend-diamond-28x28-converged --set solver.membrane.method=quasistatic` (1 / 0.35 mm,
-58 533 unknowns; about 2-3 min on one core) must land on the explicit slow-loading answer
+58 533 unknowns; about 75 s on one core) must land on the explicit slow-loading answer
 of the same mesh within the issue's 0.3 deg: 97.2450 deg included, 96.5662 deg on the arm
 axis (test_membrane_converged_bend measures them on every run; docs/membrane.md, "The
 bending actuator on the quasi-static path": 97.2466 / 96.5678 deg measured, 0.0016 deg
 apart), converged at the stage pressure, a stable minimum (lowest Hessian eigenvalue > 0)
 and with the symmetric design's small twist (< 2 deg; 0.73 deg). A wrong Hessian term, a
-path that takes another branch or a certificate that says yes to a saddle fails it."""
+path that takes another branch or a certificate that says yes to a saddle fails it.
+
+Then the same with nested iteration (`solver.membrane.coarse_levels=2`: the load path on
+a mesh four times coarser, Newton at 15 kPa on the twice-coarser and the case mesh; about
+25 s): the same equilibrium within 0.05 deg of the direct path's angles (the two are one
+minimum found from two starting shapes: 97.2466 deg both, measured), converged, stable,
+and its summary names the coarse levels it used. A transfer that carries the wrong shape
+or a nesting that lands on the twisted coarse-mesh branch fails it."""
 import json
 import os
 import subprocess
@@ -36,4 +43,21 @@ check(abs(inc - EXPLICIT_INCLUDED) < 0.3, "included angle within 0.3 deg of the 
 check(abs(axis - EXPLICIT_AXIS) < 0.3, "arm-axis angle within 0.3 deg of the explicit answer")
 twist = m["twist_angle"]["value"] if isinstance(m["twist_angle"], dict) else m["twist_angle"]
 check(abs(twist) < 2.0, "small twist of the symmetric design (%.3f deg)" % twist)
+
+r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.method=quasistatic",
+                    "--set", "solver.membrane.coarse_levels=2"], capture_output=True, text=True)
+check(r.returncode == 0, "r2i2 run with coarse_levels=2 exits 0 " + r.stderr[-300:])
+d = json.load(open(os.path.join(case, "results/summary.json")))
+mn, sn = d["membrane"], d["stages"]["inflate"]["membrane"]
+inc_n = mn["bend_angle"]["included"]["value"]
+axis_n = mn["bend_angle"]["axis_included"]["value"]
+print("nested (2 coarse levels): included %.4f deg, arm axis %.4f deg; %d Newton iterations and %d factorisations on "
+      "the case mesh, %d and %d on the coarse levels (%.1f s there)"
+      % (inc_n, axis_n, sn["newton_iterations"], sn["hessian"]["factorizations"], sn["coarse"]["newton_iterations"],
+         sn["coarse"]["factorizations"], sn["coarse"]["wall_time"]["value"]))
+check(sn["coarse"]["levels"] == 2, "the nested run used its two coarse levels")
+check(sn["load_steps"] == 1, "the case mesh saw one load step (Newton at the stage pressure)")
+check(mn["converged"] is True and sn["stable"] is True and sn["lowest_eigenvalue"]["value"] > 0,
+      "nested: converged to a stable minimum")
+check(abs(inc_n - inc) < 0.05 and abs(axis_n - axis) < 0.05, "nested: the direct path's equilibrium (within 0.05 deg)")
 finish(tmp)

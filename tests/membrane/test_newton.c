@@ -21,12 +21,20 @@
  *      slivers' path rises by ratios of 2 at most) = the stored energy within 1 % (the
  *      work is p dV integrated over the levels: a coarser path integrates it coarser);
  *      and a path that cannot be followed (an iteration budget of 3) stops with a
- *      diagnostic naming the pressure reached, its state finite. */
+ *      diagnostic naming the pressure reached, its state finite;
+ *   n  nested iteration: Hencky's disc solved on 8 rings, its shape carried to 16 rings
+ *      (r2i2_mem_take_shape: the coarse position exactly at the node both meshes have,
+ *      the centre; the rim held) and Newton at the full pressure there: the direct path's
+ *      state on 16 rings to 1e-6 of w0, in one load step and fewer Newton iterations;
+ *      a shape that cannot be reached from the given state in one step is a
+ *      diagnostic, not a silent stop. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "core/error.h"
 #include "meshes.h"
 #include "physics/membrane/newton.h"
 #include "sheet_problem.h"
@@ -345,9 +353,97 @@ static void hard_cases(void)
   test_mesh_free(&sm);
 }
 
+/* The 16-ring disc's equilibrium from the 8-ring one's shape (nested iteration) against
+ * the direct path on 16 rings. */
+static void nested(void)
+{
+  const double a = 0.05, qq = 0.003, p = qq * E * H / a;
+  test_mesh cm = test_disc(a, 8), fm = test_disc(a, 16);
+  r2i2_mem_problem pc, pf;
+  disc_problem(&pc, &cm);
+  disc_problem(&pf, &fm);
+  r2i2_mem *mc = NULL, *mf = NULL;
+  r2i2_mem_newton *qc = NULL, *qf = NULL;
+  r2i2_mem_newton_settings set;
+  r2i2_mem_newton_settings_default(&set);
+  r2i2_mem_newton_status sc, sf, sd;
+  CHECK_OK(r2i2_mem_create(&pc, &mc));
+  CHECK_OK(r2i2_mem_newton_create(mc, &qc));
+  CHECK_OK(r2i2_mem_create(&pf, &mf));
+  CHECK_OK(r2i2_mem_newton_create(mf, &qf));
+  if (!qc || !qf)
+    return;
+  CHECK(r2i2_mem_at_rest_flat(mf));
+  CHECK_OK(r2i2_mem_newton_solve(qc, p, &set, &sc));
+  CHECK(sc.converged);
+  /* the coarse mesh as the locator sees it */
+  r2i2_mesh cmesh = {0};
+  cmesh.nnodes = cm.nnodes;
+  cmesh.xy = cm.xy;
+  cmesh.ntri = cm.ntri;
+  cmesh.tri = cm.tri;
+  CHECK_OK(r2i2_mem_take_shape(mf, mc, &cmesh));
+  CHECK(!r2i2_mem_at_rest_flat(mf));
+  /* where the meshes share a node the carried position is the coarse one */
+  double *xc = malloc(3 * (size_t)cm.nnodes * sizeof(double)), *xf = malloc(3 * (size_t)fm.nnodes * sizeof(double));
+  r2i2_mem_positions(mc, 0, xc);
+  r2i2_mem_positions(mf, 0, xf);
+  double shared = 0, err = 0, rim = 0;
+  for (int i = 0; i < fm.nnodes; ++i) {
+    if (fm.boundary[i])
+      rim = fmax(rim, fabs(xf[3 * i + 2]) + fabs(hypot(xf[3 * i], xf[3 * i + 1]) - a));
+    for (int j = 0; j < cm.nnodes; ++j)
+      if (hypot(fm.xy[2 * i] - cm.xy[2 * j], fm.xy[2 * i + 1] - cm.xy[2 * j + 1]) < 1e-12 * a && !fm.boundary[i]) {
+        shared++;
+        for (int k = 0; k < 3; ++k)
+          err = fmax(err, fabs(xf[3 * i + k] - xc[3 * j + k]));
+      }
+  }
+  fprintf(stderr, "nested: %.0f shared interior nodes carried to %.2e m, the rim held to %.2e m\n", shared, err, rim);
+  CHECK(shared > 0);
+  CHECK(err < 1e-12 * a);
+  CHECK(rim < 1e-12 * a);
+  CHECK_OK(r2i2_mem_newton_solve(qf, p, &set, &sf));
+  double wn = centre_deflection(mf, fm.nnodes);
+  /* the direct path on 16 rings */
+  r2i2_mem_newton_destroy(&qf);
+  r2i2_mem_destroy(&mf);
+  CHECK_OK(r2i2_mem_create(&pf, &mf));
+  CHECK_OK(r2i2_mem_newton_create(mf, &qf));
+  CHECK_OK(r2i2_mem_newton_solve(qf, p, &set, &sd));
+  double wd = centre_deflection(mf, fm.nnodes);
+  fprintf(stderr, "nested: w0 %.9g m in %d load step(s), %d Newton iterations on 16 rings (8 rings: %d); direct path "
+                  "%.9g m in %d load steps, %d iterations\n",
+          wn, sf.load_steps, sf.iterations, sc.iterations, wd, sd.load_steps, sd.iterations);
+  CHECK(sf.converged && sf.stable);
+  CHECK(sf.load_steps == 1);
+  CHECK(sf.iterations < sd.iterations);
+  CHECK_REL(wn, wd, 1e-6);
+  /* the cut-free single step can say no: one iteration from the carried shape */
+  r2i2_mem_newton_destroy(&qf);
+  r2i2_mem_destroy(&mf);
+  CHECK_OK(r2i2_mem_create(&pf, &mf));
+  CHECK_OK(r2i2_mem_newton_create(mf, &qf));
+  CHECK_OK(r2i2_mem_take_shape(mf, mc, &cmesh));
+  set.max_iterations = 1;
+  int rc = r2i2_mem_newton_solve(qf, p, &set, &sf);
+  fprintf(stderr, "nested, one iteration allowed: rc %d (%s)\n", rc, rc ? r2i2_error_message() : "");
+  CHECK(rc == R2I2_NUMERIC);
+  CHECK(strstr(r2i2_error_message(), "from the given shape") != NULL);
+  r2i2_error_clear();
+  free(xc);
+  free(xf);
+  r2i2_mem_newton_destroy(&qc);
+  r2i2_mem_newton_destroy(&qf);
+  r2i2_mem_destroy(&mc);
+  r2i2_mem_destroy(&mf);
+  test_mesh_free(&cm);
+  test_mesh_free(&fm);
+}
+
 int main(int argc, char **argv)
 {
-  const char *which = argc > 1 ? argv[1] : "ghsbtj";
+  const char *which = argc > 1 ? argv[1] : "ghsbtjn";
   if (strchr(which, 'g'))
     gradient_check();
   if (strchr(which, 'h'))
@@ -360,5 +456,7 @@ int main(int argc, char **argv)
     tube();
   if (strchr(which, 'j'))
     hard_cases();
+  if (strchr(which, 'n'))
+    nested();
   return check_result("test_membrane_newton");
 }
