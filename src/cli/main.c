@@ -44,9 +44,11 @@ static const char usage_text[] =
     "                   seal width formed against heater power and heating time, and\n"
     "                   the bend angle it gives beside the nominal trace width's\n"
     "                   (CASE_DIR/study-seal-width/seal_width.csv, .png)\n"
-    "  study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--report KEY ...]\n"
+    "  study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--compare KEY=A,B,...]\n"
+    "                 [--report KEY ...]\n"
     "                   refinement ladder: each quantity, its estimated error and the\n"
-    "                   wall time (CASE_DIR/study-accuracy/accuracy.csv, .png)\n"
+    "                   wall time (CASE_DIR/study-accuracy/accuracy.csv, .png); with\n"
+    "                   --compare the ladder per value, all against the last value\n"
     "                   sweeps and studies: --force reruns points done earlier; under\n"
     "                   mpirun the points are shared among the ranks\n"
     "\n"
@@ -116,13 +118,15 @@ static const command_help command_helps[] = {
               "with one --param, plotted. Exit status 1 when a point failed.\n"},
     {"study", "usage: r2i2 study cooldown CASE_DIR --power P1,P2,... [--jobs N] [--force]\n"
               "       r2i2 study seal-width CASE_DIR [--power P1,...] [--time T1,...] [--jobs N]\n"
-              "       r2i2 study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--report KEY ...]\n"
+              "       r2i2 study accuracy CASE_DIR [--param KEY=L1,L2,L3 ...] [--compare KEY=A,B,...]\n"
+              "                           [--report KEY ...]\n"
               "\n"
               "cooldown: heat-up and cool-down times, steady peak temperature and seal width\n"
               "against the heater's drive (--power in W, V or A).\n"
               "seal-width: the seal width formed against power and heating time, and the bend\n"
               "angle it gives. accuracy: a refinement ladder, each quantity's estimated error\n"
-              "and the wall time. See docs/cli.md and docs/accuracy.md.\n"},
+              "and the wall time; --compare runs the ladder for each value of one more key and\n"
+              "measures them all against the last value's. See docs/cli.md and docs/accuracy.md.\n"},
     {"inverse", "usage: r2i2 inverse CASE_DIR [--jobs N] [--set KEY=VALUE ...]\n"
                 "\n"
                 "Design the heater geometry for the case's inverse: targets by basin-hopping;\n"
@@ -211,6 +215,7 @@ typedef struct {
   int nparams;
   const char *report[R2I2_SWEEP_MAX_REPORT];
   int nreport;
+  const char *compare;
   int jobs;
   int all_physics;
   int restart;
@@ -263,6 +268,13 @@ static int parse_args(int argc, char **argv, cli_args *a)
       if (i + 1 >= argc)
         return usage_error("%s needs a value", s);
       *(s[2] == 'p' ? &a->power : &a->time) = argv[++i];
+    } else if (!strcmp(s, "--compare")) {
+      if (i + 1 >= argc)
+        return usage_error("%s needs KEY=A,B[,...]", s);
+      if (a->compare)
+        return usage_error("--compare '%s': one --compare only (already '%s'); compare the values of one key",
+                           argv[i + 1], a->compare);
+      a->compare = argv[++i];
     } else if (!strcmp(s, "--force")) {
       a->force = 1;
     } else if (!strcmp(s, "--param") || !strcmp(s, "--report") || !strcmp(s, "--jobs")) {
@@ -304,12 +316,14 @@ static int parse_args(int argc, char **argv, cli_args *a)
       strcmp(a->command, "sweep") && strcmp(a->command, "study") && strcmp(a->command, "inverse"))
     return usage_error("unknown command '%s' (expected run, check, mesh, sweep, study or inverse)", a->command);
   if (!strcmp(a->command, "study")) {
-    int status = r2i2_study_check_args(a->study, a->power, a->time, a->nparams, a->nreport);
+    int status = r2i2_study_check_args(a->study, a->power, a->time, a->nparams, a->nreport, a->compare);
     if (status)
       return usage_error("%s", r2i2_error_message());
   } else if (a->power || a->time) {
     return usage_error("%s", "--power and --time belong to 'study'");
   }
+  if (strcmp(a->command, "study") && a->compare)
+    return usage_error("--compare '%s' belongs to 'study accuracy'", a->compare);
   if (!strcmp(a->command, "sweep") && a->nparams == 0)
     return usage_error("%s", "sweep needs at least one --param KEY=V1,V2,...");
   if (strcmp(a->command, "sweep") && strcmp(a->command, "study") && (a->nparams || a->nreport || a->force))
@@ -368,7 +382,7 @@ int main(int argc, char **argv)
   } else if (rc == 0 && !strcmp(a.command, "study")) {
     install_stop_handlers();
     r2i2_sweep_opts so = {.jobs = a.jobs, .nsets = a.nsets, .sets = a.sets, .stop = &stop_requested, .force = a.force};
-    r2i2_study_args sa = {a.study, a.power, a.time, a.nparams, a.params, a.nreport, a.report};
+    r2i2_study_args sa = {a.study, a.power, a.time, a.nparams, a.params, a.nreport, a.report, a.compare};
     rc = r2i2_study_run(a.case_dir, &sa, &so, log);
   } else if (rc == 0 && !strcmp(a.command, "inverse")) {
     install_stop_handlers();

@@ -1,5 +1,9 @@
 /* r2i2 study accuracy: a refinement ladder (mesh size, fidelity, tolerance levels), each
- * quantity of interest with its estimated error and the wall time: what accuracy costs. */
+ * quantity of interest with its estimated error and the wall time: what accuracy costs.
+ * With --compare KEY=A,B,... the ladder is run once per compared value, each value gets
+ * its own estimate, and every value is also measured against one common reference: the
+ * value listed last, its extrapolated value where its own ladder gives one, else its
+ * finest level (docs/accuracy.md, "Comparing methods"). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,7 +16,7 @@
 #include "plot/plot.h"
 #include "study/study.h"
 
-enum { MAX_LEVELS = 16, MAX_Q = 16 };
+enum { MAX_LEVELS = 16, MAX_COMPARE = 8, MAX_Q = 16, SET_LEN = 1300 };
 
 /* Default quantities: the scalars of the finest run whose key ends with one of these. */
 static const char *const default_suffixes[] = {"resistance_final", "energy.stored", "peak_temperature",
@@ -23,14 +27,6 @@ static int ends_with(const char *s, const char *suffix)
 {
   size_t n = strlen(s), m = strlen(suffix);
   return n >= m && strcmp(s + n - m, suffix) == 0 && (n == m || s[n - m - 1] == '.');
-}
-
-/* "L1,L2,L3" split at commas outside brackets, into out (storage in buf). */
-static int split(const char *text, char *buf, size_t n, char **out, int *count)
-{
-  R2I2_CHECK(strlen(text) < n, R2I2_USAGE, "--param '%s': too long", text);
-  snprintf(buf, n, "%s", text);
-  return r2i2_split_values(text, buf, out, MAX_LEVELS, count);
 }
 
 static double number_si(const char *v)
@@ -54,7 +50,20 @@ typedef struct {
   double v[MAX_LEVELS], err[MAX_LEVELS];
   double order, extrapolated;
   int richardson;
+  double eref[MAX_LEVELS]; /* --compare: |v - the common reference|, NAN for the reference itself */
 } qoi;
+
+/* The study's axes: the ladder (np parameters of L levels, coarse to fine) and, with
+ * --compare, the nc values of one more key; without it nc = 1 and ckey is empty. Point
+ * k = c * L + i runs compared value c at level i. */
+typedef struct {
+  int np, L, nc, default_ladder;
+  char keys[R2I2_SWEEP_MAX_PARAMS][160], bufs[R2I2_SWEEP_MAX_PARAMS][1024], def[1024];
+  char *vals[R2I2_SWEEP_MAX_PARAMS][MAX_LEVELS];
+  double ratio[MAX_LEVELS]; /* refinement ratio between level i and i+1, from the first parameter */
+  char ckey[160], ctext[1024], cbuf[1024];
+  char *cvals[MAX_COMPARE];
+} study_axes;
 
 /* Richardson from the three finest levels when they converge monotonically with a
  * known refinement ratio, else the difference to the finest level. */
@@ -88,13 +97,13 @@ static double rel_error(const qoi *q, int i, int L)
   return ref > 0 ? q->err[i] / ref : NAN;
 }
 
-int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log)
+
+/* The ladder from --param, or the default mesh ladder. */
+static int parse_ladder(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log,
+                        study_axes *g)
 {
-  /* the ladder */
-  int np = a->nparams, L = 0, rc = 0;
-  char keys[R2I2_SWEEP_MAX_PARAMS][160], bufs[R2I2_SWEEP_MAX_PARAMS][1024], def[1024];
-  char *vals[R2I2_SWEEP_MAX_PARAMS][MAX_LEVELS];
-  if (np == 0) {
+  g->np = a->nparams;
+  if (g->np == 0) {
     r2i2_case *c = NULL;
     R2I2_CALL(r2i2_case_load(case_dir, o->nsets, o->sets, log, &c));
     double s = c->mesh.size_min, smax = c->mesh.size_max;
@@ -103,175 +112,363 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
                "study accuracy: the default ladder is mesh.size_min = 2, 1, 0.5 x %.4g mm, but 2 x size_min exceeds "
                "size_max %.4g mm; give --param mesh.size_min=L1,L2,L3",
                s * 1e3, smax * 1e3);
-    snprintf(def, sizeof def, "mesh.size_min=%.6g mm,%.6g mm,%.6g mm", 2e3 * s, 1e3 * s, 0.5e3 * s);
-    np = 1;
+    snprintf(g->def, sizeof g->def, "mesh.size_min=%.6g mm,%.6g mm,%.6g mm", 2e3 * s, 1e3 * s, 0.5e3 * s);
+    g->np = 1;
+    g->default_ladder = 1;
   }
-  for (int j = 0; j < np; ++j) {
-    const char *text = a->nparams ? a->params[j] : def;
+  for (int j = 0; j < g->np; ++j) {
+    const char *text = a->nparams ? a->params[j] : g->def;
     const char *eq = strchr(text, '=');
-    R2I2_CHECK(eq && eq > text && (size_t)(eq - text) < sizeof keys[j], R2I2_USAGE,
+    R2I2_CHECK(eq && eq > text && (size_t)(eq - text) < sizeof g->keys[j], R2I2_USAGE,
                "--param '%s': expected KEY=L1,L2,... (coarse to fine)", text);
-    memcpy(keys[j], text, (size_t)(eq - text));
-    keys[j][eq - text] = '\0';
+    memcpy(g->keys[j], text, (size_t)(eq - text));
+    g->keys[j][eq - text] = '\0';
+    R2I2_CHECK(strlen(eq + 1) < sizeof g->bufs[j], R2I2_USAGE, "--param '%s': too long", text);
+    snprintf(g->bufs[j], sizeof g->bufs[j], "%s", eq + 1);
     int n = 0;
-    R2I2_CALL(split(eq + 1, bufs[j], sizeof bufs[j], vals[j], &n));
+    R2I2_CALL(r2i2_split_values("--param", text, g->bufs[j], g->vals[j], MAX_LEVELS, &n));
     if (j == 0)
-      L = n;
-    R2I2_CHECK(n == L, R2I2_USAGE, "study accuracy: every --param needs the same number of levels (%s has %d, %s has %d)",
-               keys[0], L, keys[j], n);
+      g->L = n;
+    R2I2_CHECK(n == g->L, R2I2_USAGE,
+               "study accuracy: every --param needs the same number of levels (%s has %d, %s has %d)", g->keys[0], g->L,
+               g->keys[j], n);
   }
-  R2I2_CHECK(L >= 2, R2I2_USAGE, "study accuracy: a ladder needs at least 2 levels");
-  double ratio[MAX_LEVELS]; /* refinement ratio between level i and i+1, from the first parameter */
-  for (int i = 0; i + 1 < L; ++i) {
-    double x0 = number_si(vals[0][i]), x1 = number_si(vals[0][i + 1]);
-    ratio[i] = isfinite(x0) && isfinite(x1) && x1 > 0 ? x0 / x1 : NAN;
+  R2I2_CHECK(g->L >= 2, R2I2_USAGE, "study accuracy: a ladder needs at least 2 levels");
+  for (int i = 0; i + 1 < g->L; ++i) {
+    double x0 = number_si(g->vals[0][i]), x1 = number_si(g->vals[0][i + 1]);
+    g->ratio[i] = isfinite(x0) && isfinite(x1) && x1 > 0 ? x0 / x1 : NAN;
   }
+  return 0;
+}
 
-  r2i2_sweep_point pts[MAX_LEVELS];
-  enum { SET_LEN = 1300 }; /* "key=value" of one level's parameter */
-  char *text = malloc((size_t)L * (size_t)np * SET_LEN);
-  R2I2_CHECK(text, R2I2_MEMORY, "cannot allocate the ladder's %d levels", L);
-  for (int i = 0; i < L; ++i) {
-    pts[i].nsets = np;
-    for (int j = 0; j < np; ++j) {
-      char *t = &text[((size_t)i * (size_t)np + (size_t)j) * SET_LEN];
-      snprintf(t, SET_LEN, "%s=%s", keys[j], vals[j][i]);
-      pts[i].sets[j] = t;
+/* --compare KEY=A,B,...: at least two distinct values of a key the ladder does not
+ * refine, each a valid case with the options' --set values (the check --param's values
+ * get from the sweep, here before anything runs and naming --compare). */
+static int parse_compare(const char *case_dir, const char *text, const r2i2_sweep_opts *o, study_axes *g)
+{
+  g->nc = 1;
+  if (!text)
+    return 0;
+  const char *eq = strchr(text, '=');
+  R2I2_CHECK(eq && eq > text && (size_t)(eq - text) < sizeof g->ckey, R2I2_USAGE,
+             "--compare '%s': expected KEY=A,B[,...], two or more values of one case key (e.g. "
+             "solver.electrothermal.fidelity=sheet,layered)",
+             text);
+  memcpy(g->ckey, text, (size_t)(eq - text));
+  g->ckey[eq - text] = '\0';
+  R2I2_CHECK(strlen(text) < sizeof g->ctext, R2I2_USAGE, "--compare '%s': too long", text);
+  snprintf(g->ctext, sizeof g->ctext, "%s", text);
+  snprintf(g->cbuf, sizeof g->cbuf, "%s", eq + 1);
+  R2I2_CALL(r2i2_split_values("--compare", text, g->cbuf, g->cvals, MAX_COMPARE, &g->nc));
+  R2I2_CHECK(g->nc >= 2, R2I2_USAGE,
+             "--compare '%s': 1 value; a comparison needs at least 2 (KEY=A,B[,...], the reference last)", text);
+  for (int c = 0; c < g->nc; ++c)
+    for (int d = 0; d < c; ++d)
+      R2I2_CHECK(strcmp(g->cvals[c], g->cvals[d]) != 0, R2I2_USAGE, "--compare '%s': the value '%s' is listed twice",
+                 text, g->cvals[c]);
+  for (int j = 0; j < g->np; ++j)
+    R2I2_CHECK(strcmp(g->keys[j], g->ckey) != 0, R2I2_USAGE,
+               g->default_ladder ? "--compare '%s': %s is the default ladder's key; give the ladder of another key with "
+                                   "--param KEY=L1,L2,L3"
+                                 : "--compare '%s': %s is also the ladder's --param; a key is either refined (--param) "
+                                   "or compared (--compare)",
+               text, g->ckey);
+  const char **sets = malloc(((size_t)o->nsets + 1) * sizeof *sets);
+  R2I2_CHECK(sets, R2I2_MEMORY, "cannot allocate the --compare check");
+  int rc = 0;
+  char set[SET_LEN];
+  for (int c = 0; c < g->nc && rc == 0; ++c) {
+    for (int i = 0; i < o->nsets; ++i)
+      sets[i] = o->sets[i];
+    snprintf(set, sizeof set, "%s=%s", g->ckey, g->cvals[c]);
+    sets[o->nsets] = set;
+    r2i2_case *cs = NULL;
+    rc = r2i2_case_load(case_dir, o->nsets + 1, sets, NULL, &cs);
+    r2i2_case_destroy(&cs);
+    if (rc < 0)
+      rc = r2i2_error_prefix(rc, "--compare '%s', value '%s' (applied like --set): ", text, g->cvals[c]);
+  }
+  free(sets);
+  return rc;
+}
+
+/* The common reference of quantity k: the last compared value's extrapolated value
+ * where its own ladder gives one, else its finest level; eref of every compared value. */
+static double common_reference(qoi *qk, int nc, int L)
+{
+  const qoi *r = &qk[nc - 1];
+  double ref = r->richardson ? r->extrapolated : r->v[L - 1];
+  for (int c = 0; c < nc; ++c)
+    for (int i = 0; i < L; ++i)
+      qk[c].eref[i] = c == nc - 1 && !r->richardson && i == L - 1 ? NAN : fabs(qk[c].v[i] - ref);
+  return ref;
+}
+
+static const char *method_name(const qoi *q) { return q->richardson ? "richardson" : "vs finest"; }
+
+/* "fidelity=sheet" from KEY=sheet: the key's last component, for legends. */
+static void short_compared(const study_axes *g, int c, char *buf, size_t n)
+{
+  const char *dot = strrchr(g->ckey, '.');
+  snprintf(buf, n, "%s=%s", dot ? dot + 1 : g->ckey, g->cvals[c]);
+}
+
+static int write_csv(const char *path, const study_axes *g, const qoi *q, int nq, const double *wall)
+{
+  int L = g->L, nc = g->nc, cmp = g->ckey[0] != '\0';
+  FILE *f = fopen(path, "w");
+  R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+  fprintf(f, "%slevel", cmp ? "compared," : "");
+  for (int j = 0; j < g->np; ++j)
+    fprintf(f, ",%s", g->keys[j]);
+  fprintf(f, ",wall_time [s],quantity,unit,value,error,relative_error,method,observed_order,extrapolated%s\n",
+          cmp ? ",reference,reference_method,reference_value,error_vs_reference,relative_error_vs_reference" : "");
+  for (int c = 0; c < nc; ++c)
+    for (int k = 0; k < nq; ++k) {
+      const qoi *x = &q[k * nc + c], *r = &q[k * nc + nc - 1];
+      double ref = r->richardson ? r->extrapolated : r->v[L - 1];
+      for (int i = 0; i < L; ++i) {
+        if (cmp)
+          fprintf(f, "\"%s=%s\",", g->ckey, g->cvals[c]);
+        fprintf(f, "%d", i);
+        for (int j = 0; j < g->np; ++j)
+          fprintf(f, ",\"%s\"", g->vals[j][i]);
+        fprintf(f, ",%.6g,%s,%s,%.10g,%.6g,%.6g,%s,%.4g,%.10g", wall[c * L + i], x->key, x->unit, x->v[i], x->err[i],
+                rel_error(x, i, L), method_name(x), x->order, x->extrapolated);
+        if (cmp)
+          fprintf(f, ",\"%s=%s\",%s,%.10g,%.6g,%.6g", g->ckey, g->cvals[nc - 1],
+                  r->richardson ? "extrapolated" : "finest level", ref, x->eref[i],
+                  fabs(ref) > 0 ? x->eref[i] / fabs(ref) : NAN);
+        fprintf(f, "\n");
+      }
+    }
+  R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
+  return 0;
+}
+
+static void print_table(const study_axes *g, const qoi *q, int nq, const double *wall, const int *status)
+{
+  int L = g->L, nc = g->nc, cmp = g->ckey[0] != '\0';
+  printf("\naccuracy study: %d levels of", L);
+  for (int j = 0; j < g->np; ++j)
+    printf("%s %s", j ? "," : "", g->keys[j]);
+  printf(" (coarse to fine)");
+  if (cmp) {
+    printf(", for each of %d values of %s\n", nc, g->ckey);
+    printf("common reference: %s=%s (listed last in --compare): its extrapolated value where its own ladder gives one, "
+           "else its finest level\n",
+           g->ckey, g->cvals[nc - 1]);
+    for (int k = 0; k < nq; ++k) {
+      const qoi *r = &q[k * nc + nc - 1];
+      printf("  %s [%s]: %.10g (%s)\n", r->key, r->unit, r->richardson ? r->extrapolated : r->v[L - 1],
+             r->richardson ? "extrapolated" : "finest level");
     }
   }
+  printf("\n");
+  for (int c = 0; c < nc; ++c) {
+    const char *in = cmp ? "  " : "";
+    if (cmp)
+      printf("%s%s=%s\n", c ? "\n" : "", g->ckey, g->cvals[c]);
+    printf("%s%-6s", in, "level");
+    for (int j = 0; j < g->np; ++j)
+      printf(" %-16.16s", g->keys[j]);
+    printf(" %10s\n", "wall [s]");
+    for (int i = 0; i < L; ++i) {
+      printf("%s%-6d", in, i);
+      for (int j = 0; j < g->np; ++j)
+        printf(" %-16.16s", g->vals[j][i]);
+      printf(" %10.3f%s\n", wall[c * L + i], status[c * L + i] ? "  failed" : "");
+    }
+    for (int k = 0; k < nq; ++k) {
+      const qoi *x = &q[k * nc + c], *r = &q[k * nc + nc - 1];
+      double ref = fabs(r->richardson ? r->extrapolated : r->v[L - 1]);
+      printf("%s%s [%s]: ", in, x->key, x->unit);
+      if (x->richardson)
+        printf("Richardson, observed order %.3g, extrapolated %.8g\n", x->order, x->extrapolated);
+      else
+        printf("error against the finest level (not monotone or no refinement ratio: no extrapolation)\n");
+      for (int i = 0; i < L; ++i) {
+        char pc[32];
+        snprintf(pc, sizeof pc, "(%.3g %%)", 100 * rel_error(x, i, L));
+        printf("%s  level %d: %-16.10g error %-12.4g %s", in, i, x->v[i], x->err[i], cmp ? "" : pc);
+        if (cmp)
+          printf("%-12s vs reference %-12.4g (%.3g %%)", pc, x->eref[i], ref > 0 ? 100 * x->eref[i] / ref : NAN);
+        printf("\n");
+      }
+    }
+  }
+}
+
+/* What accuracy costs: relative error against wall time, one line per quantity (and
+ * compared value: then the error against the common reference). */
+static int write_plot(const char *path, const study_axes *g, const qoi *q, int nq, const double *wall)
+{
+  int L = g->L, nc = g->nc, cmp = g->ckey[0] != '\0';
+  r2i2_series ser[MAX_Q * MAX_COMPARE];
+  double xs[MAX_Q * MAX_COMPARE][MAX_LEVELS], ys[MAX_Q * MAX_COMPARE][MAX_LEVELS];
+  char labels[MAX_Q * MAX_COMPARE][240];
+  int ns = 0;
+  for (int k = 0; k < nq; ++k)
+    for (int c = 0; c < nc; ++c) {
+      const qoi *x = &q[k * nc + c], *r = &q[k * nc + nc - 1];
+      double ref = fabs(r->richardson ? r->extrapolated : r->v[L - 1]);
+      int m = 0;
+      for (int i = 0; i < L; ++i) {
+        double rel = cmp ? (ref > 0 ? x->eref[i] / ref : NAN) : rel_error(x, i, L), w = wall[c * L + i];
+        if (isfinite(rel) && rel > 0 && isfinite(w) && w > 0) {
+          xs[ns][m] = w;
+          ys[ns][m++] = rel;
+        }
+      }
+      if (m == 0)
+        continue;
+      if (cmp) {
+        char sc[200];
+        short_compared(g, c, sc, sizeof sc);
+        snprintf(labels[ns], sizeof labels[ns], "%s, %s", x->key, sc);
+      } else {
+        snprintf(labels[ns], sizeof labels[ns], "%s", x->key);
+      }
+      ser[ns] = (r2i2_series){m, xs[ns], ys[ns], labels[ns], 1};
+      ++ns;
+    }
+  if (ns == 0)
+    return 0;
+  char title[300], ylabel[300];
+  if (cmp) {
+    char sc[200];
+    int nrich = 0;
+    for (int k = 0; k < nq; ++k)
+      nrich += q[k * nc + nc - 1].richardson;
+    short_compared(g, nc - 1, sc, sizeof sc);
+    const char *dot = strrchr(g->ckey, '.');
+    snprintf(title, sizeof title, "what accuracy costs in time, per %s", dot ? dot + 1 : g->ckey);
+    snprintf(ylabel, sizeof ylabel, "relative error against %s, %s [-]", sc,
+             nrich == nq ? "extrapolated" : nrich == 0 ? "finest level" : "see accuracy.csv");
+  }
+  r2i2_plot_opts po = {cmp ? title : "what accuracy costs in time", "wall time of the run [s]",
+                       cmp ? ylabel : "estimated relative error [1]", 0, 0, 1, 1, 0};
+  return r2i2_plot_lines(path, &po, ns, ser);
+}
+
+int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log)
+{
+  int rc = 0;
+  study_axes *g = calloc(1, sizeof *g);
+  R2I2_CHECK(g, R2I2_MEMORY, "cannot allocate the study");
+  R2I2_CALL_GOTO(rc, out, parse_ladder(case_dir, a, o, log, g));
+  R2I2_CALL_GOTO(rc, out, parse_compare(case_dir, a->compare, o, g));
+  int L = g->L, nc = g->nc, np = g->np, cmp = g->ckey[0] != '\0', N = nc * L;
+
+  /* the points: compared value c at level i */
+  r2i2_sweep_point pts[MAX_COMPARE * MAX_LEVELS];
+  int nsets = np + cmp;
+  char *text = malloc((size_t)N * (size_t)nsets * SET_LEN);
+  R2I2_CHECK_GOTO(rc, out, text, R2I2_MEMORY, "cannot allocate the study's %d runs", N);
+  for (int c = 0; c < nc; ++c)
+    for (int i = 0; i < L; ++i) {
+      r2i2_sweep_point *pt = &pts[c * L + i];
+      pt->nsets = nsets;
+      for (int j = 0; j < nsets; ++j) {
+        char *t = &text[((size_t)(c * L + i) * (size_t)nsets + (size_t)j) * SET_LEN];
+        if (j < np)
+          snprintf(t, SET_LEN, "%s=%s", g->keys[j], g->vals[j][i]);
+        else
+          snprintf(t, SET_LEN, "%s=%s", g->ckey, g->cvals[c]);
+        pt->sets[j] = t;
+      }
+    }
   r2i2_sweep_opts so = *o;
   so.folder = "study-accuracy";
   if (so.jobs == 0)
-    so.jobs = 1; /* one at a time: the wall times are what each level costs alone */
-  int status[MAX_LEVELS];
+    so.jobs = 1; /* one at a time: the wall times are what each run costs alone */
+  int status[MAX_COMPARE * MAX_LEVELS];
   r2i2_sweep_report rep;
-  int rs = r2i2_sweep_points(case_dir, L, pts, &so, log, status, &rep);
-  free(text); /* the levels' settings are read by the sweep only */
-  R2I2_CALL(rs);
+  int rs = r2i2_sweep_points(case_dir, N, pts, &so, log, status, &rep);
+  free(text); /* the runs' settings are read by the sweep only */
+  R2I2_CALL_GOTO(rc, out, rs);
   if (!rep.root)
-    return 0;
+    goto out;
 
-  /* read every level */
-  r2i2_scalar_list lists[MAX_LEVELS];
+  /* read every run */
+  r2i2_scalar_list lists[MAX_COMPARE * MAX_LEVELS];
   memset(lists, 0, sizeof lists);
-  int ok[MAX_LEVELS];
-  double wall[MAX_LEVELS];
-  for (int i = 0; i < L; ++i) {
+  int ok[MAX_COMPARE * MAX_LEVELS];
+  double wall[MAX_COMPARE * MAX_LEVELS];
+  for (int k = 0; k < N; ++k) {
     char path[1300];
-    ok[i] = status[i] == 0 && r2i2_summary_read_scalars(r2i2_sweep_point_summary(case_dir, &so, i, path, sizeof path),
-                                                        &lists[i]) == 0;
+    ok[k] = status[k] == 0 && r2i2_summary_read_scalars(r2i2_sweep_point_summary(case_dir, &so, k, path, sizeof path),
+                                                        &lists[k]) == 0;
     r2i2_error_clear();
-    const r2i2_scalar *w = ok[i] ? r2i2_scalar_find(&lists[i], "wall_time") : NULL;
-    wall[i] = w ? w->value : NAN;
+    const r2i2_scalar *w = ok[k] ? r2i2_scalar_find(&lists[k], "wall_time") : NULL;
+    wall[k] = w ? w->value : NAN;
   }
-  qoi *q = calloc(MAX_Q, sizeof *q);
+  qoi *q = calloc(MAX_Q * MAX_COMPARE, sizeof *q);
   R2I2_CHECK_GOTO(rc, done, q, R2I2_MEMORY, "cannot allocate the study");
   int nq = 0;
-  const r2i2_scalar_list *fine = ok[L - 1] ? &lists[L - 1] : NULL;
-  R2I2_CHECK_GOTO(rc, done, fine, R2I2_NUMERIC, "study accuracy: the finest level failed (exit %d); see %s/study-accuracy/%03d",
-                  status[L - 1], case_dir, L - 1);
+  /* the quantities: those of the reference's finest run (the only finest without --compare) */
+  int fk = N - 1;
+  const r2i2_scalar_list *fine = ok[fk] ? &lists[fk] : NULL;
+  char refname[SET_LEN];
+  snprintf(refname, sizeof refname, "%s=%s", g->ckey, cmp ? g->cvals[nc - 1] : "");
+  R2I2_CHECK_GOTO(rc, done, fine, R2I2_NUMERIC,
+                  "study accuracy: the finest level%s%s failed (exit %d); see %s/study-accuracy/%03d", cmp ? " of " : "",
+                  cmp ? refname : "", status[fk], case_dir, fk);
   if (a->nreport) {
     for (int r = 0; r < a->nreport && nq < MAX_Q; ++r) {
       const r2i2_scalar *x = r2i2_scalar_find(fine, a->report[r]);
       R2I2_CHECK_GOTO(rc, done, x, R2I2_USAGE, "study accuracy: --report '%s' is not in the finest run's summary.json",
                       a->report[r]);
-      snprintf(q[nq].key, sizeof q[nq].key, "%s", x->key);
-      snprintf(q[nq++].unit, sizeof q[nq].unit, "%s", x->unit);
+      snprintf(q[nq * nc].key, sizeof q[nq * nc].key, "%s", x->key);
+      snprintf(q[nq * nc].unit, sizeof q[nq * nc].unit, "%s", x->unit);
+      ++nq;
     }
   } else {
     for (int i = 0; i < fine->n && nq < MAX_Q; ++i)
       for (int d = 0; default_suffixes[d]; ++d)
         if (ends_with(fine->items[i].key, default_suffixes[d]) && isfinite(fine->items[i].value) &&
-            fine->items[i].value != 0 &&
-            strncmp(fine->items[i].key, "stages.", 7) != 0) {
-          snprintf(q[nq].key, sizeof q[nq].key, "%s", fine->items[i].key);
-          snprintf(q[nq++].unit, sizeof q[nq].unit, "%s", fine->items[i].unit);
+            fine->items[i].value != 0 && strncmp(fine->items[i].key, "stages.", 7) != 0) {
+          snprintf(q[nq * nc].key, sizeof q[nq * nc].key, "%s", fine->items[i].key);
+          snprintf(q[nq * nc].unit, sizeof q[nq * nc].unit, "%s", fine->items[i].unit);
+          ++nq;
           break;
         }
   }
   R2I2_CHECK_GOTO(rc, done, nq > 0, R2I2_USAGE, "study accuracy: no quantity of interest found; name them with --report KEY");
   for (int k = 0; k < nq; ++k) {
-    for (int i = 0; i < L; ++i) {
-      const r2i2_scalar *x = ok[i] ? r2i2_scalar_find(&lists[i], q[k].key) : NULL;
-      q[k].v[i] = x ? x->value : NAN;
+    for (int c = 0; c < nc; ++c) {
+      qoi *x = &q[k * nc + c];
+      if (c > 0) {
+        snprintf(x->key, sizeof x->key, "%s", q[k * nc].key);
+        snprintf(x->unit, sizeof x->unit, "%s", q[k * nc].unit);
+      }
+      for (int i = 0; i < L; ++i) {
+        const r2i2_scalar *s = ok[c * L + i] ? r2i2_scalar_find(&lists[c * L + i], x->key) : NULL;
+        x->v[i] = s ? s->value : NAN;
+      }
+      estimate(x, L, g->ratio);
     }
-    estimate(&q[k], L, ratio);
+    common_reference(&q[k * nc], nc, L);
   }
 
   char path[1300];
   snprintf(path, sizeof path, "%s/study-accuracy/accuracy.csv", case_dir);
-  FILE *f = fopen(path, "w");
-  R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-  fprintf(f, "level");
-  for (int j = 0; j < np; ++j)
-    fprintf(f, ",%s", keys[j]);
-  fprintf(f, ",wall_time [s],quantity,unit,value,error,relative_error,method,observed_order,extrapolated\n");
-  for (int k = 0; k < nq; ++k)
-    for (int i = 0; i < L; ++i) {
-      fprintf(f, "%d", i);
-      for (int j = 0; j < np; ++j)
-        fprintf(f, ",\"%s\"", vals[j][i]);
-      double rel = rel_error(&q[k], i, L);
-      fprintf(f, ",%.6g,%s,%s,%.10g,%.6g,%.6g,%s,%.4g,%.10g\n", wall[i], q[k].key, q[k].unit, q[k].v[i], q[k].err[i], rel,
-              q[k].richardson ? "richardson" : "vs finest", q[k].order, q[k].extrapolated);
-    }
-  R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
-
-  printf("\naccuracy study: %d levels of", L);
-  for (int j = 0; j < np; ++j)
-    printf("%s %s", j ? "," : "", keys[j]);
-  printf(" (coarse to fine)\n%-6s", "level");
-  for (int j = 0; j < np; ++j)
-    printf(" %-16.16s", keys[j]);
-  printf(" %10s\n", "wall [s]");
-  for (int i = 0; i < L; ++i) {
-    printf("%-6d", i);
-    for (int j = 0; j < np; ++j)
-      printf(" %-16.16s", vals[j][i]);
-    printf(" %10.3f%s\n", wall[i], status[i] ? "  failed" : "");
-  }
-  for (int k = 0; k < nq; ++k) {
-    printf("%s [%s]: ", q[k].key, q[k].unit);
-    if (q[k].richardson)
-      printf("Richardson, observed order %.3g, extrapolated %.8g\n", q[k].order, q[k].extrapolated);
-    else
-      printf("error against the finest level (not monotone or no refinement ratio: no extrapolation)\n");
-    for (int i = 0; i < L; ++i) {
-      double rel = rel_error(&q[k], i, L);
-      printf("  level %d: %-16.10g error %-12.4g (%.3g %%)\n", i, q[k].v[i], q[k].err[i], 100 * rel);
-    }
-  }
-
-  /* what accuracy costs: relative error against wall time, one line per quantity */
-  {
-    r2i2_series ser[MAX_Q];
-    double xs[MAX_Q][MAX_LEVELS], ys[MAX_Q][MAX_LEVELS];
-    int ns = 0;
-    for (int k = 0; k < nq; ++k) {
-      int m = 0;
-      for (int i = 0; i < L; ++i) {
-        double rel = rel_error(&q[k], i, L);
-        if (isfinite(rel) && rel > 0 && isfinite(wall[i]) && wall[i] > 0) {
-          xs[ns][m] = wall[i];
-          ys[ns][m++] = rel;
-        }
-      }
-      if (m > 0)
-        ser[ns] = (r2i2_series){m, xs[ns], ys[ns], q[k].key, 1}, ++ns;
-    }
-    if (ns > 0) {
-      snprintf(path, sizeof path, "%s/study-accuracy/accuracy.png", case_dir);
-      r2i2_plot_opts po = {"what accuracy costs in time", "wall time of the run [s]", "estimated relative error [1]",
-                           0, 0, 1, 1, 0};
-      R2I2_CALL_GOTO(rc, done, r2i2_plot_lines(path, &po, ns, ser));
-    }
-  }
-  printf("%d level(s): %d run, %d done earlier, %d failed; table in %s/study-accuracy/accuracy.csv, plot accuracy.png\n",
-         rep.npoints, rep.nrun, rep.nreused, rep.nfailed, case_dir);
+  R2I2_CALL_GOTO(rc, done, write_csv(path, g, q, nq, wall));
+  print_table(g, q, nq, wall, status);
+  snprintf(path, sizeof path, "%s/study-accuracy/accuracy.png", case_dir);
+  R2I2_CALL_GOTO(rc, done, write_plot(path, g, q, nq, wall));
+  if (cmp)
+    printf("%d runs (%d levels x %d values): ", rep.npoints, L, nc);
+  else
+    printf("%d level(s): ", rep.npoints);
+  printf("%d run, %d done earlier, %d failed; table in %s/study-accuracy/accuracy.csv, plot accuracy.png\n", rep.nrun,
+         rep.nreused, rep.nfailed, case_dir);
 done:
-  for (int i = 0; i < L; ++i)
-    if (ok[i])
-      r2i2_scalar_list_free(&lists[i]);
+  for (int k = 0; k < N; ++k)
+    if (ok[k])
+      r2i2_scalar_list_free(&lists[k]);
   free(q);
+out:
+  free(g);
   return rc;
 }

@@ -7,7 +7,8 @@
 #include "core/error.h"
 #include "study/cooldown.h"
 
-int r2i2_study_check_args(const char *study, const char *power, const char *time, int nparams, int nreport)
+int r2i2_study_check_args(const char *study, const char *power, const char *time, int nparams, int nreport,
+                          const char *compare)
 {
   R2I2_CHECK(study && (!strcmp(study, "cooldown") || !strcmp(study, "seal-width") || !strcmp(study, "accuracy")),
              R2I2_USAGE, "study '%s': the studies built are: cooldown, seal-width, accuracy", study ? study : "");
@@ -17,6 +18,8 @@ int r2i2_study_check_args(const char *study, const char *power, const char *time
   R2I2_CHECK(!power || strcmp(study, "accuracy"), R2I2_USAGE, "--power belongs to 'study cooldown' and 'seal-width'");
   R2I2_CHECK(!(nparams || nreport) || !strcmp(study, "accuracy"), R2I2_USAGE,
              "--param and --report belong to 'sweep' and 'study accuracy'");
+  R2I2_CHECK(!compare || !strcmp(study, "accuracy"), R2I2_USAGE, "--compare '%s' belongs to 'study accuracy'",
+             compare);
   return 0;
 }
 

@@ -16,10 +16,12 @@ typedef struct {
   const char *const *params;
   int nreport;                  /* accuracy: --report KEY (the quantities) */
   const char *const *report;
+  const char *compare;          /* accuracy: --compare KEY=A,B,... (the ladder per value), NULL: none */
 } r2i2_study_args;
 
 /* 0 if the options fit the study, else R2I2_USAGE with the message set. */
-int r2i2_study_check_args(const char *study, const char *power, const char *time, int nparams, int nreport);
+int r2i2_study_check_args(const char *study, const char *power, const char *time, int nparams, int nreport,
+                          const char *compare);
 int r2i2_study_run(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);
 
 /* "1,3,5 W": values of quantity q in SI (a value without a unit takes the last one's). */

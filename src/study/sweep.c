@@ -33,7 +33,7 @@ typedef struct {
 
 static void grid_free(sweep_grid *g) { free(g->buf); }
 
-int r2i2_split_values(const char *text, char *s, char **out, int max, int *count)
+int r2i2_split_values(const char *option, const char *text, char *s, char **out, int max, int *count)
 {
   int k = 0, depth = 0;
   char *start = s;
@@ -47,15 +47,15 @@ int r2i2_split_values(const char *text, char *s, char **out, int max, int *count
       *c = '\0';
       while (*start == ' ')
         ++start;
-      R2I2_CHECK(*start, R2I2_USAGE, "--param '%s': an empty value", text);
-      R2I2_CHECK(k < max, R2I2_USAGE, "--param '%s': more than %d values", text, max);
+      R2I2_CHECK(*start, R2I2_USAGE, "%s '%s': an empty value", option, text);
+      R2I2_CHECK(k < max, R2I2_USAGE, "%s '%s': more than %d values", option, text, max);
       out[k++] = start;
       start = c + 1;
       if (end)
         break;
     }
   }
-  R2I2_CHECK(depth == 0, R2I2_USAGE, "--param '%s': unbalanced brackets", text);
+  R2I2_CHECK(depth == 0, R2I2_USAGE, "%s '%s': unbalanced brackets", option, text);
   *count = k;
   return 0;
 }
@@ -71,7 +71,7 @@ static int parse_param(const char *text, sweep_param *p, char **storage)
   char *v = *storage;
   strcpy(v, eq + 1);
   *storage += strlen(eq + 1) + 1;
-  return r2i2_split_values(text, v, p->values, R2I2_SWEEP_MAX_VALUES, &p->nvalues);
+  return r2i2_split_values("--param", text, v, p->values, R2I2_SWEEP_MAX_VALUES, &p->nvalues);
 }
 
 static int make_grid(int nparams, const char *const *params, sweep_grid *g, int *npoints)

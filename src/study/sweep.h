@@ -53,9 +53,9 @@ typedef struct {
 } r2i2_sweep_point;
 
 /* Split s in place at the commas outside [] and {} into at most max values (leading
- * spaces trimmed); text names the option in the messages (empty value, too many values,
- * unbalanced brackets). */
-int r2i2_split_values(const char *text, char *s, char **out, int max, int *count);
+ * spaces trimmed); the messages (empty value, too many values, unbalanced brackets) name
+ * the option ("--param", "--compare") and its text. */
+int r2i2_split_values(const char *option, const char *text, char *s, char **out, int max, int *count);
 
 /* params: "key=v1,v2,..." (commas inside [] or {} do not split). */
 int r2i2_sweep_run(const char *case_dir, int nparams, const char *const *params, const r2i2_sweep_opts *o,
