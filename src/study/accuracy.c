@@ -54,8 +54,10 @@ typedef struct {
 } qoi;
 
 /* The study's axes: the ladder (np parameters of L levels, coarse to fine) and, with
- * --compare, the nc values of one more key; without it nc = 1 and ckey is empty. Point
- * k = c * L + i runs compared value c at level i. */
+ * --compare, the nc values of one more key; without it nc = 1 and ckey is empty. Run
+ * run_index(c, i) = i * nc + c is compared value c at level i: level by level, so that a
+ * ladder made longer or shorter keeps its runs' numbers, and with them their reuse (a
+ * sweep point's point.yaml records its number). */
 typedef struct {
   int np, L, nc, default_ladder;
   char keys[R2I2_SWEEP_MAX_PARAMS][160], bufs[R2I2_SWEEP_MAX_PARAMS][1024], def[1024];
@@ -64,6 +66,8 @@ typedef struct {
   char ckey[160], ctext[1024], cbuf[1024];
   char *cvals[MAX_COMPARE];
 } study_axes;
+
+static int run_index(const study_axes *g, int c, int i) { return i * g->nc + c; }
 
 /* Richardson from the three finest levels when they converge monotonically with a
  * known refinement ratio, else the difference to the finest level. */
@@ -233,7 +237,7 @@ static int write_csv(const char *path, const study_axes *g, const qoi *q, int nq
         fprintf(f, "%d", i);
         for (int j = 0; j < g->np; ++j)
           fprintf(f, ",\"%s\"", g->vals[j][i]);
-        fprintf(f, ",%.6g,%s,%s,%.10g,%.6g,%.6g,%s,%.4g,%.10g", wall[c * L + i], x->key, x->unit, x->v[i], x->err[i],
+        fprintf(f, ",%.6g,%s,%s,%.10g,%.6g,%.6g,%s,%.4g,%.10g", wall[run_index(g, c, i)], x->key, x->unit, x->v[i], x->err[i],
                 rel_error(x, i, L), method_name(x), x->order, x->extrapolated);
         if (cmp)
           fprintf(f, ",\"%s=%s\",%s,%.10g,%.6g,%.6g", g->ckey, g->cvals[nc - 1],
@@ -277,7 +281,7 @@ static void print_table(const study_axes *g, const qoi *q, int nq, const double 
       printf("%s%-6d", in, i);
       for (int j = 0; j < g->np; ++j)
         printf(" %-16.16s", g->vals[j][i]);
-      printf(" %10.3f%s\n", wall[c * L + i], status[c * L + i] ? "  failed" : "");
+      printf(" %10.3f%s\n", wall[run_index(g, c, i)], status[run_index(g, c, i)] ? "  failed" : "");
     }
     for (int k = 0; k < nq; ++k) {
       const qoi *x = &q[k * nc + c], *r = &q[k * nc + nc - 1];
@@ -314,7 +318,7 @@ static int write_plot(const char *path, const study_axes *g, const qoi *q, int n
       double ref = fabs(r->richardson ? r->extrapolated : r->v[L - 1]);
       int m = 0;
       for (int i = 0; i < L; ++i) {
-        double rel = cmp ? (ref > 0 ? x->eref[i] / ref : NAN) : rel_error(x, i, L), w = wall[c * L + i];
+        double rel = cmp ? (ref > 0 ? x->eref[i] / ref : NAN) : rel_error(x, i, L), w = wall[run_index(g, c, i)];
         if (isfinite(rel) && rel > 0 && isfinite(w) && w > 0) {
           xs[ns][m] = w;
           ys[ns][m++] = rel;
@@ -367,10 +371,10 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
   R2I2_CHECK_GOTO(rc, out, text, R2I2_MEMORY, "cannot allocate the study's %d runs", N);
   for (int c = 0; c < nc; ++c)
     for (int i = 0; i < L; ++i) {
-      r2i2_sweep_point *pt = &pts[c * L + i];
+      r2i2_sweep_point *pt = &pts[run_index(g, c, i)];
       pt->nsets = nsets;
       for (int j = 0; j < nsets; ++j) {
-        char *t = &text[((size_t)(c * L + i) * (size_t)nsets + (size_t)j) * SET_LEN];
+        char *t = &text[((size_t)run_index(g, c, i) * (size_t)nsets + (size_t)j) * SET_LEN];
         if (j < np)
           snprintf(t, SET_LEN, "%s=%s", g->keys[j], g->vals[j][i]);
         else
@@ -407,7 +411,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
   R2I2_CHECK_GOTO(rc, done, q, R2I2_MEMORY, "cannot allocate the study");
   int nq = 0;
   /* the quantities: those of the reference's finest run (the only finest without --compare) */
-  int fk = N - 1;
+  int fk = run_index(g, nc - 1, L - 1);
   const r2i2_scalar_list *fine = ok[fk] ? &lists[fk] : NULL;
   char refname[SET_LEN];
   snprintf(refname, sizeof refname, "%s=%s", g->ckey, cmp ? g->cvals[nc - 1] : "");
@@ -443,7 +447,7 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
         snprintf(x->unit, sizeof x->unit, "%s", q[k * nc].unit);
       }
       for (int i = 0; i < L; ++i) {
-        const r2i2_scalar *s = ok[c * L + i] ? r2i2_scalar_find(&lists[c * L + i], x->key) : NULL;
+        const r2i2_scalar *s = ok[run_index(g, c, i)] ? r2i2_scalar_find(&lists[run_index(g, c, i)], x->key) : NULL;
         x->v[i] = s ? s->value : NAN;
       }
       estimate(x, L, g->ratio);
