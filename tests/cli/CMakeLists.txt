@@ -16,6 +16,9 @@ r2i2_script_test(test_cli_study_seal_width LABEL cli TIMEOUT 250
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_seal_width.py)
 r2i2_script_test(test_cli_study_accuracy LABEL cli TIMEOUT 250
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_accuracy.py)
+# --compare: the sheet and layered fidelities on one mesh ladder, against one reference
+r2i2_script_test(test_cli_study_accuracy_compare LABEL cli TIMEOUT 120
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_accuracy_compare.py)
 # Two MPI ranks against the serial run. Needs an MPI build and mpirun; not under ASan:
 # OpenMPI's own allocations (opal, pmix, hwloc) are reported as leaks at exit and ASan's
 # shadow memory makes its shared-memory transport unreliable, so the sanitizer tree
