@@ -30,6 +30,12 @@ set(R2I2_GRID_STAGES "")
 if(R2I2_SANITIZE)
   set(R2I2_GRID_STAGES seal-x)
 endif()
+# the grid on the quasi-static solver (about 11 s; not under the sanitizers: 16 load steps of
+# Newton would take minutes there)
+if(NOT R2I2_SANITIZE)
+  r2i2_script_test(test_membrane_grid_quasistatic LABEL stability TIMEOUT 300
+    COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_quasistatic.py)
+endif()
 r2i2_script_test(test_membrane_grid_stability LABEL stability TIMEOUT 600
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_stability.py ${R2I2_GRID_STAGES})
 r2i2_script_test(test_membrane_scene_chambers LABEL regression TIMEOUT 300
