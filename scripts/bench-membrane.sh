@@ -217,7 +217,7 @@ walltime() {
     t1=$(date +%s.%N)
     w=$($py -c "print('%.1f' % ($t1 - $t0))")
     echo "$w" >> "$walls"
-    row c28 "1 / 0.35 mm, 50 ms ramp, 2 threads" "$w"
+    row c28 "1 / 0.35 mm, the case's settings ($(value c28 membrane.method))" "$w"
     i=$((i + 1))
   done
   last=$(value c28 membrane.bend_angle.included)
@@ -253,7 +253,7 @@ sweep() {
   echo "## 28x28: bend angle against seal thickness t (r2i2 sweep, converged setting)"
   set -- --param 'geometry.heaters[0].width=1 mm,2 mm,3 mm,4 mm,5 mm'
   [ -n "${SWEEP_RAMPS:-}" ] && set -- --param "solver.membrane.ramp_time=$SWEEP_RAMPS" "$@"
-  "$r2i2" sweep "$work/s28" --jobs 2 --set solver.membrane.threads=1 "$@" \
+  "$r2i2" sweep "$work/s28" --jobs 2 --set solver.membrane.threads=1 --set solver.membrane.method=explicit "$@" \
       --report membrane.bend_angle.included --report membrane.bend_angle.axis_included \
       --report membrane.bend_angle.deflection --report membrane.twist_angle --report membrane.steps \
       --report membrane.converged --report membrane.cpu_time
@@ -264,15 +264,19 @@ sweep() {
 
 quasistatic() {
   echo "## quasi-static against explicit, 28x28 ($(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg) at the start)"
-  echo "| mesh | method | unknowns or elements | included deg | twist deg | stable | lowest eigenvalue N/m | load steps | Newton its | factorisations | L entries | membrane wall s | assembly s | factor s | solves s | eigen s |"
+  echo "| mesh | method (coarse levels) | unknowns or elements | included deg | twist deg | stable | lowest eigenvalue N/m | load steps | Newton its | factorisations | L entries | membrane wall s | assembly s | factor s | solves s | eigen s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for d in 28x28-sealed 28x28-converged; do
     make_case q$d $d
-    for meth in explicit quasistatic; do
-      run q$d --set solver.membrane.method=$meth
+    for meth in explicit quasistatic quasistatic-nested; do
+      case $meth in
+        explicit) run q$d --set solver.membrane.method=explicit ;;
+        quasistatic) run q$d --set solver.membrane.method=quasistatic --set solver.membrane.coarse_levels=0 ;;
+        *) run q$d --set solver.membrane.method=quasistatic --set solver.membrane.coarse_levels=1 ;;
+      esac
       k=stages.inflate.membrane
-      if [ $meth = quasistatic ]; then
-        echo "| $d | $meth | $(value q$d membrane.elements) | $(value q$d membrane.bend_angle.included) | $(value q$d membrane.twist_angle) | $(value q$d $k.stable) | $(value q$d $k.lowest_eigenvalue) | $(value q$d $k.load_steps) | $(value q$d $k.newton_iterations) | $(value q$d $k.hessian.factorizations) | $(value q$d $k.hessian.factor_entries) | $(value q$d membrane.wall_time) | $(value q$d $k.hessian.assembly.wall_time) | $(value q$d $k.hessian.factorization.wall_time) | $(value q$d $k.hessian.solves.wall_time) | $(value q$d $k.hessian.eigenvalue.wall_time) |"
+      if [ $meth != explicit ]; then
+        echo "| $d | $meth ($(value q$d $k.coarse.levels)) | $(value q$d membrane.elements) | $(value q$d membrane.bend_angle.included) | $(value q$d membrane.twist_angle) | $(value q$d $k.stable) | $(value q$d $k.lowest_eigenvalue) | $(value q$d $k.load_steps) | $(value q$d $k.newton_iterations) | $(value q$d $k.hessian.factorizations) | $(value q$d $k.hessian.factor_entries) | $(value q$d membrane.wall_time) | $(value q$d $k.hessian.assembly.wall_time) | $(value q$d $k.hessian.factorization.wall_time) | $(value q$d $k.hessian.solves.wall_time) | $(value q$d $k.hessian.eigenvalue.wall_time) |"
       else
         echo "| $d | $meth | $(value q$d membrane.elements) | $(value q$d membrane.bend_angle.included) | $(value q$d membrane.twist_angle) | $(value q$d $k.stable) | $(value q$d $k.lowest_eigenvalue) | - | - | $(value q$d $k.hessian.factorizations) | - | $(value q$d membrane.wall_time) | - | - | - | - |"
       fi

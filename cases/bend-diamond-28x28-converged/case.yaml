@@ -4,9 +4,12 @@ description: >
   The paper's bending actuator, design 2: a 120 x 60 mm inflatable with a diamond
   seal band of spans a x b = 28 x 28 mm and trace width 3 mm at its centre, taken
   as already sealed, inflated to 15 kPa until the membrane is at rest. The seal
-  buckles the inflated actuator and it bends. This is the cheapest mesh and load
-  path whose bend angle is within 0.5 deg of the finest mesh run (docs/membrane.md,
-  "Session 6: the cheapest converged mesh"): about 55 s on two cores.
+  buckles the inflated actuator and it bends. This is the cheapest mesh whose bend
+  angle is within 0.5 deg of the finest mesh run (docs/membrane.md, "Session 6: the
+  cheapest converged mesh"). It runs on the quasi-static solver with one coarse
+  level, the cheaper of the two methods for this answer (97.2466 deg, about 30 s;
+  the explicit slow load, --set solver.membrane.method=explicit, gives 97.2450 deg
+  in about 55 s; docs/performance.md).
 geometry:
   units: mm
   outline:
@@ -39,6 +42,10 @@ mesh:
   grading: 6 mm
 solver:
   membrane:
+    method: quasistatic       # Newton on the energy, certified stable (docs/membrane.md)
+    coarse_levels: 1          # the load path on a 2 / 0.7 mm mesh, Newton at 15 kPa here:
+                              # the direct path's state to 1e-4 deg in a third of its time
+    # the explicit method's settings (--set solver.membrane.method=explicit):
     ramp_time: 50 ms          # one slow ramp: 50, 60, 80 and 160 ms end on one state
                               # (97.25-97.29 deg); 40 ms on another (docs/membrane.md)
     increments: 1

@@ -35,7 +35,7 @@ mesh:
   size_max: 3 mm            # the cheap demonstration mesh: 99.6 deg, not converged; the
   size_min: 1 mm            # converged: 97.5 deg (0.5 / 0.25 mm); the cheapest run within
                             # 0.5 deg of it is cases/bend-diamond-28x28-converged (1 / 0.35 mm,
-                            # one 50 ms ramp: 97.25 deg, ~55 s on two cores; docs/membrane.md)
+                            # 97.25 deg, ~30 s quasi-static with one coarse level; docs/membrane.md)
   grading: 6 mm
 solver:
   membrane:

@@ -20,6 +20,14 @@
 #include "scene/progress.h"
 #include "scene/scene.h"
 
+/* With nested iteration the pressure work is the coarse path's integral of p dV plus
+ * p dV on each finer level at the stage pressure: an estimate whose error is the meshes'
+ * difference in stored energy (11-16 % on the converged 28x28 case), so the balance is
+ * not a check there. */
+#define NESTED_WORK_NOTE                                                                                               \
+  "not checked: with nested iteration (solver.membrane.coarse_levels) the pressure work is the coarse path's "       \
+  "integral of p dV plus p dV on the finer meshes at the stage pressure, an estimate"
+
 /* What the nested iteration's coarse levels did (solver.membrane.coarse_levels). */
 typedef struct {
   int levels;                     /* coarse levels used (0: the path ran on the case mesh) */
@@ -522,6 +530,10 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
                                        e.dissipated + e.cohesive_energy + e.cohesive_dissipated) / e.pressure_work - 1.0
                                     : 0.0;
+  if (mb->last_quasistatic && mb->coarse.levels > 0) { /* the work is an estimate, not the path's */
+    bal = NAN;
+    R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "energy_balance_note"), NESTED_WORK_NOTE));
+  }
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_balance_error"), bal, "1"));
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   r2i2_bend_measure bm;
@@ -932,6 +944,10 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                                e.dissipated + e.cohesive_energy + e.cohesive_dissipated) /
                                               e.pressure_work - 1.0
                                     : 0.0;
+  if (mb->last_quasistatic && mb->coarse.levels > 0) {
+    bal = NAN;
+    R2I2_CALL(r2i2_summary_string(s, "membrane.energy.balance_note", NESTED_WORK_NOTE));
+  }
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.balance_error", bal, "1"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.stable_step", r2i2_mem_stable_step(mb->m), "s"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.step", r2i2_mem_step(mb->m), "s"));

@@ -1,5 +1,7 @@
-"""The converged 28x28 bend angle: `r2i2 run cases/bend-diamond-28x28-converged` (1 / 0.35
-mm, one 50 ms ramp, 2 threads; about 55 s) must land within the issue's 0.5 deg of the
+"""The converged 28x28 bend angle on the explicit solver: `r2i2 run
+cases/bend-diamond-28x28-converged --set solver.membrane.method=explicit` (1 / 0.35 mm, one
+50 ms ramp, 2 threads; about 55 s; the case itself runs the quasi-static solver, which
+test_membrane_converged_quasistatic checks against this answer) must land within the issue's 0.5 deg of the
 finest mesh run, 0.5 / 0.25 mm with an 80 ms ramp: 97.4589 deg included, 96.8398 deg on the
 arm axis (docs/membrane.md, "Session 6: the cheapest converged mesh"; that run takes 10 min
 of CPU, so its numbers are the reference here, not rerun). The case's own mesh error is
@@ -19,7 +21,8 @@ FINEST_INCLUDED, FINEST_AXIS = 97.4589, 96.8398  # deg, 0.5 / 0.25 mm (docs/memb
 
 tmp, case = copy_case("bend-diamond-28x28-converged")
 env = dict(os.environ, OMP_WAIT_POLICY="passive")
-r = subprocess.run([R2I2, "-q", "run", case], capture_output=True, text=True, env=env)
+r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.method=explicit"], capture_output=True,
+                   text=True, env=env)
 check(r.returncode == 0, "r2i2 run exits 0 " + r.stderr[-300:])
 m = json.load(open(os.path.join(case, "results/summary.json")))["membrane"]
 inc = m["bend_angle"]["included"]["value"]

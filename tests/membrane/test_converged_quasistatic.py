@@ -1,6 +1,6 @@
 """The quasi-static solver on the converged 28x28 mesh: `r2i2 run
-cases/bend-diamond-28x28-converged --set solver.membrane.method=quasistatic` (1 / 0.35 mm,
-58 533 unknowns; about 75 s on one core) must land on the explicit slow-loading answer
+cases/bend-diamond-28x28-converged --set solver.membrane.coarse_levels=0` (the direct load
+path on 1 / 0.35 mm, 58 533 unknowns; about 80 s on one core) must land on the explicit slow-loading answer
 of the same mesh within the issue's 0.3 deg: 97.2450 deg included, 96.5662 deg on the arm
 axis (test_membrane_converged_bend measures them on every run; docs/membrane.md, "The
 bending actuator on the quasi-static path": 97.2466 / 96.5678 deg measured, 0.0016 deg
@@ -8,12 +8,13 @@ apart), converged at the stage pressure, a stable minimum (lowest Hessian eigenv
 and with the symmetric design's small twist (< 2 deg; 0.73 deg). A wrong Hessian term, a
 path that takes another branch or a certificate that says yes to a saddle fails it.
 
-Then the same with nested iteration (`solver.membrane.coarse_levels=2`: the load path on
-a mesh four times coarser, Newton at 15 kPa on the twice-coarser and the case mesh; about
-25 s): the same equilibrium within 0.05 deg of the direct path's angles (the two are one
-minimum found from two starting shapes: 97.2466 deg both, measured), converged, stable,
-and its summary names the coarse levels it used. A transfer that carries the wrong shape
-or a nesting that lands on the twisted coarse-mesh branch fails it."""
+Then the case as it stands (nested iteration, `coarse_levels: 1`: the load path on a mesh
+twice as coarse, Newton at 15 kPa on the case mesh; about 30 s): the same equilibrium
+within 0.05 deg of the direct path's angles (one minimum found from two starting shapes:
+97.2466 deg both, measured), converged, stable, one load step on the case mesh, its
+summary naming the coarse level it used and its energy balance null (the nested work is
+an estimate, not a check). A transfer that carries the wrong shape or a nesting that
+lands on the twisted coarse-mesh branch fails it."""
 import json
 import os
 import subprocess
@@ -25,7 +26,7 @@ from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 EXPLICIT_INCLUDED, EXPLICIT_AXIS = 97.2450, 96.5662  # deg, the same mesh's explicit slow-loading answer
 
 tmp, case = copy_case("bend-diamond-28x28-converged")
-r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.method=quasistatic"],
+r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.coarse_levels=0"],
                    capture_output=True, text=True)
 check(r.returncode == 0, "r2i2 run exits 0 " + r.stderr[-300:])
 d = json.load(open(os.path.join(case, "results/summary.json")))
@@ -44,18 +45,19 @@ check(abs(axis - EXPLICIT_AXIS) < 0.3, "arm-axis angle within 0.3 deg of the exp
 twist = m["twist_angle"]["value"] if isinstance(m["twist_angle"], dict) else m["twist_angle"]
 check(abs(twist) < 2.0, "small twist of the symmetric design (%.3f deg)" % twist)
 
-r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.method=quasistatic",
-                    "--set", "solver.membrane.coarse_levels=2"], capture_output=True, text=True)
-check(r.returncode == 0, "r2i2 run with coarse_levels=2 exits 0 " + r.stderr[-300:])
+r = subprocess.run([R2I2, "-q", "run", case], capture_output=True, text=True)
+check(r.returncode == 0, "r2i2 run (the case: coarse_levels 1) exits 0 " + r.stderr[-300:])
 d = json.load(open(os.path.join(case, "results/summary.json")))
 mn, sn = d["membrane"], d["stages"]["inflate"]["membrane"]
 inc_n = mn["bend_angle"]["included"]["value"]
 axis_n = mn["bend_angle"]["axis_included"]["value"]
-print("nested (2 coarse levels): included %.4f deg, arm axis %.4f deg; %d Newton iterations and %d factorisations on "
+print("nested (1 coarse level): included %.4f deg, arm axis %.4f deg; %d Newton iterations and %d factorisations on "
       "the case mesh, %d and %d on the coarse levels (%.1f s there)"
       % (inc_n, axis_n, sn["newton_iterations"], sn["hessian"]["factorizations"], sn["coarse"]["newton_iterations"],
          sn["coarse"]["factorizations"], sn["coarse"]["wall_time"]["value"]))
-check(sn["coarse"]["levels"] == 2, "the nested run used its two coarse levels")
+check(sn["coarse"]["levels"] == 1, "the nested run used its coarse level")
+check(sn["energy_balance_error"]["value"] is None and "nested" in sn["energy_balance_note"],
+      "the nested run's energy balance is not claimed")
 check(sn["load_steps"] == 1, "the case mesh saw one load step (Newton at the stage pressure)")
 check(mn["converged"] is True and sn["stable"] is True and sn["lowest_eigenvalue"]["value"] > 0,
       "nested: converged to a stable minimum")
