@@ -614,6 +614,109 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   return 0;
 }
 
+/* ---- probes and the initial temperature ---- */
+
+/* The value as written, for messages: a scalar's text, "[a, b, c]" for a flat list. */
+static const char *written(const r2i2_node *n, char *buf, size_t len)
+{
+  if (n->kind == R2I2_NODE_SCALAR)
+    snprintf(buf, len, "\"%s\"", n->text);
+  else if (n->kind == R2I2_NODE_MAP)
+    snprintf(buf, len, "a map");
+  else {
+    size_t k = (size_t)snprintf(buf, len, "[");
+    for (int i = 0; i < n->n && k < len; ++i)
+      k += (size_t)snprintf(buf + k, len - k, "%s%s", i ? ", " : "",
+                            n->items[i]->kind == R2I2_NODE_SCALAR ? n->items[i]->text : "...");
+    if (k < len)
+      snprintf(buf + k, len - k, "]");
+  }
+  return buf;
+}
+
+/* `probes: {NAME: [x, y], ...}`: named points where the electrothermal physics reports the
+ * temperature. Coordinates are read like the geometry's points: bare numbers take
+ * geometry.units, a value with its own unit wins. Each point must lie on the device (inside
+ * the outline or on it); a name becomes a CSV column and a summary.json key, so it is one
+ * word of letters, digits, '_' and '-'. A name written twice is refused by the YAML reader
+ * itself (duplicate key, with both lines). */
+static int read_probes(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  r2i2_node *p = r2i2_node_get(root, "probes");
+  if (!p)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_map(p, "probes"));
+  c->probes = calloc((size_t)(p->n ? p->n : 1), sizeof *c->probes);
+  R2I2_CHECK(c->probes, R2I2_MEMORY, "cannot allocate %d probes", p->n);
+  r2i2_node *geo = r2i2_node_get(root, "geometry");
+  r2i2_node *units = geo && geo->kind == R2I2_NODE_MAP ? r2i2_node_get(geo, "units") : NULL;
+  const char *unit = units && units->kind == R2I2_NODE_SCALAR ? units->text : NULL;
+  for (int i = 0; i < p->n; ++i) {
+    r2i2_node *it = p->items[i];
+    char path[160], was[256];
+    snprintf(path, sizeof path, "probes.%s", p->keys[i]);
+    const char *k = p->keys[i];
+    int ok = k[0] != '\0' && strlen(k) < sizeof c->probes[0].name;
+    for (const char *q = k; ok && *q; ++q)
+      ok = (*q >= 'a' && *q <= 'z') || (*q >= 'A' && *q <= 'Z') || (*q >= '0' && *q <= '9') || *q == '_' || *q == '-';
+    if (!ok)
+      R2I2_CALL(r2i2_reader_fail(it, path, "probe name '%s' is not one word; expected up to %zu letters, digits, "
+                                           "'_' or '-' (it names a CSV column and a summary.json key)",
+                                 k, sizeof c->probes[0].name - 1));
+    if (it->kind != R2I2_NODE_SEQ || it->n != 2)
+      R2I2_CALL(r2i2_reader_fail(it, path, "value %s is not a point; expected [x, y], two lengths (%s%s), such as "
+                                           "[14 mm, 0 mm]",
+                                 written(it, was, sizeof was),
+                                 unit ? "bare numbers in geometry.units, " : "each with its unit: geometry.units is not set",
+                                 unit ? unit : ""));
+    written(it, was, sizeof was);
+    r2i2_probe *pr = &c->probes[c->nprobes];
+    snprintf(pr->name, sizeof pr->name, "%s", k);
+    pr->line = it->line;
+    r2i2_point pt;
+    rd->length_unit = unit;
+    int rc = r2i2_read_point_node(rd, it, path, &pt);
+    rd->length_unit = NULL;
+    R2I2_CALL(rc);
+    pr->x = pt.x;
+    pr->y = pt.y;
+    int in = r2i2_point_in_region(pt, &c->layout.outline);
+    R2I2_CALL(in < 0 ? in : 0);
+    if (!in)
+      R2I2_CALL(r2i2_reader_fail(it, path, "the point %s = (%.6g, %.6g) mm lies outside the device outline; "
+                                           "expected a point on the device (inside the outline or on it)",
+                                 was, 1e3 * pt.x, 1e3 * pt.y));
+    c->nprobes++;
+  }
+  return 0;
+}
+
+/* `initial_temperature: 40 degC` (top level: it is the state of the device when the
+ * schedule starts, not a property of the air around it nor a setting of a solver; the
+ * environment card's ambient_temperature stays the air's). Above 0 K and below the sheet
+ * card's max_temperature when it has one (the health limit the run would stop at). */
+static int read_initial_temperature(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
+{
+  c->initial_temperature = NAN;
+  int found = 0;
+  r2i2_node *node = r2i2_node_get(root, "initial_temperature");
+  char was[128] = "";
+  if (node && node->kind == R2I2_NODE_SCALAR)
+    snprintf(was, sizeof was, "%s", node->text); /* as written: the read rewrites it in SI */
+  R2I2_CALL(r2i2_read_quantity(rd, root, "initial_temperature", "initial_temperature", R2I2_Q_TEMPERATURE,
+                               (r2i2_range){0, 1e4, 1, 0}, R2I2_OPTIONAL, &c->initial_temperature, &found));
+  if (!found)
+    return 0;
+  const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET];
+  const r2i2_property *mx = r2i2_material_prop(sh, "max_temperature");
+  if (mx && !(c->initial_temperature < mx->value))
+    R2I2_CALL(r2i2_reader_fail(node, "initial_temperature",
+                               "value \"%s\" (%.6g K) is not below the sheet card's max_temperature %.6g K (card "
+                               "'%s', %s); expected a temperature the laminate survives",
+                               was, c->initial_temperature, mx->value, sh->card, sh->file));
+  return 0;
+}
+
 /* ---- the case ---- */
 static int read_case(r2i2_case *c, r2i2_log *log)
 {
@@ -638,10 +741,12 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(read_stop_after(root, c));
   R2I2_CALL(read_outputs(root, c));
   R2I2_CALL(read_solver(&rd, root, c));
+  R2I2_CALL(read_initial_temperature(&rd, root, c));
+  R2I2_CALL(read_probes(&rd, root, c));
   (void)r2i2_node_get(root, "inverse"); /* read and checked by src/opt (`r2i2 inverse`) */
   R2I2_CALL(r2i2_reader_close_map(root, "", (const char *const[]){"schema", "name", "description", "geometry", "materials",
                                                                    "mesh", "limits", "stages", "stop_after", "outputs",
-                                                                   "solver", "inverse", NULL}));
+                                                                   "solver", "inverse", "initial_temperature", "probes", NULL}));
   return 0;
 }
 
@@ -689,6 +794,7 @@ void r2i2_case_destroy(r2i2_case **c)
     free(p->stages[i].prescribed);
   }
   free(p->stages);
+  free(p->probes);
   r2i2_tree_destroy(&p->tree);
   free(p);
   *c = NULL;

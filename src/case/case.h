@@ -136,6 +136,13 @@ typedef struct {
   r2i2_membrane_settings membrane;
 } r2i2_solver_settings;
 
+/* A named point where the temperature is reported (case key `probes`). */
+typedef struct {
+  char name[64];
+  int line;                 /* where it was written, for messages */
+  double x, y;              /* m, in the plane of the layout */
+} r2i2_probe;
+
 /* Budgets a case must stay within, checked when it is read (before any meshing). */
 typedef struct {
   double max_triangles;       /* refuse a case whose mesh estimate exceeds this */
@@ -159,6 +166,10 @@ typedef struct {
   int dropped_stages;          /* stages after `stop_after`, read, checked and not run */
   int outputs[R2I2_OUT_COUNT]; /* 1 if wanted */
   r2i2_solver_settings solver;
+  int nprobes;
+  r2i2_probe *probes;       /* `probes: {NAME: [x, y], ...}` in the order written */
+  double initial_temperature; /* K, the laminate's temperature when the schedule starts;
+                               * NAN when not given (the environment's ambient) */
   r2i2_tree *tree;          /* the case as read, quantities rewritten to SI */
 } r2i2_case;
 
