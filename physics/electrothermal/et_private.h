@@ -271,6 +271,11 @@ void et_ida_stats(const et_ida *s, long *steps, long *res_evals, long *jac_evals
  * to the nodes of the patch around the triangle (exact for quadratics); with P2 heat
  * elements the state's own quadratic field (T unused). */
 double et_point_value(const r2i2_et *et, const double *T, int tri, double px, double py);
+/* The temperature field as the model holds it at the point with barycentric coordinates
+ * bary in triangle tri: linear in the node temperatures T (P1), or the quadratic field of
+ * the state y (P2 heat elements): what the named probes report (no patch recovery, so a P1
+ * value is the one fields.h5 interpolates to). */
+double et_field_value(const r2i2_et *et, const double *y, const double *T, int tri, const double bary[3]);
 
 /* Sort (i, j) pairs (row-major, or column-major for CSC) and drop repeats in place;
  * returns the number left. */

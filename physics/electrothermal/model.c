@@ -96,8 +96,14 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
     R2I2_CALL_GOTO(rc, fail, et_heater_build(et, h));
   R2I2_CALL_GOTO(rc, fail, et_sheet_build(et));
   R2I2_CALL_GOTO(rc, fail, et_convection_setup(et));
+  /* the laminate starts at the case's initial_temperature, at the ambient when it has none
+   * (every level of `layered`, each heater of `lumped`) */
+  double t0 = isfinite(c->initial_temperature) ? c->initial_temperature : et->t_amb;
   for (int i = 0; i < et->neq - ET_NENERGY; ++i)
-    et->y[i] = et->t_amb;
+    et->y[i] = t0;
+  if (isfinite(c->initial_temperature))
+    r2i2_log_info(log, "electrothermal: initial temperature %.6g K (initial_temperature; ambient %.6g K)", t0,
+                  et->t_amb);
   et_temperature_from_state(et, et->y);
   et_sheet_coefficients(et, 0);
   et_lumped_constants(et);

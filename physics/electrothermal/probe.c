@@ -53,14 +53,22 @@ static int solve6(double A[6][6], double b[6])
   return 1;
 }
 
-/* P2: the quadratic field itself (the state's vertex and edge dofs) at the point. */
-static double p2_value(const r2i2_et *et, int tri, double l1, double l2)
+/* P2: the quadratic field itself (the vertex and edge dofs of state y) at the point. */
+static double p2_value(const r2i2_et *et, const double *y, int tri, double l1, double l2)
 {
   double l[3] = {1 - l1 - l2, l1, l2}, v = 0;
   const int *d = &et->tdof[6 * tri];
   for (int k = 0; k < 3; ++k)
-    v += l[k] * (2 * l[k] - 1) * et->y[d[k]] + 4 * l[k] * l[(k + 1) % 3] * et->y[d[3 + k]];
+    v += l[k] * (2 * l[k] - 1) * y[d[k]] + 4 * l[k] * l[(k + 1) % 3] * y[d[3 + k]];
   return v;
+}
+
+double et_field_value(const r2i2_et *et, const double *y, const double *T, int tri, const double bary[3])
+{
+  if (et->npe == 6)
+    return p2_value(et, y, tri, bary[1], bary[2]);
+  const int *v = &et->m->tri[3 * tri];
+  return bary[0] * T[v[0]] + bary[1] * T[v[1]] + bary[2] * T[v[2]];
 }
 
 double et_point_value(const r2i2_et *et, const double *T, int tri, double px, double py)
@@ -72,7 +80,7 @@ double et_point_value(const r2i2_et *et, const double *T, int tri, double px, do
     double x1 = m->xy[2 * v[1]] - x0, y1 = m->xy[2 * v[1] + 1] - y0;
     double x2 = m->xy[2 * v[2]] - x0, y2 = m->xy[2 * v[2] + 1] - y0;
     double d = x1 * y2 - x2 * y1, qx = px - x0, qy = py - y0;
-    return p2_value(et, tri, (qx * y2 - x2 * qy) / d, (x1 * qy - qx * y1) / d);
+    return p2_value(et, et->y, tri, (qx * y2 - x2 * qy) / d, (x1 * qy - qx * y1) / d);
   }
   int patch[PATCH_MAX], np = 0;
   for (int k = 0; k < 3; ++k)

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "io/csv.h"
+#include "mesh/locate.h"
 #include "plot/plot.h"
 #include "physics/electrothermal/et_private.h"
 #include "scene/scene.h"
@@ -39,6 +40,12 @@ typedef struct {
   /* integrator counts of the last stage that ran, from a checkpoint, until it runs again */
   long cv_saved[3];
   int cv_saved_valid;
+  /* named probes (case key `probes`): the triangle under each and its barycentric
+   * coordinates, found once; per stage (stage-major) the value at its end and its maximum */
+  int np;
+  int *ptri;
+  double *pbary, *pend, *pmax, *prow;
+  r2i2_csv *pcsv;             /* probes.csv: time, stage, one column per probe */
 } et_scene;
 
 static int sample_cb(void *ctx, int stage, double t, const double *T);
@@ -78,6 +85,79 @@ done:
   return rc;
 }
 
+/* Each probe's triangle (the locator's; a point of the outline just off a curved outline's
+ * chords takes the nearest point of the mesh, and the log says how far that is) and
+ * probes.csv. */
+static int probes_setup(et_scene *s, const r2i2_case *c, const r2i2_mesh *m)
+{
+  s->np = c->nprobes;
+  if (s->np == 0)
+    return 0;
+  int np = s->np, ns = c->nstages, rc = 0;
+  s->ptri = calloc((size_t)np, sizeof *s->ptri);
+  s->pbary = calloc(3 * (size_t)np, sizeof *s->pbary);
+  s->pend = calloc((size_t)ns * (size_t)np, sizeof *s->pend);
+  s->pmax = calloc((size_t)ns * (size_t)np, sizeof *s->pmax);
+  s->prow = calloc((size_t)np + 2, sizeof *s->prow);
+  const char **names = calloc((size_t)np + 2, sizeof *names), **units = calloc((size_t)np + 2, sizeof *units);
+  r2i2_locator *loc = NULL;
+  R2I2_CHECK_GOTO(rc, done, s->ptri && s->pbary && s->pend && s->pmax && s->prow && names && units, R2I2_MEMORY,
+                  "cannot allocate %d probes", np);
+  R2I2_CALL_GOTO(rc, done, r2i2_locator_create(m, &loc));
+  for (int j = 0; j < np; ++j) {
+    const r2i2_probe *p = &c->probes[j];
+    double *b = &s->pbary[3 * j];
+    int t = r2i2_locator_find(loc, p->x, p->y, b);
+    if (t < 0) {
+      t = r2i2_locator_nearest(loc, p->x, p->y, b);
+      R2I2_CHECK_GOTO(rc, done, t >= 0, R2I2_INTERNAL, "probe '%s': the mesh is empty", p->name);
+      const int *v = &m->tri[3 * t];
+      double qx = 0, qy = 0;
+      for (int k = 0; k < 3; ++k) {
+        qx += b[k] * m->xy[2 * v[k]];
+        qy += b[k] * m->xy[2 * v[k] + 1];
+      }
+      r2i2_log_warn(r2i2_scene_log(s->scene), "%s:%d: key 'probes.%s': (%.6g, %.6g) mm is on the outline but off the "
+                    "mesh's chords of it; it reads the nearest point of the mesh, %.3g mm away", c->file, p->line,
+                    p->name, 1e3 * p->x, 1e3 * p->y, 1e3 * hypot(qx - p->x, qy - p->y));
+    }
+    s->ptri[j] = t;
+    r2i2_log_info(r2i2_scene_log(s->scene), "electrothermal: probe '%s' at (%.6g, %.6g) mm, triangle %d", p->name,
+                  1e3 * p->x, 1e3 * p->y, t);
+  }
+  names[0] = "time";
+  units[0] = "s";
+  names[1] = "stage";
+  units[1] = "";
+  for (int j = 0; j < np; ++j) {
+    names[j + 2] = c->probes[j].name;
+    units[j + 2] = "K";
+  }
+  char path[1200];
+  rc = r2i2_csv_open(r2i2_scene_path(s->scene, "probes.csv", path, sizeof path), np + 2, names, units, &s->pcsv);
+done:
+  r2i2_locator_destroy(&loc);
+  free(names);
+  free(units);
+  return rc;
+}
+
+/* The probes in the present state: y the model's state and T its node temperatures at the
+ * same time; into s->prow[2 + j]. */
+static void probes_eval(et_scene *s, const double *y, const double *T)
+{
+  for (int j = 0; j < s->np; ++j)
+    s->prow[2 + j] = et_field_value(s->et, y, T, s->ptri[j], &s->pbary[3 * j]);
+}
+
+/* A stage begins: its end value and maximum start from the state it starts in. */
+static void probes_start(et_scene *s, int stage, const double *y, const double *T)
+{
+  probes_eval(s, y, T);
+  for (int j = 0; j < s->np; ++j)
+    s->pend[(size_t)stage * s->np + j] = s->pmax[(size_t)stage * s->np + j] = s->prow[2 + j];
+}
+
 static void destroy(void **content);
 
 static int setup(r2i2_scene *scene, void **content)
@@ -107,6 +187,7 @@ static int setup(r2i2_scene *scene, void **content)
   R2I2_CALL_GOTO(rc, fail, r2i2_store_publish(r2i2_scene_store(scene), "temperature", R2I2_ON_NODES, 1, &s->store_t));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)m->nnodes * sizeof(double));
   R2I2_CALL_GOTO(rc, fail, open_csv(s, c));
+  R2I2_CALL_GOTO(rc, fail, probes_setup(s, c, m));
   /* samples: fine enough for crossing times (1/200 of the shortest stage, but at most
    * 20000 over the whole schedule, so a very short stage cannot make the sampling cost
    * explode), and the field output interval an exact multiple of them */
@@ -158,6 +239,7 @@ static int sample_cb(void *ctx, int stage, double t, const double *T)
     if (!s->ran[stage]) {
       s->ran[stage] = 1;
       s->start_tmax[stage] = s->peak[stage] = tmax;
+      probes_start(s, stage, s->et->ys, T);
     }
     s->last_t = t;
     s->last_tmax = tmax;
@@ -183,6 +265,17 @@ static int sample_cb(void *ctx, int stage, double t, const double *T)
   for (int j = 0; j < 7; ++j)
     s->row[k++] = vals[j];
   R2I2_CALL(r2i2_csv_row(s->csv, s->row));
+  if (s->np > 0) {
+    /* the model calls back with T made from its state at t in et->ys (emit) */
+    probes_eval(s, s->et->ys, T);
+    for (int j = 0; j < s->np; ++j) {
+      size_t at = (size_t)stage * s->np + j;
+      s->pend[at] = s->prow[2 + j];
+      s->pmax[at] = fmax(s->pmax[at], s->prow[2 + j]);
+    }
+    s->prow[0] = t;
+    R2I2_CALL(r2i2_csv_row_label(s->pcsv, 1, c->stages[stage].name, s->prow));
+  }
   if (s->nhist == s->caphist) {
     int cap = s->caphist ? 2 * s->caphist : 1024;
     double *a = realloc(s->ht, (size_t)cap * sizeof *a);
@@ -370,6 +463,7 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
       tmax = fmax(tmax, T[i]);
     s->ran[stage] = 1;
     s->start_tmax[stage] = s->peak[stage] = tmax;
+    probes_start(s, stage, s->et->y, T);
   }
   R2I2_CALL(r2i2_et_advance(s->et, stage, t0, t1, t_end));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)r2i2_et_nnodes(s->et) * sizeof(double));
@@ -502,6 +596,13 @@ static int write(r2i2_scene *scene, void *content)
     R2I2_CALL(r2i2_summary_int(sm, key, (long)s->stage_steps[st]));
     snprintf(key, sizeof key, "stages.%s.electrothermal.current_solves", n);
     R2I2_CALL(r2i2_summary_int(sm, key, (long)s->stage_solves[st]));
+    for (int j = 0; j < s->np; ++j) {
+      const char *pn = c->probes[j].name;
+      snprintf(key, sizeof key, "stages.%s.electrothermal.probes.%s.temperature", n, pn);
+      R2I2_CALL(r2i2_summary_number(sm, key, s->pend[(size_t)st * s->np + j], "K"));
+      snprintf(key, sizeof key, "stages.%s.electrothermal.probes.%s.temperature_max", n, pn);
+      R2I2_CALL(r2i2_summary_number(sm, key, s->pmax[(size_t)st * s->np + j], "K"));
+    }
   }
   r2i2_et_energy e;
   r2i2_et_energy_get(s->et, &e);
@@ -530,6 +631,7 @@ static int write(r2i2_scene *scene, void *content)
                 e.input, e.stored, e.convection, e.radiation, e.edge, e.input > 0 ? err / e.input : err, steps,
                 s->et->resolves);
   R2I2_CALL(r2i2_csv_close(&s->csv));
+  R2I2_CALL(r2i2_csv_close(&s->pcsv));
   R2I2_CALL(write_plot(s));
   return 0;
 }
@@ -541,7 +643,13 @@ static void destroy(void **content)
   et_scene *s = *content;
   r2i2_et_destroy(&s->et);
   r2i2_csv_close(&s->csv);
+  r2i2_csv_close(&s->pcsv);
   free(s->row);
+  free(s->ptri);
+  free(s->pbary);
+  free(s->pend);
+  free(s->pmax);
+  free(s->prow);
   free(s->ht);
   free(s->htmax);
   free(s->hstage);
@@ -615,7 +723,14 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
     memcpy(cs, s->cv_saved, sizeof cs);
   for (int k = 0; k < 3; ++k)
     R2I2_CALL(r2i2_ckpt_put_i64(o, cs[k]));
-  return r2i2_ckpt_put_i64(o, off);
+  R2I2_CALL(r2i2_ckpt_put_i64(o, off));
+  if (s->np == 0) /* a case without probes writes what it always did */
+    return 0;
+  long poff = 0;
+  R2I2_CALL(r2i2_csv_offset(s->pcsv, &poff));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, s->pend, (size_t)ns * (size_t)s->np));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, s->pmax, (size_t)ns * (size_t)s->np));
+  return r2i2_ckpt_put_i64(o, poff);
 }
 
 static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
@@ -696,7 +811,14 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   int64_t off;
   R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the electrothermal CSV"));
   char from[1200];
-  return r2i2_csv_resume(s->csv, r2i2_scene_restart_path(scene, "electrothermal.csv", from, sizeof from), (long)off);
+  R2I2_CALL(r2i2_csv_resume(s->csv, r2i2_scene_restart_path(scene, "electrothermal.csv", from, sizeof from), (long)off));
+  if (s->np == 0)
+    return 0;
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, s->pend, (size_t)ns * (size_t)s->np, "the probes' stage ends"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, s->pmax, (size_t)ns * (size_t)s->np, "the probes' maxima"));
+  int64_t poff;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &poff, "the probes CSV"));
+  return r2i2_csv_resume(s->pcsv, r2i2_scene_restart_path(scene, "probes.csv", from, sizeof from), (long)poff);
 }
 
 const r2i2_physics_ops r2i2_electrothermal_ops = {

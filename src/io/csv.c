@@ -96,6 +96,34 @@ int r2i2_csv_row(r2i2_csv *csv, const double *values)
   return 0;
 }
 
+int r2i2_csv_row_label(r2i2_csv *csv, int col, const char *label, const double *values)
+{
+  R2I2_CHECK(csv && values && label && col >= 0 && col < csv->ncols, R2I2_INTERNAL,
+             "r2i2_csv_row_label: no file, no values, no label or column %d of %d", col, csv ? csv->ncols : 0);
+  for (int i = 0; i < csv->ncols; ++i) {
+    if (i)
+      fputc(',', csv->fp);
+    if (i != col) {
+      fprintf(csv->fp, "%.10g", values[i]);
+      continue;
+    }
+    int quote = strpbrk(label, ",\"\n") != NULL;
+    if (quote)
+      fputc('"', csv->fp);
+    for (const char *c = label; *c; ++c) {
+      if (*c == '"')
+        fputc('"', csv->fp);
+      fputc(*c, csv->fp);
+    }
+    if (quote)
+      fputc('"', csv->fp);
+  }
+  fputc('\n', csv->fp);
+  R2I2_CHECK(fflush(csv->fp) == 0 && !ferror(csv->fp), R2I2_IO,
+             "cannot write a row to the CSV file '%s': %s", csv->path, strerror(errno));
+  return 0;
+}
+
 int r2i2_csv_close(r2i2_csv **csv)
 {
   if (!csv || !*csv)

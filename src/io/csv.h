@@ -7,6 +7,9 @@ typedef struct r2i2_csv r2i2_csv;
 int r2i2_csv_open(const char *path, int ncols, const char *const *names,
                   const char *const *units, r2i2_csv **csv);
 int r2i2_csv_row(r2i2_csv *csv, const double *values);
+/* A row whose column `col` is the text `label` (quoted when it holds a comma, a quote or
+ * a line break; values[col] is not used) and the others values[j]. */
+int r2i2_csv_row_label(r2i2_csv *csv, int col, const char *label, const double *values);
 int r2i2_csv_close(r2i2_csv **csv);
 /* Checkpoints: the bytes written so far (after a flush), and, in a restarted run,
  * replace the file with the first `bytes` bytes of `from` (the failed run's copy) and
