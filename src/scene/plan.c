@@ -1,5 +1,6 @@
 #include "scene/plan.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,7 +54,7 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
   R2I2_CHECK(plan->stages, R2I2_MEMORY, "cannot allocate the plan");
   plan->nstages = c->nstages;
   int heated_before = 0;       /* an earlier stage drove a heater */
-  int thermal_live = 0;        /* the laminate may still be away from ambient */
+  int thermal_live = !isnan(c->initial_temperature); /* the laminate may still be away from ambient */
   int setting = 0;             /* bonds formed and have not yet been cooled until set */
   int bonded_before = 0;       /* an earlier stage could have formed a seal */
   for (int s = 0; s < c->nstages; ++s) {
