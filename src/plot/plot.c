@@ -125,6 +125,11 @@ static void log_axis(plot_axis *a, double lo, double hi)
 {
   a->log = 1;
   double llo = floor(log10(lo) + 1e-9), lhi = ceil(log10(hi) - 1e-9);
+  /* a point on (or within 3 % of a decade from) the frame would lose half its marker */
+  if (log10(hi) > lhi - 0.03)
+    lhi += 1;
+  if (log10(lo) < llo + 0.03)
+    llo -= 1;
   if (lhi <= llo) {
     llo -= 1;
     lhi += 1;
