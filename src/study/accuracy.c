@@ -329,7 +329,7 @@ static int write_plot(const char *path, const study_axes *g, const qoi *q, int n
       if (cmp) {
         char sc[200];
         short_compared(g, c, sc, sizeof sc);
-        snprintf(labels[ns], sizeof labels[ns], "%s, %s", x->key, sc);
+        snprintf(labels[ns], sizeof labels[ns], "%.120s, %.110s", x->key, sc); /* both within the label */
       } else {
         snprintf(labels[ns], sizeof labels[ns], "%s", x->key);
       }
@@ -443,8 +443,8 @@ int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2
     for (int c = 0; c < nc; ++c) {
       qoi *x = &q[k * nc + c];
       if (c > 0) {
-        snprintf(x->key, sizeof x->key, "%s", q[k * nc].key);
-        snprintf(x->unit, sizeof x->unit, "%s", q[k * nc].unit);
+        memcpy(x->key, q[k * nc].key, sizeof x->key); /* the first compared value's, another element */
+        memcpy(x->unit, q[k * nc].unit, sizeof x->unit);
       }
       for (int i = 0; i < L; ++i) {
         const r2i2_scalar *s = ok[run_index(g, c, i)] ? r2i2_scalar_find(&lists[run_index(g, c, i)], x->key) : NULL;
