@@ -612,6 +612,8 @@ static int coarse_path(r2i2_scene *scene, membrane *mb, int st, double p, const 
     r2i2_mesh_opts o = c->mesh;
     o.size_max *= ldexp(1.0, k);
     o.size_min *= ldexp(1.0, k);
+    for (int b = 0; b < o.nboxes; ++b)
+      o.boxes[b].size *= ldexp(1.0, k);
     int mr = r2i2_scene_mesh_layout(scene, &o, &cmesh);
     if (mr == R2I2_LIBRARY || mr == R2I2_GEOMETRY || mr == R2I2_INTERNAL) { /* gmsh could not mesh it so coarse */
       r2i2_log_warn(log, "membrane: nested iteration: the layout does not mesh with element sizes x%g (%s); the load "

@@ -82,6 +82,66 @@ static int read_materials(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 }
 
 /* ---- mesh ---- */
+/* `mesh.refine: [{box: [[x0, y0], [x1, y1]], size: 0.3 mm}, ...]`: rectangles meshed at
+ * their own size (corners read like geometry points: bare numbers in geometry.units),
+ * each overlapping the device outline's bounding box, at most R2I2_MESH_MAX_BOXES. */
+static int read_refine(r2i2_reader *rd, r2i2_node *root, r2i2_node *m, r2i2_case *c)
+{
+  r2i2_node *rf = r2i2_node_get(m, "refine");
+  if (!rf)
+    return 0;
+  R2I2_CALL(r2i2_reader_expect_seq(rf, "mesh.refine"));
+  if (rf->n > R2I2_MESH_MAX_BOXES)
+    R2I2_CALL(r2i2_reader_fail(rf, "mesh.refine", "%d refinement boxes; expected at most %d", rf->n,
+                               R2I2_MESH_MAX_BOXES));
+  r2i2_node *geo = r2i2_node_get(root, "geometry");
+  r2i2_node *units = geo && geo->kind == R2I2_NODE_MAP ? r2i2_node_get(geo, "units") : NULL;
+  const char *unit = units && units->kind == R2I2_NODE_SCALAR ? units->text : NULL;
+  double lo[2], hi[2]; /* the outline's bounding box */
+  r2i2_region_bbox(&c->layout.outline, lo, hi);
+  const double bb[4] = {lo[0], lo[1], hi[0], hi[1]};
+  for (int i = 0; i < rf->n; ++i) {
+    r2i2_node *it = rf->items[i];
+    char path[64], pbox[64];
+    snprintf(path, sizeof path, "mesh.refine[%d]", i);
+    snprintf(pbox, sizeof pbox, "mesh.refine[%d].box", i);
+    R2I2_CALL(r2i2_reader_expect_map(it, path));
+    r2i2_mesh_box *bx = &c->mesh.boxes[i];
+    rd->length_unit = unit;
+    r2i2_point *pts = NULL;
+    int np = 0;
+    int rc = r2i2_read_points(rd, it, "box", pbox, 2, &np, &pts);
+    rd->length_unit = NULL;
+    R2I2_CALL(rc);
+    r2i2_node *bn = r2i2_node_get(it, "box");
+    if (np != 2) {
+      free(pts);
+      R2I2_CALL(r2i2_reader_fail(bn, pbox, "%d points; expected two opposite corners [[x0, y0], [x1, y1]]", np));
+    }
+    bx->x0 = fmin(pts[0].x, pts[1].x);
+    bx->x1 = fmax(pts[0].x, pts[1].x);
+    bx->y0 = fmin(pts[0].y, pts[1].y);
+    bx->y1 = fmax(pts[0].y, pts[1].y);
+    free(pts);
+    if (!(bx->x1 > bx->x0 && bx->y1 > bx->y0))
+      R2I2_CALL(r2i2_reader_fail(bn, pbox, "the corners (%.6g, %.6g) and (%.6g, %.6g) mm span no area; expected two "
+                                           "opposite corners of a rectangle",
+                                 1e3 * bx->x0, 1e3 * bx->y0, 1e3 * bx->x1, 1e3 * bx->y1));
+    if (bx->x0 > bb[2] || bx->x1 < bb[0] || bx->y0 > bb[3] || bx->y1 < bb[1])
+      R2I2_CALL(r2i2_reader_fail(bn, pbox, "the box (%.6g, %.6g) .. (%.6g, %.6g) mm lies outside the device "
+                                           "(%.6g, %.6g) .. (%.6g, %.6g) mm; expected a box over part of it",
+                                 1e3 * bx->x0, 1e3 * bx->y0, 1e3 * bx->x1, 1e3 * bx->y1, 1e3 * bb[0], 1e3 * bb[1],
+                                 1e3 * bb[2], 1e3 * bb[3]));
+    char psize[64];
+    snprintf(psize, sizeof psize, "mesh.refine[%d].size", i);
+    R2I2_CALL(r2i2_read_quantity(rd, it, "size", psize, R2I2_Q_LENGTH, (r2i2_range){1e-6, 1.0, 0, 0}, R2I2_REQUIRED,
+                                 &bx->size, NULL));
+    R2I2_CALL(r2i2_reader_close_map(it, path, (const char *const[]){"box", "size", NULL}));
+    c->mesh.nboxes = i + 1;
+  }
+  return 0;
+}
+
 static int read_mesh(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
 {
   r2i2_mesh_opts_default(&c->mesh);
@@ -103,8 +163,9 @@ static int read_mesh(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
   if (c->mesh.size_min > c->mesh.size_max)
     R2I2_CALL(r2i2_reader_fail(r2i2_node_get(m, "size_min") ? r2i2_node_get(m, "size_min") : m, "mesh.size_min",
                                "size_min (%.6g m) exceeds size_max (%.6g m)", c->mesh.size_min, c->mesh.size_max));
+  R2I2_CALL(read_refine(rd, root, m, c));
   R2I2_CALL(r2i2_reader_close_map(m, "mesh", (const char *const[]){"size_max", "size_min", "grading",
-                                                                   "min_angle_warn", "optimize", NULL}));
+                                                                   "min_angle_warn", "optimize", "refine", NULL}));
   return 0;
 }
 
@@ -175,7 +236,12 @@ double r2i2_case_triangles_estimate(const r2i2_layout *L, const r2i2_mesh_opts *
     curves += short_segments(&L->heaters[h].shape, 0, h0, 2);
   for (int s = 0; s < L->nseals; ++s)
     curves += short_segments(&L->seals[s].shape, 0, h0, 2);
-  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1) + curves;
+  double boxes = 0; /* the refinement boxes at their size (an upper bound: overlaps counted twice) */
+  for (int b = 0; b < o->nboxes; ++b) {
+    const r2i2_mesh_box *bx = &o->boxes[b];
+    boxes += (bx->x1 - bx->x0) * (bx->y1 - bx->y0) / (tri * bx->size * bx->size);
+  }
+  return (1 + 0.45 * q * q) * near + (area - near_area) / (tri * h1 * h1) + curves + boxes;
 }
 
 static int read_limits(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)

@@ -469,7 +469,9 @@ static int classify_curves(const r2i2_layout *L, mesh_work *w)
   return 0;
 }
 
-/* Distance from the graded curves, Threshold size_min .. size_max over grading. */
+/* Distance from the graded curves, Threshold size_min .. size_max over grading; each
+ * refinement box its own size inside, growing to size_max over grading outside (gmsh's Box
+ * field); the background size is the smallest of them. */
 static int size_field(const r2i2_mesh_opts *o, mesh_work *w)
 {
   int n = 0;
@@ -482,7 +484,7 @@ static int size_field(const r2i2_mesh_opts *o, mesh_work *w)
       lmax = fmax(lmax, hypot(a[2] - a[0], a[3] - a[1]));
       list[n++] = w->curves[c];
     }
-  int rc = 0;
+  int rc = 0, fields[1 + R2I2_MESH_MAX_BOXES], nf = 0;
   if (n > 0) {
     /* the Distance field measures distance to sample points: space them a fraction of
      * size_min apart on the longest curve so the size at every curve is size_min */
@@ -498,7 +500,33 @@ static int size_field(const r2i2_mesh_opts *o, mesh_work *w)
     R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(thr, "LcMax", o->size_max * MM_PER_M));
     R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(thr, "DistMin", 0));
     R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(thr, "DistMax", o->grading * MM_PER_M));
-    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_background(thr));
+    fields[nf++] = thr;
+  }
+  for (int b = 0; b < o->nboxes; ++b) { /* the box's size inside, size_max beyond grading */
+    const r2i2_mesh_box *bx = &o->boxes[b];
+    int f;
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_add("Box", &f));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "VIn", bx->size * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "VOut", o->size_max * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "XMin", bx->x0 * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "XMax", bx->x1 * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "YMin", bx->y0 * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "YMax", bx->y1 * MM_PER_M));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "ZMin", -1.0));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "ZMax", 1.0));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_number(f, "Thickness", o->grading * MM_PER_M));
+    fields[nf++] = f;
+  }
+  if (nf == 1)
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_background(fields[0]));
+  else if (nf > 1) { /* the smallest size any of them asks for */
+    double in[1 + R2I2_MESH_MAX_BOXES];
+    for (int k = 0; k < nf; ++k)
+      in[k] = fields[k];
+    int mn;
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_add("Min", &mn));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_set_numbers(mn, "FieldsList", in, nf));
+    R2I2_CALL_GOTO(rc, done, r2i2_gmsh_field_background(mn));
   }
 done:
   free(list);
@@ -514,7 +542,10 @@ static int set_options(const r2i2_mesh_opts *o)
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeExtendFromBoundary", 0));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeFromPoints", 0));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeFromCurvature", 0));
-  R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeMin", o->size_min * MM_PER_M));
+  double hmin = o->size_min;
+  for (int b = 0; b < o->nboxes; ++b)
+    hmin = fmin(hmin, o->boxes[b].size);
+  R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeMin", hmin * MM_PER_M));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.MeshSizeMax", o->size_max * MM_PER_M));
   R2I2_CALL(r2i2_gmsh_set_number("Mesh.ElementOrder", 1));
   return 0;

@@ -20,6 +20,14 @@ enum {
   R2I2_REGION_PAD = 1u << 4          /* under an electrode pad */
 };
 
+/* A rectangle of the plane meshed at a size of its own (mesh.refine). */
+typedef struct {
+  double x0, y0, x1, y1;  /* corners, m (x0 < x1, y0 < y1) */
+  double size;            /* element size inside, m */
+} r2i2_mesh_box;
+
+enum { R2I2_MESH_MAX_BOXES = 16 };
+
 typedef struct {
   double size_max;      /* element size far from heaters, m */
   double size_min;      /* element size at heater and seal edges, m */
@@ -29,6 +37,9 @@ typedef struct {
   int threads;          /* gmsh threads (1 for reproducibility) */
   int algorithm;        /* gmsh Mesh.Algorithm: R2I2_MESH_FRONTAL (default) or R2I2_MESH_DELAUNAY,
                            the fallback when gmsh fails on a layout */
+  int nboxes;           /* refinement boxes: inside each the size is at most its own, growing
+                           to size_max over grading outside it */
+  r2i2_mesh_box boxes[R2I2_MESH_MAX_BOXES];
 } r2i2_mesh_opts;
 
 enum { R2I2_MESH_DELAUNAY = 5, R2I2_MESH_FRONTAL = 6 };
