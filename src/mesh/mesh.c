@@ -36,6 +36,7 @@
 
 void r2i2_mesh_opts_default(r2i2_mesh_opts *o)
 {
+  memset(o, 0, sizeof *o); /* no refinement boxes */
   o->size_max = 2e-3;
   o->size_min = 0.5e-3;
   o->grading = 5e-3;
