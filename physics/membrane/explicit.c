@@ -368,7 +368,6 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
 double r2i2_mem_stable_step(const r2i2_mem *m) { return m->dt_stable; }
 double r2i2_mem_step(const r2i2_mem *m) { return m->dt; }
 double r2i2_mem_added_mass(const r2i2_mem *m) { return m->added_mass; }
-double r2i2_mem_pressure_area(const r2i2_mem *m) { return m->area_p; }
 int r2i2_mem_triangles(const r2i2_mem *m) { return m->ne; }
 int r2i2_mem_hinges(const r2i2_mem *m) { return m->nh; }
 

@@ -112,7 +112,6 @@ double r2i2_mem_stable_step(const r2i2_mem *m);      /* without mass scaling, s 
 int r2i2_mem_simd(r2i2_mem *m, int mode);
 double r2i2_mem_step(const r2i2_mem *m);             /* the step used, s */
 double r2i2_mem_added_mass(const r2i2_mem *m);       /* mass scaling: added / physical */
-double r2i2_mem_pressure_area(const r2i2_mem *m);    /* reference area under pressure, m^2 */
 int r2i2_mem_triangles(const r2i2_mem *m);           /* membrane elements (both sheets) */
 int r2i2_mem_hinges(const r2i2_mem *m);
 void r2i2_mem_energy_get(const r2i2_mem *m, r2i2_mem_energy *e);

@@ -19,16 +19,6 @@ const char *r2i2_output_name(r2i2_output o)
   return (unsigned)o < R2I2_OUT_COUNT ? names[o] : "unknown";
 }
 
-const char *r2i2_output_text(r2i2_output o)
-{
-  static const char *const texts[] = {
-#define R2I2_OUTPUT_TEXT(id, name, text) text,
-      R2I2_OUTPUT_LIST(R2I2_OUTPUT_TEXT)
-#undef R2I2_OUTPUT_TEXT
-  };
-  return (unsigned)o < R2I2_OUT_COUNT ? texts[o] : "unknown";
-}
-
 int r2i2_case_heater_index(const r2i2_case *c, const char *name)
 {
   for (int i = 0; i < c->layout.nheaters; ++i)

@@ -67,7 +67,6 @@ typedef enum {
 } r2i2_output;
 
 const char *r2i2_output_name(r2i2_output o);
-const char *r2i2_output_text(r2i2_output o);
 
 typedef enum { R2I2_FIDELITY_LUMPED, R2I2_FIDELITY_SHEET, R2I2_FIDELITY_LAYERED } r2i2_fidelity;
 typedef enum { R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_NATURAL } r2i2_convection;
