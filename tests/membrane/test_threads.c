@@ -1,10 +1,11 @@
-/* OpenMP force assembly gives the same result on 1 and 2 threads: elements and hinges
- * are scattered colour by colour, so every node sums its contributions in one fixed
- * order. Positions after 120 steps of a sudden inflation of the pillow with bending must
- * agree to round-off (here: exactly, since only the reductions of scalar norms differ).
- * Few steps:
- * on an oversubscribed machine every colour barrier of a 2-thread run can wait a time
- * slice. */
+/* OpenMP force assembly gives the same result on 1 and 2 threads: the items are split
+ * into parts, one per thread; each part adds into the sums of the dofs only it touches,
+ * and the dofs on the parts' borders sum their slot lines in a fixed order after the
+ * parts (mem_private.h), so every node sums its contributions in one order whatever the
+ * thread count. Positions after 120 steps of a sudden inflation of the pillow with
+ * bending must agree to round-off (here: exactly, since only the reductions of scalar
+ * norms differ). Few steps: on an oversubscribed machine every barrier of a 2-thread run
+ * can wait a time slice. */
 #include "check.h"
 #include "meshes.h"
 #include "sheet_problem.h"
