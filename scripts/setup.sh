@@ -86,6 +86,15 @@ cmake --build build-asan -j "$jobs" >> build.log 2>&1 || { tail -n 60 build.log 
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
 
+# The membrane kernels' array fallbacks (what a compiler without GCC 12's or clang's vector
+# extensions builds) against the scalar kernels and across threads: the same tests on a
+# tree built with -DR2I2_NO_VECTOR_EXT, warnings as errors.
+cmake -S . -B build-novec -DCMAKE_BUILD_TYPE=RelWithDebInfo -DR2I2_WERROR=ON \
+      -DCMAKE_C_FLAGS="-DR2I2_NO_VECTOR_EXT" >> build.log 2>&1 || { tail -n 60 build.log >&2; exit 1; }
+cmake --build build-novec -j "$jobs" --target test_membrane_kernels test_membrane_lanes test_membrane_threads \
+      >> build.log 2>&1 || { echo "r2i2 setup: the build without vector extensions failed:" >&2; tail -n 60 build.log >&2; exit 1; }
+ctest --test-dir build-novec --output-on-failure -R "test_membrane_(kernels|lanes|threads)$"
+
 # The fuzzers (tests/fuzz) built with clang + libFuzzer, ASan and UBSan, each run for a
 # few seconds from its seed corpus (scripts/fuzz.sh is the long run). Warnings are
 # enforced by the gcc builds above; clang warns differently.

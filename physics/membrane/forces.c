@@ -73,7 +73,7 @@ enum { L = R2I2_MEM_HL, FBLK = 64 }; /* lanes; blocks per call of the item loops
  * the lanes one double at a time and the kernels' vector loads could not take them from
  * the store buffer; the fourth double of a line is not used (its sum adds 0). Moves
  * only: the same bits either way. */
-#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+#if !defined(R2I2_NO_VECTOR_EXT) && (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12))
 typedef double v4d __attribute__((vector_size(32)));
 _Static_assert(L == 4, "the transposes are written for 4 lanes");
 static inline __attribute__((always_inline)) void gather_lanes(const double *restrict pk, const int idx[L],

@@ -238,11 +238,13 @@ R2I2_MEM_LANES_INLINE void r2i2_mem_pressure_add(const int *pres, const double *
       v[l] = 0.0;
 }
 
-#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+#if !defined(R2I2_NO_VECTOR_EXT) && (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12))
 /* With GCC >= 12 or clang the lanes are one vector value each (vector extensions), so
  * the compiler keeps them in registers instead of arrays on the stack; the operations
  * are those of the array version below, in the same order (elementwise IEEE arithmetic:
  * the same bits, test_membrane_lanes). */
+/* R2I2_NO_VECTOR_EXT forces the array version (what other compilers build); the test
+ * command builds the kernel tests that way too (scripts/setup.sh). */
 #define R2I2_MEM_VLANES 1
 typedef double r2i2_v4d __attribute__((vector_size(4 * sizeof(double))));
 typedef long long r2i2_v4di __attribute__((vector_size(4 * sizeof(long long)))); /* comparisons */
