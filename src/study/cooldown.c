@@ -34,47 +34,24 @@ enum { MAX_DRIVES = 64, NQ = 8 };
  * value without a unit takes the last one's); all values must be of one kind. */
 static int expand_drives(const char *text, double *si, r2i2_drive_kind *kind, char unit_out[8], int *count)
 {
-  char buf[1024];
-  R2I2_CHECK(strlen(text) < sizeof buf, R2I2_USAGE, "--power '%s': too long", text);
-  snprintf(buf, sizeof buf, "%s", text);
-  char *items[MAX_DRIVES];
+  char v[R2I2_STUDY_MAX_VALUES][R2I2_STUDY_VALUE_LEN];
   int k = 0;
-  char *save = NULL;
-  for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-    R2I2_CHECK(k < MAX_DRIVES, R2I2_USAGE, "--power '%s': more than %d values", text, MAX_DRIVES);
-    while (*t == ' ')
-      ++t;
-    items[k++] = t;
-  }
-  R2I2_CHECK(k >= 1, R2I2_USAGE, "--power '%s': no values", text);
-  char *end = NULL;
-  (void)strtod(items[k - 1], &end);
-  const char *unit = end;
-  while (*unit == ' ')
-    ++unit;
-  R2I2_CHECK(*unit, R2I2_UNIT, "--power '%s': \"%s\" has no unit; write drives such as \"1,3,5 W\", \"0.5,1 V\" or "
-             "\"2,3 A\"", text, items[k - 1]);
+  R2I2_CALL(r2i2_study_split_values("--power", text, "drives such as \"1,3,5 W\", \"0.5,1 V\" or \"2,3 A\"", v, &k));
   static const r2i2_quantity qs[3] = {R2I2_Q_POWER, R2I2_Q_VOLTAGE, R2I2_Q_CURRENT};
   static const r2i2_drive_kind ks[3] = {R2I2_DRIVE_POWER, R2I2_DRIVE_VOLTAGE, R2I2_DRIVE_CURRENT};
   static const char *const us[3] = {"W", "V", "A"};
   int which = -1;
   for (int i = 0; i < k; ++i) {
-    char v[160];
-    char *e = NULL;
-    (void)strtod(items[i], &e);
-    while (e && *e == ' ')
-      ++e;
-    snprintf(v, sizeof v, "%s%s%s", items[i], e && *e ? "" : " ", e && *e ? "" : unit);
     int got = -1;
     for (int q = 0; q < 3 && got < 0; ++q)
-      if (r2i2_quantity_parse(v, qs[q], &si[i]) == 0)
+      if (r2i2_quantity_parse(v[i], qs[q], &si[i]) == 0)
         got = q;
     r2i2_error_clear();
-    R2I2_CHECK(got >= 0, R2I2_UNIT, "--power '%s': \"%s\" is not a power, voltage or current", text, v);
+    R2I2_CHECK(got >= 0, R2I2_UNIT, "--power '%s': \"%s\" is not a power, voltage or current", text, v[i]);
     R2I2_CHECK(which < 0 || got == which, R2I2_USAGE, "--power '%s': \"%s\" is a %s, the others %ss: one kind of "
-               "drive per study", text, v, got == 0 ? "power" : got == 1 ? "voltage" : "current",
+               "drive per study", text, v[i], got == 0 ? "power" : got == 1 ? "voltage" : "current",
                which == 0 ? "power" : which == 1 ? "voltage" : "current");
-    R2I2_CHECK(si[i] > 0, R2I2_USAGE, "--power '%s': \"%s\" must be positive", text, v);
+    R2I2_CHECK(si[i] > 0, R2I2_USAGE, "--power '%s': \"%s\" must be positive", text, v[i]);
     which = got;
   }
   *kind = ks[which];

@@ -25,8 +25,13 @@ int r2i2_study_check_args(const char *study, const char *power, const char *time
 int r2i2_study_run(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);
 
 /* "1,3,5 W": values of quantity q in SI (a value without a unit takes the last one's). */
-enum { R2I2_STUDY_MAX_VALUES = 64, R2I2_STUDY_MAX_SETS = 160 };
+enum { R2I2_STUDY_MAX_VALUES = 64, R2I2_STUDY_MAX_SETS = 160, R2I2_STUDY_VALUE_LEN = 160 };
 int r2i2_study_values(const char *option, const char *text, r2i2_quantity q, double *si, int *count);
+/* The comma-separated values of text, each written with its unit (a value without one
+ * takes the last value's) into out[0 .. *count-1]; hint ends the message when the last
+ * value has no unit ("write <hint>"). */
+int r2i2_study_split_values(const char *option, const char *text, const char *hint,
+                            char (*out)[R2I2_STUDY_VALUE_LEN], int *count);
 
 int r2i2_study_seal_width(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);
 int r2i2_study_accuracy(const char *case_dir, const r2i2_study_args *a, const r2i2_sweep_opts *o, r2i2_log *log);

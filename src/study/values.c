@@ -8,7 +8,8 @@
 #include "core/error.h"
 #include "study/study.h"
 
-int r2i2_study_values(const char *option, const char *text, r2i2_quantity q, double *si, int *count)
+int r2i2_study_split_values(const char *option, const char *text, const char *hint,
+                            char (*out)[R2I2_STUDY_VALUE_LEN], int *count)
 {
   char buf[1024];
   R2I2_CHECK(strlen(text) < sizeof buf, R2I2_USAGE, "%s '%s': too long", option, text);
@@ -29,18 +30,29 @@ int r2i2_study_values(const char *option, const char *text, r2i2_quantity q, dou
   const char *unit = end;
   while (*unit == ' ')
     ++unit;
-  R2I2_CHECK(*unit, R2I2_UNIT, "%s '%s': \"%s\" has no unit; write values such as \"1,3,5 %s\"", option, text,
-             items[k - 1], q == R2I2_Q_TIME ? "s" : "W");
+  R2I2_CHECK(*unit, R2I2_UNIT, "%s '%s': \"%s\" has no unit; write %s", option, text, items[k - 1], hint);
   for (int i = 0; i < k; ++i) {
-    char v[160];
     char *e = NULL;
     (void)strtod(items[i], &e);
     while (e && *e == ' ')
       ++e;
-    snprintf(v, sizeof v, "%s%s%s", items[i], e && *e ? "" : " ", e && *e ? "" : unit);
-    if (r2i2_quantity_parse(v, q, &si[i]) < 0)
+    snprintf(out[i], R2I2_STUDY_VALUE_LEN, "%s%s%s", items[i], e && *e ? "" : " ", e && *e ? "" : unit);
+  }
+  *count = k;
+  return 0;
+}
+
+int r2i2_study_values(const char *option, const char *text, r2i2_quantity q, double *si, int *count)
+{
+  char v[R2I2_STUDY_MAX_VALUES][R2I2_STUDY_VALUE_LEN];
+  int k = 0;
+  R2I2_CALL(r2i2_study_split_values(option, text, q == R2I2_Q_TIME ? "values such as \"1,3,5 s\""
+                                                                     : "values such as \"1,3,5 W\"",
+                                    v, &k));
+  for (int i = 0; i < k; ++i) {
+    if (r2i2_quantity_parse(v[i], q, &si[i]) < 0)
       return r2i2_error_prefix(R2I2_UNIT, "%s '%s': ", option, text);
-    R2I2_CHECK(si[i] > 0, R2I2_USAGE, "%s '%s': \"%s\" must be positive", option, text, v);
+    R2I2_CHECK(si[i] > 0, R2I2_USAGE, "%s '%s': \"%s\" must be positive", option, text, v[i]);
   }
   *count = k;
   return 0;
