@@ -338,9 +338,11 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
     const int final = next >= 1.0;
     const double tol = final ? set->residual_tol : fmax(set->residual_tol, set->path_tol);
     /* the first level from rest finds the shape (an inextensible sheet takes nearly its
-     * whole shape at any pressure): it may take several times the iterations of a step */
+     * whole shape at any pressure): it may take several times the iterations of a step;
+     * every other level, and Newton at the stage pressure from a given shape, twice
+     * max_iterations (the branch switch's tries keep max_iterations) */
     const int at_load = p0 == p; /* Newton at the stage pressure from a given shape (nested iteration) */
-    const int max_it = lam == 0.0 && !at_load ? 5 * set->max_iterations : 2 * set->max_iterations;
+    const int max_it = (lam == 0.0 && !at_load ? 5 : 2) * set->max_iterations;
     R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, max_it, set, st, &lr));
     if (!lr.converged && at_load) { /* no load step to cut: the caller follows the path instead */
       write_back(q, q->xs, p);

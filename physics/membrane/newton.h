@@ -20,7 +20,8 @@
 typedef struct {
   double residual_tol;     /* |grad Pi|_2 / (|p| A) at the target pressure (A: pressurised area) */
   double path_tol;         /* the same on the way there (the load levels only carry the path) */
-  int max_iterations;      /* Newton iterations per load step before the step is cut */
+  int max_iterations;      /* Newton iterations of a branch-switch try; a load step is cut
+                              after twice as many, the first step from rest after five times */
   double first_fraction;   /* first load step from rest, as a fraction of the target pressure */
   int max_load_steps;      /* load steps at most (accepted and cut) */
   int max_total_iterations; /* Newton iterations at most over the whole path */
