@@ -157,15 +157,17 @@ static void seals_on(r2i2_scene *scene, int st, const r2i2_mesh *mesh, const r2i
     int ht = mesh->heater_top[t], hb = mesh->heater_bottom[t];
     if (!s && stage->prescribed && ((ht >= 0 && stage->prescribed[ht]) || (hb >= 0 && stage->prescribed[hb])))
       s = heat;
-    int ts = t; /* the scene mesh's triangle under this one's centroid */
-    if (set && scene_mesh) {
-      const int *v = &mesh->tri[3 * t];
-      double w[3];
-      ts = r2i2_locator_nearest(scene_mesh, (mesh->xy[2 * v[0]] + mesh->xy[2 * v[1]] + mesh->xy[2 * v[2]]) / 3.0,
-                                (mesh->xy[2 * v[0] + 1] + mesh->xy[2 * v[1] + 1] + mesh->xy[2 * v[2] + 1]) / 3.0, w);
+    if (!s && set) {
+      int ts = t; /* the scene mesh's triangle under this one's centroid */
+      if (scene_mesh) {
+        const int *v = &mesh->tri[3 * t];
+        double w[3];
+        ts = r2i2_locator_nearest(scene_mesh, (mesh->xy[2 * v[0]] + mesh->xy[2 * v[1]] + mesh->xy[2 * v[2]]) / 3.0,
+                                  (mesh->xy[2 * v[0] + 1] + mesh->xy[2 * v[1] + 1] + mesh->xy[2 * v[2] + 1]) / 3.0, w);
+      }
+      if (ts >= 0 && set[ts] > 0.5)
+        s = heat;
     }
-    if (!s && set && ts >= 0 && set[ts] > 0.5)
-      s = heat;
     sealed[t] = (unsigned char)s;
   }
 }
@@ -471,10 +473,26 @@ static const char *stage_key(char *key, size_t n, const char *stage, const char 
   return key;
 }
 
+/* (stored + kinetic + dissipated) / pressure work - 1 into key; with nested iteration the
+ * work is an estimate, so the balance is null there and note_key says why. */
+static int energy_balance(r2i2_summary *s, const membrane *mb, const r2i2_mem_energy *e, const char *key,
+                          const char *note_key)
+{
+  double bal = e->pressure_work != 0 ? (e->strain_energy + e->bending_energy + e->contact_energy +
+                                        e->kinetic_energy + e->dissipated + e->cohesive_energy +
+                                        e->cohesive_dissipated) / e->pressure_work - 1.0
+                                     : 0.0;
+  if (mb->last_quasistatic && mb->coarse.levels > 0) {
+    bal = NAN;
+    R2I2_CALL(r2i2_summary_string(s, note_key, NESTED_WORK_NOTE));
+  }
+  return r2i2_summary_number(s, key, bal, "1");
+}
+
 static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, double wall)
 {
   r2i2_summary *s = r2i2_scene_summary(scene);
-  char k[256];
+  char k[256], k2[256];
   const r2i2_mem_status *st = &mb->last;
   R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "converged"), st->converged));
   R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "method"),
@@ -527,14 +545,8 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.max"), mb->kstat.max, "1/m^2"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.mean_abs"), mb->kstat.mean_abs,
                                 "1/m^2"));
-  double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
-                                       e.dissipated + e.cohesive_energy + e.cohesive_dissipated) / e.pressure_work - 1.0
-                                    : 0.0;
-  if (mb->last_quasistatic && mb->coarse.levels > 0) { /* the work is an estimate, not the path's */
-    bal = NAN;
-    R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "energy_balance_note"), NESTED_WORK_NOTE));
-  }
-  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_balance_error"), bal, "1"));
+  R2I2_CALL(energy_balance(s, mb, &e, stage_key(k, sizeof k, stage, "energy_balance_error"),
+                           stage_key(k2, sizeof k2, stage, "energy_balance_note")));
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   r2i2_bend_measure bm;
   int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
@@ -697,27 +709,19 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   set.note = log_note;
   set.note_ctx = log;
   r2i2_mem_newton_status *ns = &mb->nst;
-  int rc = 1;
   mb->coarse.levels = 0;
-  if (c->solver.membrane.coarse_levels > 0 && r2i2_mem_at_rest_flat(mb->m)) {
-    R2I2_CALL(coarse_path(scene, mb, (int)(stage - c->stages), p, &set));
-    if (mb->coarse.levels > 0) { /* the case mesh from the carried shape, at the stage pressure */
-      rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
-      if (rc == R2I2_NUMERIC) {
-        r2i2_log_warn(log, "membrane: stage '%s': %s on the case mesh; the load path is followed there from rest "
-                           "instead",
-                      stage->name, r2i2_error_message());
-        r2i2_error_clear();
-        mb->coarse.levels = 0;
-        R2I2_CALL(build_solver(scene, mb));
-        R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
-        rc = 1;
-      } else
-        R2I2_CALL(rc);
-    }
-  }
-  if (rc != 0)
+  if (c->solver.membrane.coarse_levels > 0 && r2i2_mem_at_rest_flat(mb->m))
+    R2I2_CALL(coarse_path(scene, mb, (int)(stage - c->stages), p, &set)); /* the case mesh gets the carried shape */
+  int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+  if (rc == R2I2_NUMERIC && mb->coarse.levels > 0) { /* from the carried shape: the path from rest instead */
+    r2i2_log_warn(log, "membrane: stage '%s': %s on the case mesh; the load path is followed there from rest instead",
+                  stage->name, r2i2_error_message());
+    r2i2_error_clear();
+    mb->coarse.levels = 0;
+    R2I2_CALL(build_solver(scene, mb));
+    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
     rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+  }
   if (rc == R2I2_NUMERIC) { /* the path cannot be followed: the explicit solver goes on from its last equilibrium */
     r2i2_log_warn(log, "membrane: stage '%s': %s; the explicit solver takes the stage from there", stage->name,
                   r2i2_error_message());
@@ -942,15 +946,7 @@ static int membrane_write(r2i2_scene *scene, void *content)
   }
   if (r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE)
     R2I2_CALL(r2i2_summary_int(s, "membrane.rebuilds", mb->rebuilds));
-  double bal = e.pressure_work != 0 ? (e.strain_energy + e.bending_energy + e.contact_energy + e.kinetic_energy +
-                                               e.dissipated + e.cohesive_energy + e.cohesive_dissipated) /
-                                              e.pressure_work - 1.0
-                                    : 0.0;
-  if (mb->last_quasistatic && mb->coarse.levels > 0) {
-    bal = NAN;
-    R2I2_CALL(r2i2_summary_string(s, "membrane.energy.balance_note", NESTED_WORK_NOTE));
-  }
-  R2I2_CALL(r2i2_summary_number(s, "membrane.energy.balance_error", bal, "1"));
+  R2I2_CALL(energy_balance(s, mb, &e, "membrane.energy.balance_error", "membrane.energy.balance_note"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.stable_step", r2i2_mem_stable_step(mb->m), "s"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.step", r2i2_mem_step(mb->m), "s"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.added_mass", r2i2_mem_added_mass(mb->m), "1"));
