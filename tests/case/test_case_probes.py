@@ -4,52 +4,21 @@ resolved.yaml (bare numbers in geometry.units, values with their own unit), and 
 input with its exit status 65 and a message naming the file and line, the key, the value as
 written and what was expected."""
 import os
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from r2i2test import R2I2, check, finish  # noqa: E402
+from r2i2test import check, finish, run_r2i2, strip_case, write_case  # noqa: E402
 
-GOOD = """\
-schema: 1
-name: t
-geometry:
-  units: mm
-  outline:
-    shape: rectangle
-    size: [60, 40]
-    seal_width: 4 mm
-  heaters:
-    - name: strip
-      side: top
-      shape: strip
-      from: [-15, 0]
-      to: [15, 0]
-      width: 4 mm
-      electrodes:
-        - {name: a, segment: [[-15, -2], [-15, 2]]}
-        - {name: b, segment: [[15, -2], [15, 2]]}
-mesh:
-  size_max: 4 mm
-  size_min: 1 mm
-stages:
-  - name: heat
-    pressure: -80 kPa
-    heaters: {strip: 2 W}
-    duration: 30 s
-"""
+GOOD = strip_case()
 
 tmp = tempfile.mkdtemp(prefix="r2i2-case-probes-")
 
 
 def check_case(tail, name):
-    d = os.path.join(tmp, name)
-    os.makedirs(d, exist_ok=True)
-    with open(os.path.join(d, "case.yaml"), "w") as f:
-        f.write(GOOD + tail)
-    p = subprocess.run([R2I2, "-q", "check", d], capture_output=True, text=True, timeout=120)
-    return p.returncode, p.stdout + p.stderr, d
+    d = write_case(tmp, name, GOOD + tail)
+    rc, out = run_r2i2("-q", "check", d)
+    return rc, out, d
 
 
 rc, out, d = check_case("initial_temperature: 40 degC\nprobes: {centre: [0, 0], edge: [14 mm, 0.5 cm], corner: [30, 20]}\n", "good")

@@ -6,58 +6,22 @@ count is gmsh's: 0.6-1.6 times that); every bad input exits 65 with a message na
 file and line, the key, the value and what was expected."""
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from r2i2test import R2I2, check, finish  # noqa: E402
+from r2i2test import check, finish, run_r2i2, strip_case, write_case  # noqa: E402
 
-BASE = """\
-schema: 1
-name: t
-geometry:
-  units: mm
-  outline:
-    shape: rectangle
-    size: [60, 40]
-    seal_width: 4 mm
-  heaters:
-    - name: strip
-      side: top
-      shape: strip
-      from: [-15, 0]
-      to: [15, 0]
-      width: 4 mm
-      electrodes:
-        - {name: a, segment: [[-15, -2], [-15, 2]]}
-        - {name: b, segment: [[15, -2], [15, 2]]}
-mesh:
-  size_max: 4 mm
-  size_min: 1 mm
-  grading: 3 mm
-%s
-stages:
-  - name: heat
-    pressure: -80 kPa
-    heaters: {strip: 2 W}
-    duration: 30 s
-"""
 
 tmp = tempfile.mkdtemp(prefix="r2i2-case-refine-")
 
 
 def write(refine, name):
-    d = os.path.join(tmp, name)
-    os.makedirs(d, exist_ok=True)
-    with open(os.path.join(d, "case.yaml"), "w") as f:
-        f.write(BASE % refine)
-    return d
+    return write_case(tmp, name, strip_case("  grading: 3 mm\n" + (refine + "\n" if refine else "")))
 
 
 def run(cmd, d):
-    p = subprocess.run([R2I2] + cmd + [d], capture_output=True, text=True, timeout=120)
-    return p.returncode, p.stdout + p.stderr
+    return run_r2i2(*cmd, d)
 
 
 def triangles(out):

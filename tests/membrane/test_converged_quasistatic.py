@@ -26,13 +26,20 @@ from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
 EXPLICIT_INCLUDED, EXPLICIT_AXIS = 97.2450, 96.5662  # deg, the same mesh's explicit slow-loading answer
 
 tmp, case = copy_case("bend-diamond-28x28-converged")
-r = subprocess.run([R2I2, "-q", "run", case, "--set", "solver.membrane.coarse_levels=0"],
-                   capture_output=True, text=True)
-check(r.returncode == 0, "r2i2 run exits 0 " + r.stderr[-300:])
-d = json.load(open(os.path.join(case, "results/summary.json")))
-m, s = d["membrane"], d["stages"]["inflate"]["membrane"]
-inc = m["bend_angle"]["included"]["value"]
-axis = m["bend_angle"]["axis_included"]["value"]
+
+
+def run(what, *sets):
+    """The case run with --set sets: its membrane summary, the inflate stage's, the two angles."""
+    r = subprocess.run([R2I2, "-q", "run", case] + [a for kv in sets for a in ("--set", kv)],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, "r2i2 run (%s) exits 0 %s" % (what, r.stderr[-300:]))
+    d = json.load(open(os.path.join(case, "results/summary.json")))
+    m = d["membrane"]
+    return m, d["stages"]["inflate"]["membrane"], m["bend_angle"]["included"]["value"], \
+        m["bend_angle"]["axis_included"]["value"]
+
+
+m, s, inc, axis = run("the direct path", "solver.membrane.coarse_levels=0")
 print("quasi-static: included %.4f deg (explicit %.4f), arm axis %.4f deg (explicit %.4f); %d load steps, %d "
       "iterations, %d factorisations; lowest eigenvalue %.4g N/m"
       % (inc, EXPLICIT_INCLUDED, axis, EXPLICIT_AXIS, s["load_steps"], s["newton_iterations"],
@@ -45,12 +52,7 @@ check(abs(axis - EXPLICIT_AXIS) < 0.3, "arm-axis angle within 0.3 deg of the exp
 twist = m["twist_angle"]["value"] if isinstance(m["twist_angle"], dict) else m["twist_angle"]
 check(abs(twist) < 2.0, "small twist of the symmetric design (%.3f deg)" % twist)
 
-r = subprocess.run([R2I2, "-q", "run", case], capture_output=True, text=True)
-check(r.returncode == 0, "r2i2 run (the case: coarse_levels 1) exits 0 " + r.stderr[-300:])
-d = json.load(open(os.path.join(case, "results/summary.json")))
-mn, sn = d["membrane"], d["stages"]["inflate"]["membrane"]
-inc_n = mn["bend_angle"]["included"]["value"]
-axis_n = mn["bend_angle"]["axis_included"]["value"]
+mn, sn, inc_n, axis_n = run("the case: coarse_levels 1")
 print("nested (1 coarse level): included %.4f deg, arm axis %.4f deg; %d Newton iterations and %d factorisations on "
       "the case mesh, %d and %d on the coarse levels (%.1f s there)"
       % (inc_n, axis_n, sn["newton_iterations"], sn["hessian"]["factorizations"], sn["coarse"]["newton_iterations"],
