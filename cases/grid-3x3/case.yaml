@@ -283,7 +283,7 @@ stages:
     sealed: [x11, x21, x31, x12, x22, x32, x13, x23, x33]
     until: converged
     duration: 1 s
-  - name: seal-y              # every pattern along y sealed (the sheets restart from flat)
+  - name: seal-y              # every pattern along y sealed (new seals between inflated sheets: they restart from flat)
     pressure: 15 kPa
     sealed: [y11, y21, y31, y12, y22, y32, y13, y23, y33]
     until: converged

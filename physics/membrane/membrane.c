@@ -49,7 +49,10 @@ typedef struct {
   double *disp;                   /* the store's "displacement" */
   double *coh_dmg;                /* cohesive mode: the store's "cohesive_damage" (per node the
                                    * damage of its pair, -1 where it has none) */
-  int rebuilds;                   /* solver rebuilds from flat after the first build */
+  int rebuilds;                   /* solver rebuilds (seal pattern changes) after the first build */
+  int carried;                    /* the solver was rebuilt and took the sheets' state: not yet solved */
+  const char *start;              /* how the stage's solver started: "rest" (the first build), "continued" (the
+                                     last stage's), "carried" (rebuilt from the sheets' state), "flat" (rebuilt flat) */
   int rb_stage, rb_stage_count;   /* ... of them in stage rb_stage */
   long steps;                     /* total steps taken */
   double wall;                    /* s spent relaxing */
@@ -110,6 +113,7 @@ static int membrane_setup(r2i2_scene *scene, void **content)
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   membrane *mb = calloc(1, sizeof *mb);
   R2I2_CHECK(mb, R2I2_MEMORY, "cannot allocate the membrane physics");
+  mb->start = "rest";
   size_t nn = (size_t)mesh->nnodes, nt = (size_t)mesh->ntri;
   mb->sealed = calloc(nt, 1);
   mb->want = calloc(nt, 1);
@@ -534,8 +538,8 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "residual"), st->residual, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "energy_ratio"), st->energy_ratio, "1"));
   R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "wall_time"), wall, "s"));
-  if (r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE)
-    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "rebuilds"), mb->rb_stage_count));
+  R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "rebuilds"), mb->rb_stage_count));
+  R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "start"), mb->start));
   /* the shape at the end of the stage (a case with several seal configurations gets
    * every one; membrane.* holds the last) */
   r2i2_mem_energy e;
@@ -710,15 +714,20 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   set.note_ctx = log;
   r2i2_mem_newton_status *ns = &mb->nst;
   mb->coarse.levels = 0;
+  const int st = (int)(stage - c->stages), carried = mb->carried;
+  mb->carried = 0;
   if (c->solver.membrane.coarse_levels > 0 && r2i2_mem_at_rest_flat(mb->m))
-    R2I2_CALL(coarse_path(scene, mb, (int)(stage - c->stages), p, &set)); /* the case mesh gets the carried shape */
+    R2I2_CALL(coarse_path(scene, mb, st, p, &set)); /* the case mesh gets the carried shape */
   int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
-  if (rc == R2I2_NUMERIC && mb->coarse.levels > 0) { /* from the carried shape: the path from rest instead */
-    r2i2_log_warn(log, "membrane: stage '%s': %s on the case mesh; the load path is followed there from rest instead",
-                  stage->name, r2i2_error_message());
+  if (rc == R2I2_NUMERIC && (mb->coarse.levels > 0 || carried)) { /* from a given shape: the path from rest instead */
+    r2i2_log_warn(log, "membrane: stage '%s': %s %s; the load path is followed from rest instead", stage->name,
+                  r2i2_error_message(), carried ? "from the sheets' shape after the seal pattern changed" : "on the case mesh");
     r2i2_error_clear();
+    const int nested = mb->coarse.levels == 0 && c->solver.membrane.coarse_levels > 0;
     mb->coarse.levels = 0;
     R2I2_CALL(build_solver(scene, mb));
+    if (nested)
+      R2I2_CALL(coarse_path(scene, mb, st, p, &set));
     R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
     rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
   }
@@ -789,16 +798,37 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   if (st != mb->rb_stage) {
     mb->rb_stage = st;
     mb->rb_stage_count = 0;
+    mb->start = "continued";
   }
   stage_seals(scene, st, mb->want);
   if (pattern_changed(scene, mb)) {
-    if (mb->m) {
-      r2i2_log_warn(log, "membrane: the seal pattern changed in stage '%s'; the sheets restart from flat",
-                    stage->name);
+    /* the new pattern's solver goes on from the sheets' present state where it can (a
+     * released seal unzips into the current shape, a formed one zips the pressed sheets
+     * where they are); a seal prescribed between sheets held apart restarts them flat */
+    r2i2_mem *old = mb->m;
+    mb->m = NULL;
+    r2i2_mem_newton_destroy(&mb->nw); /* it refers to the old model */
+    int rc = build_solver(scene, mb), took = 0;
+    double gap = 0.0, zip = 0.1 * c->mesh.size_min;
+    if (rc == 0 && old) {
       mb->rebuilds++;
       mb->rb_stage_count++;
+      rc = r2i2_mem_take_state(mb->m, old, mesh, zip, &gap);
+      took = rc == 1;
+      rc = rc == 1 ? 0 : rc;
+      if (took)
+        r2i2_log_info(log, "membrane: the seal pattern changed in stage '%s'; the sheets go on from their present "
+                           "shape",
+                      stage->name);
+      else if (rc == 0)
+        r2i2_log_warn(log, "membrane: the seal pattern changed in stage '%s' and a new seal lies where the sheets are "
+                           "%.3g mm apart (more than %.3g mm: not pressed together); the sheets restart from flat",
+                      stage->name, 1e3 * gap, 1e3 * zip);
     }
-    R2I2_CALL(build_solver(scene, mb));
+    mb->start = !old ? "rest" : took ? "carried" : "flat";
+    r2i2_mem_destroy(&old);
+    R2I2_CALL(rc);
+    mb->carried = took;
     mb->last = (r2i2_mem_status){0}; /* a new solver starts at pseudo-time 0 */
   }
   r2i2_mem_set_quasi_static(mb->m, qs);
@@ -820,6 +850,9 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC;
   if (newton) {
     why_explicit = quasistatic_limit(mb, p);
+    if (!why_explicit && mb->carried && r2i2_mem_inflated(mb->m))
+      why_explicit = "the seal pattern changed while inflated: the sheets move from their shape to the new "
+                     "equilibrium as a transition (dynamics), not along a load path";
     newton = why_explicit == NULL;
     if (why_explicit)
       r2i2_log_info(log, "membrane: stage '%s' is solved by the explicit solver although solver.membrane.method is "
@@ -843,6 +876,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
     mb->in_relax = 0;
     R2I2_CALL(rrc);
   }
+  mb->carried = 0;
   double wall = r2i2_wall_time() - w0;
   mb->wall += wall;
   mb->cpu += cpu_time() - c0;

@@ -63,3 +63,28 @@ int r2i2_mem_take_shape(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *fro
 }
 
 int r2i2_mem_at_rest_flat(const r2i2_mem *m) { return m->pres == 0.0 && m->step_count == 0 && m->work == 0.0; }
+
+int r2i2_mem_inflated(const r2i2_mem *m) { return m->pres > 0.0; }
+
+int r2i2_mem_take_state(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *from_mesh, double zip_gap,
+                        double *gap)
+{
+  R2I2_CHECK(to->nn == from->nn, R2I2_INTERNAL, "a state taken across a seal change needs one mesh (%d and %d nodes)",
+             to->nn, from->nn);
+  /* the widest gap between from's two sheets at a node that to fuses */
+  *gap = 0.0;
+  for (int i = 0; i < to->nn; ++i) {
+    int a = from->top[i], b = from->bot[i];
+    if (to->top[i] != to->bot[i])
+      continue;
+    double dx = from->x[a] - from->x[b], dy = from->y[a] - from->y[b], dz = from->z[a] - from->z[b];
+    *gap = fmax(*gap, sqrt(dx * dx + dy * dy + dz * dz));
+  }
+  if (*gap > zip_gap)
+    return 0;
+  double held = from->u_m + from->u_b + from->u_c + from->u_coh + from->ke + from->d_coh;
+  R2I2_CALL(r2i2_mem_take_shape(to, from, from_mesh));
+  to->d_coh = 0.0; /* to's cohesive pairs start undamaged */
+  to->diss += held - (to->u_m + to->u_b + to->u_c + to->u_coh + to->ke);
+  return 1;
+}

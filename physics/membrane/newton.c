@@ -296,7 +296,9 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
                "trapped gas (an inlet cut it off); use solver.membrane.method: explicit for this stage",
                c);
   load_positions(q);
-  const double p0 = m->pres;
+  /* sheets last held by vacuum lie pressed together, nearly flat: the path starts at
+   * 0 Pa from there (the vacuum's release does no work at their near-zero volume) */
+  const double p0 = fmax(m->pres, 0.0);
   const double pmax = fmax(fabs(p), fabs(p0));
   R2I2_CHECK(p > 0 && p0 >= 0 && q->area > 0, R2I2_CASE,
              "membrane quasi-static: inflation only (stage pressure %.6g Pa from %.6g Pa, pressurised area %.3g m^2): "

@@ -74,8 +74,21 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
  * clamped one its rest position);
  * velocities zero; the pressure, the pressure work and the dissipation become from's. */
 int r2i2_mem_take_shape(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *from_mesh);
+/* A change of seal pattern in a running scene: `to` (the same mesh, the new pattern) goes
+ * on from the state of `from` (r2i2_mem_take_shape): a released seal unzips into the
+ * present shape, a formed one zips the sheets where they lie pressed together. The
+ * energy the change lets go (the stored and kinetic energy of from less that of to at the
+ * same positions: a released seal's laminate stiffness, the velocities set to zero,
+ * from's cohesive dissipation) counts as dissipated, so that the work balance holds
+ * across it. A seal cannot form between sheets held apart: when a node to fuses has its
+ * two sheets more than zip_gap (m) apart in from, nothing is taken and the return is 0;
+ * 1 when the state was taken; *gap is the widest such distance either way. */
+int r2i2_mem_take_state(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *from_mesh, double zip_gap,
+                        double *gap);
 /* 1 while m is as built: no pressure applied, no step taken, no work done. */
 int r2i2_mem_at_rest_flat(const r2i2_mem *m);
+/* 1 when the pressure m last held is positive (the sheets inflated). */
+int r2i2_mem_inflated(const r2i2_mem *m);
 
 /* The stability of the current state of m at pressure p (e.g. the explicit solver's
  * equilibrium): the Hessian assembled there, factored without a shift (positive

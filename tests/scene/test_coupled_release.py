@@ -123,8 +123,15 @@ f_s, f_log, _ = run(fused)
 print(f"fused: released {val(f_s, 'seal.release.released'):.4g} s, volume {val(f_s, 'membrane.volume'):.6e} m^3")
 check("converged" not in f_s["seal"]["release"], "fused: no seal.release.converged")
 check(not val(f_s, "stages.release.physics.membrane.run"), "fused: the membrane does not run in the release stage")
-check("restart from flat" in f_log, "fused: the reinflation rebuilds the membrane on the released pattern")
+check("the seal pattern changed in stage 'reinflate'; the sheets go on from their present shape" in f_log,
+      "fused: the reinflation rebuilds the membrane on the released pattern from the inflated shape")
+check(val(f_s, "stages.reinflate.membrane.rebuilds") == 1 and val(f_s, "stages.reinflate.membrane.start") == "carried",
+      "fused: one rebuild, in the reinflation, from the carried state")
 check("on the event of seal" in f_log, "fused: the seal's peel-load rule ends the release stage")
+# the work balance across the rebuild: what the released laminate lets go is dissipated
+fb = val(f_s, "membrane.energy.balance_error")
+print(f"fused: energy balance {100 * fb:+.3f} % over the run (the carried rebuild inside it)")
+check(abs(fb) < 0.01, "fused: membrane energy balance within 1 % across the carried rebuild")
 fv = val(f_s, "stages.reinflate.membrane.volume")
 print(f"fused: reinflated volume {fv:.6e} m^3 ({100 * (fv / v_ref - 1):+.3f} % of the plain pillow)")
 check(abs(fv / v_ref - 1) < 0.005, "fused: the reinflated released shape = the plain pillow's volume within 0.5 %")
