@@ -7,12 +7,12 @@
 #include <string.h>
 #include <dirent.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "case/case.h"
 #include "case/reader.h"
 #include "core/error.h"
+#include "core/pool.h"
 #include "core/units.h"
 #include "io/summary.h"
 #include "plot/plot.h"
@@ -240,9 +240,9 @@ static int point_sets(const r2i2_sweep_point *pt, const r2i2_sweep_opts *o, cons
   return n;
 }
 
-/* In the child: run one point and exit with the CLI's status. */
-static void run_point(const char *case_dir, const char *dir, const r2i2_sweep_point *pt, int k,
-                      const r2i2_sweep_opts *o)
+/* In the child (a pool job): run one point; the pool exits with the CLI's status. */
+static int run_point(const char *case_dir, const char *dir, const r2i2_sweep_point *pt, int k,
+                     const r2i2_sweep_opts *o)
 {
   const char *sets[128 + R2I2_SWEEP_MAX_PARAMS * 2];
   int n = point_sets(pt, o, sets);
@@ -262,8 +262,7 @@ static void run_point(const char *case_dir, const char *dir, const r2i2_sweep_po
   }
   r2i2_case_destroy(&c);
   r2i2_log_destroy(&log);
-  fflush(NULL);
-  _exit(rc < 0 ? r2i2_code_exit_status(rc) : 0);
+  return rc;
 }
 
 static const char *folder_of(const r2i2_sweep_opts *o) { return o->folder ? o->folder : "sweep"; }
@@ -340,6 +339,77 @@ const char *r2i2_sweep_point_summary(const char *case_dir, const r2i2_sweep_opts
   return buf;
 }
 
+/* This rank's points through the process pool: job j is point rank + j * nranks
+ * (round-robin over the ranks). */
+typedef struct {
+  const char *case_dir;
+  const r2i2_sweep_point *pts;
+  const r2i2_sweep_opts *o;
+  r2i2_log *log;
+  const unsigned long long *fp;
+  const char (*names)[256];
+  const int *dup;
+  int rank, nranks, npoints;
+  int *status;
+  r2i2_sweep_report *rep;
+  char dir[1200];           /* the folder of the point being started (read by its child) */
+} sweep_jobs;
+
+static int job_point(const sweep_jobs *sj, int j) { return sj->rank + j * sj->nranks; }
+
+/* A point not done yet: its folder and point.yaml, then 1 (run it); 0 for a point that
+ * repeats another's values or was done earlier with the same case and values. */
+static int prepare_point(void *ctx, int j)
+{
+  sweep_jobs *sj = ctx;
+  const r2i2_sweep_opts *o = sj->o;
+  int k = job_point(sj, j);
+  char text[8192], path[1300];
+  if (sj->dup[k] >= 0) {
+    r2i2_log_info(sj->log, "sweep point %d: the same values as point %d, not run twice", k, sj->dup[k]);
+    return 0;
+  }
+  snprintf(sj->dir, sizeof sj->dir, "%s/%s/%s", sj->case_dir, folder_of(o), sj->names[k]);
+  R2I2_CALL(mkdir_p(sj->dir));
+  R2I2_CALL(point_text(&sj->pts[k], o, sj->fp[k], k, text, sizeof text));
+  if (!o->force && point_done(sj->dir, text)) {
+    sj->rep->nreused++;
+    r2i2_log_info(sj->log, "sweep point %d: done earlier with the same case and values (%s/results), not run again",
+                  k, sj->dir);
+    return 0;
+  }
+  snprintf(path, sizeof path, "%s/point.yaml", sj->dir);
+  FILE *f = fopen(path, "w");
+  R2I2_CHECK(f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
+  fputs(text, f);
+  R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
+  sj->rep->nrun++;
+  if (sj->nranks > 1)
+    r2i2_log_info(sj->log, "sweep point %d/%d started (%s) on rank %d of %d", k + 1, sj->npoints, sj->dir, sj->rank,
+                  sj->nranks);
+  else
+    r2i2_log_info(sj->log, "sweep point %d/%d started (%s)", k + 1, sj->npoints, sj->dir);
+  return 1;
+}
+
+static int run_point_job(void *ctx, int j)
+{
+  const sweep_jobs *sj = ctx;
+  int k = job_point(sj, j);
+  return run_point(sj->case_dir, sj->dir, &sj->pts[k], k, sj->o);
+}
+
+static int point_ended(void *ctx, int j, int status)
+{
+  sweep_jobs *sj = ctx;
+  int k = job_point(sj, j);
+  sj->status[k] = status;
+  if (status)
+    sj->rep->nfailed++;
+  r2i2_log_info(sj->log, "sweep point %d %s", k, status ? "failed" : "finished");
+  return 0;
+}
+
 int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point *pts, const r2i2_sweep_opts *o,
                       r2i2_log *log, int *status, r2i2_sweep_report *rep)
 {
@@ -348,10 +418,9 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   rep->root = rank == 0;
   rep->nranks = nranks;
   unsigned long long *fp = calloc((size_t)npoints, sizeof *fp);
-  pid_t *pids = calloc((size_t)npoints, sizeof *pids);
   char (*names)[256] = NULL;
   int *dup = NULL;
-  R2I2_CHECK_GOTO(rc, done, fp && pids, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
+  R2I2_CHECK_GOTO(rc, done, fp, R2I2_MEMORY, "cannot allocate %d sweep points", npoints);
   memset(status, 0, (size_t)npoints * sizeof *status);
   /* every point must be a valid case before anything runs */
   for (int k = 0; k < npoints; ++k) {
@@ -389,63 +458,10 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
   if (rank == 0)
     unlink_stale_points(case_dir, o, npoints);
   int jobs = o->jobs > 0 ? o->jobs : nranks > 1 ? 1 : (int)sysconf(_SC_NPROCESSORS_ONLN);
-  if (jobs < 1)
-    jobs = 1;
-  int running = 0, next = rank;
-  while (next < npoints || running > 0) {
-    while (running < jobs && next < npoints && !(o->stop && *o->stop)) {
-      int k = next;
-      next += nranks; /* round-robin over the ranks */
-      char text[8192], path[1300];
-      if (dup[k] >= 0) {
-        r2i2_log_info(log, "sweep point %d: the same values as point %d, not run twice", k, dup[k]);
-        continue;
-      }
-      snprintf(dir, sizeof dir, "%s/%s/%s", case_dir, folder_of(o), names[k]);
-      R2I2_CALL_GOTO(rc, done, mkdir_p(dir));
-      R2I2_CALL_GOTO(rc, done, point_text(&pts[k], o, fp[k], k, text, sizeof text));
-      if (!o->force && point_done(dir, text)) {
-        rep->nreused++;
-        r2i2_log_info(log, "sweep point %d: done earlier with the same case and values (%s/results), not run again",
-                      k, dir);
-        continue;
-      }
-      snprintf(path, sizeof path, "%s/point.yaml", dir);
-      FILE *f = fopen(path, "w");
-      R2I2_CHECK_GOTO(rc, done, f, R2I2_IO, "cannot write '%s': %s", path, strerror(errno));
-      fputs(text, f);
-      R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
-      fflush(NULL);
-      pid_t pid = fork();
-      R2I2_CHECK_GOTO(rc, done, pid >= 0, R2I2_INTERNAL, "cannot start a process for sweep point %d: %s", k,
-                      strerror(errno));
-      if (pid == 0)
-        run_point(case_dir, dir, &pts[k], k, o);
-      pids[k] = pid;
-      running++;
-      rep->nrun++;
-      if (nranks > 1)
-        r2i2_log_info(log, "sweep point %d/%d started (%s) on rank %d of %d", k + 1, npoints, dir, rank, nranks);
-      else
-        r2i2_log_info(log, "sweep point %d/%d started (%s)", k + 1, npoints, dir);
-    }
-    if (running == 0)
-      break;
-    int ws = 0;
-    pid_t pid = wait(&ws);
-    if (pid < 0 && errno == EINTR)
-      continue;
-    R2I2_CHECK_GOTO(rc, done, pid > 0, R2I2_INTERNAL, "waiting for sweep points: %s", strerror(errno));
-    for (int k = 0; k < npoints; ++k)
-      if (pids[k] == pid) {
-        status[k] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-        pids[k] = 0;
-        running--;
-        if (status[k])
-          rep->nfailed++;
-        r2i2_log_info(log, "sweep point %d %s", k, status[k] ? "failed" : "finished");
-      }
-  }
+  sweep_jobs sj = {case_dir, pts, o, log, fp, (const char(*)[256])names, dup, rank, nranks, npoints, status, rep, ""};
+  r2i2_pool pool = {jobs, o->stop, prepare_point, run_point_job, point_ended, &sj};
+  int nmine = npoints > rank ? (npoints - rank + nranks - 1) / nranks : 0;
+  R2I2_CALL_GOTO(rc, done, r2i2_pool_run(&pool, nmine));
   /* every rank learns every point's status and the counts */
   r2i2_par_max_ints(status, npoints);
   for (int k = 0; k < npoints; ++k)
@@ -460,7 +476,6 @@ int r2i2_sweep_points(const char *case_dir, int npoints, const r2i2_sweep_point 
                   "sweep interrupted: finished points are kept and a rerun continues with the rest");
 done:
   free(fp);
-  free(pids);
   free(names);
   free(dup);
   return rc;
