@@ -216,11 +216,11 @@ done:
   return rc;
 }
 
-int r2i2_inverse_write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
+/* designs.csv and the table on stdout: a row per target. */
+static int write_designs(const inv_ctx *ic, const inv_outcome *oc, double wall)
 {
   const inv_spec *sp = ic->spec;
   char path[1500];
-  int rc = 0;
   /* designs.csv and stdout */
   snprintf(path, sizeof path, "%s/designs.csv", ic->out);
   FILE *f = fopen(path, "w");
@@ -263,8 +263,16 @@ int r2i2_inverse_write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
   }
   R2I2_CHECK(fclose(f) == 0, R2I2_IO, "cannot write '%s'", path);
   printf("wall time %.1f s\n", wall);
+  return 0;
+}
 
-  /* history plot: the measured angle of every call, one series per target, and the targets */
+/* history.png: the measured response of every call, one series per target, and the
+ * targets (the records without a response are dropped from oc). */
+static int plot_history(const inv_ctx *ic, inv_outcome *oc)
+{
+  const inv_spec *sp = ic->spec;
+  int surf = sp->objective == INV_OBJ_SURFACE;
+  char path[1500];
   r2i2_series ser[2 * INV_MAX_TARGETS];
   double tx[INV_MAX_TARGETS][2], ty[INV_MAX_TARGETS][2];
   char labels[2 * INV_MAX_TARGETS][96];
@@ -295,8 +303,16 @@ int r2i2_inverse_write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
     r2i2_plot_opts po = {"r2i2 inverse: every design the search asked for", "call [-]", yl, 0, 0, 0, 0, 0};
     R2I2_CALL(r2i2_plot_lines(path, &po, ns, ser));
   }
+  return 0;
+}
 
-  /* the united pattern and a case per design */
+/* A runnable case per design (designs/NAME/) and the designs' heaters united in
+ * pattern.svg. */
+static int write_patterns(const inv_ctx *ic, const inv_outcome *oc)
+{
+  const inv_spec *sp = ic->spec;
+  char path[1500];
+  int rc = 0;
   r2i2_region all = {0, NULL};
   for (int t = 0; t < sp->ntargets && rc == 0; ++t) {
     if (!isfinite(oc[t].angle))
@@ -317,6 +333,13 @@ int r2i2_inverse_write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
 done:
   r2i2_region_free(&all);
   return rc;
+}
+
+int r2i2_inverse_write_outputs(const inv_ctx *ic, inv_outcome *oc, double wall)
+{
+  R2I2_CALL(write_designs(ic, oc, wall));
+  R2I2_CALL(plot_history(ic, oc));
+  return write_patterns(ic, oc);
 }
 
 void r2i2_inverse_history_header(const inv_spec *sp, FILE *hist)

@@ -225,19 +225,10 @@ static int read_target_surface(r2i2_reader *rd, r2i2_node *t, const char *path, 
   return 0;
 }
 
-int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
+/* inverse.surface: {grid: [nx, ny], align: rotation | none}, only with objective surface. */
+static int read_surface(r2i2_node *inv, inv_spec *sp)
 {
-  memset(sp, 0, sizeof *sp);
-  r2i2_node *root = r2i2_tree_root(tree);
-  r2i2_node *inv = r2i2_node_get(root, "inverse");
-  if (!inv)
-    return r2i2_reader_fail(root, "inverse", "missing: `r2i2 inverse` needs an inverse section (variables, targets, "
-                            "optimizer; see docs/inverse.md)");
-  R2I2_CALL(r2i2_reader_expect_map(inv, "inverse"));
-  r2i2_reader rd = {tree, NULL};
   int found = 0;
-  R2I2_CALL(r2i2_read_enum(inv, "objective", "inverse.objective", R2I2_OPTIONAL,
-                           (const char *const[]){"angle", "surface", NULL}, &sp->objective, &found));
   sp->align = 1;
   sp->grid[0] = 24;
   sp->grid[1] = 8;
@@ -264,7 +255,12 @@ int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
     }
     R2I2_CALL(r2i2_reader_close_map(sf, "inverse.surface", (const char *const[]){"grid", "align", NULL}));
   }
+  return 0;
+}
 
+/* inverse.variables: a list of free (bounded) and tied variables. */
+static int read_variables(r2i2_tree *tree, r2i2_node *inv, inv_spec *sp)
+{
   r2i2_node *vars = r2i2_node_get(inv, "variables");
   if (!vars)
     return r2i2_reader_fail(inv, "inverse.variables", "missing; expected a list of design variables");
@@ -278,7 +274,12 @@ int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
   }
   if (sp->nfree == 0)
     return r2i2_reader_fail(vars, "inverse.variables", "every variable is tied; at least one must have bounds");
+  return 0;
+}
 
+/* inverse.targets: a list of {name, angle} (objective angle) or {name, surface}. */
+static int read_targets(r2i2_reader *rd, r2i2_node *inv, inv_spec *sp)
+{
   r2i2_node *tg = r2i2_node_get(inv, "targets");
   if (!tg)
     return r2i2_reader_fail(inv, "inverse.targets", "missing; expected a list of {name, angle}");
@@ -303,42 +304,23 @@ int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
     if (sp->objective == INV_OBJ_ANGLE) {
       snprintf(sub, sizeof sub, "%s.angle", path);
       double rad = 0;
-      R2I2_CALL(r2i2_read_quantity(&rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
+      R2I2_CALL(r2i2_read_quantity(rd, tg->items[i], "angle", sub, R2I2_Q_ANGLE, (r2i2_range){0, 2 * M_PI, 0, 0},
                                    R2I2_REQUIRED, &rad, NULL));
       t->angle = rad * 180 / M_PI;
       R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "angle", "start", NULL}));
     } else {
-      R2I2_CALL(read_target_surface(&rd, tg->items[i], path, t));
+      R2I2_CALL(read_target_surface(rd, tg->items[i], path, t));
       R2I2_CALL(r2i2_reader_close_map(tg->items[i], path, (const char *const[]){"name", "surface", "start", NULL}));
     }
     sp->ntargets++;
   }
-  if (sp->nshared > 0) {
-    int n = sp->nshared + sp->ntargets * (sp->nfree - sp->nshared);
-    if (n > R2I2_OPT_MAX_VARS)
-      return r2i2_reader_fail(vars, "inverse.variables",
-                              "the joint search (shared variables) has %d shared + %d targets x %d own = %d "
-                              "variables; at most %d", sp->nshared, sp->ntargets, sp->nfree - sp->nshared, n,
-                              R2I2_OPT_MAX_VARS);
-    if (sp->objective == INV_OBJ_SURFACE)
-      return r2i2_reader_fail(vars, "inverse.variables", "shared variables are for objective angle (several "
-                              "targets); the surface objective has one target");
-  }
-  if (sp->objective == INV_OBJ_SURFACE && sp->ntargets != 1)
-    return r2i2_reader_fail(tg, "inverse.targets",
-                            "objective surface takes one target (the evaluation cache holds one misfit per "
-                            "design), got %d; design each target surface in its own case", sp->ntargets);
-  snprintf(sp->measure, sizeof sp->measure, "membrane.bend_angle.included");
-  R2I2_CALL(r2i2_read_string(inv, "measure", "inverse.measure", R2I2_OPTIONAL, sp->measure, sizeof sp->measure, &found));
-  if (found && sp->objective == INV_OBJ_SURFACE)
-    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
-                            "objective surface measures the normal misfit; measure is for objective angle");
-  if (sp->objective == INV_OBJ_SURFACE)
-    snprintf(sp->measure, sizeof sp->measure, "surface.normal_misfit");
-  if (found && strcmp(sp->measure, "membrane.bend_angle.included") && strcmp(sp->measure, "membrane.bend_angle.deflection"))
-    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
-                            "'%s': expected membrane.bend_angle.included or membrane.bend_angle.deflection", sp->measure);
+  return 0;
+}
 
+/* inverse.optimizer: the basin-hopping settings and the processes at once. */
+static int read_optimizer(r2i2_reader *rd, r2i2_node *inv, inv_spec *sp)
+{
+  int found = 0;
   r2i2_opt_settings *s = &sp->opt;
   r2i2_opt_settings_default(s);
   s->hops = 3;
@@ -367,21 +349,68 @@ int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
     R2I2_CALL(r2i2_read_int(op, "jobs", "inverse.optimizer.jobs", R2I2_OPTIONAL, 1, 256, &v, &found));
     if (found)
       sp->jobs = (int)v;
-    R2I2_CALL(r2i2_read_quantity(&rd, op, "step", "inverse.optimizer.step", R2I2_Q_DIMENSIONLESS,
+    R2I2_CALL(r2i2_read_quantity(rd, op, "step", "inverse.optimizer.step", R2I2_Q_DIMENSIONLESS,
                                  (r2i2_range){0, 1, 1, 0}, R2I2_OPTIONAL, &s->step, NULL));
-    R2I2_CALL(r2i2_read_quantity(&rd, op, "temperature", "inverse.optimizer.temperature", R2I2_Q_DIMENSIONLESS,
+    R2I2_CALL(r2i2_read_quantity(rd, op, "temperature", "inverse.optimizer.temperature", R2I2_Q_DIMENSIONLESS,
                                  R2I2_POSITIVE, R2I2_OPTIONAL, &s->temperature, NULL));
-    R2I2_CALL(r2i2_read_quantity(&rd, op, "target_accept", "inverse.optimizer.target_accept", R2I2_Q_DIMENSIONLESS,
+    R2I2_CALL(r2i2_read_quantity(rd, op, "target_accept", "inverse.optimizer.target_accept", R2I2_Q_DIMENSIONLESS,
                                  (r2i2_range){0, 1, 1, 1}, R2I2_OPTIONAL, &s->target_accept, NULL));
     double tol = sp->tolerance * M_PI / 180;
-    R2I2_CALL(r2i2_read_quantity(&rd, op, "tolerance", "inverse.optimizer.tolerance", R2I2_Q_ANGLE, R2I2_NONNEG,
+    R2I2_CALL(r2i2_read_quantity(rd, op, "tolerance", "inverse.optimizer.tolerance", R2I2_Q_ANGLE, R2I2_NONNEG,
                                  R2I2_OPTIONAL, &tol, NULL));
     sp->tolerance = tol * 180 / M_PI;
     R2I2_CALL(r2i2_reader_close_map(op, "inverse.optimizer",
                                     (const char *const[]){"seed", "hops", "step", "temperature", "budget", "tolerance",
                                                           "jobs", "local_iterations", "target_accept", NULL}));
   }
-  s->ftol = sp->tolerance * sp->tolerance;
+  return 0;
+}
+
+int r2i2_inverse_read_spec(r2i2_tree *tree, inv_spec *sp)
+{
+  memset(sp, 0, sizeof *sp);
+  r2i2_node *root = r2i2_tree_root(tree);
+  r2i2_node *inv = r2i2_node_get(root, "inverse");
+  if (!inv)
+    return r2i2_reader_fail(root, "inverse", "missing: `r2i2 inverse` needs an inverse section (variables, targets, "
+                            "optimizer; see docs/inverse.md)");
+  R2I2_CALL(r2i2_reader_expect_map(inv, "inverse"));
+  r2i2_reader rd = {tree, NULL};
+  int found = 0;
+  R2I2_CALL(r2i2_read_enum(inv, "objective", "inverse.objective", R2I2_OPTIONAL,
+                           (const char *const[]){"angle", "surface", NULL}, &sp->objective, &found));
+  R2I2_CALL(read_surface(inv, sp));
+  R2I2_CALL(read_variables(tree, inv, sp));
+  R2I2_CALL(read_targets(&rd, inv, sp));
+  r2i2_node *vars = r2i2_node_get(inv, "variables"), *tg = r2i2_node_get(inv, "targets");
+  if (sp->nshared > 0) {
+    int n = sp->nshared + sp->ntargets * (sp->nfree - sp->nshared);
+    if (n > R2I2_OPT_MAX_VARS)
+      return r2i2_reader_fail(vars, "inverse.variables",
+                              "the joint search (shared variables) has %d shared + %d targets x %d own = %d "
+                              "variables; at most %d", sp->nshared, sp->ntargets, sp->nfree - sp->nshared, n,
+                              R2I2_OPT_MAX_VARS);
+    if (sp->objective == INV_OBJ_SURFACE)
+      return r2i2_reader_fail(vars, "inverse.variables", "shared variables are for objective angle (several "
+                              "targets); the surface objective has one target");
+  }
+  if (sp->objective == INV_OBJ_SURFACE && sp->ntargets != 1)
+    return r2i2_reader_fail(tg, "inverse.targets",
+                            "objective surface takes one target (the evaluation cache holds one misfit per "
+                            "design), got %d; design each target surface in its own case", sp->ntargets);
+  snprintf(sp->measure, sizeof sp->measure, "membrane.bend_angle.included");
+  R2I2_CALL(r2i2_read_string(inv, "measure", "inverse.measure", R2I2_OPTIONAL, sp->measure, sizeof sp->measure, &found));
+  if (found && sp->objective == INV_OBJ_SURFACE)
+    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
+                            "objective surface measures the normal misfit; measure is for objective angle");
+  if (sp->objective == INV_OBJ_SURFACE)
+    snprintf(sp->measure, sizeof sp->measure, "surface.normal_misfit");
+  if (found && strcmp(sp->measure, "membrane.bend_angle.included") && strcmp(sp->measure, "membrane.bend_angle.deflection"))
+    return r2i2_reader_fail(r2i2_node_get(inv, "measure"), "inverse.measure",
+                            "'%s': expected membrane.bend_angle.included or membrane.bend_angle.deflection", sp->measure);
+
+  R2I2_CALL(read_optimizer(&rd, inv, sp));
+  sp->opt.ftol = sp->tolerance * sp->tolerance;
   R2I2_CALL(r2i2_reader_close_map(inv, "inverse",
                                   (const char *const[]){"variables", "targets", "measure", "objective", "surface", "optimizer",
                                                         NULL}));
