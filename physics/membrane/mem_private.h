@@ -35,7 +35,10 @@ typedef struct {
 } mem_hinge;
 
 struct r2i2_mem {
+  /* the problem as given to create, its arrays pointing into `copies` (create copies
+   * what it keeps; inlet and cover are NULL: read by create only) */
   r2i2_mem_problem p;
+  void *copies;
   r2i2_mem_law law;
   int nn, ndof, single;
   int *top, *bot;                  /* planar node -> dof */

@@ -43,6 +43,7 @@ void r2i2_mem_destroy(r2i2_mem **mp)
   r2i2_coh_free(&m->coh);
   free(m->coh_new);
   free(m->fp);
+  free(m->copies);
   free(m);
   *mp = NULL;
 }
@@ -682,6 +683,38 @@ void r2i2_mem_chamber_get(const r2i2_mem *m, int c, r2i2_mem_chamber *out)
                             m->ch.area[c]};
 }
 
+/* bytes of src (NULL: none) copied to *block, which moves on; the copy, or NULL */
+static const void *copy_into(char **block, const void *src, size_t bytes)
+{
+  if (!src)
+    return NULL;
+  void *dst = memcpy(*block, src, bytes);
+  *block += bytes;
+  return dst;
+}
+
+/* m->p's arrays pointed at copies in one block (doubles, then ints, then bytes, so each
+ * piece is aligned for its type): the caller's arrays need not outlive create. */
+static int copy_arrays(r2i2_mem *m)
+{
+  r2i2_mem_problem *p = &m->p;
+  size_t nn = (size_t)p->nnodes, nt = (size_t)p->ntri;
+  size_t total = (2 + (p->coh_gc ? 1 : 0) + (p->coh_smax ? 1 : 0)) * nn * sizeof(double) + 3 * nt * sizeof(int) +
+                 (p->sealed ? nt : 0) + (p->fused ? nn : 0) + (p->clamped ? nn : 0) + (p->cohesive ? nt : 0);
+  char *block = malloc(total);
+  R2I2_CHECK(block, R2I2_MEMORY, "cannot copy the membrane mesh (%d nodes, %d triangles)", p->nnodes, p->ntri);
+  m->copies = block;
+  p->xy = copy_into(&block, p->xy, 2 * nn * sizeof(double));
+  p->coh_gc = copy_into(&block, p->coh_gc, nn * sizeof(double));
+  p->coh_smax = copy_into(&block, p->coh_smax, nn * sizeof(double));
+  p->tri = copy_into(&block, p->tri, 3 * nt * sizeof(int));
+  p->sealed = copy_into(&block, p->sealed, nt);
+  p->fused = copy_into(&block, p->fused, nn);
+  p->clamped = copy_into(&block, p->clamped, nn);
+  p->cohesive = copy_into(&block, p->cohesive, nt);
+  return 0;
+}
+
 int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
 {
   *out = NULL;
@@ -699,10 +732,15 @@ int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **out)
   m->p = *p;
   if (m->p.set.threads < 1)
     m->p.set.threads = 1;
+  int rc = copy_arrays(m);
+  if (rc < 0) {
+    free(m);
+    return rc;
+  }
   r2i2_mem_simd(m, 1);
-  int rc = build(m);
-  m->p.inlet = NULL; /* read by build only; the caller's arrays need not outlive create */
-  m->p.cover = NULL;
+  rc = build(m);
+  m->p.inlet = NULL; /* read by build only (then the chambers' state, r2i2_mem_set_inlet) */
+  m->p.cover = NULL; /* read by build only: in the element stiffnesses and masses */
   if (rc < 0) {
     r2i2_mem_destroy(&m);
     return rc;

@@ -87,6 +87,10 @@ typedef struct {
 
 typedef struct r2i2_mem r2i2_mem;
 
+/* Build the solver for problem p. Nothing of p is borrowed: the arrays the solver reads
+ * later (xy, tri, sealed, fused, clamped, cohesive, coh_gc, coh_smax) are copied, and
+ * inlet and cover are read here only (the inlet then is the chambers' state, changed by
+ * r2i2_mem_set_inlet), so the caller may free or reuse its arrays once this returns. */
 int r2i2_mem_create(const r2i2_mem_problem *p, r2i2_mem **m);
 void r2i2_mem_destroy(r2i2_mem **m);
 
