@@ -375,7 +375,10 @@ static int build(r2i2_mem *m)
         m->ciso[c] = CH_EMPTY;
   }
   unsigned char *fz = calloc((size_t)nn, 1);
-  R2I2_CHECK(m->top && m->bot && fz, R2I2_MEMORY, "cannot allocate %d node maps", nn);
+  if (!m->top || !m->bot || !fz) { /* top and bot are the solver's (destroy frees them), fz is build's */
+    free(fz);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d node maps", nn);
+  }
   for (int t = 0; t < nt; ++t)
     if (m->ch.of_tri[t] >= 0 && m->ciso[m->ch.of_tri[t]] == CH_EMPTY)
       for (int a = 0; a < 3; ++a)
