@@ -6,7 +6,7 @@ s of degree D is fitted to the minimax relative error of atan on [0, 1/4] by Law
 iteratively reweighted least squares on 400 Chebyshev nodes in u; the reference s(u) is
 its alternating Taylor series sum (-u)^n / (2n + 3) to n = 60 (no cancellation). Prints the
 coefficients (lowest first) and the largest relative error of the evaluation in double
-precision (Horner, and Estrin's scheme for degree 6 as the kernel has it since session 6;
+precision (Horner, and Estrin's scheme for degree 6 as the kernel has it;
 no FMA) on 200 000 points, with the Taylor series to t^19 it replaced for comparison.
 
     /usr/bin/python3 scripts/atan-fit.py [DEGREE]   (default 6)

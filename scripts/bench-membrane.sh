@@ -15,12 +15,12 @@
 # continuation: the 28x28 bend angle with and without load continuation
 #           (solver.membrane.increments 1 / 10) at three meshes, then the imperfection
 #           and mass scaling with continuation
-# session3: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence,
-#           session 3"): increments 5 and 20 against 10, mass scaling off, the finest mesh
+# session3: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence
+#           with load continuation"): increments 5 and 20 against 10, mass scaling off, the finest mesh
 #           1/0.5 mm, uniform meshes, and the alternative bend measures of each final state
 #           (scripts/bend-measures.py; several CPU hours in all)
-# session4: why the 28x28 angle depends on the increments (docs/membrane.md, "Convergence,
-#           session 4"): tighter tolerances at N = 10, N = 40, and the ramp time per
+# session4: why the 28x28 angle depends on the increments (docs/membrane.md, "Convergence:
+#           tolerance, increments and ramp time"): tighter tolerances at N = 10, N = 40, and the ramp time per
 #           increment at N = 1, 5, 10, 20 on four meshes; prints the potential energy
 #           U + U_b - p V of each final state (about an hour of CPU in all)
 # walltime: wall time to the converged 28x28 bend angle: the cheapest setting within 0.5 deg
@@ -29,7 +29,7 @@
 #           (default 3), the whole `r2i2 run` timed; medians. BENCH_REFERENCE=1 also runs
 #           the checks behind it (about 25 min of CPU): the same mesh with a 160 ms ramp
 #           (the path is settled) and the finest mesh, 0.5 / 0.25 mm with 80 ms, and prints
-#           the differences (docs/performance.md, "Session 6")
+#           the differences (docs/performance.md, "The explicit solver's force pass")
 # sweep:    28x28 bend angle against seal thickness t = 1..5 mm (the trace width) on the
 #           converged setting, with `r2i2 sweep` (CSV and PNG copied to the current folder;
 #           about 4 min on two cores; SWEEP_RAMPS="50 ms,80 ms" also runs the slower ramp)
@@ -151,7 +151,7 @@ continuation() {
 
 session3() {
   make_case v28 28x28-sealed
-  echo "## 28x28 bend-angle convergence, session 3 (1 thread; continuation N = 10 unless N says)"
+  echo "## 28x28 bend-angle convergence with load continuation (1 thread; continuation N = 10 unless N says)"
   echo "| size_max / size_min | N | mass scaling | elements | steps | added mass | membrane CPU s | converged | included deg | deflection deg | twist deg | volume m3 | energy balance | arm-axis included deg |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for s in "3 1 10 1" "3 1 5 1" "3 1 20 1" "3 1 10 0" "2 0.75 10 1" "2 0.75 20 1" "1.5 0.5 10 1" "1 0.5 10 1" \
@@ -168,7 +168,7 @@ session3() {
 
 session4() {
   make_case w28 28x28-sealed
-  echo "## 28x28 bend angle: tolerance, increments and ramp time, session 4 (1 thread)"
+  echo "## 28x28 bend angle: tolerance, increments and ramp time (1 thread)"
   echo "| size_max / size_min | N | residual_tol / energy_tol | ramp_time | steps | membrane CPU s | converged | included deg | arm-axis included deg | twist deg | volume m3 | U J | U_b J | U + U_b - p V J |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   # mesh S / s, N, residual_tol, energy_tol, ramp_time (ms); the potential uses p = 15 kPa

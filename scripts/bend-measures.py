@@ -2,7 +2,7 @@
 """Alternative bend measures of an inflated actuator from fields.h5 (the last output
 step's mid-surface `displacement` and `/mesh/coordinates`, `/mesh/topology`), to test how
 much of a bend-angle difference is in the geometry and how much in the measure
-(docs/membrane.md, "Mesh convergence, session 3"). Pure Python + the h5dump/h5ls tools
+(docs/membrane.md, "Mesh convergence with load continuation"). Pure Python + the h5dump/h5ls tools
 (no numpy/h5py on the build machines).
 
     scripts/bend-measures.py RUN_DIR_OR_FIELDS_H5 ...

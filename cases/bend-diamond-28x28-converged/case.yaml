@@ -5,7 +5,7 @@ description: >
   seal band of spans a x b = 28 x 28 mm and trace width 3 mm at its centre, taken
   as already sealed, inflated to 15 kPa until the membrane is at rest. The seal
   buckles the inflated actuator and it bends. This is the cheapest mesh whose bend
-  angle is within 0.5 deg of the finest mesh run (docs/membrane.md, "Session 6: the
+  angle is within 0.5 deg of the finest mesh run (docs/membrane.md, "The
   cheapest converged mesh"). It runs on the quasi-static solver with one coarse
   level, the cheaper of the two methods for this answer (97.2466 deg, about 30 s;
   the explicit slow load, --set solver.membrane.method=explicit, gives 97.2450 deg

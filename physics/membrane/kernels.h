@@ -119,12 +119,12 @@ static inline double r2i2_mem_dot(const double a[3], const double b[3])
  * |y| <= 0.25 x) and the library otherwise. */
 /* atan(t) = t (1 - t^2 s(t^2)) for |t| <= 1/4, s a degree-6 polynomial in t^2 fitted to
  * the minimax relative error of atan (scripts/atan-fit.py: 1.0e-15 at most over [0, 1/4],
- * against 4.2e-14 for the Taylor series to t^19 used before session 4, which took 8
- * steps and a division): shared by the scalar and the lane kernels so that both do the
+ * against 4.2e-14 for the Taylor series to t^19, which takes 8 steps and a division):
+ * shared by the scalar and the lane kernels so that both do the
  * same operations. */
 /* Estrin's scheme: the pairs and the powers are independent, so the chain from t2 to s is 3
  * multiply-adds deep instead of Horner's 6 (the hinge kernel is latency-bound on it:
- * docs/performance.md, session 6). A macro, so that the scalar and the vector kernels do
+ * docs/performance.md, "The explicit solver's force pass"). A macro, so that the scalar and the vector kernels do
  * the same operations: t2, its square u2 and u4 = u2^2, doubles or vectors of doubles. */
 #define R2I2_MEM_ATAN_SERIES(t2, u2, u4)                                                                  \
   ((0.33333333333263604 + -0.19999999974345312 * (t2)) + (0.1428571096360252 + -0.11110904266733018 * (t2)) * (u2) + \

@@ -24,7 +24,7 @@ typedef struct {
 int r2i2_mem_bend_measure(int nnodes, const double *xy, const double *mid, r2i2_bend_measure *b);
 
 /* The arm-axis bend measure (an additional, wrinkle-robust definition of the same
- * angle; docs/membrane.md, "Mesh convergence, session 3"). Each arm's direction is the
+ * angle; docs/membrane.md, "Mesh convergence with load continuation"). Each arm's direction is the
  * area-weighted least-squares slope of the mid-surface position with respect to the
  * reference axial coordinate over the whole width of the same bands as above,
  *   a = sum_i w_i (X_i - Xbar) (m_i - mbar) / |...|,

@@ -150,7 +150,8 @@ static void peel(int nx)
   /* at least G_c per damaged area; the viscous excess depends on the dynamic path of the
    * opening, which round-off alone moves: the same run with the elements summed in four
    * different orders (the plain and the cache-aware numbering, each also reversed) gave
-   * 1.152, 1.155, 1.204 and 1.219 (docs/performance.md, session 4), hence the bound 1.25 */
+   * 1.152, 1.155, 1.204 and 1.219 (docs/performance.md, "The explicit solver's force
+   * pass"), hence the bound 1.25 */
   CHECK(e.cohesive_dissipated >= 0.99 * Gc * area && e.cohesive_dissipated <= 1.25 * Gc * area);
   free(d);
   free(gc);

@@ -3,7 +3,7 @@ cases/bend-diamond-28x28-converged --set solver.membrane.method=explicit` (1 / 0
 50 ms ramp, 2 threads; about 55 s; the case itself runs the quasi-static solver, which
 test_membrane_converged_quasistatic checks against this answer) must land within the issue's 0.5 deg of the
 finest mesh run, 0.5 / 0.25 mm with an 80 ms ramp: 97.4589 deg included, 96.8398 deg on the
-arm axis (docs/membrane.md, "Session 6: the cheapest converged mesh"; that run takes 10 min
+arm axis (docs/membrane.md, "The cheapest converged mesh"; that run takes 10 min
 of CPU, so its numbers are the reference here, not rerun). The case's own mesh error is
 0.21 deg (0.27 deg on the arm axis), so a change that lowers its answer by more than about
 0.23 deg (or raises it by more than about 0.7 deg) fails. Also: the relaxation converged, pressure work = strain + bending + kinetic +
