@@ -174,8 +174,16 @@ static int run_points(const char *case_dir, const r2i2_sweep_opts *o, const char
   return r2i2_sweep_points(case_dir, np, pts, &so, log, status, rep);
 }
 
-int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_sweep_opts *o, r2i2_log *log,
-                        r2i2_sweep_report *rep)
+/* The study's per-drive texts and values (about 94 kB for MAX_DRIVES): one allocation a
+ * study, not function-static storage. */
+typedef struct {
+  char sets[MAX_DRIVES][4][200]; /* each point's overrides */
+  double y[NQ][MAX_DRIVES];      /* the table's quantities per drive */
+  char why[MAX_DRIVES][600];     /* a failed or incomplete point's reason */
+} cooldown_work;
+
+static int cooldown_study(const char *case_dir, const char *drives, const r2i2_sweep_opts *o, r2i2_log *log,
+                          r2i2_sweep_report *rep, cooldown_work *w)
 {
   cooldown_plan p;
   R2I2_CALL(plan_study(case_dir, o, log, &p));
@@ -184,7 +192,7 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   char unit[8];
   int np = 0;
   R2I2_CALL(expand_drives(drives, x, &kind, unit, &np));
-  static char sets[MAX_DRIVES][4][200];
+  char(*sets)[4][200] = w->sets;
   for (int k = 0; k < np; ++k) {
     snprintf(sets[k][0], sizeof sets[k][0], "stages[%d].heaters.%s=%.17g %s", p.heat, p.heater_name, x[k], unit);
     snprintf(sets[k][1], sizeof sets[k][1], "%s", p.stop);
@@ -219,8 +227,8 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   /* the seal's own times when the case runs the seal (transient points) */
   snprintf(keys[6], sizeof keys[6], "seal.formation.set_after_power_off");
   snprintf(keys[7], sizeof keys[7], "seal.formation.total");
-  static double y[NQ][MAX_DRIVES];
-  static char why[MAX_DRIVES][600];
+  double(*y)[MAX_DRIVES] = w->y;
+  char(*why)[600] = w->why;
   int nbad = 0;
   for (int k = 0; k < np; ++k) {
     why[k][0] = 0;
@@ -330,4 +338,14 @@ int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_swe
   R2I2_CHECK(nbad == 0, R2I2_NUMERIC, "study cooldown: %d of %d drive values failed (marked in the table, %s/study-cooldown/"
              "cooldown.csv and the plot)", nbad, np, case_dir);
   return 0;
+}
+
+int r2i2_study_cooldown(const char *case_dir, const char *drives, const r2i2_sweep_opts *o, r2i2_log *log,
+                        r2i2_sweep_report *rep)
+{
+  cooldown_work *w = calloc(1, sizeof *w);
+  R2I2_CHECK(w, R2I2_MEMORY, "cannot allocate the cool-down study");
+  int rc = cooldown_study(case_dir, drives, o, log, rep, w);
+  free(w);
+  return rc;
 }
