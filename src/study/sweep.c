@@ -556,6 +556,91 @@ static int plot_reports(const char *case_dir, const sweep_grid *g, int npoints, 
   return rc;
 }
 
+/* --report keys that no point's summary has (r2i2 sweep only): an error naming the
+ * closest key there is. */
+static int check_report_keys(int npoints, const r2i2_scalar_list *lists, int first, const r2i2_sweep_opts *o,
+                             const r2i2_sweep_report *rep)
+{
+  int rc = 0;
+  for (int r = 0; o->strict_report && r < o->nreport && rc == 0; ++r) {
+    int seen = 0;
+    for (int k = 0; k < npoints && !seen; ++k)
+      seen = r2i2_scalar_find(&lists[k], o->report[r]) != NULL;
+    if (seen || first < 0)
+      continue; /* no point succeeded: the failures say why */
+    const char **keys = malloc((size_t)(lists[first].n + 1) * sizeof *keys);
+    R2I2_CHECK(keys, R2I2_MEMORY, "cannot allocate the report keys");
+    for (int i = 0; i < lists[first].n; ++i)
+      keys[i] = lists[first].items[i].key;
+    keys[lists[first].n] = NULL;
+    const char *guess = r2i2_closest_key(o->report[r], keys);
+    char mean[300] = "";
+    if (guess)
+      snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);
+    rc = r2i2_error_set(R2I2_USAGE, __FILE__, __LINE__, __func__,
+                        "--report '%s': no point's summary.json has this key%s; the keys there are the columns "
+                        "of %s",
+                        o->report[r], mean, rep->table);
+    free(keys);
+  }
+  return rc;
+}
+
+/* The plots of an earlier sweep's report keys are stale beside this table: removed. */
+static void remove_stale_plots(const char *case_dir, const r2i2_sweep_opts *o)
+{
+  char sdir[1300];
+  snprintf(sdir, sizeof sdir, "%s/%s", case_dir, folder_of(o));
+  DIR *d = opendir(sdir);
+  for (struct dirent *e; d && (e = readdir(d));) {
+    size_t len = strlen(e->d_name);
+    if (strncmp(e->d_name, "sweep_", 6) || len < 10 || strcmp(e->d_name + len - 4, ".png"))
+      continue;
+    int current = 0;
+    for (int r = 0; r < o->nreport && !current; ++r) {
+      char name[220];
+      report_png_name(o->report[r], name, sizeof name);
+      current = !strcmp(name, e->d_name);
+    }
+    if (!current) {
+      char path[1600];
+      snprintf(path, sizeof path, "%s/%s", sdir, e->d_name);
+      unlink(path);
+    }
+  }
+  if (d)
+    closedir(d);
+}
+
+/* stdout: the reported keys per point. */
+static void print_table(const sweep_grid *g, int npoints, const int *status, const r2i2_scalar_list *lists,
+                        const r2i2_sweep_opts *o)
+{
+  printf("%-6s", "point");
+  for (int j = 0; j < g->nparams; ++j)
+    printf("  %-18s", g->p[j].key);
+  for (int r = 0; r < o->nreport; ++r)
+    printf("  %-22s", o->report[r]);
+  printf("\n");
+  for (int k = 0; k < npoints; ++k) {
+    printf("%-6d", k);
+    for (int j = 0; j < g->nparams; ++j)
+      printf("  %-18s", g->p[j].values[value_index(g, k, j)]);
+    for (int r = 0; r < o->nreport; ++r) {
+      const r2i2_scalar *x = r2i2_scalar_find(&lists[k], o->report[r]);
+      char cell[64];
+      if (status[k])
+        snprintf(cell, sizeof cell, "failed (exit %d)", status[k]);
+      else if (x)
+        snprintf(cell, sizeof cell, "%.6g %s", x->value, x->unit);
+      else
+        snprintf(cell, sizeof cell, "-");
+      printf("  %-22s", cell);
+    }
+    printf("\n");
+  }
+}
+
 static int write_table(const char *case_dir, const sweep_grid *g, int npoints, const int *status,
                        const r2i2_sweep_opts *o, r2i2_sweep_report *rep)
 {
@@ -596,78 +681,9 @@ static int write_table(const char *case_dir, const sweep_grid *g, int npoints, c
   }
   R2I2_CHECK_GOTO(rc, done, fclose(f) == 0, R2I2_IO, "cannot write '%s'", rep->table);
 
-  /* a report key that no point has: say so, with the closest key there is */
-  for (int r = 0; o->strict_report && r < o->nreport && rc == 0; ++r) {
-    int seen = 0;
-    for (int k = 0; k < npoints && !seen; ++k)
-      seen = r2i2_scalar_find(&lists[k], o->report[r]) != NULL;
-    if (seen || first < 0)
-      continue; /* no point succeeded: the failures say why */
-    const char **keys = malloc((size_t)(lists[first].n + 1) * sizeof *keys);
-    R2I2_CHECK_GOTO(rc, done, keys, R2I2_MEMORY, "cannot allocate the report keys");
-    for (int i = 0; i < lists[first].n; ++i)
-      keys[i] = lists[first].items[i].key;
-    keys[lists[first].n] = NULL;
-    const char *guess = r2i2_closest_key(o->report[r], keys);
-    char mean[300] = "";
-    if (guess)
-      snprintf(mean, sizeof mean, " (did you mean '%s'?)", guess);
-    rc = r2i2_error_set(R2I2_USAGE, __FILE__, __LINE__, __func__,
-                        "--report '%s': no point's summary.json has this key%s; the keys there are the columns "
-                        "of %s",
-                        o->report[r], mean, rep->table);
-    free(keys);
-  }
-  if (rc < 0)
-    goto done;
-
-  /* plots of an earlier sweep's report keys are stale beside this table */
-  char sdir[1300];
-  snprintf(sdir, sizeof sdir, "%s/%s", case_dir, folder_of(o));
-  DIR *d = opendir(sdir);
-  for (struct dirent *e; d && (e = readdir(d));) {
-    size_t len = strlen(e->d_name);
-    if (strncmp(e->d_name, "sweep_", 6) || len < 10 || strcmp(e->d_name + len - 4, ".png"))
-      continue;
-    int current = 0;
-    for (int r = 0; r < o->nreport && !current; ++r) {
-      char name[220];
-      report_png_name(o->report[r], name, sizeof name);
-      current = !strcmp(name, e->d_name);
-    }
-    if (!current) {
-      char path[1600];
-      snprintf(path, sizeof path, "%s/%s", sdir, e->d_name);
-      unlink(path);
-    }
-  }
-  if (d)
-    closedir(d);
-
-  /* stdout: the reported keys per point */
-  printf("%-6s", "point");
-  for (int j = 0; j < g->nparams; ++j)
-    printf("  %-18s", g->p[j].key);
-  for (int r = 0; r < o->nreport; ++r)
-    printf("  %-22s", o->report[r]);
-  printf("\n");
-  for (int k = 0; k < npoints; ++k) {
-    printf("%-6d", k);
-    for (int j = 0; j < g->nparams; ++j)
-      printf("  %-18s", g->p[j].values[value_index(g, k, j)]);
-    for (int r = 0; r < o->nreport; ++r) {
-      const r2i2_scalar *x = r2i2_scalar_find(&lists[k], o->report[r]);
-      char cell[64];
-      if (status[k])
-        snprintf(cell, sizeof cell, "failed (exit %d)", status[k]);
-      else if (x)
-        snprintf(cell, sizeof cell, "%.6g %s", x->value, x->unit);
-      else
-        snprintf(cell, sizeof cell, "-");
-      printf("  %-22s", cell);
-    }
-    printf("\n");
-  }
+  R2I2_CALL_GOTO(rc, done, check_report_keys(npoints, lists, first, o, rep));
+  remove_stale_plots(case_dir, o);
+  print_table(g, npoints, status, lists, o);
 
   /* one parameter with values that have units: plot each reported key against it */
   if (g->nparams == 1 && o->nreport > 0)
