@@ -17,6 +17,7 @@
 #include "io/results.h"
 #include "plot/plot.h"
 #include "scene/checkpoint.h"
+#include "scene/meshcache.h"
 #include "scene/progress.h"
 
 struct r2i2_scene {
@@ -309,72 +310,6 @@ typedef struct {
  * own errors, its logger has no callback), so when the caller can ask for a stop the
  * meshing runs in a child process that sends the mesh back through a pipe; the parent
  * checks the stop flag every 50 ms and kills the child when it is set. */
-static int mesh_put(r2i2_ckpt_out *o, const r2i2_mesh *m)
-{
-  int64_t head[5] = {m->nnodes, m->ntri, m->nelec, m->nelec ? m->elec_ptr[m->nelec] : 0, m->nedges};
-  R2I2_CALL(r2i2_ckpt_put(o, head, sizeof head));
-  double q[3] = {m->min_angle, m->h_min, m->h_max};
-  R2I2_CALL(r2i2_ckpt_put(o, q, sizeof q));
-  R2I2_CALL(r2i2_ckpt_put(o, m->xy, 2 * (size_t)m->nnodes * sizeof(double)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->tri, 3 * (size_t)m->ntri * sizeof(int)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->region, (size_t)m->ntri * sizeof(unsigned)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->heater_top, (size_t)m->ntri * sizeof(int)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->heater_bottom, (size_t)m->ntri * sizeof(int)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->seal, (size_t)m->ntri * sizeof(int)));
-  if (m->elec_ptr)
-    R2I2_CALL(r2i2_ckpt_put(o, m->elec_ptr, (size_t)(m->nelec + 1) * sizeof(int)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->elec_nodes, (size_t)head[3] * sizeof(int)));
-  R2I2_CALL(r2i2_ckpt_put(o, m->elec_heater, (size_t)m->nelec * sizeof(int)));
-  return r2i2_ckpt_put(o, m->edges, 2 * (size_t)m->nedges * sizeof(int));
-}
-
-static int mesh_get_array(r2i2_ckpt_in *in, void **p, size_t n, const char *what)
-{
-  *p = malloc(n ? n : 1);
-  R2I2_CHECK(*p, R2I2_MEMORY, "cannot allocate the mesh's %s (%zu bytes)", what, n);
-  return r2i2_ckpt_get(in, *p, n, what);
-}
-
-static int mesh_get(r2i2_ckpt_in *in, r2i2_mesh **out)
-{
-  int64_t head[5];
-  double q[3];
-  R2I2_CALL(r2i2_ckpt_get(in, head, sizeof head, "the mesh sizes"));
-  R2I2_CALL(r2i2_ckpt_get(in, q, sizeof q, "the mesh quality"));
-  R2I2_CHECK(head[0] > 0 && head[1] > 0 && head[2] >= 0 && head[3] >= 0 && head[4] >= 0 && head[0] < INT32_MAX &&
-                 head[1] < INT32_MAX && head[3] < INT32_MAX && head[4] < INT32_MAX,
-             R2I2_INTERNAL, "the meshing process sent a bad mesh header");
-  r2i2_mesh *m = calloc(1, sizeof *m);
-  R2I2_CHECK(m, R2I2_MEMORY, "cannot allocate a mesh");
-  m->nnodes = (int)head[0];
-  m->ntri = (int)head[1];
-  m->nelec = (int)head[2];
-  m->nedges = (int)head[4];
-  m->min_angle = q[0];
-  m->h_min = q[1];
-  m->h_max = q[2];
-  size_t nt = (size_t)m->ntri;
-  int rc = 0;
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->xy, 2 * (size_t)m->nnodes * sizeof(double), "nodes"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->tri, 3 * nt * sizeof(int), "triangles"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->region, nt * sizeof(unsigned), "regions"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->heater_top, nt * sizeof(int), "heater tags"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->heater_bottom, nt * sizeof(int), "heater tags"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->seal, nt * sizeof(int), "seal tags"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_ptr, (size_t)(m->nelec + 1) * sizeof(int),
-                                          "electrodes"));
-  if (m->nelec == 0)
-    m->elec_ptr[0] = 0;
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_nodes, (size_t)head[3] * sizeof(int), "electrodes"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->elec_heater, (size_t)m->nelec * sizeof(int), "electrodes"));
-  R2I2_CALL_GOTO(rc, fail, mesh_get_array(in, (void **)&m->edges, 2 * (size_t)m->nedges * sizeof(int), "edges"));
-  *out = m;
-  return 0;
-fail:
-  r2i2_mesh_destroy(&m);
-  return rc;
-}
-
 static void write_all(int fd, const void *data, size_t n)
 {
   const char *p = data;
@@ -406,7 +341,7 @@ static _Noreturn void mesh_child(int fd, pid_t parent, const r2i2_case *c, const
   r2i2_ckpt_out o = {0};
   int64_t rc = r2i2_mesh_generate(&c->layout, mo, log, &m);
   if (rc == 0)
-    rc = mesh_put(&o, m);
+    rc = r2i2_mesh_bytes_put(&o, m);
   if (rc < 0) {
     const char *msg = r2i2_error_message();
     int64_t len = (int64_t)strlen(msg);
@@ -451,10 +386,40 @@ static int generate_mesh(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_
   return mesh_in_child(s, o, &d, log, out, &died);
 }
 
+/* generate_mesh through the run's mesh cache, when it has one: a hit logs what the
+ * mesher would have (the sizes, the quality warning) and where the mesh came from; a
+ * mesh that cannot be kept there is a warning, not a failed run. */
+static int cached_mesh(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, r2i2_log *log,
+                       r2i2_mesh **out)
+{
+  const char *dir = o ? o->mesh_cache : NULL;
+  if (!dir)
+    return generate_mesh(s, o, mo, log, out);
+  char file[4200];
+  r2i2_mesh_cache_find(dir, &s->c->layout, mo, out, file, sizeof file);
+  if (*out) {
+    const r2i2_mesh *m = *out;
+    r2i2_log_info(log, "mesh: %d triangles, %d nodes, %d embedded edges, smallest angle %.1f deg, edges %.3g to %.3g "
+                       "mm (from the mesh cache: %s)",
+                  m->ntri, m->nnodes, m->nedges, m->min_angle, m->h_min * 1e3, m->h_max * 1e3, file);
+    if (m->min_angle < mo->min_angle_warn)
+      r2i2_log_warn(log, "mesh: smallest triangle angle %.1f deg is below %.1f deg; accuracy may suffer near it (try "
+                         "a smaller size_min or a longer grading)",
+                    m->min_angle, mo->min_angle_warn);
+    return 0;
+  }
+  R2I2_CALL(generate_mesh(s, o, mo, log, out));
+  if (r2i2_mesh_cache_store(dir, &s->c->layout, mo, *out) < 0) {
+    r2i2_log_warn(s->log, "mesh: not kept in the mesh cache: %s", r2i2_error_message());
+    r2i2_error_clear();
+  }
+  return 0;
+}
+
 int r2i2_scene_mesh_layout(r2i2_scene *s, const r2i2_mesh_opts *mo, r2i2_mesh **out)
 {
   *out = NULL;
-  return generate_mesh(s, s->o, mo, NULL, out);
+  return cached_mesh(s, s->o, mo, NULL, out);
 }
 
 static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_opts *mo, r2i2_log *log,
@@ -556,7 +521,7 @@ static int mesh_in_child(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_
     else if (rc == 0 && crc < 0)
       rc = r2i2_error_set((int)crc, __FILE__, __LINE__, __func__, "%.*s", (int)len, (const char *)in.p + in.pos);
     else if (rc == 0)
-      rc = mesh_get(&in, out);
+      rc = r2i2_mesh_bytes_get(&in, out);
   }
   r2i2_ckpt_out_free(&buf);
   return rc;
@@ -958,7 +923,7 @@ int r2i2_scene_run(const r2i2_case *c, r2i2_log *log, const r2i2_run_opts *o, r2
 
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "before meshing"));
   double tm = r2i2_wall_time();
-  R2I2_CALL_GOTO(rc, fail, generate_mesh(&s, o, &s.c->mesh, s.log, &s.mesh));
+  R2I2_CALL_GOTO(rc, fail, cached_mesh(&s, o, &s.c->mesh, s.log, &s.mesh));
   R2I2_CALL_GOTO(rc, fail, check_stop(o, "after meshing"));
   R2I2_CALL_GOTO(rc, fail, r2i2_summary_number(s.summary, "mesh.wall_time", r2i2_wall_time() - tm, "s"));
   rep->nodes = s.mesh->nnodes;

@@ -26,6 +26,9 @@ typedef struct {
   int all_physics;
   /* 1: continue from the checkpoint in results.failed/ (`r2i2 run CASE --restart`). */
   int restart;
+  /* Folder of meshes reused by runs of the same layout and mesh options (scene/meshcache.h;
+   * NULL: mesh every run). Sweeps and studies give their points one. */
+  const char *mesh_cache;
 } r2i2_run_opts;
 
 /* What a run did, for the caller's report. */

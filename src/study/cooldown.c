@@ -171,6 +171,9 @@ static int run_points(const char *case_dir, const r2i2_sweep_opts *o, const char
   r2i2_sweep_opts so = *o;
   so.folder = folder;
   so.nreport = 0;
+  char cache[4200]; /* one for the transient and the steady points: they mesh one layout */
+  snprintf(cache, sizeof cache, "%s/study-cooldown/mesh-cache", case_dir);
+  so.mesh_cache = cache;
   return r2i2_sweep_points(case_dir, np, pts, &so, log, status, rep);
 }
 

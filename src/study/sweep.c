@@ -240,6 +240,8 @@ static int point_sets(const r2i2_sweep_point *pt, const r2i2_sweep_opts *o, cons
   return n;
 }
 
+static const char *folder_of(const r2i2_sweep_opts *o) { return o->folder ? o->folder : "sweep"; }
+
 /* In the child (a pool job): run one point; the pool exits with the CLI's status. */
 static int run_point(const char *case_dir, const char *dir, const r2i2_sweep_point *pt, int k,
                      const r2i2_sweep_opts *o)
@@ -252,7 +254,13 @@ static int run_point(const char *case_dir, const char *dir, const r2i2_sweep_poi
   if (rc == 0)
     rc = r2i2_case_load(case_dir, n, sets, log, &c);
   if (rc == 0) {
-    r2i2_run_opts ro = {.stop = o->stop, .results_parent = dir};
+    /* the points share one mesh cache: those with the same layout and mesh mesh it once */
+    char cache[4200];
+    if (o->mesh_cache)
+      snprintf(cache, sizeof cache, "%s", o->mesh_cache);
+    else
+      snprintf(cache, sizeof cache, "%s/%s/mesh-cache", case_dir, folder_of(o));
+    r2i2_run_opts ro = {.stop = o->stop, .results_parent = dir, .mesh_cache = cache};
     r2i2_run_report rr;
     rc = r2i2_scene_run(c, log, &ro, &rr);
   }
@@ -265,7 +273,6 @@ static int run_point(const char *case_dir, const char *dir, const r2i2_sweep_poi
   return rc;
 }
 
-static const char *folder_of(const r2i2_sweep_opts *o) { return o->folder ? o->folder : "sweep"; }
 
 /* The folder a point's results live in, named by its own values, so that another sweep
  * of the same case never runs into it: "points/mesh.size_min=2mm,mesh.size_max=4mm"

@@ -34,6 +34,7 @@ typedef struct {
   const char *folder;           /* CASE/<folder>/NNN (NULL: "sweep") */
   int strict_report;            /* 1 (r2i2 sweep): a report key no point's summary has is an
                                    error, not a column of "-" */
+  const char *mesh_cache;       /* the points' mesh cache folder (NULL: CASE/<folder>/mesh-cache) */
 } r2i2_sweep_opts;
 
 typedef struct {

@@ -9,3 +9,6 @@ r2i2_script_test(test_scene_repeat_cycles LABEL regression TIMEOUT 200
 # the coupled release: cohesive seal reheated while inflated, the membrane decides (cases/release-strip)
 r2i2_script_test(test_scene_coupled_release LABEL regression TIMEOUT 200
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_coupled_release.py)
+# the mesh cache of sweeps and studies: one meshing per layout, the same bits, damaged files missed
+r2i2_script_test(test_scene_mesh_cache LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_cache.py)
