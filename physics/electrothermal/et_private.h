@@ -27,21 +27,25 @@ typedef struct {
   double *gx, *gy;    /* 3 ntri: shape-function gradients, 1/m */
 } et_geometry;
 
-/* The current problem on one heater. */
+/* The current problem on one heater: P1 on its triangles, or P2 (the heat's order 2:
+ * the potential on the same vertex and edge-middle dofs as the temperature). */
 typedef struct {
   int nn, ne, nfree, nnz;
-  int *node;          /* nn: mesh node of each heater node */
-  int *local;         /* nnodes of the mesh: heater node index, or -1 (shared per heater) */
+  int npe, nq;        /* potential dofs per triangle (3 | 6); conductances per triangle (1 | 6 quadrature points) */
+  int *node;          /* nn: heat dof (mesh node, or P2 edge dof) of each heater dof */
+  int *local;         /* heat dofs (et->nd): heater dof index, or -1 */
+  int *edof;          /* npe ne: the triangles' heater dofs, in the order of et->tdof */
   int *elem;          /* ne: mesh triangles of the heater */
   int *dof;           /* nn: free unknown, or -1 on an electrode */
   double *bc;         /* nn: Dirichlet value at unit voltage (1 positive, 0 negative) */
-  int *positive;      /* nn: 1 on a positive electrode node */
-  int *emap;          /* 9 ne: index into the SPD values of (i, j), or -1 */
+  int *positive;      /* nn: 1 on a positive electrode dof */
+  int *emap;          /* npe^2 ne: index into the SPD values of (i, j), or -1 */
   r2i2_la_spd *spd;
   double *rhs, *x, *phi;
-  double *sigma;      /* ne: the conductance used in the last solve, S per square */
-  double *q_unit;     /* ne: Joule heat per area at 1 V, W/m^2 */
-  double *pw;         /* 6 ne, P2 with tcr != 0: the element's Joule heat per unit q on its dofs (NULL: A/3 on the edges) */
+  double *sigma;      /* nq ne: the conductance used in the last solve, S per square (P2: at the
+                       * quadrature points of et_p2_rule) */
+  double *q_unit;     /* ne: Joule heat per area at 1 V, the element's mean, W/m^2 */
+  double *pw;         /* 6 ne, P2: the element's Joule heat per unit q_unit on its dofs, int q phi_a / q_unit (sum A) */
   double r_unit;      /* ohm at the last solve */
   double r_squares;   /* R / R_s at uniform sigma: the number of squares */
   double joule_unit;  /* sum q_unit A at the last solve, W at 1 V */
@@ -169,10 +173,25 @@ int et_heater_build(r2i2_et *et, int h);
 void et_heater_free(et_heater *H);
 /* Conductances from the element temperatures tel (NULL: reference temperature). */
 void et_heater_sigma(et_heater *H, const double *tel, double *max_change);
-/* P2: the conductances and Joule weights from sigma(T) at the quadrature points of y. */
-int et_heater_sigma_p2(et_heater *H, const r2i2_et *et, const double *y);
+/* P2: the conductances sigma(T) at the quadrature points of the quadratic field y. */
+void et_heater_sigma_p2(et_heater *H, const r2i2_et *et, const double *y);
 /* The 6-point degree-4 triangle rule: barycentrics L and weights W (sum 1). */
 void et_p2_rule(double L[6][3], double W[6]);
+/* P2 shape functions at barycentrics l of a triangle with P1 gradients (gx, gy): values
+ * phi, gradients (dx, dy); vertices 0..2, then 3 + k on the edge (v_k, v_k+1). */
+static inline void et_p2_shape(const double l[3], const double *gx, const double *gy, double phi[6], double dx[6],
+                               double dy[6])
+{
+  for (int k = 0; k < 3; ++k) {
+    int k1 = (k + 1) % 3;
+    phi[k] = l[k] * (2 * l[k] - 1);
+    dx[k] = (4 * l[k] - 1) * gx[k];
+    dy[k] = (4 * l[k] - 1) * gy[k];
+    phi[3 + k] = 4 * l[k] * l[k1];
+    dx[3 + k] = 4 * (l[k] * gx[k1] + l[k1] * gx[k]);
+    dy[3 + k] = 4 * (l[k] * gy[k1] + l[k1] * gy[k]);
+  }
+}
 int et_heater_solve(r2i2_et *et, int h);
 /* Voltage, current and power for a drive at the last solve's resistance. */
 void et_heater_drive(et_heater *H, const r2i2_drive *d);

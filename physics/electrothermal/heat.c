@@ -325,15 +325,7 @@ static void p2_element(const double *gx, const double *gy, double area, double S
   for (int q = 0; q < 6; ++q) {
     const double *l = L[q];
     double phi[6], dx[6], dy[6];
-    for (int k = 0; k < 3; ++k) {
-      int k1 = (k + 1) % 3;
-      phi[k] = l[k] * (2 * l[k] - 1);
-      dx[k] = (4 * l[k] - 1) * gx[k];
-      dy[k] = (4 * l[k] - 1) * gy[k];
-      phi[3 + k] = 4 * l[k] * l[k1];
-      dx[3 + k] = 4 * (l[k] * gx[k1] + l[k1] * gx[k]);
-      dy[3 + k] = 4 * (l[k] * gy[k1] + l[k1] * gy[k]);
-    }
+    et_p2_shape(l, gx, gy, phi, dx, dy);
     double wq = W[q] * area;
     for (int a = 0; a < 6; ++a) {
       w[a] += wq * phi[a];
@@ -467,12 +459,9 @@ void et_sources(r2i2_et *et)
       int t = H->elem[e];
       double q = v2 * H->q_unit[e];
       et->joule[t] += q;
-      if (et->npe == 6 && H->pw) /* P2, sigma(T): by sigma(T(x)) phi_a */
+      if (et->npe == 6) /* P2: int q phi_a of the quadratic potential's heat */
         for (int k = 0; k < 6; ++k)
           et->src[et->tdof[6 * t + k]] += q * H->pw[6 * e + k];
-      else if (et->npe == 6) /* P2: the integral of a vertex function is 0, of an edge function A/3 */
-        for (int k = 3; k < 6; ++k)
-          et->src[et->tdof[6 * t + k]] += q * et->g.area[t] / 3.0;
       else
         for (int k = 0; k < 3; ++k)
           et->src[m->tri[3 * t + k] * nl + lev] += q * et->g.area[t] / 3.0;

@@ -186,7 +186,7 @@ static int update_current(r2i2_et *et, const double *y, int force)
       et_heater_sigma(H, et->tel, &change);
     if (force || change > et->sigma_tol) {
       if (et->npe == 6 && H->tcr != 0)
-        R2I2_CALL(et_heater_sigma_p2(H, et, y));
+        et_heater_sigma_p2(H, et, y);
       else
         et_heater_sigma(H, et->tel, NULL);
       R2I2_CALL(et_heater_solve(et, h));
@@ -211,7 +211,7 @@ int et_current_at(r2i2_et *et, const double *y)
     if (H->tcr == 0 || st->drive[h].kind == R2I2_DRIVE_OFF)
       continue;
     if (et->npe == 6) {
-      R2I2_CALL(et_heater_sigma_p2(H, et, y));
+      et_heater_sigma_p2(H, et, y);
     } else {
       et_element_temperatures(et, y, et_heater_level(et, h));
       et_heater_sigma(H, et->tel, NULL);

@@ -703,8 +703,10 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
   for (int h = 0; h < et->nh; ++h) {
     const et_heater *H = &et->heaters[h];
-    R2I2_CALL(r2i2_ckpt_put_doubles(o, H->sigma, (size_t)H->ne));
+    R2I2_CALL(r2i2_ckpt_put_doubles(o, H->sigma, (size_t)H->nq * (size_t)H->ne));
     R2I2_CALL(r2i2_ckpt_put_doubles(o, H->q_unit, (size_t)H->ne));
+    if (H->pw)
+      R2I2_CALL(r2i2_ckpt_put_doubles(o, H->pw, 6 * (size_t)H->ne));
     double hv[6] = {H->r_unit, H->joule_unit, H->voltage, H->current, H->power, H->r_squares};
     R2I2_CALL(r2i2_ckpt_put(o, hv, sizeof hv));
   }
@@ -760,8 +762,10 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   et->resolves = (long)v[7];
   for (int h = 0; h < et->nh; ++h) {
     et_heater *H = &et->heaters[h];
-    R2I2_CALL(r2i2_ckpt_get_doubles(in, H->sigma, (size_t)H->ne, "a heater's conductances"));
+    R2I2_CALL(r2i2_ckpt_get_doubles(in, H->sigma, (size_t)H->nq * (size_t)H->ne, "a heater's conductances"));
     R2I2_CALL(r2i2_ckpt_get_doubles(in, H->q_unit, (size_t)H->ne, "a heater's Joule heat"));
+    if (H->pw)
+      R2I2_CALL(r2i2_ckpt_get_doubles(in, H->pw, 6 * (size_t)H->ne, "a heater's P2 Joule weights"));
     double hv[6];
     R2I2_CALL(r2i2_ckpt_get(in, hv, sizeof hv, "a heater's drive"));
     H->r_unit = hv[0];

@@ -1,6 +1,7 @@
 # Electrothermal tests: each writes small case directories to /tmp, meshes them and
 # checks the model against analytic values (DESIGN.md section 6) or conservation laws.
 r2i2_test(test_et_resistance LABEL verification SOURCES test_et_resistance.c)
+r2i2_test(test_et_current_p2 LABEL verification SOURCES test_et_current_p2.c)
 r2i2_test(test_et_lumped LABEL verification SOURCES test_et_lumped.c)
 r2i2_test(test_et_fin LABEL verification SOURCES test_et_fin.c)
 r2i2_test(test_et_strip LABEL verification SOURCES test_et_strip.c)
