@@ -11,7 +11,20 @@
  *    radiating, edges insulated), so neither model has an in-plane gradient and the
  *    comparison holds the through-thickness model alone: the in-plane discretisations
  *    differ (`sheet` uses consistent matrices, `layered` lumped ones) and are verified
- *    on their own (test_et_fin, test_et_strip). */
+ *    on their own (test_et_fin, test_et_strip).
+ * 3. Through-thickness steady state: the heater over the whole sheet on the top face
+ *    (source q = P / A on level 0), convection h_t = 10 on the top and h_b = 4 W/m^2K on
+ *    the bottom face, no radiation, insulated edges, sheets pressed together. With
+ *    R = 2 h / k + 1 / h_c (two sheets of thickness h in series with the contact
+ *    conductance h_c = 1e6 W/m^2K, the model's stated value) the exact 1D balance is
+ *      q_b = h_b theta_t / (1 + h_b R),  q_t = h_t theta_t,  q_t + q_b = q,
+ *      theta_t - theta_b = q_b R,  interface (mean of the inner faces)
+ *      = (theta_t - q_b h / k + theta_b + q_b h / k) / 2,
+ *    whose conduction profile is piecewise linear, so linear cells hold it exactly: after
+ *    35 time constants (e^-35 ~ 6e-16) the top face, the bottom face and the interface must
+ *    match within 1e-5 K (the integrator's atol 1e-7 K, rtol 1e-9) and the difference
+ *    between the faces within 1e-4 of itself. The `sheet` model's answer q / (h_t + h_b)
+ *    lies between the faces; the layered top face (the heater's) is above it. */
 #include "check.h"
 #include "et_fixture.h"
 
@@ -44,6 +57,54 @@ static const char *const thin_yaml =
     "mesh: {size_max: 2 mm, size_min: 2 mm}\n"
     "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {sheet: 0.2 W}, duration: 8 s}\n"
     "outputs: [temperature]\n";
+
+static const char *const through_yaml =
+    "schema: 1\nname: through\ngeometry:\n  units: mm\n"
+    "  outline: {shape: rectangle, size: [6, 3], seal_width: 0.5 mm}\n"
+    "  heaters:\n"
+    "    - name: sheet\n      side: top\n      shape: rectangle\n      size: [6, 3]\n"
+    "      electrodes:\n        - {name: w, segment: [[-3, -1.5], [-3, 1.5]]}\n"
+    "        - {name: e, segment: [[3, -1.5], [3, 1.5]]}\n"
+    "materials:\n  overrides:\n"
+    "    heater: {tcr: 0 1/K, emissivity: 0}\n"
+    "    sheet: {emissivity: 0}\n"
+    "    environment: {convection_top: 10 W/m^2/K, convection_bottom: 4 W/m^2/K, convection_edge: 0 W/m^2/K}\n"
+    "mesh: {size_max: 1.5 mm, size_min: 1.5 mm}\n"
+    "stages:\n  - {name: heat, pressure: -80 kPa, heaters: {sheet: 0.0252 W}, duration: 1500 s}\n"
+    "outputs: [temperature]\n"
+    "solver:\n  electrothermal: {fidelity: layered, layers: 3, rtol: 1e-9, atol: 1e-7 K, max_step: 50 s}\n";
+
+static void through_thickness(void)
+{
+  et_fix f;
+  CHECK_OK(et_fix_open(&f, through_yaml, 0, NULL));
+  if (f.et) {
+    const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
+    double k = r2i2_material_value(sh, "thermal_conductivity"), h = r2i2_material_value(sh, "thickness");
+    double ta = r2i2_material_value(env, "ambient_temperature");
+    double ht = r2i2_material_value(env, "convection_top"), hb = r2i2_material_value(env, "convection_bottom");
+    double q = 0.0252 / (6e-3 * 3e-3), R = 2 * h / k + 1 / 1e6;
+    double theta_t = q / (ht + hb / (1 + hb * R)), qb = hb * theta_t / (1 + hb * R), theta_b = qb / hb;
+    double inter = 0.5 * (theta_t - qb * h / k + theta_b + qb * h / k), sheet = q / (ht + hb);
+    double t_end;
+    CHECK_OK(r2i2_et_advance(f.et, 0, 0, 1500, &t_end));
+    double worst[3] = {0, 0, 0}, dworst = 0;
+    for (int i = 0; i < f.m->nnodes; ++i) {
+      double top = r2i2_et_face_temperature(f.et, i, 0) - ta, bot = r2i2_et_face_temperature(f.et, i, 1) - ta;
+      double mid = r2i2_et_temperature(f.et)[i] - ta;
+      worst[0] = fmax(worst[0], fabs(top - theta_t));
+      worst[1] = fmax(worst[1], fabs(bot - theta_b));
+      worst[2] = fmax(worst[2], fabs(mid - inter));
+      dworst = fmax(dworst, fabs((top - bot) / (qb * R) - 1));
+    }
+    printf("through-thickness: exact top %.6f, bottom %.6f, interface %.6f K (sheet model %.6f K); worst "
+           "node errors %.2e, %.2e, %.2e K; face difference %.6f K, rel. error %.2e\n",
+           theta_t, theta_b, inter, sheet, worst[0], worst[1], worst[2], qb * R, dworst);
+    CHECK(worst[0] < 1e-5 && worst[1] < 1e-5 && worst[2] < 1e-5);
+    CHECK(dworst < 1e-4);
+  }
+  et_fix_close(&f);
+}
 
 static double slab_error(int cells, double *got, double *want)
 {
@@ -96,5 +157,6 @@ int main(void)
   }
   et_fix_close(&fs);
   et_fix_close(&fl);
+  through_thickness();
   return check_result("test_et_layered");
 }
