@@ -160,6 +160,7 @@ struct r2i2_et {
   r2i2_la_spd *steady_spd;       /* Newton matrix of the steady solve (built on first use) */
   int *steady_map;            /* its values: index into the CSR conductance */
   int steady_nnz;
+  int steady_factored;        /* the steady matrix's values are those of its factor */
   et_cvode *cv;
   r2i2_et_sample_fn sample;
   void *sample_ctx;

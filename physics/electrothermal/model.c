@@ -467,17 +467,28 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
   int n = et->nd, nnz = et->steady_nnz, rc = 0;
   double *dT = et->ys, ta = et->t_amb, step = INFINITY;
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
-  int it = 0;
+  int it = 0, nfac = 0;
   for (; it < 200 && !(step < 1e-10 * ta); ++it) {
     R2I2_CHECK(et_res(0.0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
                "stage '%s': the steady heat equations cannot be evaluated", et->c->stages[stage].name);
     for (int k = 0; k < n; ++k)
       et->rwork[k] = -et->rwork[k];
     et_sheet_jacobian(et, 0.0, et->y, 1);
+    /* the values are the factor's: with constant faces and no Joule slope (constant power,
+     * tcr 0) the matrix does not change between iterations, and its factor is kept */
     double *val = r2i2_la_spd_values(et->steady_spd);
-    for (int p = 0; p < nnz; ++p)
-      val[p] = et->jval[et->steady_map[p]];
-    R2I2_CALL(r2i2_la_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+    int changed = !et->steady_factored;
+    for (int p = 0; p < nnz; ++p) {
+      double v = et->jval[et->steady_map[p]];
+      changed |= val[p] != v;
+      val[p] = v;
+    }
+    if (changed) {
+      et->steady_factored = 0;
+      R2I2_CALL(r2i2_la_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+      et->steady_factored = 1;
+      ++nfac;
+    }
     R2I2_CALL(r2i2_la_spd_solve(et->steady_spd, et->rwork, dT));
     step = 0;
     for (int k = 0; k < n; ++k) {
@@ -500,8 +511,8 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
              "evaluated", et->c->stages[stage].name);
   for (int k = 0; k < ET_NENERGY; ++k)
     et->steady_rate[k] = -et->rwork[n + k];
-  r2i2_log_info(et->log, "electrothermal: stage '%s': steady state in %d Newton iterations (last step %.2e K)",
-                et->c->stages[stage].name, it, step);
+  r2i2_log_info(et->log, "electrothermal: stage '%s': steady state in %d Newton iterations, %d factorisations (last "
+                "step %.2e K)", et->c->stages[stage].name, it, nfac, step);
   return rc;
 }
 
