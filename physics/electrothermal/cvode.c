@@ -90,6 +90,15 @@ static int cv_flag(et_cvode *cv, int flag, const char *what)
   return rc;
 }
 
+int et_cvode_tolerances(et_cvode *cv, int ntemps, double rtol, double atol_t, double atol_e, double max_step)
+{
+  double *a = N_VGetArrayPointer(cv->atol);
+  for (int i = 0; i < cv->n; ++i)
+    a[i] = i < ntemps ? atol_t : atol_e;
+  R2I2_CALL(cv_flag(cv, CVodeSVtolerances(cv->mem, rtol, cv->atol), "setting tolerances"));
+  return cv_flag(cv, CVodeSetMaxStep(cv->mem, max_step), "setting max_step");
+}
+
 int et_cvode_create(int n, int nnz, int ntemps, double rtol, double atol_t, double atol_e, double max_step,
                     et_rhs_fn f, et_jac_fn jac, et_psetup_fn psetup, et_psolve_fn psolve, void *user,
                     et_cvode **out)

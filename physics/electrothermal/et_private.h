@@ -135,6 +135,8 @@ struct r2i2_et {
   double *aface;              /* 2 per node and level: exposed top / bottom face area, m^2 */
   et_convection conv;
   double sigma_tol;           /* re-solve the current when an element's sigma moved this much */
+  double ctot;                /* J/K: the laminate's heat capacity (the energies' atol per K) */
+  double tol_now[3];          /* rtol, atol, max_step the integrator holds (each stage may set its own) */
   et_coeffs coef;
   double *tel;                /* ntri: element mean temperatures for sigma */
   /* the lumped model */
@@ -256,6 +258,8 @@ int et_cvode_create(int n, int nnz, int ntemps, double rtol, double atol_t, doub
                     double max_step, et_rhs_fn f, et_jac_fn j, et_psetup_fn psetup, et_psolve_fn psolve,
                     void *user, et_cvode **cv);
 void et_cvode_destroy(et_cvode **cv);
+/* New tolerances and max_step (a stage's own solver settings), kept until the next call. */
+int et_cvode_tolerances(et_cvode *cv, int ntemps, double rtol, double atol_t, double atol_e, double max_step);
 /* Restart at t0 from y0 with stop time t_stop and nroots roots of g (NULL: none). */
 int et_cvode_restart(et_cvode *cv, double t0, const double *y0, double t_stop, et_root_fn g, int nroots);
 int et_cvode_stop_time(et_cvode *cv, double t_stop);
@@ -278,6 +282,7 @@ typedef int (*et_resjac_fn)(double t, double cj, const double *y, int64_t *rowpt
 int et_ida_create(int n, int nnz, int ntemps, double rtol, double atol_t, double atol_e, double max_step,
                   et_res_fn res, et_resjac_fn jac, void *user, et_ida **ida);
 void et_ida_destroy(et_ida **ida);
+int et_ida_tolerances(et_ida *s, int ntemps, double rtol, double atol_t, double atol_e, double max_step);
 /* Restart at t0 from a consistent (y0, yp0) with stop time t_stop and nroots roots of g. */
 int et_ida_restart(et_ida *s, double t0, const double *y0, const double *yp0, double t_stop, et_root_fn g,
                    int nroots);

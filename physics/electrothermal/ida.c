@@ -120,6 +120,15 @@ fail:
   return rc;
 }
 
+int et_ida_tolerances(et_ida *s, int ntemps, double rtol, double atol_t, double atol_e, double max_step)
+{
+  double *a = N_VGetArrayPointer(s->atol);
+  for (int i = 0; i < s->n; ++i)
+    a[i] = i < ntemps ? atol_t : atol_e;
+  R2I2_CALL(ida_flag(s, IDASVtolerances(s->mem, rtol, s->atol), "setting tolerances"));
+  return ida_flag(s, IDASetMaxStep(s->mem, max_step), "setting max_step");
+}
+
 void et_ida_destroy(et_ida **ps)
 {
   if (!ps || !*ps)

@@ -114,7 +114,11 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   double ctot = 0;
   for (int i = 0; i < et->neq - ET_NENERGY; ++i)
     ctot += et->fidelity == R2I2_FIDELITY_LUMPED ? et->lc[i] : et->cap[i];
-  double atol_e = ts->atol * (ctot > 0 ? ctot : 1.0);
+  et->ctot = ctot > 0 ? ctot : 1.0;
+  double atol_e = ts->atol * et->ctot;
+  et->tol_now[0] = ts->rtol;
+  et->tol_now[1] = ts->atol;
+  et->tol_now[2] = ts->max_step;
   if (et->fidelity == R2I2_FIDELITY_SHEET) {
     R2I2_CALL_GOTO(rc, fail, steady_matrix(et));
     R2I2_CALL_GOTO(rc, fail, et_ida_create(et->neq, et->rowptr[et->nd] + ET_NENERGY, et->neq - ET_NENERGY,
@@ -275,12 +279,34 @@ static int check_runaway_lumped(r2i2_et *et)
   return 0;
 }
 
+/* The stage's integrator settings (its own solver.electrothermal keys, the case's for the
+ * rest), given to the integrator when they differ from what it holds. */
+static int stage_tolerances(r2i2_et *et, const r2i2_stage *st)
+{
+  const r2i2_stage_thermal *s = &st->thermal;
+  et->sigma_tol = s->sigma_tol;
+  if (s->rtol == et->tol_now[0] && s->atol == et->tol_now[1] && s->max_step == et->tol_now[2])
+    return 0;
+  int nt = et->neq - ET_NENERGY;
+  if (et->ida)
+    R2I2_CALL(et_ida_tolerances(et->ida, nt, s->rtol, s->atol, s->atol * et->ctot, s->max_step));
+  else if (et->cv)
+    R2I2_CALL(et_cvode_tolerances(et->cv, nt, s->rtol, s->atol, s->atol * et->ctot, s->max_step));
+  et->tol_now[0] = s->rtol;
+  et->tol_now[1] = s->atol;
+  et->tol_now[2] = s->max_step;
+  r2i2_log_info(et->log, "electrothermal: stage '%s': rtol %.3g, atol %.3g K, max_step %.3g s", st->name, s->rtol,
+                s->atol, s->max_step);
+  return 0;
+}
+
 static int begin_stage(r2i2_et *et, int stage, double t0, double t1)
 {
   const r2i2_stage *st = &et->c->stages[stage];
   if (et->stage >= 0)
     et->stored_prev += et_stored(et, et->y) - et->stored_stage0;
   et->stage = stage;
+  R2I2_CALL(stage_tolerances(et, st));
   et_sheet_coefficients(et, stage);
   et_lumped_constants(et);
   et->stored_stage0 = et_stored(et, et->y);
@@ -474,8 +500,8 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
     for (int k = 0; k < n; ++k)
       et->rwork[k] = -et->rwork[k];
     et_sheet_jacobian(et, 0.0, et->y, 1);
-    /* the values are the factor's: with constant faces and no Joule slope (constant power,
-     * tcr 0) the matrix does not change between iterations, and its factor is kept */
+    /* the values are the factor's: with constant faces and no Joule slope (a fixed-power or
+     * tcr-0 drive) the matrix does not change between iterations, and its factor is kept */
     double *val = r2i2_la_spd_values(et->steady_spd);
     int changed = !et->steady_factored;
     for (int p = 0; p < nnz; ++p) {

@@ -306,6 +306,77 @@ static int read_drive(r2i2_node *node, const char *path, r2i2_drive *d)
                        "such as \"3 W\", \"1.2 V\", \"2 A\", or \"off\"", where, path, node->text);
 }
 
+/* The electrothermal integrator's tolerances in map t (solver.electrothermal, case-level
+ * or a stage's): the keys found overwrite *tol and set their R2I2_STAGE_OWN_* bits. */
+static int read_thermal_tolerances(r2i2_reader *rd, r2i2_node *t, const char *prefix, r2i2_stage_thermal *tol)
+{
+  static const char *const keys[] = {"rtol", "atol", "max_step", "sigma_tolerance"};
+  static const unsigned bits[] = {R2I2_STAGE_OWN_RTOL, R2I2_STAGE_OWN_ATOL, R2I2_STAGE_OWN_MAX_STEP,
+                                  R2I2_STAGE_OWN_SIGMA_TOL};
+  const r2i2_quantity qs[] = {R2I2_Q_DIMENSIONLESS, R2I2_Q_TEMPERATURE_DIFF, R2I2_Q_TIME, R2I2_Q_DIMENSIONLESS};
+  const r2i2_range ranges[] = {{1e-12, 1e-1, 0, 0}, {1e-12, 10, 0, 0}, R2I2_POSITIVE, {1e-12, 0.1, 0, 0}};
+  double *vals[] = {&tol->rtol, &tol->atol, &tol->max_step, &tol->sigma_tol};
+  for (int k = 0; k < 4; ++k) {
+    char path[256];
+    int found = 0;
+    snprintf(path, sizeof path, "%s.%s", prefix, keys[k]);
+    R2I2_CALL(r2i2_read_quantity(rd, t, keys[k], path, qs[k], ranges[k], R2I2_OPTIONAL, vals[k], &found));
+    if (found)
+      tol->own |= bits[k];
+  }
+  return 0;
+}
+
+/* A stage's `solver: {electrothermal: {rtol, atol, max_step, sigma_tolerance}}`: the
+ * integrator's settings for that stage. The model's structure (fidelity, order, layers,
+ * convection) is built once for every stage, so those keys are refused here. */
+static int read_stage_solver(r2i2_reader *rd, r2i2_node *s, const char *path, r2i2_stage *st)
+{
+  r2i2_node *sv = r2i2_node_get(s, "solver");
+  if (!sv)
+    return 0;
+  char sub[200];
+  snprintf(sub, sizeof sub, "%s.solver", path);
+  R2I2_CALL(r2i2_reader_expect_map(sv, sub));
+  r2i2_node *t = r2i2_node_get(sv, "electrothermal");
+  if (t) {
+    snprintf(sub, sizeof sub, "%s.solver.electrothermal", path);
+    R2I2_CALL(r2i2_reader_expect_map(t, sub));
+    static const char *const whole[] = {"fidelity", "order", "layers", "convection", NULL};
+    for (int k = 0; whole[k]; ++k) {
+      r2i2_node *n = r2i2_node_get(t, whole[k]);
+      if (n) {
+        char key[256];
+        snprintf(key, sizeof key, "%s.%s", sub, whole[k]);
+        R2I2_CALL(r2i2_reader_fail(n, key, "is a setting of the whole case (the model is built once for all stages): "
+                                   "set solver.electrothermal.%s; a stage may set rtol, atol, max_step, sigma_tolerance",
+                                   whole[k]));
+      }
+    }
+    R2I2_CALL(read_thermal_tolerances(rd, t, sub, &st->thermal));
+    R2I2_CALL(r2i2_reader_close_map(t, sub, (const char *const[]){"rtol", "atol", "max_step", "sigma_tolerance", NULL}));
+  }
+  snprintf(sub, sizeof sub, "%s.solver", path);
+  return r2i2_reader_close_map(sv, sub, (const char *const[]){"electrothermal", NULL});
+}
+
+/* Each stage's electrothermal settings: its own keys, the case-level ones for the rest. */
+static void resolve_stage_solvers(r2i2_case *c)
+{
+  const r2i2_thermal_settings *t = &c->solver.thermal;
+  for (int i = 0; i < c->nstages; ++i) {
+    r2i2_stage_thermal *s = &c->stages[i].thermal;
+    if (!(s->own & R2I2_STAGE_OWN_RTOL))
+      s->rtol = t->rtol;
+    if (!(s->own & R2I2_STAGE_OWN_ATOL))
+      s->atol = t->atol;
+    if (!(s->own & R2I2_STAGE_OWN_MAX_STEP))
+      s->max_step = t->max_step;
+    if (!(s->own & R2I2_STAGE_OWN_SIGMA_TOL))
+      s->sigma_tol = t->sigma_tol;
+  }
+}
+
 /* path: where the stage is in the file ("stages[2]", "stages[1].stages[0]"); index: its
  * place in the schedule; cycle: 1-based repetition inside a `repeat:` (0: none), which
  * becomes the name's suffix "-N". */
@@ -389,8 +460,9 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
                                untils[until]));
   }
   (void)found_until;
+  R2I2_CALL(read_stage_solver(rd, s, path, st));
   R2I2_CALL(r2i2_reader_close_map(s, path, (const char *const[]){"name", "pressure", "heaters", "sealed", "duration",
-                                                                 "until", "until_temperature", NULL}));
+                                                                 "until", "until_temperature", "solver", NULL}));
   return 0;
 }
 
@@ -590,15 +662,12 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
                              (const char *const[]){"lumped", "sheet", "layered", NULL}, &v, NULL));
     s->thermal.fidelity = (r2i2_fidelity)v;
     R2I2_CALL(read_convection(t, &s->thermal));
-    R2I2_CALL(r2i2_read_quantity(rd, t, "sigma_tolerance", "solver.electrothermal.sigma_tolerance",
-                                 R2I2_Q_DIMENSIONLESS, (r2i2_range){1e-12, 0.1, 0, 0}, R2I2_OPTIONAL,
-                                 &s->thermal.sigma_tol, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, t, "rtol", "solver.electrothermal.rtol", R2I2_Q_DIMENSIONLESS,
-                                 (r2i2_range){1e-12, 1e-1, 0, 0}, R2I2_OPTIONAL, &s->thermal.rtol, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, t, "atol", "solver.electrothermal.atol", R2I2_Q_TEMPERATURE_DIFF,
-                                 (r2i2_range){1e-12, 10, 0, 0}, R2I2_OPTIONAL, &s->thermal.atol, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, t, "max_step", "solver.electrothermal.max_step", R2I2_Q_TIME, R2I2_POSITIVE,
-                                 R2I2_OPTIONAL, &s->thermal.max_step, NULL));
+    r2i2_stage_thermal tol = {s->thermal.rtol, s->thermal.atol, s->thermal.max_step, s->thermal.sigma_tol, 0};
+    R2I2_CALL(read_thermal_tolerances(rd, t, "solver.electrothermal", &tol));
+    s->thermal.rtol = tol.rtol;
+    s->thermal.atol = tol.atol;
+    s->thermal.max_step = tol.max_step;
+    s->thermal.sigma_tol = tol.sigma_tol;
     R2I2_CALL(r2i2_read_int(t, "layers", "solver.electrothermal.layers", R2I2_OPTIONAL, 1, 64, &layers, NULL));
     s->thermal.layers = (int)layers;
     long order = s->thermal.order;
@@ -797,6 +866,7 @@ static int read_case(r2i2_case *c, r2i2_log *log)
   R2I2_CALL(read_stop_after(root, c));
   R2I2_CALL(read_outputs(root, c));
   R2I2_CALL(read_solver(&rd, root, c));
+  resolve_stage_solvers(c);
   R2I2_CALL(read_initial_temperature(&rd, root, c));
   R2I2_CALL(read_probes(&rd, root, c));
   (void)r2i2_node_get(root, "inverse"); /* read and checked by src/opt (`r2i2 inverse`) */
@@ -860,6 +930,17 @@ int r2i2_case_write_resolved(const r2i2_case *c, FILE *out)
 {
   fprintf(out, "# r2i2 %s: the case as resolved, every quantity in SI units\n", R2I2_VERSION);
   R2I2_CALL(r2i2_tree_emit(c->tree, out));
+  fprintf(out, "resolved_stage_solvers: # each stage's electrothermal integrator (its own key, or solver.electrothermal)\n");
+  static const char *const keys[] = {"rtol", "atol", "max_step", "sigma_tolerance"};
+  static const char *const units[] = {"", " K", " s", ""};
+  for (int i = 0; i < c->nstages; ++i) {
+    const r2i2_stage_thermal *t = &c->stages[i].thermal;
+    const double v[] = {t->rtol, t->atol, t->max_step, t->sigma_tol};
+    fprintf(out, "  - stage: \"%s\"\n    electrothermal:\n", c->stages[i].name);
+    for (int k = 0; k < 4; ++k)
+      fprintf(out, "      %s: %.10g%s # %s\n", keys[k], v[k], units[k],
+              t->own & (1u << k) ? "the stage's own" : "solver.electrothermal");
+  }
   fprintf(out, "resolved_materials:\n");
   for (int k = 0; k < R2I2_CARD_KIND_COUNT; ++k) {
     const r2i2_material *m = &c->materials[k];

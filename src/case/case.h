@@ -32,9 +32,18 @@ typedef enum {
   R2I2_UNTIL_STEADY         /* electrothermal steady state, held for the duration */
 } r2i2_until;
 
+/* The electrothermal integrator's settings of one stage: the case-level
+ * solver.electrothermal with the stage's own `solver.electrothermal` keys over it. */
+enum { R2I2_STAGE_OWN_RTOL = 1, R2I2_STAGE_OWN_ATOL = 2, R2I2_STAGE_OWN_MAX_STEP = 4, R2I2_STAGE_OWN_SIGMA_TOL = 8 };
+typedef struct {
+  double rtol, atol, max_step, sigma_tol; /* as r2i2_thermal_settings */
+  unsigned own;             /* R2I2_STAGE_OWN_* bits: the keys the stage set itself */
+} r2i2_stage_thermal;
+
 typedef struct {
   char name[64];
   int line;                 /* where it was written, for messages */
+  r2i2_stage_thermal thermal;
   double pressure;          /* gauge, Pa; < 0 is vacuum pressing the sheets together */
   r2i2_drive *drive;        /* per heater (layout order) */
   int *prescribed;          /* per heater: 1 if its region is taken as an already set seal */
