@@ -90,10 +90,6 @@ int et_ida_create(int n, int nnz, int ntemps, double rtol, double atol_t, double
   s->J = SUNSparseMatrix(n, n, nnz, CSR_MAT, s->ctx);
   R2I2_CHECK_GOTO(rc, fail, s->y && s->yp && s->dky && s->atol && s->J, R2I2_MEMORY,
                   "cannot allocate SUNDIALS vectors and matrix (n = %d, nnz = %d)", n, nnz);
-  /* fused vector operations: the dense output (IDAGetDky at every sample) and the
-   * predictor combine up to six vectors in one pass instead of one pass per pair */
-  R2I2_CHECK_GOTO(rc, fail, N_VEnableFusedOps_Serial(s->y, SUNTRUE) == 0 && N_VEnableFusedOps_Serial(s->dky, SUNTRUE) == 0,
-                  R2I2_LIBRARY, "cannot enable SUNDIALS' fused vector operations");
   double *a = N_VGetArrayPointer(s->atol);
   for (int i = 0; i < n; ++i)
     a[i] = i < ntemps ? atol_t : atol_e;
