@@ -13,4 +13,5 @@ r2i2_test(test_et_stage_solver LABEL verification SOURCES test_et_stage_solver.c
 if(R2I2_SYSTEM_PYTHON)
   r2i2_script_test(test_et_case LABEL regression COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_et_case.py)
   r2i2_script_test(test_et_probes LABEL verification COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_et_probes.py)
+  r2i2_script_test(test_et_probes_more LABEL verification COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_et_probes_more.py)
 endif()
