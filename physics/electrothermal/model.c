@@ -114,7 +114,11 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   double ctot = 0;
   for (int i = 0; i < et->neq - ET_NENERGY; ++i)
     ctot += et->fidelity == R2I2_FIDELITY_LUMPED ? et->lc[i] : et->cap[i];
-  double atol_e = ts->atol * (ctot > 0 ? ctot : 1.0);
+  et->ctot = ctot > 0 ? ctot : 1.0;
+  double atol_e = ts->atol * et->ctot;
+  et->tol_now[0] = ts->rtol;
+  et->tol_now[1] = ts->atol;
+  et->tol_now[2] = ts->max_step;
   if (et->fidelity == R2I2_FIDELITY_SHEET) {
     R2I2_CALL_GOTO(rc, fail, steady_matrix(et));
     R2I2_CALL_GOTO(rc, fail, et_ida_create(et->neq, et->rowptr[et->nd] + ET_NENERGY, et->neq - ET_NENERGY,
@@ -186,7 +190,7 @@ static int update_current(r2i2_et *et, const double *y, int force)
       et_heater_sigma(H, et->tel, &change);
     if (force || change > et->sigma_tol) {
       if (et->npe == 6 && H->tcr != 0)
-        R2I2_CALL(et_heater_sigma_p2(H, et, y));
+        et_heater_sigma_p2(H, et, y);
       else
         et_heater_sigma(H, et->tel, NULL);
       R2I2_CALL(et_heater_solve(et, h));
@@ -211,7 +215,7 @@ int et_current_at(r2i2_et *et, const double *y)
     if (H->tcr == 0 || st->drive[h].kind == R2I2_DRIVE_OFF)
       continue;
     if (et->npe == 6) {
-      R2I2_CALL(et_heater_sigma_p2(H, et, y));
+      et_heater_sigma_p2(H, et, y);
     } else {
       et_element_temperatures(et, y, et_heater_level(et, h));
       et_heater_sigma(H, et->tel, NULL);
@@ -275,12 +279,34 @@ static int check_runaway_lumped(r2i2_et *et)
   return 0;
 }
 
+/* The stage's integrator settings (its own solver.electrothermal keys, the case's for the
+ * rest), given to the integrator when they differ from what it holds. */
+static int stage_tolerances(r2i2_et *et, const r2i2_stage *st)
+{
+  const r2i2_stage_thermal *s = &st->thermal;
+  et->sigma_tol = s->sigma_tol;
+  if (s->rtol == et->tol_now[0] && s->atol == et->tol_now[1] && s->max_step == et->tol_now[2])
+    return 0;
+  int nt = et->neq - ET_NENERGY;
+  if (et->ida)
+    R2I2_CALL(et_ida_tolerances(et->ida, nt, s->rtol, s->atol, s->atol * et->ctot, s->max_step));
+  else if (et->cv)
+    R2I2_CALL(et_cvode_tolerances(et->cv, nt, s->rtol, s->atol, s->atol * et->ctot, s->max_step));
+  et->tol_now[0] = s->rtol;
+  et->tol_now[1] = s->atol;
+  et->tol_now[2] = s->max_step;
+  r2i2_log_info(et->log, "electrothermal: stage '%s': rtol %.3g, atol %.3g K, max_step %.3g s", st->name, s->rtol,
+                s->atol, s->max_step);
+  return 0;
+}
+
 static int begin_stage(r2i2_et *et, int stage, double t0, double t1)
 {
   const r2i2_stage *st = &et->c->stages[stage];
   if (et->stage >= 0)
     et->stored_prev += et_stored(et, et->y) - et->stored_stage0;
   et->stage = stage;
+  R2I2_CALL(stage_tolerances(et, st));
   et_sheet_coefficients(et, stage);
   et_lumped_constants(et);
   et->stored_stage0 = et_stored(et, et->y);
@@ -467,17 +493,28 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
   int n = et->nd, nnz = et->steady_nnz, rc = 0;
   double *dT = et->ys, ta = et->t_amb, step = INFINITY;
   memset(et->yp, 0, (size_t)et->neq * sizeof *et->yp);
-  int it = 0;
+  int it = 0, nfac = 0;
   for (; it < 200 && !(step < 1e-10 * ta); ++it) {
     R2I2_CHECK(et_res(0.0, et->y, et->yp, et->rwork, et) == 0, R2I2_NUMERIC,
                "stage '%s': the steady heat equations cannot be evaluated", et->c->stages[stage].name);
     for (int k = 0; k < n; ++k)
       et->rwork[k] = -et->rwork[k];
     et_sheet_jacobian(et, 0.0, et->y, 1);
+    /* the values are the factor's: with constant faces and no Joule slope (a fixed-power or
+     * tcr-0 drive) the matrix does not change between iterations, and its factor is kept */
     double *val = r2i2_la_spd_values(et->steady_spd);
-    for (int p = 0; p < nnz; ++p)
-      val[p] = et->jval[et->steady_map[p]];
-    R2I2_CALL(r2i2_la_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+    int changed = !et->steady_factored;
+    for (int p = 0; p < nnz; ++p) {
+      double v = et->jval[et->steady_map[p]];
+      changed |= val[p] != v;
+      val[p] = v;
+    }
+    if (changed) {
+      et->steady_factored = 0;
+      R2I2_CALL(r2i2_la_spd_factor(et->steady_spd, "the steady heat equations (a drive beyond runaway makes them indefinite)"));
+      et->steady_factored = 1;
+      ++nfac;
+    }
     R2I2_CALL(r2i2_la_spd_solve(et->steady_spd, et->rwork, dT));
     step = 0;
     for (int k = 0; k < n; ++k) {
@@ -500,8 +537,8 @@ static int steady_solve(r2i2_et *et, int stage, double t0)
              "evaluated", et->c->stages[stage].name);
   for (int k = 0; k < ET_NENERGY; ++k)
     et->steady_rate[k] = -et->rwork[n + k];
-  r2i2_log_info(et->log, "electrothermal: stage '%s': steady state in %d Newton iterations (last step %.2e K)",
-                et->c->stages[stage].name, it, step);
+  r2i2_log_info(et->log, "electrothermal: stage '%s': steady state in %d Newton iterations, %d factorisations (last "
+                "step %.2e K)", et->c->stages[stage].name, it, nfac, step);
   return rc;
 }
 
