@@ -30,9 +30,12 @@ set(R2I2_GRID_STAGES "")
 if(R2I2_SANITIZE)
   set(R2I2_GRID_STAGES seal-x)
 endif()
-# the grid on the quasi-static solver (about 11 s; not under the sanitizers: 16 load steps of
-# Newton would take minutes there)
+# the grid on the quasi-static solver (about 11 s), and the state carried across a change of
+# seal pattern, explicit and quasi-static (about 15 s); not under the sanitizers: their
+# Newton load steps would take minutes there
 if(NOT R2I2_SANITIZE)
+  r2i2_script_test(test_membrane_carried_state LABEL regression TIMEOUT 300
+    COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_carried_state.py)
   r2i2_script_test(test_membrane_grid_quasistatic LABEL stability TIMEOUT 300
     COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_quasistatic.py)
 endif()
