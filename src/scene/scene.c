@@ -209,6 +209,15 @@ static int record_plan(r2i2_scene *s)
       R2I2_CALL(r2i2_summary_string(s->summary, key, s->plan.stages[st].why[k]));
     }
   }
+  /* probes read the electrothermal temperature: with no stage running it they record
+   * nothing, which the case should hear rather than find missing */
+  int et = 0;
+  for (int st = 0; st < s->plan.nstages; ++st)
+    et |= s->plan.stages[st].run[R2I2_PHYS_ELECTROTHERMAL];
+  if (s->c->nprobes > 0 && !et)
+    r2i2_log_warn(s->log, "probes: %d probe%s ('%s'%s) but no stage runs the electrothermal physics (the plan above "
+                          "says why), so they record no temperature and probes.csv is not written",
+                  s->c->nprobes, s->c->nprobes == 1 ? "" : "s", s->c->probes[0].name, s->c->nprobes > 1 ? ", ..." : "");
   return 0;
 }
 

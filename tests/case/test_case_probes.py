@@ -53,4 +53,13 @@ for name, tail, line, parts in BAD:
     ok = rc == 65 and where in out and all(p in out for p in parts)
     print("  %s: exit %d: %s" % (name, rc, out.strip().splitlines()[-1] if out.strip() else ""))
     check(ok, "%s: exit 65, names %s and %s" % (name, where, parts))
+
+# probes in a run where no stage runs the electrothermal physics (the heater off): a
+# warning says they record nothing, and the run goes on (exit 0)
+d = write_case(tmp, "unheated", GOOD + "probes: {centre: [0, 0]}\n")
+rc, out = run_r2i2("run", d, "--no-progress", "--set", "stages[0].heaters.strip=off")
+check(rc == 0, "probes with no electrothermal stage: the run exits 0 (%d)" % rc)
+check("warning: probes: 1 probe ('centre') but no stage runs the electrothermal physics" in out,
+      "probes with no electrothermal stage: a warning on stderr names the probe")
+check(not os.path.exists(os.path.join(d, "results", "probes.csv")), "probes with no electrothermal stage: no probes.csv")
 finish(tmp)
