@@ -1,7 +1,7 @@
 #!/bin/sh
 # Membrane benchmark and studies (long runs: not part of ctest).
 #
-#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|quasistatic|all]
+#   scripts/bench-membrane.sh [BUILD_DIR] [bench|converge|continuation|meshstudy|pathstudy|designs|sweep|walltime|quasistatic|all]
 #
 # bench:    triangle-steps per second, 1 and 2 threads, the 28x28 actuator on the case
 #           mesh (3000 steps) and meshed uniformly at 1 mm and 0.5 mm (1000 steps each,
@@ -15,11 +15,11 @@
 # continuation: the 28x28 bend angle with and without load continuation
 #           (solver.membrane.increments 1 / 10) at three meshes, then the imperfection
 #           and mass scaling with continuation
-# session3: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence
+# meshstudy: the 28x28 bend-angle convergence study of docs/membrane.md ("Mesh convergence
 #           with load continuation"): increments 5 and 20 against 10, mass scaling off, the finest mesh
 #           1/0.5 mm, uniform meshes, and the alternative bend measures of each final state
 #           (scripts/bend-measures.py; several CPU hours in all)
-# session4: why the 28x28 angle depends on the increments (docs/membrane.md, "Convergence:
+# pathstudy: why the 28x28 angle depends on the increments (docs/membrane.md, "Convergence:
 #           tolerance, increments and ramp time"): tighter tolerances at N = 10, N = 40, and the ramp time per
 #           increment at N = 1, 5, 10, 20 on four meshes; prints the potential energy
 #           U + U_b - p V of each final state (about an hour of CPU in all)
@@ -149,7 +149,7 @@ continuation() {
   done
 }
 
-session3() {
+meshstudy() {
   make_case v28 28x28-sealed
   echo "## 28x28 bend-angle convergence with load continuation (1 thread; continuation N = 10 unless N says)"
   echo "| size_max / size_min | N | mass scaling | elements | steps | added mass | membrane CPU s | converged | included deg | deflection deg | twist deg | volume m3 | energy balance | arm-axis included deg |"
@@ -166,7 +166,7 @@ session3() {
   done
 }
 
-session4() {
+pathstudy() {
   make_case w28 28x28-sealed
   echo "## 28x28 bend angle: tolerance, increments and ramp time (1 thread)"
   echo "| size_max / size_min | N | residual_tol / energy_tol | ramp_time | steps | membrane CPU s | converged | included deg | arm-axis included deg | twist deg | volume m3 | U J | U_b J | U + U_b - p V J |"
@@ -290,10 +290,10 @@ case $what in
   converge) converge ;;
   continuation) continuation ;;
   designs) designs ;;
-  session3) session3 ;;
-  session4) session4 ;;
+  meshstudy) meshstudy ;;
+  pathstudy) pathstudy ;;
   sweep) sweep ;;
   walltime) walltime ;;
   all) bench; converge; designs; sweep ;;
-  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|session3|session4|designs|sweep|walltime|quasistatic|all]" >&2; exit 64 ;;
+  *) echo "usage: $0 [BUILD_DIR] [bench|converge|continuation|meshstudy|pathstudy|designs|sweep|walltime|quasistatic|all]" >&2; exit 64 ;;
 esac
