@@ -8,30 +8,6 @@
 #include "core/error.h"
 #include "geom/svg.h"
 
-static const char *const shape_names[] = {"rectangle", "polygon", "disc",   "annulus",
-                                          "diamond",   "band",    "strip",  "trace",
-                                          "serpentine", "spiral", "svg",    NULL};
-enum { S_RECT, S_POLY, S_DISC, S_ANNULUS, S_DIAMOND, S_BAND, S_STRIP, S_TRACE, S_SERP, S_SPIRAL, S_SVG };
-
-/* Keys a shape of each type may use (besides those of its role). */
-static const char *const *shape_keys(int type)
-{
-  static const char *const k_rect[] = {"shape", "center", "size", "angle", NULL};
-  static const char *const k_poly[] = {"shape", "points", NULL};
-  static const char *const k_disc[] = {"shape", "center", "radius", NULL};
-  static const char *const k_ann[] = {"shape", "center", "inner_radius", "outer_radius", NULL};
-  static const char *const k_dia[] = {"shape", "center", "span", "width", NULL};
-  static const char *const k_band[] = {"shape", "vertices", "width", NULL};
-  static const char *const k_strip[] = {"shape", "from", "to", "width", NULL};
-  static const char *const k_trace[] = {"shape", "points", "width", "widths", NULL};
-  static const char *const k_serp[] = {"shape", "origin", "leg", "pitch", "legs", "angle", "width", NULL};
-  static const char *const k_spiral[] = {"shape", "center", "inner_radius", "pitch", "turns", "width", NULL};
-  static const char *const k_svg[] = {"shape", "file", "id", NULL};
-  static const char *const *const all[] = {k_rect, k_poly, k_disc, k_ann, k_dia, k_band,
-                                          k_strip, k_trace, k_serp, k_spiral, k_svg};
-  return all[type];
-}
-
 typedef struct {
   const char *case_dir;
   r2i2_log *log;
@@ -131,176 +107,271 @@ static int keep_band_centre(shape_centre *cl, int n, const r2i2_point *v, double
   return rc;
 }
 
-static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
-                             const char *const *role_keys, r2i2_region *out, shape_centre *cl);
+/* What a shape's reader reads from: the case reader, the geometry context, the shape's
+ * node and its key path; sub holds the path of one of its keys (key()). */
+typedef struct {
+  r2i2_reader *rd;
+  geo_ctx *g;
+  r2i2_node *spec;
+  const char *path;
+  char sub[600];
+} shape_in;
 
-static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
-                      const char *const *role_keys, r2i2_region *out)
+/* "PATH.KEY", for messages about one key of the shape. */
+static const char *key(shape_in *in, const char *k)
 {
-  return read_shape_centre(rd, g, spec, path, role_keys, out, NULL);
+  snprintf(in->sub, sizeof in->sub, "%s.%s", in->path, k);
+  return in->sub;
 }
 
+static int read_length(shape_in *in, const char *k, r2i2_range range, double *v)
+{
+  return r2i2_read_quantity(in->rd, in->spec, k, key(in, k), R2I2_Q_LENGTH, range, R2I2_REQUIRED, v, NULL);
+}
+
+/* A failure building the polygons is reported at the shape's key; errors of reading a
+ * key (returned by R2I2_CALL in the readers) already name their own. */
+static int built(const shape_in *in, int rc)
+{
+  return rc < 0 ? r2i2_reader_context(in->spec, in->path, rc) : 0;
+}
+
+/* One reader per shape: reads the shape's keys, builds its region into out and, when cl
+ * is not NULL (a heater, and the shape's table line has centreline = 1), records the
+ * centreline with keep_centre or keep_band_centre. */
+typedef int shape_reader(shape_in *in, r2i2_region *out, shape_centre *cl);
+
+static int read_rectangle(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  (void)cl;
+  r2i2_point c = {0, 0};
+  double size[2], angle = 0;
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(r2i2_read_quantity(in->rd, in->spec, "angle", key(in, "angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL,
+                               &angle, NULL));
+  R2I2_CALL(read_lengths2(in->rd, in->spec, "size", key(in, "size"), "[width, height]", size));
+  return built(in, r2i2_shape_rectangle(c, size[0], size[1], angle, out));
+}
+
+static int read_polygon(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  (void)cl;
+  int n = 0;
+  r2i2_point *pts = NULL;
+  R2I2_CALL(r2i2_read_points(in->rd, in->spec, "points", key(in, "points"), 3, &n, &pts));
+  int rc = r2i2_shape_polygon(n, pts, out);
+  free(pts);
+  return built(in, rc);
+}
+
+static int read_disc(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  (void)cl;
+  r2i2_point c = {0, 0};
+  double r = 0;
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(read_length(in, "radius", R2I2_POSITIVE, &r));
+  return built(in, r2i2_shape_disc(c, r, in->g->tol, out));
+}
+
+static int read_annulus(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  (void)cl;
+  r2i2_point c = {0, 0};
+  double r1 = 0, r2 = 0;
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(read_length(in, "inner_radius", R2I2_POSITIVE, &r1));
+  R2I2_CALL(read_length(in, "outer_radius", R2I2_POSITIVE, &r2));
+  if (!(r2 > r1))
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(in->spec, "outer_radius"), key(in, "outer_radius"),
+                               "must exceed inner_radius (%.6g m)", r1));
+  return built(in, r2i2_shape_annulus(c, r1, r2, in->g->tol, out));
+}
+
+static int read_diamond(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  r2i2_point c = {0, 0};
+  double span[2], width = 0;
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(read_length(in, "width", R2I2_POSITIVE, &width));
+  R2I2_CALL(read_lengths2(in->rd, in->spec, "span", key(in, "span"), "[a, b]: the spans along x and y", span));
+  r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
+                     {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
+  int rc = r2i2_shape_band(4, v, width, out);
+  if (rc == 0)
+    rc = keep_band_centre(cl, 4, v, width);
+  return built(in, rc);
+}
+
+static int read_band(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  int n = 0;
+  r2i2_point *pts = NULL;
+  double width = 0;
+  R2I2_CALL(r2i2_read_points(in->rd, in->spec, "vertices", key(in, "vertices"), 3, &n, &pts));
+  int rc = read_length(in, "width", R2I2_POSITIVE, &width);
+  if (rc == 0)
+    rc = r2i2_shape_band(n, pts, width, out);
+  if (rc == 0)
+    rc = keep_band_centre(cl, n, pts, width);
+  if (rc < 0)
+    r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
+  free(pts);
+  return built(in, rc);
+}
+
+static int read_strip(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  r2i2_point a, b;
+  double width = 0;
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "from", key(in, "from"), R2I2_REQUIRED, &a, NULL));
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "to", key(in, "to"), R2I2_REQUIRED, &b, NULL));
+  R2I2_CALL(read_length(in, "width", R2I2_POSITIVE, &width));
+  int rc = r2i2_shape_strip(a, b, width, out);
+  if (rc == 0)
+    rc = keep_centre(cl, 2, (r2i2_point[]){a, b}, 0, width);
+  return built(in, rc);
+}
+
+/* A trace of constant 'width' or of 'widths', one per point. */
+static int read_trace(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  int n = 0, rc = 0;
+  r2i2_point *pts = NULL;
+  double *widths = NULL, width = 0;
+  R2I2_CALL(r2i2_read_points(in->rd, in->spec, "points", key(in, "points"), 2, &n, &pts));
+  r2i2_polyline line = {n, pts};
+  int has_w = r2i2_node_get(in->spec, "width") != NULL, has_ws = r2i2_node_get(in->spec, "widths") != NULL;
+  if (has_w == has_ws) {
+    free(pts);
+    R2I2_CALL(r2i2_reader_fail(in->spec, in->path, "a trace needs exactly one of 'width' (constant) or "
+                                                   "'widths' (one per point)"));
+  }
+  if (has_w) {
+    rc = read_length(in, "width", R2I2_POSITIVE, &width);
+    if (rc == 0)
+      rc = r2i2_shape_polyline_band(&line, width, out);
+    if (rc == 0)
+      rc = keep_centre(cl, n, pts, 0, width);
+  } else {
+    int nw = 0;
+    rc = r2i2_read_quantities(in->rd, in->spec, "widths", key(in, "widths"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &nw,
+                              &widths);
+    if (rc == 0 && nw != n)
+      rc = r2i2_reader_fail(r2i2_node_get(in->spec, "widths"), key(in, "widths"),
+                            "has %d widths for %d points; give one width per point", nw, n);
+    if (rc == 0)
+      rc = r2i2_shape_variable_trace(&line, widths, out);
+    if (rc == 0)
+      rc = keep_centre(cl, n, pts, 0, 0.0);
+  }
+  if (rc < 0)
+    r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
+  free(pts);
+  free(widths);
+  return built(in, rc);
+}
+
+/* A trace of constant width along a centreline path; the width must stay below the
+ * pitch of the path (what = "legs", "turns") or its neighbouring parts merge. */
+static int read_width_below_pitch(shape_in *in, double pitch, const char *what, double *width)
+{
+  R2I2_CALL(read_length(in, "width", R2I2_POSITIVE, width));
+  if (!(*width < pitch))
+    R2I2_CALL(r2i2_reader_fail(r2i2_node_get(in->spec, "width"), key(in, "width"),
+                               "trace width %.6g m must be below the pitch %.6g m or the %s merge", *width, pitch,
+                               what));
+  return 0;
+}
+
+static int path_trace(shape_in *in, r2i2_polyline *line, double width, r2i2_region *out, shape_centre *cl, int rc)
+{
+  if (rc == 0)
+    rc = r2i2_shape_polyline_band(line, width, out);
+  if (rc == 0)
+    rc = keep_centre(cl, line->n, line->pts, 0, width);
+  r2i2_polyline_free(line);
+  return built(in, rc);
+}
+
+static int read_serpentine(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  r2i2_point c = {0, 0};
+  double leg = 0, pitch = 0, angle = 0, width = 0;
+  long legs = 0;
+  r2i2_polyline line = {0, NULL};
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "origin", key(in, "origin"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(read_length(in, "leg", R2I2_POSITIVE, &leg));
+  R2I2_CALL(read_length(in, "pitch", R2I2_POSITIVE, &pitch));
+  R2I2_CALL(r2i2_read_int(in->spec, "legs", key(in, "legs"), R2I2_REQUIRED, 1, 1000, &legs, NULL));
+  R2I2_CALL(r2i2_read_quantity(in->rd, in->spec, "angle", key(in, "angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL,
+                               &angle, NULL));
+  R2I2_CALL(read_width_below_pitch(in, pitch, "legs", &width));
+  return path_trace(in, &line, width, out, cl, r2i2_path_serpentine(c, leg, pitch, (int)legs, angle, &line));
+}
+
+static int read_spiral(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  r2i2_point c = {0, 0};
+  double r0 = 0, pitch = 0, turns = 0, width = 0;
+  r2i2_polyline line = {0, NULL};
+  R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
+  R2I2_CALL(read_length(in, "inner_radius", R2I2_NONNEG, &r0));
+  R2I2_CALL(read_length(in, "pitch", R2I2_POSITIVE, &pitch));
+  R2I2_CALL(r2i2_read_quantity(in->rd, in->spec, "turns", key(in, "turns"), R2I2_Q_DIMENSIONLESS,
+                               (r2i2_range){0, 200, 1, 0}, R2I2_REQUIRED, &turns, NULL));
+  R2I2_CALL(read_width_below_pitch(in, pitch, "turns", &width));
+  return path_trace(in, &line, width, out, cl, r2i2_path_spiral(c, r0, pitch, turns, in->g->tol, &line));
+}
+
+static int read_svg(shape_in *in, r2i2_region *out, shape_centre *cl)
+{
+  (void)cl;
+  return read_svg_region(in->rd, in->g, in->spec, in->path, out); /* its errors already say where */
+}
+
+/* The shapes a case may name. keys: those the shape may use (besides its role's).
+ * centreline: 1 if the reader records the centreline a heater of this shape needs (the
+ * seal width is measured across it); a heater of a shape with 0 has no seal width. */
+static const struct {
+  const char *name;
+  const char *const *keys;
+  shape_reader *read;
+  int centreline;
+} shapes[] = {
+    {"rectangle", (const char *const[]){"shape", "center", "size", "angle", NULL}, read_rectangle, 0},
+    {"polygon", (const char *const[]){"shape", "points", NULL}, read_polygon, 0},
+    {"disc", (const char *const[]){"shape", "center", "radius", NULL}, read_disc, 0},
+    {"annulus", (const char *const[]){"shape", "center", "inner_radius", "outer_radius", NULL}, read_annulus, 0},
+    {"diamond", (const char *const[]){"shape", "center", "span", "width", NULL}, read_diamond, 1},
+    {"band", (const char *const[]){"shape", "vertices", "width", NULL}, read_band, 1},
+    {"strip", (const char *const[]){"shape", "from", "to", "width", NULL}, read_strip, 1},
+    {"trace", (const char *const[]){"shape", "points", "width", "widths", NULL}, read_trace, 1},
+    {"serpentine", (const char *const[]){"shape", "origin", "leg", "pitch", "legs", "angle", "width", NULL},
+     read_serpentine, 1},
+    {"spiral", (const char *const[]){"shape", "center", "inner_radius", "pitch", "turns", "width", NULL}, read_spiral,
+     1},
+    {"svg", (const char *const[]){"shape", "file", "id", NULL}, read_svg, 0},
+};
+enum { NSHAPES = sizeof shapes / sizeof shapes[0] };
+
+/* Read the shape at spec into out; with cl, also the centreline of a heater's shape.
+ * role_keys are the keys the role reads after the shape (name, side, ...). */
 static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
                              const char *const *role_keys, r2i2_region *out, shape_centre *cl)
 {
   R2I2_CALL(r2i2_reader_expect_map(spec, path));
-  char sub[600];
+  const char *names[NSHAPES + 1];
+  for (int i = 0; i < NSHAPES; ++i)
+    names[i] = shapes[i].name;
+  names[NSHAPES] = NULL;
+  shape_in in = {rd, g, spec, path, ""};
   int type = 0;
-  snprintf(sub, sizeof sub, "%s.shape", path);
-  R2I2_CALL(r2i2_read_enum(spec, "shape", sub, R2I2_REQUIRED, shape_names, &type, NULL));
-#define SUB(key) (snprintf(sub, sizeof sub, "%s.%s", path, key), sub)
-  r2i2_point c = {0, 0};
-  double width = 0, angle = 0;
-  int rc = 0, n = 0;
-  r2i2_point *pts = NULL;
-  double *widths = NULL;
-  switch (type) {
-  case S_RECT: {
-    double size[2];
-    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "angle", SUB("angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL, &angle, NULL));
-    R2I2_CALL(read_lengths2(rd, spec, "size", SUB("size"), "[width, height]", size));
-    rc = r2i2_shape_rectangle(c, size[0], size[1], angle, out);
-    break;
-  }
-  case S_POLY:
-    R2I2_CALL(r2i2_read_points(rd, spec, "points", SUB("points"), 3, &n, &pts));
-    rc = r2i2_shape_polygon(n, pts, out);
-    break;
-  case S_DISC: {
-    double r = 0;
-    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "radius", SUB("radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r, NULL));
-    rc = r2i2_shape_disc(c, r, g->tol, out);
-    break;
-  }
-  case S_ANNULUS: {
-    double r1 = 0, r2 = 0;
-    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "inner_radius", SUB("inner_radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r1, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "outer_radius", SUB("outer_radius"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &r2, NULL));
-    if (!(r2 > r1))
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "outer_radius"), SUB("outer_radius"),
-                                 "must exceed inner_radius (%.6g m)", r1));
-    rc = r2i2_shape_annulus(c, r1, r2, g->tol, out);
-    break;
-  }
-  case S_DIAMOND: {
-    double span[2];
-    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
-    R2I2_CALL(read_lengths2(rd, spec, "span", SUB("span"), "[a, b]: the spans along x and y", span));
-    r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
-                       {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
-    rc = r2i2_shape_band(4, v, width, out);
-    if (rc == 0)
-      rc = keep_band_centre(cl, 4, v, width);
-    break;
-  }
-  case S_BAND:
-    R2I2_CALL(r2i2_read_points(rd, spec, "vertices", SUB("vertices"), 3, &n, &pts));
-    rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
-    if (rc == 0)
-      rc = r2i2_shape_band(n, pts, width, out);
-    if (rc == 0)
-      rc = keep_band_centre(cl, n, pts, width);
-    if (rc < 0)
-      r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
-    break;
-  case S_STRIP: {
-    r2i2_point a, b;
-    R2I2_CALL(r2i2_read_point(rd, spec, "from", SUB("from"), R2I2_REQUIRED, &a, NULL));
-    R2I2_CALL(r2i2_read_point(rd, spec, "to", SUB("to"), R2I2_REQUIRED, &b, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
-    rc = r2i2_shape_strip(a, b, width, out);
-    if (rc == 0)
-      rc = keep_centre(cl, 2, (r2i2_point[]){a, b}, 0, width);
-    break;
-  }
-  case S_TRACE: {
-    R2I2_CALL(r2i2_read_points(rd, spec, "points", SUB("points"), 2, &n, &pts));
-    r2i2_polyline line = {n, pts};
-    int has_w = r2i2_node_get(spec, "width") != NULL, has_ws = r2i2_node_get(spec, "widths") != NULL;
-    if (has_w == has_ws) {
-      free(pts);
-      R2I2_CALL(r2i2_reader_fail(spec, path, "a trace needs exactly one of 'width' (constant) or "
-                                             "'widths' (one per point)"));
-    }
-    if (has_w) {
-      rc = r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL);
-      if (rc == 0)
-        rc = r2i2_shape_polyline_band(&line, width, out);
-      if (rc == 0)
-        rc = keep_centre(cl, n, pts, 0, width);
-    } else {
-      int nw = 0;
-      rc = r2i2_read_quantities(rd, spec, "widths", SUB("widths"), R2I2_Q_LENGTH, R2I2_POSITIVE, 2, &nw, &widths);
-      if (rc == 0 && nw != n)
-        rc = r2i2_reader_fail(r2i2_node_get(spec, "widths"), SUB("widths"),
-                              "has %d widths for %d points; give one width per point", nw, n);
-      if (rc == 0)
-        rc = r2i2_shape_variable_trace(&line, widths, out);
-      if (rc == 0)
-        rc = keep_centre(cl, n, pts, 0, 0.0);
-    }
-    if (rc < 0)
-      r2i2_error_trace(rc, __FILE__, __LINE__, __func__);
-    break;
-  }
-  case S_SERP: {
-    double leg = 0, pitch = 0;
-    long legs = 0;
-    r2i2_polyline line = {0, NULL};
-    R2I2_CALL(r2i2_read_point(rd, spec, "origin", SUB("origin"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "leg", SUB("leg"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &leg, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "pitch", SUB("pitch"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &pitch, NULL));
-    R2I2_CALL(r2i2_read_int(spec, "legs", SUB("legs"), R2I2_REQUIRED, 1, 1000, &legs, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "angle", SUB("angle"), R2I2_Q_ANGLE, R2I2_ANY, R2I2_OPTIONAL, &angle, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
-    if (!(width < pitch))
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "width"), SUB("width"),
-                                 "trace width %.6g m must be below the pitch %.6g m or the legs merge", width, pitch));
-    rc = r2i2_path_serpentine(c, leg, pitch, (int)legs, angle, &line);
-    if (rc == 0)
-      rc = r2i2_shape_polyline_band(&line, width, out);
-    if (rc == 0)
-      rc = keep_centre(cl, line.n, line.pts, 0, width);
-    r2i2_polyline_free(&line);
-    break;
-  }
-  case S_SPIRAL: {
-    double r0 = 0, pitch = 0, turns = 0;
-    r2i2_polyline line = {0, NULL};
-    R2I2_CALL(r2i2_read_point(rd, spec, "center", SUB("center"), R2I2_OPTIONAL, &c, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "inner_radius", SUB("inner_radius"), R2I2_Q_LENGTH, R2I2_NONNEG, R2I2_REQUIRED, &r0, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "pitch", SUB("pitch"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &pitch, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "turns", SUB("turns"), R2I2_Q_DIMENSIONLESS, (r2i2_range){0, 200, 1, 0}, R2I2_REQUIRED, &turns, NULL));
-    R2I2_CALL(r2i2_read_quantity(rd, spec, "width", SUB("width"), R2I2_Q_LENGTH, R2I2_POSITIVE, R2I2_REQUIRED, &width, NULL));
-    if (!(width < pitch))
-      R2I2_CALL(r2i2_reader_fail(r2i2_node_get(spec, "width"), SUB("width"),
-                                 "trace width %.6g m must be below the pitch %.6g m or the turns merge", width, pitch));
-    rc = r2i2_path_spiral(c, r0, pitch, turns, g->tol, &line);
-    if (rc == 0)
-      rc = r2i2_shape_polyline_band(&line, width, out);
-    if (rc == 0)
-      rc = keep_centre(cl, line.n, line.pts, 0, width);
-    r2i2_polyline_free(&line);
-    break;
-  }
-  case S_SVG:
-    R2I2_CALL(read_svg_region(rd, g, spec, path, out)); /* its errors already say where */
-    break;
-  default:
-    break;
-  }
-#undef SUB
-  free(pts);
-  free(widths);
-  if (rc < 0)
-    return r2i2_reader_context(spec, path, rc);
+  R2I2_CALL(r2i2_read_enum(spec, "shape", key(&in, "shape"), R2I2_REQUIRED, names, &type, NULL));
+  R2I2_CALL(shapes[type].read(&in, out, shapes[type].centreline ? cl : NULL));
   r2i2_region_normalize(out);
   /* unread keys: those of the shape plus those of the role */
-  const char *const *sk = shape_keys(type);
+  const char *const *sk = shapes[type].keys;
   const char *allowed[32];
   int na = 0;
   for (int i = 0; sk[i] && na < 30; ++i)
@@ -315,6 +386,12 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
   }
   R2I2_CALL(r2i2_reader_close_map(spec, path, allowed));
   return 0;
+}
+
+static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
+                      const char *const *role_keys, r2i2_region *out)
+{
+  return read_shape_centre(rd, g, spec, path, role_keys, out, NULL);
 }
 
 static int read_name(r2i2_node *spec, const char *path, const char *fallback, char *name, size_t n)
