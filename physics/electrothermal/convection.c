@@ -16,7 +16,8 @@
 #include "physics/electrothermal/et_private.h"
 
 static const char *const face_names[2] = {"top", "bottom"};
-static const char *const air_props[4] = {"air_conductivity", "air_viscosity", "air_density", "air_prandtl"};
+static const r2i2_prop_id air_props[4] = {R2I2_ENV_AIR_CONDUCTIVITY, R2I2_ENV_AIR_VISCOSITY, R2I2_ENV_AIR_DENSITY,
+                                          R2I2_ENV_AIR_PRANDTL};
 
 /* Piecewise linear, held constant outside the table; *slope is its derivative. */
 static double table_eval(const et_table *t, double x, double *slope)
@@ -107,8 +108,8 @@ int et_convection_setup(r2i2_et *et)
   const r2i2_material *env = &c->materials[R2I2_CARD_ENVIRONMENT];
   et_convection *cv = &et->conv;
   memset(cv, 0, sizeof *cv);
-  cv->h[0] = r2i2_material_value(env, "convection_top");
-  cv->h[1] = r2i2_material_value(env, "convection_bottom");
+  cv->h[0] = r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP);
+  cv->h[1] = r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM);
   for (int f = 0; f < 2; ++f)
     cv->natural[f] = c->solver.thermal.convection[f] == R2I2_CONVECTION_NATURAL;
   for (int i = 0; i < et->ntri; ++i)
@@ -127,7 +128,7 @@ int et_convection_setup(r2i2_et *et)
                "solver.electrothermal.convection 'natural' needs the air property tables air_conductivity, "
                "air_viscosity, air_density and air_prandtl (against temperature) in the environment card '%s' "
                "(%s); '%s' is missing (materials/still-air.yaml has them, from Incropera Table A.4)",
-               env->card, env->file, air_props[p]);
+               env->card, env->file, r2i2_prop_name(air_props[p]));
     cv->air[p].n = pr->ntable;
     memcpy(cv->air[p].x, pr->x, (size_t)pr->ntable * sizeof *pr->x);
     memcpy(cv->air[p].y, pr->y, (size_t)pr->ntable * sizeof *pr->y);

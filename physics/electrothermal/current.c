@@ -113,9 +113,9 @@ int et_heater_build(r2i2_et *et, int h)
   const r2i2_heater *lh = &et->c->layout.heaters[h];
   const r2i2_material *card = &et->c->materials[R2I2_CARD_HEATER];
   et_heater *H = &et->heaters[h];
-  H->rs0 = r2i2_material_value(card, "sheet_resistance");
-  H->tcr = r2i2_material_value(card, "tcr");
-  H->t_ref = r2i2_material_value(card, "reference_temperature");
+  H->rs0 = r2i2_material_value(card, R2I2_HEATER_SHEET_RESISTANCE);
+  H->tcr = r2i2_material_value(card, R2I2_HEATER_TCR);
+  H->t_ref = r2i2_material_value(card, R2I2_HEATER_REFERENCE_TEMPERATURE);
   /* the potential has the heat's elements: P2 on the heat's P2 dofs */
   H->npe = et->npe;
   H->nq = et->npe == 6 ? 6 : 1;

@@ -343,14 +343,14 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
   const r2i2_mesh *m = et->m;
   const r2i2_stage *st = &c->stages[stage];
   const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET], *ht = &c->materials[R2I2_CARD_HEATER];
-  double h_s = r2i2_material_value(sh, "thickness");
+  double h_s = r2i2_material_value(sh, R2I2_SHEET_THICKNESS);
   et_laminate L = {
-      .sheet_cap = r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") * h_s,
-      .sheet_cond = r2i2_material_value(sh, "thermal_conductivity") * h_s,
-      .sheet_eps = r2i2_material_value(sh, "emissivity"),
-      .heater_cap = r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"),
-      .heater_cond = r2i2_material_value(ht, "sheet_conductance"),
-      .heater_eps = r2i2_material_value(ht, "emissivity"),
+      .sheet_cap = r2i2_material_value(sh, R2I2_SHEET_DENSITY) * r2i2_material_value(sh, R2I2_SHEET_SPECIFIC_HEAT) * h_s,
+      .sheet_cond = r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY) * h_s,
+      .sheet_eps = r2i2_material_value(sh, R2I2_SHEET_EMISSIVITY),
+      .heater_cap = r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS) * r2i2_material_value(ht, R2I2_HEATER_SPECIFIC_HEAT),
+      .heater_cond = r2i2_material_value(ht, R2I2_HEATER_SHEET_CONDUCTANCE),
+      .heater_eps = r2i2_material_value(ht, R2I2_HEATER_EMISSIVITY),
   };
   int inflated = st->pressure > 0, side_top = 1;
   for (int h = 0; h < et->nh; ++h)
@@ -373,7 +373,7 @@ void et_sheet_coefficients(r2i2_et *et, int stage)
     memset(et->eval, 0, nz * sizeof *et->eval);
   }
   if (et->fidelity == R2I2_FIDELITY_LAYERED) {
-    layered_coefficients(et, st, &L, h_s, r2i2_material_value(sh, "thermal_conductivity"));
+    layered_coefficients(et, st, &L, h_s, r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY));
     return;
   }
   for (int t = 0; t < m->ntri; ++t) {

@@ -70,11 +70,11 @@ int r2i2_et_create(const r2i2_case *c, const r2i2_mesh *m, r2i2_log *log, r2i2_e
   et->stage = -1;
   et->t_last_sample = -INFINITY;
   const r2i2_material *env = &c->materials[R2I2_CARD_ENVIRONMENT];
-  et->t_amb = r2i2_material_value(env, "ambient_temperature");
-  et->h_edge = r2i2_material_value(env, "convection_edge");
-  et->thickness = 2 * r2i2_material_value(&c->materials[R2I2_CARD_SHEET], "thickness");
-  et->t_flow = r2i2_material_value(&c->materials[R2I2_CARD_BOND], "flow_onset");
-  const r2i2_property *tl = r2i2_material_prop(&c->materials[R2I2_CARD_SHEET], "max_temperature");
+  et->t_amb = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE);
+  et->h_edge = r2i2_material_value(env, R2I2_ENV_CONVECTION_EDGE);
+  et->thickness = 2 * r2i2_material_value(&c->materials[R2I2_CARD_SHEET], R2I2_SHEET_THICKNESS);
+  et->t_flow = r2i2_material_value(&c->materials[R2I2_CARD_BOND], R2I2_BOND_FLOW_ONSET);
+  const r2i2_property *tl = r2i2_material_prop(&c->materials[R2I2_CARD_SHEET], R2I2_SHEET_MAX_TEMPERATURE);
   et->t_limit = tl ? tl->value : ET_RUNAWAY_TEMPERATURE;
   snprintf(et->t_limit_source, sizeof et->t_limit_source, "%s",
            tl ? tl->source : "no max_temperature on the sheet card: the built-in limit");

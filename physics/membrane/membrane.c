@@ -276,7 +276,7 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   if (!T)
     T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
   const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
-  double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
+  double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
   for (int i = 0; i < mesh->nnodes; ++i) {
     double Ti = T ? T[i] : t_amb, Di = D && D[i] > 0 ? D[i] : 1.0;
     gc[i] = r2i2_seal_fracture_energy(&sp, Ti, Di, 0.0);
@@ -301,18 +301,18 @@ static int case_problem(r2i2_scene *scene, const r2i2_mesh *mesh, const unsigned
   p.ntri = mesh->ntri;
   p.tri = mesh->tri;
   p.sealed = sealed;
-  p.E = r2i2_material_value(sheet, "youngs_modulus");
-  p.nu = r2i2_material_value(sheet, "poisson_ratio");
-  p.thickness = r2i2_material_value(sheet, "thickness");
-  p.density = r2i2_material_value(sheet, "density");
+  p.E = r2i2_material_value(sheet, R2I2_SHEET_YOUNGS_MODULUS);
+  p.nu = r2i2_material_value(sheet, R2I2_SHEET_POISSON_RATIO);
+  p.thickness = r2i2_material_value(sheet, R2I2_SHEET_THICKNESS);
+  p.density = r2i2_material_value(sheet, R2I2_SHEET_DENSITY);
   p.set = c->solver.membrane;
   p.bending = c->solver.membrane.bending;
   p.rayleigh_alpha = 0;
   if (p.set.heater_laminate) { /* the heater fabric bonded to its sheet: mb->cover, bit 1 top, 2 bottom */
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
-    p.lam_E = r2i2_material_value(ht, "youngs_modulus");
-    p.lam_h = r2i2_material_value(ht, "thickness");
-    p.lam_areal_mass = r2i2_material_value(ht, "areal_mass");
+    p.lam_E = r2i2_material_value(ht, R2I2_HEATER_YOUNGS_MODULUS);
+    p.lam_h = r2i2_material_value(ht, R2I2_HEATER_THICKNESS);
+    p.lam_areal_mass = r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS);
     R2I2_CHECK(isfinite(p.lam_E), R2I2_INTERNAL, "heater card '%s' has no youngs_modulus (the case reader checks it)",
                ht->card);
     int ntop = 0, nbot = 0;

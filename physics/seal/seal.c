@@ -21,15 +21,15 @@ int r2i2_seal_params_from_case(const r2i2_case *c, r2i2_seal_params *p)
 {
   const r2i2_material *b = &c->materials[R2I2_CARD_BOND];
   memset(p, 0, sizeof *p);
-  p->flow_onset = r2i2_material_value(b, "flow_onset");
-  p->full_melt = r2i2_material_value(b, "full_melt");
-  p->activation_energy = r2i2_material_value(b, "activation_energy");
-  p->healing_time = r2i2_material_value(b, "healing_time");
-  p->strength = r2i2_material_value(b, "cohesive_strength");
-  p->energy_ratio = r2i2_material_value(b, "fracture_energy_ratio");
+  p->flow_onset = r2i2_material_value(b, R2I2_BOND_FLOW_ONSET);
+  p->full_melt = r2i2_material_value(b, R2I2_BOND_FULL_MELT);
+  p->activation_energy = r2i2_material_value(b, R2I2_BOND_ACTIVATION_ENERGY);
+  p->healing_time = r2i2_material_value(b, R2I2_BOND_HEALING_TIME);
+  p->strength = r2i2_material_value(b, R2I2_BOND_COHESIVE_STRENGTH);
+  p->energy_ratio = r2i2_material_value(b, R2I2_BOND_FRACTURE_ENERGY_RATIO);
   if (isnan(p->energy_ratio))
     p->energy_ratio = 1.0;
-  const r2i2_property *peel = r2i2_material_prop(b, "peel_table");
+  const r2i2_property *peel = r2i2_material_prop(b, R2I2_BOND_PEEL_TABLE);
   R2I2_CHECK(peel && peel->ntable >= 2 && peel->ntable <= R2I2_SEAL_TABLE_MAX, R2I2_CASE,
              "bond card '%s' needs a peel_table of 2 to %d points", b->card, R2I2_SEAL_TABLE_MAX);
   p->npeel = peel->ntable;

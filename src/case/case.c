@@ -725,7 +725,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_int(m, "coarse_levels", "solver.membrane.coarse_levels", R2I2_OPTIONAL, 0, 3, &lev, NULL));
     ms->coarse_levels = (int)lev;
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
-    if (ms->heater_laminate && !isfinite(r2i2_material_value(ht, "youngs_modulus")))
+    if (ms->heater_laminate && !isfinite(r2i2_material_value(ht, R2I2_HEATER_YOUNGS_MODULUS)))
       R2I2_CALL(r2i2_reader_fail(r2i2_node_get(m, "heater_laminate"), "solver.membrane.heater_laminate",
                                  "'on' needs the heater card's youngs_modulus, which card '%s' (%s) does not give; add "
                                  "it to the card, set it under materials.overrides.heater, or set heater_laminate: off",
@@ -833,7 +833,7 @@ static int read_initial_temperature(r2i2_reader *rd, r2i2_node *root, r2i2_case 
   if (!found)
     return 0;
   const r2i2_material *sh = &c->materials[R2I2_CARD_SHEET];
-  const r2i2_property *mx = r2i2_material_prop(sh, "max_temperature");
+  const r2i2_property *mx = r2i2_material_prop(sh, R2I2_SHEET_MAX_TEMPERATURE);
   if (mx && !(c->initial_temperature < mx->value))
     R2I2_CALL(r2i2_reader_fail(node, "initial_temperature",
                                "value \"%s\" (%.6g K) is not below the sheet card's max_temperature %.6g K (card "

@@ -8,53 +8,23 @@
 
 #include "core/error.h"
 
-#define SCALAR R2I2_Q_COUNT
-#define INF INFINITY
-#define TMAX 2000.0 /* K: far above anything a fabric survives */
+#define PROP_DEF(id, name, q, qx, lo, hi, required, meaning) {name, q, qx, lo, hi, required, meaning},
+#define PROP_ONE(...) +1
+#define PROP_END {NULL, 0, 0, 0, 0, 0, NULL}
 
-static const r2i2_prop_def sheet_props[] = {
-    {"youngs_modulus", R2I2_Q_PRESSURE, SCALAR, 1e3, 1e12, 1, "in-plane Young's modulus E"},
-    {"poisson_ratio", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 0.499, 1, "Poisson's ratio"},
-    {"thickness", R2I2_Q_LENGTH, SCALAR, 1e-6, 1e-2, 1, "sheet thickness"},
-    {"density", R2I2_Q_DENSITY, SCALAR, 1.0, 1e5, 1, "mass density"},
-    {"thermal_conductivity", R2I2_Q_CONDUCTIVITY, SCALAR, 1e-3, 1e3, 1, "through- and in-plane conductivity"},
-    {"specific_heat", R2I2_Q_SPECIFIC_HEAT, SCALAR, 1.0, 1e5, 1, "specific heat capacity"},
-    {"emissivity", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 1.0, 1, "thermal emissivity of the face"},
-    {"max_temperature", R2I2_Q_TEMPERATURE, SCALAR, 1.0, TMAX, 0, "the electrothermal run stops above it (the laminate does not survive)"},
-    {NULL, 0, 0, 0, 0, 0, NULL}};
+static const r2i2_prop_def sheet_props[] = {R2I2_SHEET_PROPS(PROP_DEF) PROP_END};
+static const r2i2_prop_def heater_props[] = {R2I2_HEATER_PROPS(PROP_DEF) PROP_END};
+static const r2i2_prop_def bond_props[] = {R2I2_BOND_PROPS(PROP_DEF) PROP_END};
+static const r2i2_prop_def environment_props[] = {R2I2_ENVIRONMENT_PROPS(PROP_DEF) PROP_END};
 
-static const r2i2_prop_def heater_props[] = {
-    {"sheet_resistance", R2I2_Q_SHEET_RESISTANCE, SCALAR, 1e-6, 1e6, 1, "sheet resistance R_s0 at reference_temperature"},
-    {"tcr", R2I2_Q_PER_KELVIN, SCALAR, -0.1, 0.1, 1, "temperature coefficient of resistance alpha"},
-    {"reference_temperature", R2I2_Q_TEMPERATURE, SCALAR, 1.0, TMAX, 1, "temperature T0 of R_s0"},
-    {"thickness", R2I2_Q_LENGTH, SCALAR, 1e-6, 1e-2, 1, "fabric thickness"},
-    {"areal_mass", R2I2_Q_AREAL_DENSITY, SCALAR, 1e-4, 10.0, 1, "mass per unit area"},
-    {"specific_heat", R2I2_Q_SPECIFIC_HEAT, SCALAR, 1.0, 1e5, 1, "specific heat capacity"},
-    {"sheet_conductance", R2I2_Q_THERMAL_CONDUCTANCE, SCALAR, 0.0, 1.0, 1, "in-plane thermal sheet conductance k*t"},
-    {"emissivity", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 1.0, 1, "thermal emissivity of the face"},
-    {"youngs_modulus", R2I2_Q_PRESSURE, SCALAR, 1e3, 1e12, 0, "in-plane Young's modulus of the bonded fabric (solver.membrane.heater_laminate)"},
-    {NULL, 0, 0, 0, 0, 0, NULL}};
-
-static const r2i2_prop_def bond_props[] = {
-    {"flow_onset", R2I2_Q_TEMPERATURE, SCALAR, 250.0, TMAX, 1, "resin starts to flow and bond"},
-    {"full_melt", R2I2_Q_TEMPERATURE, SCALAR, 250.0, TMAX, 1, "resin fully molten"},
-    {"activation_energy", R2I2_Q_MOLAR_ENERGY, SCALAR, 1e3, 1e6, 1, "healing activation energy"},
-    {"healing_time", R2I2_Q_TIME, SCALAR, 1e-6, 1e6, 1, "reptation time t_r at full_melt"},
-    {"peel_table", R2I2_Q_FORCE_PER_LENGTH, R2I2_Q_TEMPERATURE, 0.0, 1e6, 1, "T-peel force per width against temperature"},
-    {"fracture_energy_ratio", R2I2_Q_DIMENSIONLESS, SCALAR, 0.0, 1e3, 0, "G_c / (2 F/b), 1 for the symmetric T-peel"},
-    {"cohesive_strength", R2I2_Q_PRESSURE, SCALAR, 1.0, 1e10, 1, "peak traction of the fully bonded, cold seal"},
-    {NULL, 0, 0, 0, 0, 0, NULL}};
-
-static const r2i2_prop_def environment_props[] = {
-    {"ambient_temperature", R2I2_Q_TEMPERATURE, SCALAR, 1.0, TMAX, 1, "air and surroundings temperature"},
-    {"convection_top", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient, top face"},
-    {"convection_bottom", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient, bottom face"},
-    {"convection_edge", R2I2_Q_HEAT_TRANSFER, SCALAR, 0.0, 1e5, 1, "heat transfer coefficient at free edges"},
-    {"air_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_Q_TEMPERATURE, 1e-3, 1.0, 0, "air k(T) for convection: natural"},
-    {"air_viscosity", R2I2_Q_VISCOSITY, R2I2_Q_TEMPERATURE, 1e-7, 1e-3, 0, "air dynamic viscosity mu(T)"},
-    {"air_density", R2I2_Q_DENSITY, R2I2_Q_TEMPERATURE, 1e-3, 100.0, 0, "air density rho(T)"},
-    {"air_prandtl", R2I2_Q_DIMENSIONLESS, R2I2_Q_TEMPERATURE, 0.1, 10.0, 0, "air Prandtl number Pr(T)"},
-    {NULL, 0, 0, 0, 0, 0, NULL}};
+/* The number of properties of each kind; the ids of a kind follow those of the kinds
+ * before it in r2i2_prop_id. */
+static const int kind_nprops[R2I2_CARD_KIND_COUNT] = {0 R2I2_SHEET_PROPS(PROP_ONE), 0 R2I2_HEATER_PROPS(PROP_ONE),
+                                                      0 R2I2_BOND_PROPS(PROP_ONE),
+                                                      0 R2I2_ENVIRONMENT_PROPS(PROP_ONE)};
+_Static_assert(0 R2I2_SHEET_PROPS(PROP_ONE) R2I2_HEATER_PROPS(PROP_ONE) R2I2_BOND_PROPS(PROP_ONE)
+                   R2I2_ENVIRONMENT_PROPS(PROP_ONE) == R2I2_PROP_COUNT,
+               "every property id belongs to one card kind");
 
 static const char *const kind_names[R2I2_CARD_KIND_COUNT] = {"sheet", "heater", "bond", "environment"};
 
@@ -84,18 +54,40 @@ static r2i2_property *find_prop(r2i2_material *m, const char *name)
   return NULL;
 }
 
-const r2i2_property *r2i2_material_prop(const r2i2_material *m, const char *prop)
+/* The card kind of a property id and its position in that kind's list. */
+static r2i2_card_kind prop_kind(r2i2_prop_id id, int *index)
 {
-  for (int i = 0; i < m->nprops; ++i)
-    if (strcmp(m->props[i].def->name, prop) == 0)
-      return m->props[i].set ? &m->props[i] : NULL;
-  return NULL;
+  int first = 0, k = 0;
+  while (k + 1 < R2I2_CARD_KIND_COUNT && (int)id >= first + kind_nprops[k])
+    first += kind_nprops[k++];
+  *index = (int)id - first;
+  return (r2i2_card_kind)k;
 }
 
-double r2i2_material_value(const r2i2_material *m, const char *prop)
+const char *r2i2_prop_name(r2i2_prop_id id)
 {
-  const r2i2_property *p = r2i2_material_prop(m, prop);
-  return p && p->def->qx == R2I2_Q_COUNT ? p->value : NAN;
+  int index = 0;
+  r2i2_card_kind k = prop_kind(id, &index);
+  return (unsigned)id < R2I2_PROP_COUNT ? r2i2_card_props(k, NULL)[index].name : "unknown";
+}
+
+const r2i2_property *r2i2_material_prop(const r2i2_material *m, r2i2_prop_id id)
+{
+  int index = 0;
+  r2i2_card_kind k = prop_kind(id, &index);
+  if ((unsigned)id >= R2I2_PROP_COUNT || k != m->kind || index >= m->nprops) {
+    /* a call site that asks a card for another kind's property: a bug, not an input error */
+    fprintf(stderr, "r2i2: internal error: property id %d is not one of a %s card (%s)\n", (int)id,
+            r2i2_card_kind_name(m->kind), m->card);
+    abort();
+  }
+  return m->props[index].set ? &m->props[index] : NULL;
+}
+
+double r2i2_material_value(const r2i2_material *m, r2i2_prop_id id)
+{
+  const r2i2_property *p = r2i2_material_prop(m, id);
+  return p && p->def->qx == R2I2_PROP_SCALAR ? p->value : NAN;
 }
 
 static void prop_names(const r2i2_material *m, char *buf, size_t n)
@@ -267,7 +259,7 @@ static int read_card(r2i2_tree *tree, r2i2_card_kind kind, r2i2_material *m)
 static int check_consistency(r2i2_material *m)
 {
   if (m->kind == R2I2_CARD_BOND) {
-    const r2i2_property *a = r2i2_material_prop(m, "flow_onset"), *b = r2i2_material_prop(m, "full_melt");
+    const r2i2_property *a = r2i2_material_prop(m, R2I2_BOND_FLOW_ONSET), *b = r2i2_material_prop(m, R2I2_BOND_FULL_MELT);
     if (a && b && !(a->value < b->value))
       R2I2_FAIL(R2I2_CASE, "%s: flow_onset (%.2f K) must be below full_melt (%.2f K)", a->origin,
                 a->value, b->value);

@@ -146,7 +146,7 @@ static int plan_study(const char *case_dir, const r2i2_sweep_opts *o, r2i2_log *
         snprintf(p->t_cool_from, sizeof p->t_cool_from, "the seal's set temperature (full bond, peel load %.4g J/m^2)",
                  sp.load);
     } else {
-      p->t_cool = r2i2_material_value(&c->materials[R2I2_CARD_BOND], "flow_onset");
+      p->t_cool = r2i2_material_value(&c->materials[R2I2_CARD_BOND], R2I2_BOND_FLOW_ONSET);
       snprintf(p->t_cool_from, sizeof p->t_cool_from, "the bond's flow onset (the seal sets at no temperature of its "
                "peel table)");
     }

@@ -77,8 +77,8 @@ static void solve(double h_mm, int order, const profile *p, double *r_err, doubl
   double t_end;
   CHECK_OK(r2i2_et_advance(et, 0, 0.0, 1e-9, &t_end)); /* begins the stage: its drive is on */
   const r2i2_material *card = &f.c->materials[R2I2_CARD_HEATER];
-  double rs = r2i2_material_value(card, "sheet_resistance"), alpha = r2i2_material_value(card, "tcr");
-  double t0 = r2i2_material_value(card, "reference_temperature");
+  double rs = r2i2_material_value(card, R2I2_HEATER_SHEET_RESISTANCE), alpha = r2i2_material_value(card, R2I2_HEATER_TCR);
+  double t0 = r2i2_material_value(card, R2I2_HEATER_REFERENCE_TEMPERATURE);
   for (int d = 0; d < et->nd; ++d)
     et->y[d] = t0 + theta(p, dof_x(et, d));
   CHECK_OK(et_current_at(et, et->y));

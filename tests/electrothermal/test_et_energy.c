@@ -78,7 +78,7 @@ int main(void)
     CHECK_REL(din, 13.0, 1e-9);
     CHECK(fabs(dbal) < 5e-3 * din);
     t = t_end;
-    double onset = r2i2_material_value(&f.c->materials[R2I2_CARD_BOND], "flow_onset");
+    double onset = r2i2_material_value(&f.c->materials[R2I2_CARD_BOND], R2I2_BOND_FLOW_ONSET);
     CHECK_OK(r2i2_et_advance(f.et, 5, t, t + 60, &t_end));
     printf("until set: stopped after %.4f s at T_max %.4f K (flow onset %.2f K)\n", t_end - t, tmax_of(&f), onset);
     CHECK(t_end < t + 60);
@@ -104,7 +104,7 @@ int main(void)
   CHECK_OK(et_fix_open(&a, place_yaml, 0, NULL));
   CHECK_OK(et_fix_open(&b, place_yaml, 0, NULL));
   if (a.et && b.et) {
-    double t_end, ta = r2i2_material_value(&a.c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature"), far = 0;
+    double t_end, ta = r2i2_material_value(&a.c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE), far = 0;
     CHECK_OK(r2i2_et_advance(a.et, 3, 0, 10, &t_end));
     CHECK_OK(r2i2_et_advance(b.et, 0, 0, 20, &t_end));
     CHECK_OK(r2i2_et_advance(b.et, 1, 20, 45, &t_end));

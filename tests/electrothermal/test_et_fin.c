@@ -41,10 +41,10 @@ static double fin_error(double h_mm, int heater_conductance, int order, double *
   CHECK_OK(et_fix_open(&f, yaml, heater_conductance ? 4 : 3, sets));
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double G = 2 * r2i2_material_value(sh, "thermal_conductivity") * r2i2_material_value(sh, "thickness");
-    double Gh = r2i2_material_value(&f.c->materials[R2I2_CARD_HEATER], "sheet_conductance");
-    double H = r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom");
-    double ta = r2i2_material_value(env, "ambient_temperature");
+    double G = 2 * r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY) * r2i2_material_value(sh, R2I2_SHEET_THICKNESS);
+    double Gh = r2i2_material_value(&f.c->materials[R2I2_CARD_HEATER], R2I2_HEATER_SHEET_CONDUCTANCE);
+    double H = r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM);
+    double ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE);
     double w = 2e-3, X = 10e-3, q = 0.0137 / (4e-3 * w), m1 = sqrt(H / (G + Gh)), m2 = sqrt(H / G), a = w / 2;
     /* q/H + A cosh(m1 a) = B cosh(m2 (X - a)),  (G + Gh) m1 A sinh(m1 a) = -G m2 B sinh(m2 (X - a)) */
     double c1 = cosh(m1 * a), s1h = (G + Gh) * m1 * sinh(m1 * a), c2 = cosh(m2 * (X - a)),

@@ -80,9 +80,9 @@ static void through_thickness(void)
   CHECK_OK(et_fix_open(&f, through_yaml, 0, NULL));
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double k = r2i2_material_value(sh, "thermal_conductivity"), h = r2i2_material_value(sh, "thickness");
-    double ta = r2i2_material_value(env, "ambient_temperature");
-    double ht = r2i2_material_value(env, "convection_top"), hb = r2i2_material_value(env, "convection_bottom");
+    double k = r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY), h = r2i2_material_value(sh, R2I2_SHEET_THICKNESS);
+    double ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE);
+    double ht = r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP), hb = r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM);
     double q = 0.0252 / (6e-3 * 3e-3), R = 2 * h / k + 1 / 1e6;
     double theta_t = q / (ht + hb / (1 + hb * R)), qb = hb * theta_t / (1 + hb * R), theta_b = qb / hb;
     double inter = 0.5 * (theta_t - qb * h / k + theta_b + qb * h / k), sheet = q / (ht + hb);
@@ -116,9 +116,9 @@ static double slab_error(int cells, double *got, double *want)
   CHECK_OK(et_fix_open(&f, slab_yaml, 1, sets));
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET];
-    double k = r2i2_material_value(sh, "thermal_conductivity");
-    double rc = r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat");
-    double ta = r2i2_material_value(&f.c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
+    double k = r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY);
+    double rc = r2i2_material_value(sh, R2I2_SHEET_DENSITY) * r2i2_material_value(sh, R2I2_SHEET_SPECIFIC_HEAT);
+    double ta = r2i2_material_value(&f.c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
     double q = 0.018 / (6e-3 * 3e-3), t_end;
     CHECK_OK(r2i2_et_advance(f.et, 0, 0, 10, &t_end));
     *want = 2 * q * sqrt(10.0 / (M_PI * k * rc));
@@ -146,7 +146,7 @@ int main(void)
     double t_end, peak = 0, diff = 0;
     CHECK_OK(r2i2_et_advance(fs.et, 0, 0, 8, &t_end));
     CHECK_OK(r2i2_et_advance(fl.et, 0, 0, 8, &t_end));
-    double ta = r2i2_material_value(&fs.c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
+    double ta = r2i2_material_value(&fs.c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
     for (int i = 0; i < fs.m->nnodes; ++i) {
       double a = r2i2_et_temperature(fs.et)[i], b = r2i2_et_temperature(fl.et)[i];
       peak = fmax(peak, a - ta);

@@ -28,15 +28,15 @@ int main(void)
   if (f.et) {
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *ht = &f.c->materials[R2I2_CARD_HEATER],
                         *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double A = 25e-3 * 3.5e-3, ta = r2i2_material_value(env, "ambient_temperature");
-    double C = A * (2 * r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") *
-                        r2i2_material_value(sh, "thickness") +
-                    r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"));
-    double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom") +
+    double A = 25e-3 * 3.5e-3, ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE);
+    double C = A * (2 * r2i2_material_value(sh, R2I2_SHEET_DENSITY) * r2i2_material_value(sh, R2I2_SHEET_SPECIFIC_HEAT) *
+                        r2i2_material_value(sh, R2I2_SHEET_THICKNESS) +
+                    r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS) * r2i2_material_value(ht, R2I2_HEATER_SPECIFIC_HEAT));
+    double H = A * (r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM) +
                     4 * 5.670374419e-8 * ta * ta * ta *
-                        (r2i2_material_value(ht, "emissivity") + r2i2_material_value(sh, "emissivity")));
-    double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
-    double R0 = r2i2_material_value(ht, "sheet_resistance") * 25.0 / 3.5 * f0, al = al0 / f0, I = 0.6;
+                        (r2i2_material_value(ht, R2I2_HEATER_EMISSIVITY) + r2i2_material_value(sh, R2I2_SHEET_EMISSIVITY)));
+    double al0 = r2i2_material_value(ht, R2I2_HEATER_TCR), f0 = 1 + al0 * (ta - r2i2_material_value(ht, R2I2_HEATER_REFERENCE_TEMPERATURE));
+    double R0 = r2i2_material_value(ht, R2I2_HEATER_SHEET_RESISTANCE) * 25.0 / 3.5 * f0, al = al0 / f0, I = 0.6;
     double D = H - I * I * R0 * al, th_inf = I * I * R0 / D, tau = C / D;
     double Cm, Hm, R0m, alm;
     CHECK_OK(r2i2_et_lumped_constants(f.et, 0, &Cm, &Hm, &R0m, &alm));

@@ -138,14 +138,14 @@ static void lumped_checks(et_fix *f)
 {
   const r2i2_material *sh = &f->c->materials[R2I2_CARD_SHEET], *ht = &f->c->materials[R2I2_CARD_HEATER],
                       *env = &f->c->materials[R2I2_CARD_ENVIRONMENT];
-  model md = {{r2i2_material_prop(env, "air_conductivity"), r2i2_material_prop(env, "air_viscosity"),
-               r2i2_material_prop(env, "air_density"), r2i2_material_prop(env, "air_prandtl")},
+  model md = {{r2i2_material_prop(env, R2I2_ENV_AIR_CONDUCTIVITY), r2i2_material_prop(env, R2I2_ENV_AIR_VISCOSITY),
+               r2i2_material_prop(env, R2I2_ENV_AIR_DENSITY), r2i2_material_prop(env, R2I2_ENV_AIR_PRANDTL)},
               300.0, 0.015, 3.6e-3, 0, 8.0, 0};
   md.Hr = md.A * 4 * 5.670374419e-8 * pow(md.ta, 3) *
-          (r2i2_material_value(ht, "emissivity") + r2i2_material_value(sh, "emissivity"));
-  md.C = md.A * (2 * r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") *
-                     r2i2_material_value(sh, "thickness") +
-                 r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"));
+          (r2i2_material_value(ht, R2I2_HEATER_EMISSIVITY) + r2i2_material_value(sh, R2I2_SHEET_EMISSIVITY));
+  md.C = md.A * (2 * r2i2_material_value(sh, R2I2_SHEET_DENSITY) * r2i2_material_value(sh, R2I2_SHEET_SPECIFIC_HEAT) *
+                     r2i2_material_value(sh, R2I2_SHEET_THICKNESS) +
+                 r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS) * r2i2_material_value(ht, R2I2_HEATER_SPECIFIC_HEAT));
   /* steady state: Brent on [1, 1000] K */
   gsl_function F = {balance, &md};
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);

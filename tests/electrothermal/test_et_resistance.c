@@ -51,8 +51,8 @@ static double measure(et_fix *f, double *joule_err)
   CHECK_OK(r2i2_et_lumped_constants(f->et, 0, &C, &H, &R0, &alpha));
   /* R0 is referred to ambient: back to the reference temperature */
   const r2i2_material *ht = &f->c->materials[R2I2_CARD_HEATER];
-  double ta = r2i2_material_value(&f->c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
-  return R0 / (1 + r2i2_material_value(ht, "tcr") * (ta - r2i2_material_value(ht, "reference_temperature")));
+  double ta = r2i2_material_value(&f->c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
+  return R0 / (1 + r2i2_material_value(ht, R2I2_HEATER_TCR) * (ta - r2i2_material_value(ht, R2I2_HEATER_REFERENCE_TEMPERATURE)));
 }
 
 int main(void)

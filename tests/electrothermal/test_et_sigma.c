@@ -43,13 +43,13 @@ static double run(const char *rtol, int tcr_on, long *steps)
   }
   const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *ht = &f.c->materials[R2I2_CARD_HEATER],
                       *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-  double A = 4e-4, ta = r2i2_material_value(env, "ambient_temperature"), I = 3.9;
-  double C = A * (2 * r2i2_material_value(sh, "density") * r2i2_material_value(sh, "specific_heat") *
-                      r2i2_material_value(sh, "thickness") +
-                  r2i2_material_value(ht, "areal_mass") * r2i2_material_value(ht, "specific_heat"));
-  double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom"));
-  double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
-  double R0 = r2i2_material_value(ht, "sheet_resistance") * f0, al = al0 / f0; /* one square */
+  double A = 4e-4, ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE), I = 3.9;
+  double C = A * (2 * r2i2_material_value(sh, R2I2_SHEET_DENSITY) * r2i2_material_value(sh, R2I2_SHEET_SPECIFIC_HEAT) *
+                      r2i2_material_value(sh, R2I2_SHEET_THICKNESS) +
+                  r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS) * r2i2_material_value(ht, R2I2_HEATER_SPECIFIC_HEAT));
+  double H = A * (r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM));
+  double al0 = r2i2_material_value(ht, R2I2_HEATER_TCR), f0 = 1 + al0 * (ta - r2i2_material_value(ht, R2I2_HEATER_REFERENCE_TEMPERATURE));
+  double R0 = r2i2_material_value(ht, R2I2_HEATER_SHEET_RESISTANCE) * f0, al = al0 / f0; /* one square */
   double D = H - I * I * R0 * al, th_inf = I * I * R0 / D, tau = C / D;
   double t = 0, t_end;
   const double times[] = {0.5 * tau, tau, 3 * tau};
@@ -83,10 +83,10 @@ static void steady(const char *drive, int kind)
   CHECK_OK(et_fix_open(&f, yaml, 2, sets));
   if (f.et) {
     const r2i2_material *ht = &f.c->materials[R2I2_CARD_HEATER], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double A = 4e-4, ta = r2i2_material_value(env, "ambient_temperature"), x = f.c->stages[0].drive[0].value;
-    double H = A * (r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom"));
-    double al0 = r2i2_material_value(ht, "tcr"), f0 = 1 + al0 * (ta - r2i2_material_value(ht, "reference_temperature"));
-    double R0 = r2i2_material_value(ht, "sheet_resistance") * f0, al = al0 / f0, want;
+    double A = 4e-4, ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE), x = f.c->stages[0].drive[0].value;
+    double H = A * (r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM));
+    double al0 = r2i2_material_value(ht, R2I2_HEATER_TCR), f0 = 1 + al0 * (ta - r2i2_material_value(ht, R2I2_HEATER_REFERENCE_TEMPERATURE));
+    double R0 = r2i2_material_value(ht, R2I2_HEATER_SHEET_RESISTANCE) * f0, al = al0 / f0, want;
     if (kind == 0)
       want = x * x * R0 / (H - x * x * R0 * al);
     else if (kind == 1)

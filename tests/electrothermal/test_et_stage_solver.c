@@ -53,8 +53,8 @@ static double run(int own, long *steps_heat, long *steps_hold, et_fix *keep)
   double err = NAN;
   CHECK_OK(et_fix_open(&f, with_stages(st), 0, NULL));
   if (f.et) {
-    double C, H, R0, alpha, t_end, ta = r2i2_material_value(&f.c->materials[R2I2_CARD_ENVIRONMENT],
-                                                            "ambient_temperature");
+    double C, H, R0, alpha, t_end,
+        ta = r2i2_material_value(&f.c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
     CHECK_OK(r2i2_et_lumped_constants(f.et, 0, &C, &H, &R0, &alpha));
     double tau = C / H, tinf = 0.3 / H, t0 = 5.0, marks[3] = {0.5 * tau, tau, 3 * tau};
     CHECK(3 * tau < 200);

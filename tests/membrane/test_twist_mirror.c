@@ -53,18 +53,18 @@ static twist_run inflate(const r2i2_case *c, int nn, const double *xy, int nt, c
   p.ntri = nt;
   p.tri = tri;
   p.sealed = sealed;
-  p.E = r2i2_material_value(sheet, "youngs_modulus");
-  p.nu = r2i2_material_value(sheet, "poisson_ratio");
-  p.thickness = r2i2_material_value(sheet, "thickness");
-  p.density = r2i2_material_value(sheet, "density");
+  p.E = r2i2_material_value(sheet, R2I2_SHEET_YOUNGS_MODULUS);
+  p.nu = r2i2_material_value(sheet, R2I2_SHEET_POISSON_RATIO);
+  p.thickness = r2i2_material_value(sheet, R2I2_SHEET_THICKNESS);
+  p.density = r2i2_material_value(sheet, R2I2_SHEET_DENSITY);
   p.set = c->solver.membrane;
   p.set.imperfection = bow;
   if (cover) {
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
     p.cover = cover;
-    p.lam_E = r2i2_material_value(ht, "youngs_modulus");
-    p.lam_h = r2i2_material_value(ht, "thickness");
-    p.lam_areal_mass = r2i2_material_value(ht, "areal_mass");
+    p.lam_E = r2i2_material_value(ht, R2I2_HEATER_YOUNGS_MODULUS);
+    p.lam_h = r2i2_material_value(ht, R2I2_HEATER_THICKNESS);
+    p.lam_areal_mass = r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS);
   }
   r2i2_mem *m = NULL;
   CHECK_OK(r2i2_mem_create(&p, &m));

@@ -14,13 +14,13 @@ static inline int seal_fixture(r2i2_seal_params *p, double load)
   if (rc < 0)
     return rc;
   memset(p, 0, sizeof *p);
-  p->flow_onset = r2i2_material_value(&m, "flow_onset");
-  p->full_melt = r2i2_material_value(&m, "full_melt");
-  p->activation_energy = r2i2_material_value(&m, "activation_energy");
-  p->healing_time = r2i2_material_value(&m, "healing_time");
-  p->strength = r2i2_material_value(&m, "cohesive_strength");
-  p->energy_ratio = r2i2_material_value(&m, "fracture_energy_ratio");
-  const r2i2_property *peel = r2i2_material_prop(&m, "peel_table");
+  p->flow_onset = r2i2_material_value(&m, R2I2_BOND_FLOW_ONSET);
+  p->full_melt = r2i2_material_value(&m, R2I2_BOND_FULL_MELT);
+  p->activation_energy = r2i2_material_value(&m, R2I2_BOND_ACTIVATION_ENERGY);
+  p->healing_time = r2i2_material_value(&m, R2I2_BOND_HEALING_TIME);
+  p->strength = r2i2_material_value(&m, R2I2_BOND_COHESIVE_STRENGTH);
+  p->energy_ratio = r2i2_material_value(&m, R2I2_BOND_FRACTURE_ENERGY_RATIO);
+  const r2i2_property *peel = r2i2_material_prop(&m, R2I2_BOND_PEEL_TABLE);
   p->npeel = peel->ntable;
   for (int i = 0; i < p->npeel; ++i) {
     p->peel_T[i] = peel->x[i];

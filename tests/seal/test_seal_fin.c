@@ -39,9 +39,9 @@ int main(void)
   if (f.et) {
     CHECK_OK(r2i2_seal_params_from_case(f.c, &p));
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
-    double G = 2 * r2i2_material_value(sh, "thermal_conductivity") * r2i2_material_value(sh, "thickness");
-    double H = r2i2_material_value(env, "convection_top") + r2i2_material_value(env, "convection_bottom");
-    double ta = r2i2_material_value(env, "ambient_temperature");
+    double G = 2 * r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY) * r2i2_material_value(sh, R2I2_SHEET_THICKNESS);
+    double H = r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM);
+    double ta = r2i2_material_value(env, R2I2_ENV_AMBIENT_TEMPERATURE);
     double w = 2e-3, X = 10e-3, q = 0.46 / (12e-3 * w), m = sqrt(H / G), a = w / 2;
     double A = -(q / H) / (cosh(m * a) + sinh(m * a) / tanh(m * (X - a)));
     double B = -A * sinh(m * a) / sinh(m * (X - a));
