@@ -19,6 +19,8 @@
 
 /* The physics ops table named "electrothermal" in src/scene/physics.c. */
 extern const r2i2_physics_ops r2i2_electrothermal_ops;
+/* Its plan op (plan.c): a heater is driven, the laminate cools, a temperature event. */
+int r2i2_et_plan(const r2i2_plan_stage *ps, char *why, size_t n);
 
 typedef struct r2i2_et r2i2_et;
 

@@ -828,7 +828,7 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
 const r2i2_physics_ops r2i2_electrothermal_ops = {
     .name = "electrothermal",
     .summary = "Joule heating in the heater fabric and heat flow in the laminate",
-    .needs = 0,
+    .plan = r2i2_et_plan,
     .setup = setup,
     .advance = advance,
     .write = write,

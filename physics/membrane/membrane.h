@@ -12,5 +12,7 @@
 #include "scene/physics.h"
 
 extern const r2i2_physics_ops r2i2_membrane_ops;
+/* Its plan op (plan.c): the stage inflates and something asks for the shape. */
+int r2i2_membrane_plan(const r2i2_plan_stage *ps, char *why, size_t n);
 
 #endif

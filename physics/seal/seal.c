@@ -415,7 +415,7 @@ static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
 const r2i2_physics_ops r2i2_seal_ops = {
     .name = "seal",
     .summary = "bond formation and the temperature-dependent cohesive seal",
-    .needs = 1u << R2I2_PHYS_ELECTROTHERMAL,
+    .plan = r2i2_seal_plan,
     .setup = seal_setup,
     .advance = seal_advance,
     .write = seal_write,

@@ -72,5 +72,7 @@ double r2i2_seal_cohesive(r2i2_seal_point *s, double delta, double K, double sig
                           double G_c, double eta, double dt);
 
 extern const r2i2_physics_ops r2i2_seal_ops;
+/* Its plan op (plan.c): bonds form, set, release or carry the load. */
+int r2i2_seal_plan(const r2i2_plan_stage *ps, char *why, size_t n);
 
 #endif

@@ -1,8 +1,8 @@
 /* r2i2 — the one physics interface and the compile-time list of physics.
  *
- * A physics is an ops table (name, what it needs, setup, advance, write, destroy) and a
- * content pointer it owns. Physics never include each other: they exchange named
- * fields through the scene's field store (scene/store.h). */
+ * A physics is an ops table (name, plan, setup, advance, write, destroy) and a content
+ * pointer it owns. Physics never include each other: they exchange named fields
+ * through the scene's field store (scene/store.h). */
 #ifndef R2I2_SCENE_PHYSICS_H
 #define R2I2_SCENE_PHYSICS_H
 
@@ -10,19 +10,31 @@
 #include "scene/checkpoint.h"
 
 typedef struct r2i2_scene r2i2_scene;
+typedef struct r2i2_plan_stage r2i2_plan_stage; /* scene/plan.h */
 
-typedef enum {
-  R2I2_PHYS_ELECTROTHERMAL,
-  R2I2_PHYS_SEAL,
-  R2I2_PHYS_MEMBRANE,
-  R2I2_PHYS_COUNT
-} r2i2_physics_id;
+/* The compile-time list of physics, in coupling order: X(ID, name, summary, ops), ops
+ * being the physics' r2i2_physics_ops (physics/<name>/). It generates r2i2_physics_id
+ * (R2I2_PHYS_<ID>) and the registry of src/scene/physics.c: a new physics is its folder
+ * and one line here. */
+#define R2I2_PHYSICS_LIST(X)                                                                                          \
+  X(ELECTROTHERMAL, "electrothermal", "Joule heating in the heater fabric and heat flow in the laminate",             \
+    r2i2_electrothermal_ops)                                                                                          \
+  X(SEAL, "seal", "bond formation and the temperature-dependent cohesive seal", r2i2_seal_ops)                        \
+  X(MEMBRANE, "membrane", "explicit membrane inflation of the two sheets", r2i2_membrane_ops)
+
+#define R2I2_PHYSICS_ENUM(id, name, summary, ops) R2I2_PHYS_##id,
+typedef enum { R2I2_PHYSICS_LIST(R2I2_PHYSICS_ENUM) R2I2_PHYS_COUNT } r2i2_physics_id;
+#undef R2I2_PHYSICS_ENUM
 
 typedef struct {
   const char *name;
   const char *summary;
-  /* Physics whose fields this one reads (bit set of 1u << r2i2_physics_id). */
-  unsigned needs;
+  /* Does stage ps->stage need this physics, and why: 1 (run) or 0 (skip) with the reason
+   * in why (n bytes; both are printed in the plan), negative on failure. Called by the
+   * planner before any physics is built, in coupling order; ps says what the stage
+   * applies, what earlier stages did and what the physics before this one decided for
+   * this stage (scene/plan.h). */
+  int (*plan)(const r2i2_plan_stage *ps, char *why, size_t n);
   /* Build solver state for the scene's mesh and case. */
   int (*setup)(r2i2_scene *scene, void **content);
   /* Advance over [t0, t1] of stage `stage`. Returns 0 when it reached t1 with no event,
@@ -46,8 +58,9 @@ typedef struct {
   int (*checkpoint_read)(r2i2_scene *scene, void *content, r2i2_ckpt_in *in);
 } r2i2_physics_ops;
 
-/* The product's physics, in coupling order. An entry whose ops is NULL is known but
- * not part of this build; a case that needs it is told so. */
+/* The product's physics, in coupling order (R2I2_PHYSICS_LIST). An entry whose ops is
+ * NULL is known but not part of this build: the planner cannot ask it, so no stage runs
+ * it and the plan says it is not built. */
 typedef struct {
   r2i2_physics_id id;
   const char *name;
