@@ -38,11 +38,11 @@ double r2i2_coh_update(r2i2_coh *c, const double *x, const double *y, const doub
     int t = c->dt[q], b = c->db[q];
     double d[3] = {x[t] - x[b], y[t] - y[b], z[t] - z[b]};
     double de = r2i2_coh_opening(d);
-    r2i2_seal_point *s = &c->pt[q];
+    r2i2_bond_point *s = &c->pt[q];
     if (s->damage >= 1.0)
       continue;
     double d0 = s->damage;
-    r2i2_seal_cohesive(s, de, c->K[q], c->smax[q], c->gc[q], eta, dt);
+    r2i2_bond_cohesive(s, de, c->K[q], c->smax[q], c->gc[q], eta, dt);
     if (s->damage > 1.0 - R2I2_COH_SNAP)
       s->damage = 1.0; /* the viscous approach to 1 is asymptotic: snap the last 1e-6 */
     if (s->damage > d0) {

@@ -1,12 +1,12 @@
 /* r2i2 membrane — cohesive seals: the two sheets of a heater-seal triangle keep their
  * own elements, and each top/bottom node pair of such triangles is joined by a spring
  * with the seal's bilinear, irreversible, viscously regularised cohesive law
- * (physics/seal/model.c, r2i2_seal_cohesive). Theory and the gas-entry rule:
+ * (src/law/bond.c, r2i2_bond_cohesive). Theory and the gas-entry rule:
  * docs/membrane.md, "Cohesive seals". */
 #ifndef R2I2_PHYSICS_MEMBRANE_COHESIVE_H
 #define R2I2_PHYSICS_MEMBRANE_COHESIVE_H
 
-#include "physics/seal/seal.h"
+#include "law/bond.h"
 
 /* damage within this of 1 counts as fully damaged (the viscous law approaches 1 only
  * asymptotically; the residual traction 1e-6 K delta is negligible) */
@@ -19,7 +19,7 @@ typedef struct {
   double *area;           /* tributary area: 1/3 of its cohesive triangles, m^2 */
   double *K;              /* law penalty, Pa/m (node spring = K area) */
   double *gc, *smax;      /* J/m^2, Pa at the node's current temperature */
-  r2i2_seal_point *pt;    /* damage and largest opening (the per-step state) */
+  r2i2_bond_point *pt;    /* damage and largest opening (the per-step state) */
   double *u;              /* elastic energy of the pair, J (from the last force pass) */
   int *pair_of;           /* planar node -> pair (-1: none) */
   /* cohesive triangles: planar id, top and bottom element, open (pressure on) */

@@ -16,7 +16,7 @@
 #include "physics/membrane/measures.h"
 #include "physics/membrane/newton.h"
 #include "physics/membrane/solver.h"
-#include "physics/seal/seal.h"
+#include "law/bond.h"
 #include "scene/progress.h"
 #include "scene/scene.h"
 
@@ -270,8 +270,8 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   r2i2_store *store = r2i2_scene_store(scene);
-  r2i2_seal_params sp;
-  R2I2_CALL(r2i2_seal_params_from_case(c, &sp));
+  r2i2_bond_params sp;
+  R2I2_CALL(r2i2_bond_params_from_case(c, &sp));
   const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
   if (!T)
     T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
@@ -279,8 +279,8 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
   for (int i = 0; i < mesh->nnodes; ++i) {
     double Ti = T ? T[i] : t_amb, Di = D && D[i] > 0 ? D[i] : 1.0;
-    gc[i] = r2i2_seal_fracture_energy(&sp, Ti, Di, 0.0);
-    sm[i] = r2i2_seal_peak_traction(&sp, Ti, Di, 0.0);
+    gc[i] = r2i2_bond_fracture_energy(&sp, Ti, Di, 0.0);
+    sm[i] = r2i2_bond_peak_traction(&sp, Ti, Di, 0.0);
   }
   if (mb->m)
     R2I2_CALL(r2i2_mem_cohesive_strength(mb->m, gc, sm));

@@ -261,7 +261,7 @@ static int build_cohesive(r2i2_mem *m, double *stiff)
   c->K = malloc(n1 * sizeof(double));
   c->gc = calloc(n1, sizeof(double));
   c->smax = calloc(n1, sizeof(double));
-  c->pt = calloc(n1, sizeof(r2i2_seal_point));
+  c->pt = calloc(n1, sizeof(r2i2_bond_point));
   c->u = calloc(n1, sizeof(double));
   c->tri = malloc(t1 * sizeof(int));
   c->etop = malloc(t1 * sizeof(int));

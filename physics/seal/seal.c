@@ -15,46 +15,10 @@
 #include "physics/seal/width.h"
 #include "scene/scene.h"
 
-#define DEFAULT_LOAD_PRESSURE 7e3 /* Pa: the paper's lower inflation pressure */
-
-int r2i2_seal_params_from_case(const r2i2_case *c, r2i2_seal_params *p)
-{
-  const r2i2_material *b = &c->materials[R2I2_CARD_BOND];
-  memset(p, 0, sizeof *p);
-  p->flow_onset = r2i2_material_value(b, R2I2_BOND_FLOW_ONSET);
-  p->full_melt = r2i2_material_value(b, R2I2_BOND_FULL_MELT);
-  p->activation_energy = r2i2_material_value(b, R2I2_BOND_ACTIVATION_ENERGY);
-  p->healing_time = r2i2_material_value(b, R2I2_BOND_HEALING_TIME);
-  p->strength = r2i2_material_value(b, R2I2_BOND_COHESIVE_STRENGTH);
-  p->energy_ratio = r2i2_material_value(b, R2I2_BOND_FRACTURE_ENERGY_RATIO);
-  if (isnan(p->energy_ratio))
-    p->energy_ratio = 1.0;
-  const r2i2_property *peel = r2i2_material_prop(b, R2I2_BOND_PEEL_TABLE);
-  R2I2_CHECK(peel && peel->ntable >= 2 && peel->ntable <= R2I2_SEAL_TABLE_MAX, R2I2_CASE,
-             "bond card '%s' needs a peel_table of 2 to %d points", b->card, R2I2_SEAL_TABLE_MAX);
-  p->npeel = peel->ntable;
-  for (int i = 0; i < p->npeel; ++i) {
-    p->peel_T[i] = peel->x[i];
-    p->peel_F[i] = peel->y[i];
-  }
-  R2I2_CHECK(p->peel_F[0] > 0, R2I2_CASE, "%s: the peel force at the coldest table point must be positive",
-             peel->origin);
-  double pl = c->solver.seal.load_pressure;
-  if (isnan(pl)) {
-    pl = 0;
-    for (int s = 0; s < c->nstages; ++s)
-      pl = fmax(pl, c->stages[s].pressure);
-    if (pl <= 0)
-      pl = DEFAULT_LOAD_PRESSURE;
-  }
-  p->load = 2.0 * pl * c->solver.seal.load_radius;
-  return 0;
-}
-
 typedef struct {
-  r2i2_seal_params par;
+  r2i2_bond_params par;
   int n;                       /* nodes */
-  r2i2_seal_point *pt;
+  r2i2_bond_point *pt;
   double *T_prev;              /* temperature at the last step */
   double *degree, *strength, *set_node; /* published node fields */
   double *seal_set;            /* published cell field */
@@ -82,7 +46,7 @@ static int seal_setup(r2i2_scene *scene, void **content)
   seal_content *S = calloc(1, sizeof *S);
   R2I2_CHECK(S, R2I2_MEMORY, "cannot allocate the seal physics");
   *content = S;
-  R2I2_CALL(r2i2_seal_params_from_case(c, &S->par));
+  R2I2_CALL(r2i2_bond_params_from_case(c, &S->par));
   S->n = m->nnodes;
   S->pt = calloc((size_t)m->nnodes, sizeof *S->pt);
   S->T_prev = malloc((size_t)m->nnodes * sizeof *S->T_prev);
@@ -106,7 +70,7 @@ static int seal_setup(r2i2_scene *scene, void **content)
   R2I2_CALL(r2i2_csv_open(r2i2_scene_path(scene, "seal.csv", path, sizeof path), 5, names, units, &S->csv));
   r2i2_log_info(r2i2_scene_log(scene),
                 "seal: peel load G = %.4g J/m^2; a full bond holds it below %.1f K (%.1f degC)", S->par.load,
-                r2i2_seal_set_temperature(&S->par, 1.0), r2i2_seal_set_temperature(&S->par, 1.0) - 273.15);
+                r2i2_bond_set_temperature(&S->par, 1.0), r2i2_bond_set_temperature(&S->par, 1.0) - 273.15);
   return 0;
 }
 
@@ -168,9 +132,9 @@ static void note_released(r2i2_scene *scene, seal_content *S, double t)
 /* The published node fields of point i at interface temperature T. */
 static void publish_point(seal_content *S, int i, double T)
 {
-  const r2i2_seal_point *p = &S->pt[i];
+  const r2i2_bond_point *p = &S->pt[i];
   S->degree[i] = p->degree;
-  S->strength[i] = r2i2_seal_fracture_energy(&S->par, T, p->degree, p->damage);
+  S->strength[i] = r2i2_bond_fracture_energy(&S->par, T, p->degree, p->damage);
   S->set_node[i] = p->set;
 }
 
@@ -226,16 +190,16 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   int nbonded = 0, nset = 0, nreleased = 0, npair = 0, nrel_mem = 0, nrel_peel = 0;
   double min_set_T = INFINITY;
   for (int i = 0; i < S->n; ++i) {
-    r2i2_seal_point *p = &S->pt[i];
+    r2i2_bond_point *p = &S->pt[i];
     int was_set = p->set;
     if (dmg && dmg[i] >= 0) {
       ++npair;
-      r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, 0, 0); /* no peel rule */
-      int r = r2i2_seal_point_follow(&S->par, p, T[i], dmg[i]);
+      r2i2_bond_point_step(&S->par, p, S->T_prev[i], T[i], dt, 0, 0); /* no peel rule */
+      int r = r2i2_bond_point_follow(&S->par, p, T[i], dmg[i]);
       nrel_mem += r;
       nreleased += r;
     } else {
-      int r = r2i2_seal_point_step(&S->par, p, S->T_prev[i], T[i], dt, contact, loaded);
+      int r = r2i2_bond_point_step(&S->par, p, S->T_prev[i], T[i], dt, contact, loaded);
       nreleased += r && was_set;
       nrel_peel += r && dmg;
     }
@@ -288,10 +252,10 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
       T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
     int nrel = 0, nbonded = 0, npair = 0;
     for (int i = 0; i < S->n; ++i) {
-      r2i2_seal_point *p = &S->pt[i];
+      r2i2_bond_point *p = &S->pt[i];
       if (dmg[i] >= 0 && T) {
         ++npair;
-        nrel += r2i2_seal_point_follow(&S->par, p, T[i], dmg[i]);
+        nrel += r2i2_bond_point_follow(&S->par, p, T[i], dmg[i]);
         publish_point(S, i, T[i]);
       }
       nbonded += p->degree >= 0.5;
@@ -319,7 +283,7 @@ static int seal_write(r2i2_scene *scene, void *content)
   seal_content *S = content;
   r2i2_summary *sm = r2i2_scene_summary(scene);
   R2I2_CALL(r2i2_summary_number(sm, "seal.peel_load", S->par.load, "J/m^2"));
-  R2I2_CALL(r2i2_summary_number(sm, "seal.set_temperature_full_bond", r2i2_seal_set_temperature(&S->par, 1.0), "K"));
+  R2I2_CALL(r2i2_summary_number(sm, "seal.set_temperature_full_bond", r2i2_bond_set_temperature(&S->par, 1.0), "K"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.formation.power_on", S->t_form_on, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.formation.power_off", S->t_power_off, "s"));
   R2I2_CALL(r2i2_summary_number(sm, "seal.formation.set", S->t_set, "s"));

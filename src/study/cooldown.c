@@ -24,7 +24,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "io/summary.h"
-#include "physics/seal/seal.h"
+#include "law/bond.h"
 #include "plot/plot.h"
 #include "study/study.h"
 
@@ -128,10 +128,10 @@ static int plan_study(const char *case_dir, const r2i2_sweep_opts *o, r2i2_log *
     snprintf(p->cool_name, sizeof p->cool_name, "%s", cs->name);
     snprintf(p->heater_name, sizeof p->heater_name, "%s", c->layout.heaters[p->heater].name);
     p->cool_duration = cs->duration;
-    r2i2_seal_params sp;
+    r2i2_bond_params sp;
     double ts = NAN;
-    if (r2i2_seal_params_from_case(c, &sp) == 0)
-      ts = r2i2_seal_set_temperature(&sp, 1.0);
+    if (r2i2_bond_params_from_case(c, &sp) == 0)
+      ts = r2i2_bond_set_temperature(&sp, 1.0);
     r2i2_error_clear();
     p->keep_until = cs->until == R2I2_UNTIL_SET;
     if (cs->until == R2I2_UNTIL_COOLED) {

@@ -5,9 +5,9 @@
 #include <string.h>
 
 #include "case/material.h"
-#include "physics/seal/seal.h"
+#include "law/bond.h"
 
-static inline int seal_fixture(r2i2_seal_params *p, double load)
+static inline int seal_fixture(r2i2_bond_params *p, double load)
 {
   r2i2_material m;
   int rc = r2i2_material_load(R2I2_SOURCE_DIR, "tpu-bond", R2I2_CARD_BOND, NULL, "materials.bond", &m);

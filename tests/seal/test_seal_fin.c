@@ -34,10 +34,10 @@ int main(void)
 {
   et_fix f;
   CHECK_OK(et_fix_open(&f, yaml, 0, NULL));
-  r2i2_seal_params p;
+  r2i2_bond_params p;
   r2i2_locator *loc = NULL;
   if (f.et) {
-    CHECK_OK(r2i2_seal_params_from_case(f.c, &p));
+    CHECK_OK(r2i2_bond_params_from_case(f.c, &p));
     const r2i2_material *sh = &f.c->materials[R2I2_CARD_SHEET], *env = &f.c->materials[R2I2_CARD_ENVIRONMENT];
     double G = 2 * r2i2_material_value(sh, R2I2_SHEET_THERMAL_CONDUCTIVITY) * r2i2_material_value(sh, R2I2_SHEET_THICKNESS);
     double H = r2i2_material_value(env, R2I2_ENV_CONVECTION_TOP) + r2i2_material_value(env, R2I2_ENV_CONVECTION_BOTTOM);
@@ -57,8 +57,8 @@ int main(void)
     const double *T = r2i2_et_temperature(f.et);
     double *D = malloc((size_t)f.m->nnodes * sizeof *D);
     for (int i = 0; i < f.m->nnodes; ++i) {
-      r2i2_seal_point s = {0};
-      r2i2_seal_point_step(&p, &s, T[i], T[i], 1000.0, 1, 0);
+      r2i2_bond_point s = {0};
+      r2i2_bond_point_step(&p, &s, T[i], T[i], 1000.0, 1, 0);
       D[i] = s.degree;
     }
     CHECK_OK(r2i2_locator_create(f.m, &loc));
