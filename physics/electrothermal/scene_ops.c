@@ -11,6 +11,7 @@
 #include "mesh/locate.h"
 #include "plot/plot.h"
 #include "physics/electrothermal/et_private.h"
+#include "scene/fields.h"
 #include "scene/scene.h"
 
 enum { PROFILE_SAMPLES = 4001 };
@@ -184,7 +185,7 @@ static int setup(r2i2_scene *scene, void **content)
   for (int i = 0; i < ns; ++i)
     s->heat_up[i] = s->cool_down[i] = s->event_time[i] = NAN;
   R2I2_CALL_GOTO(rc, fail, r2i2_et_create(c, m, r2i2_scene_log(scene), &s->et));
-  R2I2_CALL_GOTO(rc, fail, r2i2_store_publish(r2i2_scene_store(scene), "temperature", R2I2_ON_NODES, 1, &s->store_t));
+  R2I2_CALL_GOTO(rc, fail, r2i2_store_publish(r2i2_scene_store(scene), R2I2_FIELD_TEMPERATURE, R2I2_ON_NODES, 1, &s->store_t));
   memcpy(s->store_t, r2i2_et_temperature(s->et), (size_t)m->nnodes * sizeof(double));
   R2I2_CALL_GOTO(rc, fail, open_csv(s, c));
   R2I2_CALL_GOTO(rc, fail, probes_setup(s, c, m));

@@ -17,6 +17,7 @@
 #include "physics/membrane/newton.h"
 #include "physics/membrane/solver.h"
 #include "law/bond.h"
+#include "scene/fields.h"
 #include "scene/progress.h"
 #include "scene/scene.h"
 
@@ -130,9 +131,9 @@ static int membrane_setup(r2i2_scene *scene, void **content)
     membrane_destroy(&c);
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
   }
-  int rc = r2i2_store_publish(r2i2_scene_store(scene), "displacement", R2I2_ON_NODES, 3, &mb->disp);
+  int rc = r2i2_store_publish(r2i2_scene_store(scene), R2I2_FIELD_DISPLACEMENT, R2I2_ON_NODES, 3, &mb->disp);
   if (rc == 0 && r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE) {
-    rc = r2i2_store_publish(r2i2_scene_store(scene), "cohesive_damage", R2I2_ON_NODES, 1, &mb->coh_dmg);
+    rc = r2i2_store_publish(r2i2_scene_store(scene), R2I2_FIELD_COHESIVE_DAMAGE, R2I2_ON_NODES, 1, &mb->coh_dmg);
     for (size_t i = 0; rc == 0 && i < nn; ++i)
       mb->coh_dmg[i] = -1.0; /* no pair before the solver is built */
   }
@@ -154,7 +155,7 @@ static void seals_on(r2i2_scene *scene, int st, const r2i2_mesh *mesh, const r2i
 {
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_stage *stage = &c->stages[st];
-  const double *set = r2i2_store_get(r2i2_scene_store(scene), "seal_set", R2I2_ON_CELLS, 1);
+  const double *set = r2i2_store_get(r2i2_scene_store(scene), R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1);
   const int heat = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE ? 2 : 1;
   for (int t = 0; t < mesh->ntri; ++t) {
     int s = (mesh->region[t] & (R2I2_REGION_PERIMETER | R2I2_REGION_SEAL)) != 0;
@@ -199,8 +200,8 @@ static int pattern_changed(r2i2_scene *scene, membrane *mb)
   if (c->solver.seal.mode != R2I2_SEALMODE_COHESIVE)
     return memcmp(mb->want, mb->sealed, (size_t)mesh->ntri) != 0;
   r2i2_store *store = r2i2_scene_store(scene);
-  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
-  const double *set = r2i2_store_get(store, "seal_set", R2I2_ON_CELLS, 1);
+  const double *D = r2i2_store_get(store, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
+  const double *set = r2i2_store_get(store, R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1);
   r2i2_mem_cohesive_cells(mb->m, mb->cell); /* 1 closed, 2 open */
   int changed = 0;
   for (int t = 0; t < mesh->ntri; ++t) {
@@ -261,8 +262,8 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
   return 0;
 }
 
-/* Cohesive seals: G_c and sigma_max per node from the seal physics' strength at the
- * node's temperature (interface_temperature or temperature in the store, else the
+/* Cohesive seals: G_c and sigma_max per node from the bond law's strength at the
+ * node's temperature (temperature in the store, else the
  * ambient temperature) and its bond degree (bond_degree in the store, else 1: a
  * prescribed seal is a full bond). Called at build and before every macro-step. */
 static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double *sm)
@@ -272,10 +273,8 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   r2i2_store *store = r2i2_scene_store(scene);
   r2i2_bond_params sp;
   R2I2_CALL(r2i2_bond_params_from_case(c, &sp));
-  const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
-  if (!T)
-    T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
-  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
+  const double *T = r2i2_store_get(store, R2I2_FIELD_TEMPERATURE, R2I2_ON_NODES, 1);
+  const double *D = r2i2_store_get(store, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
   double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
   for (int i = 0; i < mesh->nnodes; ++i) {
     double Ti = T ? T[i] : t_amb, Di = D && D[i] > 0 ? D[i] : 1.0;
@@ -571,7 +570,7 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
 static int release_done(r2i2_scene *scene, const membrane *mb)
 {
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
-  const double *D = r2i2_store_get(r2i2_scene_store(scene), "bond_degree", R2I2_ON_NODES, 1);
+  const double *D = r2i2_store_get(r2i2_scene_store(scene), R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
   if (r2i2_mem_cohesive_pairs(mb->m) == 0)
     return 0;
   for (int i = 0; i < mesh->nnodes; ++i) {

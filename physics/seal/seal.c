@@ -13,6 +13,7 @@
 #include "io/summary.h"
 #include "physics/seal/seal.h"
 #include "physics/seal/width.h"
+#include "scene/fields.h"
 #include "scene/scene.h"
 
 typedef struct {
@@ -58,10 +59,10 @@ static int seal_setup(r2i2_scene *scene, void **content)
     S->tri_area[t] = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1]));
   }
   r2i2_store *st = r2i2_scene_store(scene);
-  R2I2_CALL(r2i2_store_publish(st, "bond_degree", R2I2_ON_NODES, 1, &S->degree));
-  R2I2_CALL(r2i2_store_publish(st, "seal_strength", R2I2_ON_NODES, 1, &S->strength));
-  R2I2_CALL(r2i2_store_publish(st, "seal_set_node", R2I2_ON_NODES, 1, &S->set_node));
-  R2I2_CALL(r2i2_store_publish(st, "seal_set", R2I2_ON_CELLS, 1, &S->seal_set));
+  R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1, &S->degree));
+  R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_SEAL_STRENGTH, R2I2_ON_NODES, 1, &S->strength));
+  R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_SEAL_SET_NODE, R2I2_ON_NODES, 1, &S->set_node));
+  R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1, &S->seal_set));
   S->t_form_on = S->t_power_off = S->t_set = S->t_release_on = S->t_released = S->t_rel_converged = NAN;
   R2I2_CALL(r2i2_seal_width_create(c, m, &S->width));
   char path[1200];
@@ -154,9 +155,7 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   const r2i2_mesh *m = r2i2_scene_mesh(scene);
   const r2i2_stage *st = &c->stages[stage];
   r2i2_store *store = r2i2_scene_store(scene);
-  const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
-  if (!T)
-    T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
+  const double *T = r2i2_store_get(store, R2I2_FIELD_TEMPERATURE, R2I2_ON_NODES, 1);
   R2I2_CHECK(T, R2I2_INTERNAL, "stage '%s': the seal needs a temperature field and no physics published one",
              st->name);
   double stage_start = r2i2_scene_stage_start(scene);
@@ -185,7 +184,7 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
    * seal: one macro-step of lag, the state at t0); -1 where it has no pair, and no field
    * before the membrane's first macro-step: there the peel-load rule still applies */
   const double *dmg = coupled_stage(scene, stage)
-                          ? r2i2_store_get(store, "cohesive_damage", R2I2_ON_NODES, 1) : NULL;
+                          ? r2i2_store_get(store, R2I2_FIELD_COHESIVE_DAMAGE, R2I2_ON_NODES, 1) : NULL;
   double dt = t1 - t0;
   int nbonded = 0, nset = 0, nreleased = 0, npair = 0, nrel_mem = 0, nrel_peel = 0;
   double min_set_T = INFINITY;
@@ -245,11 +244,9 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
   seal_content *S = content;
   const char *name = r2i2_scene_case(scene)->stages[stage].name;
   r2i2_store *store = r2i2_scene_store(scene);
-  const double *dmg = coupled_stage(scene, stage) ? r2i2_store_get(store, "cohesive_damage", R2I2_ON_NODES, 1) : NULL;
+  const double *dmg = coupled_stage(scene, stage) ? r2i2_store_get(store, R2I2_FIELD_COHESIVE_DAMAGE, R2I2_ON_NODES, 1) : NULL;
   if (dmg) { /* the coupled release catches up with the membrane's last state (no lag at the end) */
-    const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
-    if (!T)
-      T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
+    const double *T = r2i2_store_get(store, R2I2_FIELD_TEMPERATURE, R2I2_ON_NODES, 1);
     int nrel = 0, nbonded = 0, npair = 0;
     for (int i = 0; i < S->n; ++i) {
       r2i2_bond_point *p = &S->pt[i];

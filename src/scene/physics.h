@@ -2,7 +2,7 @@
  *
  * A physics is an ops table (name, plan, setup, advance, write, destroy) and a content
  * pointer it owns. Physics never include each other: they exchange named fields
- * through the scene's field store (scene/store.h). */
+ * through the scene's field store (scene/store.h; the names in scene/fields.h). */
 #ifndef R2I2_SCENE_PHYSICS_H
 #define R2I2_SCENE_PHYSICS_H
 

@@ -1,5 +1,6 @@
 /* r2i2 — the named fields through which physics exchange data ("temperature" on
- * nodes, "bond_degree" on nodes, "displacement" on nodes with 3 components, ...).
+ * nodes, "bond_degree" on nodes, "displacement" on nodes with 3 components, ...; the
+ * names, with location, components and publisher, are in scene/fields.h).
  * The store owns the arrays; a physics publishes a field once and updates it in
  * place; readers look it up by name and check its location and size. */
 #ifndef R2I2_SCENE_STORE_H
