@@ -43,6 +43,7 @@ int r2i2_membrane_plan(const r2i2_plan_stage *ps, char *why, size_t n)
                 : "inflated, but nothing asks for the shape");
   else
     snprintf(why, n, "%s",
-             ps->vacuum ? "under vacuum the sheets lie flat against each other" : "no pressure applied: the sheets stay flat");
+             ps->vacuum ? "under vacuum the sheets lie flat against each other"
+                        : "no pressure applied: the sheets stay flat");
   return 0;
 }

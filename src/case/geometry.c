@@ -131,10 +131,7 @@ static int read_length(shape_in *in, const char *k, r2i2_range range, double *v)
 
 /* A failure building the polygons is reported at the shape's key; errors of reading a
  * key (returned by R2I2_CALL in the readers) already name their own. */
-static int built(const shape_in *in, int rc)
-{
-  return rc < 0 ? r2i2_reader_context(in->spec, in->path, rc) : 0;
-}
+static int built(const shape_in *in, int rc) { return rc < 0 ? r2i2_reader_context(in->spec, in->path, rc) : 0; }
 
 /* One reader per shape: reads the shape's keys, builds its region into out and, when cl
  * is not NULL (a heater, and the shape's table line has centreline = 1), records the
@@ -195,8 +192,8 @@ static int read_diamond(shape_in *in, r2i2_region *out, shape_centre *cl)
   R2I2_CALL(r2i2_read_point(in->rd, in->spec, "center", key(in, "center"), R2I2_OPTIONAL, &c, NULL));
   R2I2_CALL(read_length(in, "width", R2I2_POSITIVE, &width));
   R2I2_CALL(read_lengths2(in->rd, in->spec, "span", key(in, "span"), "[a, b]: the spans along x and y", span));
-  r2i2_point v[4] = {{c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2},
-                     {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
+  r2i2_point v[4] = {
+      {c.x + span[0] / 2, c.y}, {c.x, c.y + span[1] / 2}, {c.x - span[0] / 2, c.y}, {c.x, c.y - span[1] / 2}};
   int rc = r2i2_shape_band(4, v, width, out);
   if (rc == 0)
     rc = keep_band_centre(cl, 4, v, width);
@@ -244,8 +241,9 @@ static int read_trace(shape_in *in, r2i2_region *out, shape_centre *cl)
   int has_w = r2i2_node_get(in->spec, "width") != NULL, has_ws = r2i2_node_get(in->spec, "widths") != NULL;
   if (has_w == has_ws) {
     free(pts);
-    R2I2_CALL(r2i2_reader_fail(in->spec, in->path, "a trace needs exactly one of 'width' (constant) or "
-                                                   "'widths' (one per point)"));
+    R2I2_CALL(r2i2_reader_fail(in->spec, in->path,
+                               "a trace needs exactly one of 'width' (constant) or "
+                               "'widths' (one per point)"));
   }
   if (has_w) {
     rc = read_length(in, "width", R2I2_POSITIVE, &width);
@@ -388,8 +386,8 @@ static int read_shape_centre(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const
   return 0;
 }
 
-static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path,
-                      const char *const *role_keys, r2i2_region *out)
+static int read_shape(r2i2_reader *rd, geo_ctx *g, r2i2_node *spec, const char *path, const char *const *role_keys,
+                      r2i2_region *out)
 {
   return read_shape_centre(rd, g, spec, path, role_keys, out, NULL);
 }

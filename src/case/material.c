@@ -10,20 +10,18 @@
 
 #define PROP_DEF(id, name, q, qx, lo, hi, required, meaning) {name, q, qx, lo, hi, required, meaning},
 #define PROP_ONE(...) +1
-#define PROP_END {NULL, 0, 0, 0, 0, 0, NULL}
 
-static const r2i2_prop_def sheet_props[] = {R2I2_SHEET_PROPS(PROP_DEF) PROP_END};
-static const r2i2_prop_def heater_props[] = {R2I2_HEATER_PROPS(PROP_DEF) PROP_END};
-static const r2i2_prop_def bond_props[] = {R2I2_BOND_PROPS(PROP_DEF) PROP_END};
-static const r2i2_prop_def environment_props[] = {R2I2_ENVIRONMENT_PROPS(PROP_DEF) PROP_END};
+static const r2i2_prop_def sheet_props[] = {R2I2_SHEET_PROPS(PROP_DEF)};
+static const r2i2_prop_def heater_props[] = {R2I2_HEATER_PROPS(PROP_DEF)};
+static const r2i2_prop_def bond_props[] = {R2I2_BOND_PROPS(PROP_DEF)};
+static const r2i2_prop_def environment_props[] = {R2I2_ENVIRONMENT_PROPS(PROP_DEF)};
 
 /* The number of properties of each kind; the ids of a kind follow those of the kinds
  * before it in r2i2_prop_id. */
 static const int kind_nprops[R2I2_CARD_KIND_COUNT] = {0 R2I2_SHEET_PROPS(PROP_ONE), 0 R2I2_HEATER_PROPS(PROP_ONE),
-                                                      0 R2I2_BOND_PROPS(PROP_ONE),
-                                                      0 R2I2_ENVIRONMENT_PROPS(PROP_ONE)};
+                                                      0 R2I2_BOND_PROPS(PROP_ONE), 0 R2I2_ENVIRONMENT_PROPS(PROP_ONE)};
 _Static_assert(0 R2I2_SHEET_PROPS(PROP_ONE) R2I2_HEATER_PROPS(PROP_ONE) R2I2_BOND_PROPS(PROP_ONE)
-                   R2I2_ENVIRONMENT_PROPS(PROP_ONE) == R2I2_PROP_COUNT,
+                       R2I2_ENVIRONMENT_PROPS(PROP_ONE) == R2I2_PROP_COUNT,
                "every property id belongs to one card kind");
 
 static const char *const kind_names[R2I2_CARD_KIND_COUNT] = {"sheet", "heater", "bond", "environment"};
@@ -35,15 +33,11 @@ const char *r2i2_card_kind_name(r2i2_card_kind k)
 
 const r2i2_prop_def *r2i2_card_props(r2i2_card_kind k, int *n)
 {
-  static const r2i2_prop_def *const tables[R2I2_CARD_KIND_COUNT] = {sheet_props, heater_props,
-                                                                   bond_props, environment_props};
-  const r2i2_prop_def *t = tables[k];
-  int count = 0;
-  while (t[count].name)
-    ++count;
+  static const r2i2_prop_def *const tables[R2I2_CARD_KIND_COUNT] = {sheet_props, heater_props, bond_props,
+                                                                    environment_props};
   if (n)
-    *n = count;
-  return t;
+    *n = kind_nprops[k];
+  return tables[k];
 }
 
 static r2i2_property *find_prop(r2i2_material *m, const char *name)

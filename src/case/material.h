@@ -36,22 +36,22 @@ enum { R2I2_PROP_MAX = 24, R2I2_TABLE_MAX = 32 };
 #define R2I2_PROP_SCALAR R2I2_Q_COUNT
 #define R2I2_PROP_TMAX 2000.0 /* K: far above anything a fabric survives */
 
-#define R2I2_SHEET_PROPS(X)                                                                                          \
-  X(SHEET_YOUNGS_MODULUS, "youngs_modulus", R2I2_Q_PRESSURE, R2I2_PROP_SCALAR, 1e3, 1e12, 1,                          \
-    "in-plane Young's modulus E")                                                                                     \
-  X(SHEET_POISSON_RATIO, "poisson_ratio", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 0.499, 1, "Poisson's ratio")  \
-  X(SHEET_THICKNESS, "thickness", R2I2_Q_LENGTH, R2I2_PROP_SCALAR, 1e-6, 1e-2, 1, "sheet thickness")                  \
-  X(SHEET_DENSITY, "density", R2I2_Q_DENSITY, R2I2_PROP_SCALAR, 1.0, 1e5, 1, "mass density")                          \
-  X(SHEET_THERMAL_CONDUCTIVITY, "thermal_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_PROP_SCALAR, 1e-3, 1e3, 1,          \
-    "through- and in-plane conductivity")                                                                             \
-  X(SHEET_SPECIFIC_HEAT, "specific_heat", R2I2_Q_SPECIFIC_HEAT, R2I2_PROP_SCALAR, 1.0, 1e5, 1,                        \
-    "specific heat capacity")                                                                                         \
-  X(SHEET_EMISSIVITY, "emissivity", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 1.0, 1,                              \
-    "thermal emissivity of the face")                                                                                 \
-  X(SHEET_MAX_TEMPERATURE, "max_temperature", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 1.0, R2I2_PROP_TMAX, 0,           \
+#define R2I2_SHEET_PROPS(X)                                                                                         \
+  X(SHEET_YOUNGS_MODULUS, "youngs_modulus", R2I2_Q_PRESSURE, R2I2_PROP_SCALAR, 1e3, 1e12, 1,                        \
+    "in-plane Young's modulus E")                                                                                   \
+  X(SHEET_POISSON_RATIO, "poisson_ratio", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 0.499, 1, "Poisson's ratio") \
+  X(SHEET_THICKNESS, "thickness", R2I2_Q_LENGTH, R2I2_PROP_SCALAR, 1e-6, 1e-2, 1, "sheet thickness")                \
+  X(SHEET_DENSITY, "density", R2I2_Q_DENSITY, R2I2_PROP_SCALAR, 1.0, 1e5, 1, "mass density")                        \
+  X(SHEET_THERMAL_CONDUCTIVITY, "thermal_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_PROP_SCALAR, 1e-3, 1e3, 1,        \
+    "through- and in-plane conductivity")                                                                           \
+  X(SHEET_SPECIFIC_HEAT, "specific_heat", R2I2_Q_SPECIFIC_HEAT, R2I2_PROP_SCALAR, 1.0, 1e5, 1,                      \
+    "specific heat capacity")                                                                                       \
+  X(SHEET_EMISSIVITY, "emissivity", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 1.0, 1,                            \
+    "thermal emissivity of the face")                                                                               \
+  X(SHEET_MAX_TEMPERATURE, "max_temperature", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 1.0, R2I2_PROP_TMAX, 0,         \
     "the electrothermal run stops above it (the laminate does not survive)")
 
-#define R2I2_HEATER_PROPS(X)                                                                                         \
+#define R2I2_HEATER_PROPS(X)                                                                                          \
   X(HEATER_SHEET_RESISTANCE, "sheet_resistance", R2I2_Q_SHEET_RESISTANCE, R2I2_PROP_SCALAR, 1e-6, 1e6, 1,             \
     "sheet resistance R_s0 at reference_temperature")                                                                 \
   X(HEATER_TCR, "tcr", R2I2_Q_PER_KELVIN, R2I2_PROP_SCALAR, -0.1, 0.1, 1,                                             \
@@ -69,47 +69,43 @@ enum { R2I2_PROP_MAX = 24, R2I2_TABLE_MAX = 32 };
   X(HEATER_YOUNGS_MODULUS, "youngs_modulus", R2I2_Q_PRESSURE, R2I2_PROP_SCALAR, 1e3, 1e12, 0,                         \
     "in-plane Young's modulus of the bonded fabric (solver.membrane.heater_laminate)")
 
-#define R2I2_BOND_PROPS(X)                                                                                           \
-  X(BOND_FLOW_ONSET, "flow_onset", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 250.0, R2I2_PROP_TMAX, 1,                    \
-    "resin starts to flow and bond")                                                                                  \
+#define R2I2_BOND_PROPS(X)                                                                                             \
+  X(BOND_FLOW_ONSET, "flow_onset", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 250.0, R2I2_PROP_TMAX, 1,                     \
+    "resin starts to flow and bond")                                                                                   \
   X(BOND_FULL_MELT, "full_melt", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 250.0, R2I2_PROP_TMAX, 1, "resin fully molten") \
-  X(BOND_ACTIVATION_ENERGY, "activation_energy", R2I2_Q_MOLAR_ENERGY, R2I2_PROP_SCALAR, 1e3, 1e6, 1,                  \
-    "healing activation energy")                                                                                      \
+  X(BOND_ACTIVATION_ENERGY, "activation_energy", R2I2_Q_MOLAR_ENERGY, R2I2_PROP_SCALAR, 1e3, 1e6, 1,                   \
+    "healing activation energy")                                                                                       \
   X(BOND_HEALING_TIME, "healing_time", R2I2_Q_TIME, R2I2_PROP_SCALAR, 1e-6, 1e6, 1, "reptation time t_r at full_melt") \
-  X(BOND_PEEL_TABLE, "peel_table", R2I2_Q_FORCE_PER_LENGTH, R2I2_Q_TEMPERATURE, 0.0, 1e6, 1,                          \
-    "T-peel force per width against temperature")                                                                     \
-  X(BOND_FRACTURE_ENERGY_RATIO, "fracture_energy_ratio", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 1e3, 0,         \
-    "G_c / (2 F/b), 1 for the symmetric T-peel")                                                                      \
-  X(BOND_COHESIVE_STRENGTH, "cohesive_strength", R2I2_Q_PRESSURE, R2I2_PROP_SCALAR, 1.0, 1e10, 1,                     \
+  X(BOND_PEEL_TABLE, "peel_table", R2I2_Q_FORCE_PER_LENGTH, R2I2_Q_TEMPERATURE, 0.0, 1e6, 1,                           \
+    "T-peel force per width against temperature")                                                                      \
+  X(BOND_FRACTURE_ENERGY_RATIO, "fracture_energy_ratio", R2I2_Q_DIMENSIONLESS, R2I2_PROP_SCALAR, 0.0, 1e3, 0,          \
+    "G_c / (2 F/b), 1 for the symmetric T-peel")                                                                       \
+  X(BOND_COHESIVE_STRENGTH, "cohesive_strength", R2I2_Q_PRESSURE, R2I2_PROP_SCALAR, 1.0, 1e10, 1,                      \
     "peak traction of the fully bonded, cold seal")
 
-#define R2I2_ENVIRONMENT_PROPS(X)                                                                                    \
-  X(ENV_AMBIENT_TEMPERATURE, "ambient_temperature", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 1.0, R2I2_PROP_TMAX, 1,     \
-    "air and surroundings temperature")                                                                               \
-  X(ENV_CONVECTION_TOP, "convection_top", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,                        \
-    "heat transfer coefficient, top face")                                                                            \
-  X(ENV_CONVECTION_BOTTOM, "convection_bottom", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,                  \
-    "heat transfer coefficient, bottom face")                                                                         \
-  X(ENV_CONVECTION_EDGE, "convection_edge", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,                      \
-    "heat transfer coefficient at free edges")                                                                        \
-  X(ENV_AIR_CONDUCTIVITY, "air_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_Q_TEMPERATURE, 1e-3, 1.0, 0,                  \
-    "air k(T) for convection: natural")                                                                               \
-  X(ENV_AIR_VISCOSITY, "air_viscosity", R2I2_Q_VISCOSITY, R2I2_Q_TEMPERATURE, 1e-7, 1e-3, 0,                          \
-    "air dynamic viscosity mu(T)")                                                                                    \
-  X(ENV_AIR_DENSITY, "air_density", R2I2_Q_DENSITY, R2I2_Q_TEMPERATURE, 1e-3, 100.0, 0, "air density rho(T)")         \
-  X(ENV_AIR_PRANDTL, "air_prandtl", R2I2_Q_DIMENSIONLESS, R2I2_Q_TEMPERATURE, 0.1, 10.0, 0,                           \
-    "air Prandtl number Pr(T)")
+#define R2I2_ENVIRONMENT_PROPS(X)                                                                                 \
+  X(ENV_AMBIENT_TEMPERATURE, "ambient_temperature", R2I2_Q_TEMPERATURE, R2I2_PROP_SCALAR, 1.0, R2I2_PROP_TMAX, 1, \
+    "air and surroundings temperature")                                                                           \
+  X(ENV_CONVECTION_TOP, "convection_top", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,                    \
+    "heat transfer coefficient, top face")                                                                        \
+  X(ENV_CONVECTION_BOTTOM, "convection_bottom", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,              \
+    "heat transfer coefficient, bottom face")                                                                     \
+  X(ENV_CONVECTION_EDGE, "convection_edge", R2I2_Q_HEAT_TRANSFER, R2I2_PROP_SCALAR, 0.0, 1e5, 1,                  \
+    "heat transfer coefficient at free edges")                                                                    \
+  X(ENV_AIR_CONDUCTIVITY, "air_conductivity", R2I2_Q_CONDUCTIVITY, R2I2_Q_TEMPERATURE, 1e-3, 1.0, 0,              \
+    "air k(T) for convection: natural")                                                                           \
+  X(ENV_AIR_VISCOSITY, "air_viscosity", R2I2_Q_VISCOSITY, R2I2_Q_TEMPERATURE, 1e-7, 1e-3, 0,                      \
+    "air dynamic viscosity mu(T)")                                                                                \
+  X(ENV_AIR_DENSITY, "air_density", R2I2_Q_DENSITY, R2I2_Q_TEMPERATURE, 1e-3, 100.0, 0, "air density rho(T)")     \
+  X(ENV_AIR_PRANDTL, "air_prandtl", R2I2_Q_DIMENSIONLESS, R2I2_Q_TEMPERATURE, 0.1, 10.0, 0, "air Prandtl number Pr(T)")
 
 /* Every property of every kind, by kind: R2I2_SHEET_THICKNESS, R2I2_HEATER_THICKNESS, ...
  * An id belongs to one card kind; asking a card of another kind for it is a programming
  * error (r2i2_material_prop aborts with a message). */
 #define R2I2_PROP_ENUM_ENTRY(id, ...) R2I2_##id,
 typedef enum {
-  R2I2_SHEET_PROPS(R2I2_PROP_ENUM_ENTRY)
-  R2I2_HEATER_PROPS(R2I2_PROP_ENUM_ENTRY)
-  R2I2_BOND_PROPS(R2I2_PROP_ENUM_ENTRY)
-  R2I2_ENVIRONMENT_PROPS(R2I2_PROP_ENUM_ENTRY)
-  R2I2_PROP_COUNT
+  R2I2_SHEET_PROPS(R2I2_PROP_ENUM_ENTRY) R2I2_HEATER_PROPS(R2I2_PROP_ENUM_ENTRY) R2I2_BOND_PROPS(R2I2_PROP_ENUM_ENTRY)
+      R2I2_ENVIRONMENT_PROPS(R2I2_PROP_ENUM_ENTRY) R2I2_PROP_COUNT
 } r2i2_prop_id;
 
 /* The definition of one property of a card kind. */
@@ -143,7 +139,8 @@ typedef struct {
 } r2i2_material;
 
 const char *r2i2_card_kind_name(r2i2_card_kind k);
-/* NULL-terminated list of definitions for a kind (static storage). */
+/* The definitions of a kind's properties (static storage), in the order of its X-list;
+ * *n (if n is not NULL) is their number. */
 const r2i2_prop_def *r2i2_card_props(r2i2_card_kind k, int *n);
 
 /* Find and read card `name` for `kind`: CASE_DIR/materials/NAME.yaml first, then each

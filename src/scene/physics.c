@@ -20,9 +20,10 @@ const r2i2_physics_entry *r2i2_physics_find(const char *name)
       return &physics_table[i];
   char known[256] = "";
   size_t len = 0;
-  for (int i = 0; i < R2I2_PHYS_COUNT && len < sizeof known; ++i)
-    len += (size_t)snprintf(known + len, sizeof known - len, "%s%s", i == 0 ? "" : i + 1 < R2I2_PHYS_COUNT ? ", " : " and ",
-                            physics_table[i].name);
+  for (int i = 0; i < R2I2_PHYS_COUNT && len < sizeof known; ++i) {
+    const char *sep = i == 0 ? "" : i + 1 < R2I2_PHYS_COUNT ? ", " : " and ";
+    len += (size_t)snprintf(known + len, sizeof known - len, "%s%s", sep, physics_table[i].name);
+  }
   r2i2_error_set(R2I2_CASE, __FILE__, __LINE__, __func__, "no physics named '%s'; r2i2 knows %s", name, known);
   return NULL;
 }

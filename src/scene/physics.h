@@ -16,10 +16,10 @@ typedef struct r2i2_plan_stage r2i2_plan_stage; /* scene/plan.h */
  * being the physics' r2i2_physics_ops (physics/<name>/). It generates r2i2_physics_id
  * (R2I2_PHYS_<ID>) and the registry of src/scene/physics.c: a new physics is its folder
  * and one line here. */
-#define R2I2_PHYSICS_LIST(X)                                                                                          \
-  X(ELECTROTHERMAL, "electrothermal", "Joule heating in the heater fabric and heat flow in the laminate",             \
-    r2i2_electrothermal_ops)                                                                                          \
-  X(SEAL, "seal", "bond formation and the temperature-dependent cohesive seal", r2i2_seal_ops)                        \
+#define R2I2_PHYSICS_LIST(X)                                                                              \
+  X(ELECTROTHERMAL, "electrothermal", "Joule heating in the heater fabric and heat flow in the laminate", \
+    r2i2_electrothermal_ops)                                                                              \
+  X(SEAL, "seal", "bond formation and the temperature-dependent cohesive seal", r2i2_seal_ops)            \
   X(MEMBRANE, "membrane", "explicit membrane inflation of the two sheets", r2i2_membrane_ops)
 
 #define R2I2_PHYSICS_ENUM(id, name, summary, ops) R2I2_PHYS_##id,
