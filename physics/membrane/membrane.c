@@ -16,7 +16,8 @@
 #include "physics/membrane/measures.h"
 #include "physics/membrane/newton.h"
 #include "physics/membrane/solver.h"
-#include "physics/seal/seal.h"
+#include "law/bond.h"
+#include "scene/fields.h"
 #include "scene/progress.h"
 #include "scene/scene.h"
 
@@ -130,9 +131,9 @@ static int membrane_setup(r2i2_scene *scene, void **content)
     membrane_destroy(&c);
     R2I2_FAIL(R2I2_MEMORY, "cannot allocate the membrane physics for %zu triangles", nt);
   }
-  int rc = r2i2_store_publish(r2i2_scene_store(scene), "displacement", R2I2_ON_NODES, 3, &mb->disp);
+  int rc = r2i2_store_publish(r2i2_scene_store(scene), R2I2_FIELD_DISPLACEMENT, R2I2_ON_NODES, 3, &mb->disp);
   if (rc == 0 && r2i2_scene_case(scene)->solver.seal.mode == R2I2_SEALMODE_COHESIVE) {
-    rc = r2i2_store_publish(r2i2_scene_store(scene), "cohesive_damage", R2I2_ON_NODES, 1, &mb->coh_dmg);
+    rc = r2i2_store_publish(r2i2_scene_store(scene), R2I2_FIELD_COHESIVE_DAMAGE, R2I2_ON_NODES, 1, &mb->coh_dmg);
     for (size_t i = 0; rc == 0 && i < nn; ++i)
       mb->coh_dmg[i] = -1.0; /* no pair before the solver is built */
   }
@@ -154,7 +155,7 @@ static void seals_on(r2i2_scene *scene, int st, const r2i2_mesh *mesh, const r2i
 {
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_stage *stage = &c->stages[st];
-  const double *set = r2i2_store_get(r2i2_scene_store(scene), "seal_set", R2I2_ON_CELLS, 1);
+  const double *set = r2i2_store_get(r2i2_scene_store(scene), R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1);
   const int heat = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE ? 2 : 1;
   for (int t = 0; t < mesh->ntri; ++t) {
     int s = (mesh->region[t] & (R2I2_REGION_PERIMETER | R2I2_REGION_SEAL)) != 0;
@@ -199,8 +200,8 @@ static int pattern_changed(r2i2_scene *scene, membrane *mb)
   if (c->solver.seal.mode != R2I2_SEALMODE_COHESIVE)
     return memcmp(mb->want, mb->sealed, (size_t)mesh->ntri) != 0;
   r2i2_store *store = r2i2_scene_store(scene);
-  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
-  const double *set = r2i2_store_get(store, "seal_set", R2I2_ON_CELLS, 1);
+  const double *D = r2i2_store_get(store, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
+  const double *set = r2i2_store_get(store, R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1);
   r2i2_mem_cohesive_cells(mb->m, mb->cell); /* 1 closed, 2 open */
   int changed = 0;
   for (int t = 0; t < mesh->ntri; ++t) {
@@ -261,8 +262,8 @@ static int check_budgets(r2i2_scene *scene, membrane *mb)
   return 0;
 }
 
-/* Cohesive seals: G_c and sigma_max per node from the seal physics' strength at the
- * node's temperature (interface_temperature or temperature in the store, else the
+/* Cohesive seals: G_c and sigma_max per node from the bond law's strength at the
+ * node's temperature (temperature in the store, else the
  * ambient temperature) and its bond degree (bond_degree in the store, else 1: a
  * prescribed seal is a full bond). Called at build and before every macro-step. */
 static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double *sm)
@@ -270,17 +271,15 @@ static int cohesive_strength(r2i2_scene *scene, membrane *mb, double *gc, double
   const r2i2_case *c = r2i2_scene_case(scene);
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
   r2i2_store *store = r2i2_scene_store(scene);
-  r2i2_seal_params sp;
-  R2I2_CALL(r2i2_seal_params_from_case(c, &sp));
-  const double *T = r2i2_store_get(store, "interface_temperature", R2I2_ON_NODES, 1);
-  if (!T)
-    T = r2i2_store_get(store, "temperature", R2I2_ON_NODES, 1);
-  const double *D = r2i2_store_get(store, "bond_degree", R2I2_ON_NODES, 1);
-  double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], "ambient_temperature");
+  r2i2_bond_params sp;
+  R2I2_CALL(r2i2_bond_params_from_case(c, &sp));
+  const double *T = r2i2_store_get(store, R2I2_FIELD_TEMPERATURE, R2I2_ON_NODES, 1);
+  const double *D = r2i2_store_get(store, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
+  double t_amb = r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
   for (int i = 0; i < mesh->nnodes; ++i) {
     double Ti = T ? T[i] : t_amb, Di = D && D[i] > 0 ? D[i] : 1.0;
-    gc[i] = r2i2_seal_fracture_energy(&sp, Ti, Di, 0.0);
-    sm[i] = r2i2_seal_peak_traction(&sp, Ti, Di, 0.0);
+    gc[i] = r2i2_bond_fracture_energy(&sp, Ti, Di, 0.0);
+    sm[i] = r2i2_bond_peak_traction(&sp, Ti, Di, 0.0);
   }
   if (mb->m)
     R2I2_CALL(r2i2_mem_cohesive_strength(mb->m, gc, sm));
@@ -301,18 +300,18 @@ static int case_problem(r2i2_scene *scene, const r2i2_mesh *mesh, const unsigned
   p.ntri = mesh->ntri;
   p.tri = mesh->tri;
   p.sealed = sealed;
-  p.E = r2i2_material_value(sheet, "youngs_modulus");
-  p.nu = r2i2_material_value(sheet, "poisson_ratio");
-  p.thickness = r2i2_material_value(sheet, "thickness");
-  p.density = r2i2_material_value(sheet, "density");
+  p.E = r2i2_material_value(sheet, R2I2_SHEET_YOUNGS_MODULUS);
+  p.nu = r2i2_material_value(sheet, R2I2_SHEET_POISSON_RATIO);
+  p.thickness = r2i2_material_value(sheet, R2I2_SHEET_THICKNESS);
+  p.density = r2i2_material_value(sheet, R2I2_SHEET_DENSITY);
   p.set = c->solver.membrane;
   p.bending = c->solver.membrane.bending;
   p.rayleigh_alpha = 0;
   if (p.set.heater_laminate) { /* the heater fabric bonded to its sheet: mb->cover, bit 1 top, 2 bottom */
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
-    p.lam_E = r2i2_material_value(ht, "youngs_modulus");
-    p.lam_h = r2i2_material_value(ht, "thickness");
-    p.lam_areal_mass = r2i2_material_value(ht, "areal_mass");
+    p.lam_E = r2i2_material_value(ht, R2I2_HEATER_YOUNGS_MODULUS);
+    p.lam_h = r2i2_material_value(ht, R2I2_HEATER_THICKNESS);
+    p.lam_areal_mass = r2i2_material_value(ht, R2I2_HEATER_AREAL_MASS);
     R2I2_CHECK(isfinite(p.lam_E), R2I2_INTERNAL, "heater card '%s' has no youngs_modulus (the case reader checks it)",
                ht->card);
     int ntop = 0, nbot = 0;
@@ -571,7 +570,7 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
 static int release_done(r2i2_scene *scene, const membrane *mb)
 {
   const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
-  const double *D = r2i2_store_get(r2i2_scene_store(scene), "bond_degree", R2I2_ON_NODES, 1);
+  const double *D = r2i2_store_get(r2i2_scene_store(scene), R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1);
   if (r2i2_mem_cohesive_pairs(mb->m) == 0)
     return 0;
   for (int i = 0; i < mesh->nnodes; ++i) {
@@ -1150,7 +1149,7 @@ static int membrane_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in
 const r2i2_physics_ops r2i2_membrane_ops = {
     .name = "membrane",
     .summary = "explicit membrane inflation of the two sheets",
-    .needs = 1u << R2I2_PHYS_SEAL,
+    .plan = r2i2_membrane_plan,
     .setup = membrane_setup,
     .advance = membrane_advance,
     .write = membrane_write,
