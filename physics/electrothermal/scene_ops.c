@@ -454,7 +454,9 @@ static int advance(r2i2_scene *scene, void *content, int stage, double t0, doubl
   et_scene *s = content;
   const r2i2_case *c = r2i2_scene_case(scene);
   s->cv_saved_valid = 0;
-  r2i2_et_defer_set_event(s->et, r2i2_scene_runs(scene, stage, R2I2_PHYS_SEAL));
+  /* the thermal stand-in for `until: set` applies when the electrothermal runs alone; a
+   * coupled stage's seal decides it (docs/scene.md) */
+  r2i2_et_defer_set_event(s->et, r2i2_scene_coupled(scene, stage, R2I2_PHYS_ELECTROTHERMAL));
   if (!s->ran[stage]) {
     /* the stage's start state is the previous stage's end (its sample there is not
      * repeated): a stage that ends at once still reports */

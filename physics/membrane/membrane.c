@@ -792,8 +792,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   const int cohesive = c->solver.seal.mode == R2I2_SEALMODE_COHESIVE;
   /* quasi-static coupling (cohesive mode, a stage that runs other physics too): every
    * macro-step relaxes to rest at that step's seals and strengths */
-  const int qs = cohesive && (r2i2_scene_runs(scene, st, R2I2_PHYS_ELECTROTHERMAL) ||
-                              r2i2_scene_runs(scene, st, R2I2_PHYS_SEAL));
+  const int qs = cohesive && r2i2_scene_coupled(scene, st, R2I2_PHYS_MEMBRANE);
   if (st != mb->rb_stage) {
     mb->rb_stage = st;
     mb->rb_stage_count = 0;
@@ -899,7 +898,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                        "stage duration or solver.membrane.max_steps",
                   stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
                   c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
-  const int alone = !r2i2_scene_runs(scene, st, R2I2_PHYS_ELECTROTHERMAL) && !r2i2_scene_runs(scene, st, R2I2_PHYS_SEAL);
+  const int alone = !r2i2_scene_coupled(scene, st, R2I2_PHYS_MEMBRANE);
   if (!newton && alone && s.converged && c->solver.membrane.certify && !quasistatic_limit(mb, p))
     R2I2_CALL(certify_explicit(scene, mb, stage, p));
   R2I2_CALL(update_positions(mesh, mb));

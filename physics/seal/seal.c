@@ -104,13 +104,14 @@ static int write_fields(r2i2_scene *scene, seal_content *S, double t)
   return 0;
 }
 
-/* A loaded stage in which the membrane runs with cohesive seals: the membrane's pair
- * damage decides the release, not the peel-load rule. */
+/* A loaded stage with cohesive seals in which the seal is coupled (the plan runs the
+ * membrane with it there, docs/scene.md "The coupled release"): the pair damage the store
+ * holds decides the release, not the peel-load rule. */
 static int coupled_stage(r2i2_scene *scene, int stage)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
   return c->solver.seal.mode == R2I2_SEALMODE_COHESIVE && c->stages[stage].pressure > 0 &&
-         r2i2_scene_runs(scene, stage, R2I2_PHYS_MEMBRANE);
+         r2i2_scene_coupled(scene, stage, R2I2_PHYS_SEAL);
 }
 
 static const char *decided_by(const seal_content *S)

@@ -71,6 +71,14 @@ int r2i2_scene_runs(const r2i2_scene *s, int stage, int id)
   return stage >= 0 && stage < s->plan.nstages && id >= 0 && id < R2I2_PHYS_COUNT && s->plan.stages[stage].run[id];
 }
 
+int r2i2_scene_coupled(const r2i2_scene *s, int stage, int self)
+{
+  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+    if (k != self && r2i2_scene_runs(s, stage, k))
+      return 1;
+  return 0;
+}
+
 const char *r2i2_scene_path(const r2i2_scene *s, const char *name, char *buf, size_t n)
 {
   return r2i2_results_path(s->res, name, buf, n);

@@ -60,6 +60,9 @@ double r2i2_scene_stage_start(const r2i2_scene *s);
 /* 1 if the plan runs physics id in stage (so a physics can leave an event to the one
  * that owns it: `until: set` belongs to the seal when it runs). */
 int r2i2_scene_runs(const r2i2_scene *s, int stage, int id);
+/* 1 when a physics other than self runs in the stage: a physics asks whether it is coupled,
+ * never which other physics runs (what crosses between them is the store's fields). */
+int r2i2_scene_coupled(const r2i2_scene *s, int stage, int self);
 /* The physics whose event ended the stage being run (its id; -1 while the stage runs
  * or when it ran for its duration): valid in the stage_end calls. */
 int r2i2_scene_event_physics(const r2i2_scene *s);
