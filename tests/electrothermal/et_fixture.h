@@ -39,6 +39,17 @@ static inline int et_fix_open(et_fix *f, const char *yaml, int nsets, const char
   return 0;
 }
 
+/* et_fix_open on a uniform mesh of h_mm millimetres with elements of the given order. */
+static inline int et_fix_open_uniform(et_fix *f, const char *yaml, double h_mm, int order)
+{
+  char s1[64], s2[64], s3[64];
+  snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
+  snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
+  snprintf(s3, sizeof s3, "solver.electrothermal.order=%d", order);
+  const char *sets[] = {s1, s2, s3};
+  return et_fix_open(f, yaml, 3, sets);
+}
+
 static inline void et_fix_close(et_fix *f)
 {
   r2i2_et_destroy(&f->et);

@@ -61,14 +61,9 @@ static double dof_x(const r2i2_et *et, int d)
  * relative error of R and the relative L2 error of the element-mean Joule heat. */
 static void solve(double h_mm, int order, const profile *p, double *r_err, double *q_err)
 {
-  char s1[64], s2[64], s3[64];
-  snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
-  snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
-  snprintf(s3, sizeof s3, "solver.electrothermal.order=%d", order);
-  const char *sets[] = {s1, s2, s3};
   et_fix f;
   *r_err = *q_err = NAN;
-  CHECK_OK(et_fix_open(&f, yaml, 3, sets));
+  CHECK_OK(et_fix_open_uniform(&f, yaml, h_mm, order));
   if (!f.et) {
     et_fix_close(&f);
     return;

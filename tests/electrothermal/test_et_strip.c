@@ -45,14 +45,9 @@ static double at_point(const r2i2_mesh *m, const double *T, double px, double py
 
 static void strip(double h_mm, int order, double *centre, double *mean)
 {
-  char s1[64], s2[64], s3[64];
-  snprintf(s1, sizeof s1, "mesh.size_min=%g mm", h_mm);
-  snprintf(s2, sizeof s2, "mesh.size_max=%g mm", h_mm);
-  snprintf(s3, sizeof s3, "solver.electrothermal.order=%d", order);
-  const char *sets[] = {s1, s2, s3};
   et_fix f;
   *centre = *mean = NAN;
-  CHECK_OK(et_fix_open(&f, yaml, 3, sets));
+  CHECK_OK(et_fix_open_uniform(&f, yaml, h_mm, order));
   if (f.et) {
     CHECK_OK(r2i2_et_steady(f.et, 0));
     const double *T = r2i2_et_temperature(f.et);
