@@ -330,16 +330,11 @@ double r2i2_mem_laminate_bending(const r2i2_mem_problem *p, int nsheets, int top
   return d / (1.0 - p->nu * p->nu);
 }
 
-static int build(r2i2_mem *m)
+/* Builds the chambers and their state (with an inlet, all but the inlet's start empty). */
+static int build_chambers(r2i2_mem *m)
 {
   const r2i2_mem_problem *p = &m->p;
-  int nn = p->nnodes, nt = p->ntri;
-  m->nn = nn;
-  m->single = p->single_sheet;
-  m->law = (r2i2_mem_law){p->nu, p->set.wrinkles == R2I2_WRINKLE_TENSION_FIELD};
-  m->k = p->E / (1.0 - p->nu * p->nu);
-  m->top = malloc((size_t)nn * sizeof(int));
-  m->bot = malloc((size_t)nn * sizeof(int));
+  const int nt = p->ntri;
   const unsigned char *coh = p->cohesive;
   R2I2_CHECK(!coh || !p->inlet, R2I2_CASE,
              "membrane: cohesive seals need every chamber at the stage pressure (solver.membrane.chambers: connected); "
@@ -374,11 +369,14 @@ static int build(r2i2_mem *m)
       if (c != in)
         m->ciso[c] = CH_EMPTY;
   }
-  unsigned char *fz = calloc((size_t)nn, 1);
-  if (!m->top || !m->bot || !fz) { /* top and bot are the solver's (destroy frees them), fz is build's */
-    free(fz);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d node maps", nn);
-  }
+  return 0;
+}
+
+/* Marks the fused nodes (fz: both sheets share one dof); returns the sealed triangles' count. */
+static int mark_fused(const r2i2_mem *m, unsigned char *fz)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nn = p->nnodes, nt = p->ntri;
   for (int t = 0; t < nt; ++t)
     if (m->ch.of_tri[t] >= 0 && m->ciso[m->ch.of_tri[t]] == CH_EMPTY)
       for (int a = 0; a < 3; ++a)
@@ -392,62 +390,71 @@ static int build(r2i2_mem *m)
       for (int a = 0; a < 3; ++a)
         fz[p->tri[3 * t + a]] = 1;
     }
-  /* dofs along the curve, the bottom copy of a node right after its top copy */
-  double box[3] = {INFINITY, INFINITY, 0}, bx1 = -INFINITY, by1 = -INFINITY;
-  for (int i = 0; i < nn; ++i) {
+  return nsealed;
+}
+
+/* Builds the flat sheet's box for curve_order: xmin, ymin, 1/size. */
+static void curve_box(const r2i2_mem_problem *p, double box[3])
+{
+  double bx1 = -INFINITY, by1 = -INFINITY;
+  box[0] = INFINITY;
+  box[1] = INFINITY;
+  box[2] = 0;
+  for (int i = 0; i < p->nnodes; ++i) {
     box[0] = fmin(box[0], p->xy[2 * i]);
     box[1] = fmin(box[1], p->xy[2 * i + 1]);
     bx1 = fmax(bx1, p->xy[2 * i]);
     by1 = fmax(by1, p->xy[2 * i + 1]);
   }
   box[2] = fmax(bx1 - box[0], by1 - box[1]) > 0 ? 1.0 / fmax(bx1 - box[0], by1 - box[1]) : 0.0;
-  int *order = malloc((size_t)(nn > nt ? nn : nt) * sizeof *order);
-  int rco = order ? curve_order(p->xy, box, nn, NULL, 1, 1, order) : R2I2_MEMORY;
-  if (rco < 0) {
-    free(fz);
-    free(order);
+}
+
+/* Numbers the dofs along the curve, a node's bottom copy right after its top (order: workspace). */
+static int number_dofs(r2i2_mem *m, const double box[3], const unsigned char *fz, int nsealed, int *order)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nn = p->nnodes, nt = p->ntri;
+  int rco = curve_order(p->xy, box, nn, NULL, 1, 1, order);
+  if (rco < 0)
     R2I2_FAIL(rco, "cannot order the %d membrane nodes", nn);
-  }
   int nd = 0;
   for (int k = 0; k < nn; ++k) {
     int i = order[k];
     m->top[i] = nd++;
     m->bot[i] = (m->single || fz[i]) ? m->top[i] : nd++;
   }
-  free(fz);
   m->ndof = nd;
   m->dcan = malloc((size_t)nd * sizeof(int));
-  if (!m->dcan) {
-    free(order);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate %d dof maps", nd);
-  }
+  R2I2_CHECK(m->dcan, R2I2_MEMORY, "cannot allocate %d dof maps", nd);
   for (int i = 0, c = nn; i < nn; ++i) {
     m->dcan[m->top[i]] = i;
     if (m->bot[i] != m->top[i])
       m->dcan[m->bot[i]] = c++;
   }
   m->ne = m->single ? nt : 2 * nt - nsealed;
-  int *quad = NULL, *qtri = NULL;
+  return 0;
+}
+
+/* Finds the hinges and their order along the curve (horder); returns their count. */
+static int order_hinges(const r2i2_mem *m, const double box[3], int **quad, int **qtri, int **horder)
+{
+  const r2i2_mem_problem *p = &m->p;
   int nq = 0;
   if (p->bending) {
-    nq = find_hinges(p, &quad, &qtri);
-    if (nq < 0) {
-      free(order);
+    nq = find_hinges(p, quad, qtri);
+    if (nq < 0)
       return nq;
-    }
   }
-  int *horder = malloc((size_t)(nq > 0 ? nq : 1) * sizeof *horder);
-  int rc = horder ? curve_order(p->xy, box, nq, quad ? quad + 2 : NULL, 2, 4, horder) : R2I2_MEMORY; /* edge midpoints */
-  if (rc >= 0)
-    rc = alloc_all(m, 2 * nq);
-  if (rc < 0) {
-    free(quad);
-    free(qtri);
-    free(horder);
-    free(order);
-    return rc;
-  }
-  /* elements; a bonded heater adds its equivalent sheet thickness hl (same E) and mass */
+  *horder = malloc((size_t)(nq > 0 ? nq : 1) * sizeof **horder);
+  int rc = *horder ? curve_order(p->xy, box, nq, *quad ? *quad + 2 : NULL, 2, 4, *horder) : R2I2_MEMORY;
+  return rc < 0 ? rc : nq;
+}
+
+/* Builds the elements and lumped masses; a bonded heater adds its equivalent thickness and mass. */
+static int build_elements(r2i2_mem *m)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nt = p->ntri;
   double h = p->thickness, rho = p->density;
   const unsigned char *cov = p->cover;
   const double hl = cov ? p->lam_E * p->lam_h / p->E : 0.0, ml = cov ? p->lam_areal_mass : 0.0;
@@ -457,14 +464,9 @@ static int build(r2i2_mem *m)
     const int *tn = &p->tri[3 * t];
     int sealed = p->sealed && p->sealed[t];
     double area = fabs(ref_gradients(p->xy, tn[0], tn[1], tn[2], &m->eb[6 * e]));
-    if (!(area > 0) || !isfinite(area)) {
-      free(quad);
-      free(qtri);
-      free(horder);
-      free(order);
+    if (!(area > 0) || !isfinite(area))
       R2I2_FAIL(R2I2_GEOMETRY, "membrane: triangle %d (nodes %d, %d, %d) has zero area; remesh", t, tn[0], tn[1],
                 tn[2]);
-    }
     double he = sealed && !m->single ? 2 * h : h;
     int nlam = cov ? ((cov[t] & 1) != 0) + (sealed && !m->single && (cov[t] & 2) != 0) : 0; /* faces covered */
     for (int a = 0; a < 3; ++a)
@@ -499,7 +501,15 @@ static int build(r2i2_mem *m)
       m->ebot[t] = e;
       ++e;
     }
-  /* hinges along the curve: per sheet, laminate-laminate hinges once */
+  return 0;
+}
+
+/* Builds the hinges along the curve: per sheet, laminate-laminate hinges once. */
+static void build_hinges(r2i2_mem *m, const int *quad, const int *qtri, const int *horder, int nq)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const double h = p->thickness;
+  const unsigned char *cov = p->cover;
   double d1 = p->bending_scale * p->E * h * h * h / (12.0 * (1.0 - p->nu * p->nu));
   int nh = 0;
   for (int j = 0; j < nq; ++j) {
@@ -532,28 +542,34 @@ static int build(r2i2_mem *m)
     }
   }
   m->nh = nh;
-  free(quad);
-  free(qtri);
-  free(horder);
-  /* the packed order of the elements: planar triangles along the curve (centroids), the
-   * bottom element of a triangle right after its top one */
+}
+
+/* Builds the elements' packed order: along the curve, a bottom element after its top one. */
+static int order_elements(r2i2_mem *m, const double box[3], int *order)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nt = p->ntri;
   m->eo = malloc((size_t)(m->ne + 1) * sizeof(int));
   m->ek = malloc((size_t)(m->ne + 1) * sizeof(int));
-  rc = m->eo && m->ek ? curve_order(p->xy, box, nt, p->tri, 3, 3, order) : R2I2_MEMORY;
-  if (rc < 0) {
-    free(order);
+  int rc = m->eo && m->ek ? curve_order(p->xy, box, nt, p->tri, 3, 3, order) : R2I2_MEMORY;
+  if (rc < 0)
     R2I2_FAIL(rc, "cannot order the %d membrane elements", m->ne);
-  }
   for (int j = 0, k = 0; j < nt; ++j) {
     int t = order[j];
     m->eo[k++] = t;
     if (m->ebot[t] >= 0)
       m->eo[k++] = m->ebot[t];
   }
-  free(order);
   for (int k = 0; k < m->ne; ++k)
     m->ek[m->eo[k]] = k;
-  /* positions at rest plus the seeded imperfection (both sheets alike) */
+  return 0;
+}
+
+/* Sets the positions at rest plus the seeded imperfection (both sheets alike). */
+static void rest_positions(r2i2_mem *m)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nn = p->nnodes;
   double xmin = INFINITY, xmax = -INFINITY;
   for (int i = 0; i < nn; ++i) {
     xmin = fmin(xmin, p->xy[2 * i]);
@@ -570,10 +586,12 @@ static int build(r2i2_mem *m)
       m->z[ids[s]] = zi;
     }
   }
-  R2I2_CALL(r2i2_mem_pack_items(m));
-  /* stable step: omega^2 <= max_i sum_{e ni i} lambda_e / m_i (element bound) */
-  double *stiff = calloc((size_t)nd, sizeof(double));
-  R2I2_CHECK(stiff, R2I2_MEMORY, "cannot allocate %d stiffness bounds", nd);
+}
+
+/* Adds the elements' and hinges' stiffness bounds: omega^2 <= max_i sum_{e ni i} lambda_e / m_i. */
+static void stiffness_bounds(const r2i2_mem *m, double *stiff)
+{
+  const r2i2_mem_problem *p = &m->p;
   for (int el = 0; el < m->ne; ++el) {
     double sb = 0;
     for (int j = 0; j < 6; ++j)
@@ -597,26 +615,17 @@ static int build(r2i2_mem *m)
     for (int a = 0; a < 4; ++a)
       stiff[hq[a]] += m->hk[hh] * g2;
   }
-  if (coh && !m->single) {
-    int rcc = build_cohesive(m, stiff);
-    if (rcc < 0) {
-      free(stiff);
-      return rcc;
-    }
-  }
-  double dts = INFINITY, target = p->set.mass_scaling, m0 = 0, m1 = 0;
+}
+
+/* Sets the stable step and the step taken, scaling the masses up to reach mass_scaling. */
+static void stable_step(r2i2_mem *m, const double *stiff)
+{
+  const int nd = m->ndof;
+  double dts = INFINITY, target = m->p.set.mass_scaling, m0 = 0, m1 = 0;
   for (int d = 0; d < nd; ++d)
     if (stiff[d] > 0 && m->mass[d] > 0)
       dts = fmin(dts, STEP_SAFETY * 2.0 * sqrt(m->mass[d] / stiff[d]));
   m->dt_stable = dts;
-  m->nc = 0;
-  for (int i = 0; i < nn; ++i)
-    if (m->top[i] != m->bot[i]) {
-      m->ct[m->nc] = m->top[i];
-      m->cb[m->nc] = m->bot[i];
-      m->ck[m->nc] = 0.25 * fmax(stiff[m->top[i]], stiff[m->bot[i]]);
-      m->nc++;
-    }
   m->dt = dts;
   if (target > dts) {
     for (int d = 0; d < nd; ++d) {
@@ -629,7 +638,19 @@ static int build(r2i2_mem *m)
     m->dt = target;
     m->added_mass = m1 / m0 - 1.0;
   }
-  /* with contact active each pair adds 2 k_c to both of its nodes */
+}
+
+/* Builds the contact pairs and the step with contact on (a pair adds 2 k_c to both nodes). */
+static void contact_pairs(r2i2_mem *m, const double *stiff)
+{
+  m->nc = 0;
+  for (int i = 0; i < m->nn; ++i)
+    if (m->top[i] != m->bot[i]) {
+      m->ct[m->nc] = m->top[i];
+      m->cb[m->nc] = m->bot[i];
+      m->ck[m->nc] = 0.25 * fmax(stiff[m->top[i]], stiff[m->bot[i]]);
+      m->nc++;
+    }
   m->dt_contact = m->dt;
   for (int q = 0; q < m->nc; ++q)
     for (int s2 = 0; s2 < 2; ++s2) {
@@ -637,11 +658,16 @@ static int build(r2i2_mem *m)
       if (m->mass[d] > 0)
         m->dt_contact = fmin(m->dt_contact, STEP_SAFETY * 2.0 * sqrt(m->mass[d] / (stiff[d] + 2.0 * m->ck[q])));
     }
-  free(stiff);
-  for (int d = 0; d < nd; ++d)
+}
+
+/* Sets the inverse masses (0 where clamped) and the starting forces, pressures and energies. */
+static int start_state(r2i2_mem *m)
+{
+  const r2i2_mem_problem *p = &m->p;
+  for (int d = 0; d < m->ndof; ++d)
     m->minv[d] = m->mass[d] > 0 ? 1.0 / m->mass[d] : 0.0;
   if (p->clamped)
-    for (int i = 0; i < nn; ++i)
+    for (int i = 0; i < m->nn; ++i)
       if (p->clamped[i])
         m->minv[m->top[i]] = m->minv[m->bot[i]] = 0.0;
   R2I2_CHECK(isfinite(m->dt) && m->dt > 0, R2I2_NUMERIC, "no stable step: the mesh has no element with stiffness");
@@ -652,6 +678,56 @@ static int build(r2i2_mem *m)
       m->cp[c] = -p->p_atm;
   r2i2_mem_sum_energy(m);
   return 0;
+}
+
+/* The model from m->p, phase by phase: arrays in m are freed by r2i2_mem_destroy (also after
+ * a failure), the workspaces here. */
+static int build(r2i2_mem *m)
+{
+  const r2i2_mem_problem *p = &m->p;
+  const int nn = p->nnodes, nt = p->ntri;
+  int rc = 0, nsealed = 0, nq = 0;
+  unsigned char *fz = NULL;
+  int *order = NULL, *quad = NULL, *qtri = NULL, *horder = NULL;
+  double *stiff = NULL, box[3];
+  m->nn = nn;
+  m->single = p->single_sheet;
+  m->law = (r2i2_mem_law){p->nu, p->set.wrinkles == R2I2_WRINKLE_TENSION_FIELD};
+  m->k = p->E / (1.0 - p->nu * p->nu);
+  m->top = malloc((size_t)nn * sizeof(int));
+  m->bot = malloc((size_t)nn * sizeof(int));
+  R2I2_CALL_GOTO(rc, fail, build_chambers(m));
+  fz = calloc((size_t)nn, 1);
+  R2I2_CHECK_GOTO(rc, fail, m->top && m->bot && fz, R2I2_MEMORY, "cannot allocate %d node maps", nn);
+  nsealed = mark_fused(m, fz);
+  curve_box(p, box);
+  order = malloc((size_t)(nn > nt ? nn : nt) * sizeof *order);
+  R2I2_CHECK_GOTO(rc, fail, order, R2I2_MEMORY, "cannot order the %d membrane nodes", nn);
+  R2I2_CALL_GOTO(rc, fail, number_dofs(m, box, fz, nsealed, order));
+  R2I2_CALL_GOTO(rc, fail, order_hinges(m, box, &quad, &qtri, &horder));
+  nq = rc;
+  R2I2_CALL_GOTO(rc, fail, alloc_all(m, 2 * nq));
+  R2I2_CALL_GOTO(rc, fail, build_elements(m));
+  build_hinges(m, quad, qtri, horder, nq);
+  R2I2_CALL_GOTO(rc, fail, order_elements(m, box, order));
+  rest_positions(m);
+  R2I2_CALL_GOTO(rc, fail, r2i2_mem_pack_items(m));
+  stiff = calloc((size_t)m->ndof, sizeof(double));
+  R2I2_CHECK_GOTO(rc, fail, stiff, R2I2_MEMORY, "cannot allocate %d stiffness bounds", m->ndof);
+  stiffness_bounds(m, stiff);
+  if (p->cohesive && !m->single)
+    R2I2_CALL_GOTO(rc, fail, build_cohesive(m, stiff));
+  stable_step(m, stiff);
+  contact_pairs(m, stiff);
+  R2I2_CALL_GOTO(rc, fail, start_state(m));
+fail:
+  free(stiff);
+  free(horder);
+  free(qtri);
+  free(quad);
+  free(order);
+  free(fz);
+  return rc;
 }
 
 int r2i2_mem_set_inlet(r2i2_mem *m, const double *inlet)
