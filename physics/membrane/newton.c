@@ -278,8 +278,21 @@ static double level_work(double pa, double pb, double va, double vb, double sa, 
   return pb * vb - pa * va - iv;
 }
 
-int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settings *set,
-                          r2i2_mem_newton_status *st)
+/* ---- The load path ---- */
+
+typedef struct {
+  double p, p0, pmax;     /* the stage pressure, the path's start, the residual scale's */
+  double lam, growth;     /* load fraction reached, next ratio */
+  double first;           /* the first level's fraction */
+  int tried_whole;        /* the whole load tried as the first level */
+  double pl, vl, sl;      /* the last equilibrium's pressure, volume, dV/dp */
+  int have_tangent;       /* q->tan holds the last equilibrium's dx/dp */
+  double t_start;
+} load_path;
+
+/* Starts the path at the model's state: the status, the checks, the starting volume. */
+static int start_path(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settings *set, r2i2_mem_newton_status *st,
+                      load_path *path)
 {
   r2i2_mem *m = q->m;
   const int n = q->n;
@@ -304,173 +317,222 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
              "membrane quasi-static: inflation only (stage pressure %.6g Pa from %.6g Pa, pressurised area %.3g m^2): "
              "vacuum and the sheets pressed together are the explicit solver's",
              p, p0, q->area);
-  double lam = 0.0, growth = 2.0;      /* load fraction reached, next ratio */
-  double first = p0 == 0.0 ? set->first_fraction : 1.0; /* the first level's fraction */
-  int tried_whole = first >= 1.0;
-  double pl = p0, vl = NAN, sl = NAN;  /* the last equilibrium's pressure, volume, dV/dp */
-  int have_tangent = 0;
+  const double first = p0 == 0.0 ? set->first_fraction : 1.0;
+  *path = (load_path){p, p0, pmax, 0.0, 2.0, first, first >= 1.0, p0, NAN, NAN, 0, t_start};
   memcpy(q->xs, q->x, (size_t)n * sizeof(double));
-  {
-    double pi0 = r2i2_mem_newton_energy(q, q->x, p0, NULL, NULL);
-    R2I2_CHECK(isfinite(pi0), R2I2_NUMERIC, "membrane quasi-static: the starting state has a non-finite energy");
-    vl = q->vol;
+  double pi0 = r2i2_mem_newton_energy(q, q->x, p0, NULL, NULL);
+  R2I2_CHECK(isfinite(pi0), R2I2_NUMERIC, "membrane quasi-static: the starting state has a non-finite energy");
+  path->vl = q->vol;
+  return 0;
+}
+
+/* Moves q->x along the last equilibrium's tangent dx/dp = H^-1 grad V to pn where that
+ * lowers the energy (the predictor). */
+static void predict(r2i2_mem_newton *q, const load_path *path, double pn)
+{
+  const int n = q->n;
+  if (!path->have_tangent)
+    return;
+  for (int i = 0; i < n; ++i)
+    q->xt[i] = q->x[i] + (pn - path->pl) * q->tan[i];
+  double a = r2i2_mem_newton_energy(q, q->x, pn, NULL, NULL), b = r2i2_mem_newton_energy(q, q->xt, pn, NULL, NULL);
+  if (isfinite(b) && b < a)
+    memcpy(q->x, q->xt, (size_t)n * sizeof(double));
+}
+
+/* A level that did not converge: back to the last equilibrium with a smaller step (0),
+ * or a failure where there is no step left to cut. */
+static int cut_step(r2i2_mem_newton *q, const r2i2_mem_newton_settings *set, r2i2_mem_newton_status *st,
+                    load_path *path, double pn, const level_result *lr)
+{
+  const int n = q->n;
+  if (path->p0 == path->p) { /* no load step to cut: the caller follows the path instead */
+    write_back(q, q->xs, path->p);
+    st->cut_steps++;
+    st->t_total = r2i2_newton_clock() - path->t_start;
+    R2I2_FAIL(R2I2_NUMERIC,
+              "membrane quasi-static: Newton at %.6g Pa from the given shape did not converge in %d iterations "
+              "(residual %.3e)",
+              path->p, lr->iterations, lr->residual);
   }
+  st->cut_steps++;
+  memcpy(q->x, q->xs, (size_t)n * sizeof(double));
+  q->tau = 0.0;
+  note(set, "membrane quasi-static: Newton did not converge at %.6g Pa in %d iterations (residual %.3e); "
+            "the load step is cut",
+       pn, lr->iterations, lr->residual);
+  if (path->lam == 0.0) { /* the whole load once (a slack sheet's shape barely depends on it), then smaller */
+    double first = path->first;
+    first = path->tried_whole || first >= 1.0 ? (first >= 1.0 ? set->first_fraction : first) * 0.25 : 1.0;
+    path->first = first;
+    path->tried_whole |= first >= 1.0;
+    R2I2_CHECK(first > 1e-9, R2I2_NUMERIC,
+               "membrane quasi-static: no first load step converges (residual %.3e at %.6g Pa)", lr->residual, pn);
+    return 0;
+  }
+  path->growth = sqrt(path->growth);
+  if (path->growth < 1.0 + 1e-4) {
+    write_back(q, q->xs, path->pl);
+    R2I2_FAIL(R2I2_NUMERIC,
+              "membrane quasi-static: the load path cannot be followed beyond %.6g Pa (of %.6g Pa): Newton "
+              "fails on every step from there (last residual %.3e); the shape at %.6g Pa is kept",
+              path->pl, path->p, lr->residual, path->pl);
+  }
+  return 0;
+}
+
+/* At an unstable equilibrium, up to three branch switches: Newton from either side
+ * along the critical mode q->v, to the lower of the two states (a snap). */
+static int switch_branch(r2i2_mem_newton *q, const r2i2_mem_newton_settings *set, r2i2_mem_newton_status *st,
+                         const load_path *path, double pn, double tol, int final, level_result *lr, int *stable,
+                         double *lambda)
+{
+  r2i2_mem *m = q->m;
+  const int n = q->n;
+  for (int sw = 0; !*stable && sw < 3; ++sw) {
+    if (st->bifurcations == 0)
+      st->p_bifurcation = pn;
+    st->bifurcations++;
+    double vmax = 0, box = sqrt(q->area > 0 ? q->area : 1e-4);
+    for (int i = 0; i < n; ++i)
+      vmax = fmax(vmax, fabs(q->v[i]));
+    double eps = 1e-3 * box / (vmax > 0 ? vmax : 1.0), best = INFINITY, pi_saddle = lr->energy;
+    int way = 0;
+    memcpy(q->xs, q->x, (size_t)n * sizeof(double));
+    double *bestx = q->w; /* the better branch's state (w is free until the next certify) */
+    for (int s = -1; s <= 1; s += 2) {
+      for (int i = 0; i < n; ++i)
+        q->x[i] = q->xs[i] + s * eps * q->v[i];
+      q->tau = 0.0;
+      level_result lb;
+      R2I2_CALL(newton_level(q, pn, level_scale(q, pn, path->pmax), tol, set->max_iterations, set, st, &lb));
+      if (lb.converged && lb.energy < best) {
+        best = lb.energy;
+        way = s;
+        memcpy(bestx, q->x, (size_t)n * sizeof(double));
+      }
+    }
+    if (way == 0) {
+      memcpy(q->x, q->xs, (size_t)n * sizeof(double));
+      note(set, "membrane quasi-static: the equilibrium at %.6g Pa is unstable (lowest eigenvalue %.3g N/m) and "
+                "neither way along its critical mode converged; the path goes on from it",
+           pn, *lambda);
+      break;
+    }
+    memcpy(q->x, bestx, (size_t)n * sizeof(double));
+    m->diss += pi_saddle - best; /* a snap: the energy the jump releases */
+    note(set, "membrane quasi-static: at %.6g Pa the equilibrium on the path is unstable (lowest Hessian "
+              "eigenvalue %.3g N/m); it leaves along the critical mode (%s side) to a state %.4g mJ lower",
+         pn, *lambda, way > 0 ? "+" : "-", 1e3 * (pi_saddle - best));
+    double pi = r2i2_mem_newton_energy(q, q->x, pn, q->g, q->hv);
+    lr->energy = pi;
+    lr->residual = r2i2_newton_norm2(q->g, n) / (level_scale(q, pn, path->pmax));
+    R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, stable, lambda));
+  }
+  return 0;
+}
+
+/* Accepts the equilibrium at pn (load fraction next): its tangent and dV/dp (from the
+ * factor of H when stable), the pressure work over the level, the status. */
+static int accept_level(r2i2_mem_newton *q, const r2i2_mem_newton_settings *set, r2i2_mem_newton_status *st,
+                        load_path *path, double pn, double next, const level_result *lr, int stable, double lambda)
+{
+  r2i2_mem *m = q->m;
+  const int n = q->n;
+  double vn = q->vol, sn = NAN;
+  path->have_tangent = 0;
+  if (stable) {
+    R2I2_CALL(r2i2_mem_newton_apply_inverse(q, q->gv, q->tan, st));
+    sn = r2i2_newton_dot(q->gv, q->tan, n);
+    path->have_tangent = isfinite(sn);
+  }
+  note(set, "membrane quasi-static: load step %d at %.6g Pa: %s in %d Newton iterations (%d factorisations so far), "
+            "residual %.3e, %.2f s so far",
+       st->load_steps + 1, pn, stable ? "a stable equilibrium" : "an equilibrium, not stable,", lr->iterations,
+       st->factorizations, lr->residual, r2i2_newton_clock() - path->t_start);
+  m->work += level_work(path->pl, pn, path->vl, vn, path->sl, sn);
+  path->pl = pn;
+  path->vl = vn;
+  path->sl = sn;
+  path->lam = next;
+  st->load_steps++;
+  st->residual = lr->residual;
+  st->energy = lr->energy;
+  st->stable = stable;
+  st->lambda_min = lambda;
+  st->lambda_scale = q->dscale;
+  memcpy(q->xs, q->x, (size_t)n * sizeof(double));
+  return 0;
+}
+
+/* The next ratio from this step's effort: up to a dozen iterations a step is cheaper
+ * than more, smaller steps (the converged 28x28 mesh: 7 steps and 127 iterations
+ * against 27 and 199 for ratios kept near 4-8 iterations a step, the same angle to
+ * 4e-6 deg; docs/performance.md). */
+static double next_growth(const r2i2_mem_newton_settings *set, double growth, int iterations)
+{
+  if (iterations <= 6)
+    growth = fmin(set->max_growth, growth * growth);
+  else if (iterations <= 12)
+    growth = fmin(set->max_growth, growth * 1.5);
+  else if (iterations >= 24)
+    growth = fmax(1.1, sqrt(growth));
+  return growth;
+}
+
+int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settings *set,
+                          r2i2_mem_newton_status *st)
+{
+  load_path path = {0}; /* start_path sets it */
+  R2I2_CALL(start_path(q, p, set, st, &path));
   level_result lr = {0};
   while (st->load_steps + st->cut_steps < set->max_load_steps) {
     if (st->iterations >= set->max_total_iterations) {
-      write_back(q, q->xs, pl);
-      st->t_total = r2i2_newton_clock() - t_start;
+      write_back(q, q->xs, path.pl);
+      st->t_total = r2i2_newton_clock() - path.t_start;
       R2I2_FAIL(R2I2_NUMERIC,
                 "membrane quasi-static: %d Newton iterations (the budget) took the load only to %.6g Pa of %.6g Pa "
                 "(%d load steps, %d cut); the shape at %.6g Pa is kept",
-                st->iterations, pl, p, st->load_steps, st->cut_steps, pl);
+                st->iterations, path.pl, p, st->load_steps, st->cut_steps, path.pl);
     }
-    double next = lam == 0.0 ? first : fmin(1.0, lam * growth);
+    double next = path.lam == 0.0 ? path.first : fmin(1.0, path.lam * path.growth);
     if (next > 1.0 - 1e-12)
       next = 1.0;
-    double pn = p0 + next * (p - p0);
-    /* predictor along the tangent dx/dp = H^-1 grad V of the last equilibrium */
-    if (have_tangent) {
-      for (int i = 0; i < n; ++i)
-        q->xt[i] = q->x[i] + (pn - pl) * q->tan[i];
-      double a = r2i2_mem_newton_energy(q, q->x, pn, NULL, NULL), b = r2i2_mem_newton_energy(q, q->xt, pn, NULL, NULL);
-      if (isfinite(b) && b < a)
-        memcpy(q->x, q->xt, (size_t)n * sizeof(double));
-    }
+    double pn = path.p0 + next * (p - path.p0);
+    predict(q, &path, pn);
     const int final = next >= 1.0;
     const double tol = final ? set->residual_tol : fmax(set->residual_tol, set->path_tol);
     /* the first level from rest finds the shape (an inextensible sheet takes nearly its
      * whole shape at any pressure): it may take several times the iterations of a step;
      * every other level, and Newton at the stage pressure from a given shape, twice
      * max_iterations (the branch switch's tries keep max_iterations) */
-    const int at_load = p0 == p; /* Newton at the stage pressure from a given shape (nested iteration) */
-    const int max_it = (lam == 0.0 && !at_load ? 5 : 2) * set->max_iterations;
-    R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, max_it, set, st, &lr));
-    if (!lr.converged && at_load) { /* no load step to cut: the caller follows the path instead */
-      write_back(q, q->xs, p);
-      st->cut_steps++;
-      st->t_total = r2i2_newton_clock() - t_start;
-      R2I2_FAIL(R2I2_NUMERIC,
-                "membrane quasi-static: Newton at %.6g Pa from the given shape did not converge in %d iterations "
-                "(residual %.3e)",
-                p, lr.iterations, lr.residual);
-    }
-    if (!lr.converged) { /* cut the step: back to the last equilibrium, a smaller ratio */
-      st->cut_steps++;
-      memcpy(q->x, q->xs, (size_t)n * sizeof(double));
-      q->tau = 0.0;
-      note(set, "membrane quasi-static: Newton did not converge at %.6g Pa in %d iterations (residual %.3e); "
-                "the load step is cut",
-           pn, lr.iterations, lr.residual);
-      if (lam == 0.0) { /* the whole load once (a slack sheet's shape barely depends on it), then smaller */
-        first = tried_whole || first >= 1.0 ? (first >= 1.0 ? set->first_fraction : first) * 0.25 : 1.0;
-        tried_whole |= first >= 1.0;
-        R2I2_CHECK(first > 1e-9, R2I2_NUMERIC,
-                   "membrane quasi-static: no first load step converges (residual %.3e at %.6g Pa)", lr.residual, pn);
-        continue;
-      }
-      growth = sqrt(growth);
-      if (growth < 1.0 + 1e-4) {
-        write_back(q, q->xs, pl);
-        R2I2_FAIL(R2I2_NUMERIC,
-                  "membrane quasi-static: the load path cannot be followed beyond %.6g Pa (of %.6g Pa): Newton "
-                  "fails on every step from there (last residual %.3e); the shape at %.6g Pa is kept",
-                  pl, p, lr.residual, pl);
-      }
+    const int at_load = path.p0 == p; /* Newton at the stage pressure from a given shape (nested iteration) */
+    const int max_it = (path.lam == 0.0 && !at_load ? 5 : 2) * set->max_iterations;
+    R2I2_CALL(newton_level(q, pn, level_scale(q, pn, path.pmax), tol, max_it, set, st, &lr));
+    if (!lr.converged) {
+      R2I2_CALL(cut_step(q, set, st, &path, pn, &lr));
       continue;
     }
-    /* an equilibrium: stable or not, and a branch switch where it is not */
-    /* on the path, the last Newton step's unshifted LL^T (a step away from the
-     * equilibrium) stands for its inertia; the final state is certified at itself */
+    /* an equilibrium: stable or not, and a branch switch where it is not; on the path,
+     * the last Newton step's unshifted LL^T (a step away from the equilibrium) stands
+     * for its inertia; the final state is certified at itself */
     int stable = lr.factored_unshifted && !final && lr.iterations > 0;
     double lambda = NAN;
     if (!stable)
       R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda));
-    for (int sw = 0; !stable && sw < 3; ++sw) {
-      if (st->bifurcations == 0)
-        st->p_bifurcation = pn;
-      st->bifurcations++;
-      double vmax = 0, box = sqrt(q->area > 0 ? q->area : 1e-4);
-      for (int i = 0; i < n; ++i)
-        vmax = fmax(vmax, fabs(q->v[i]));
-      double eps = 1e-3 * box / (vmax > 0 ? vmax : 1.0), best = INFINITY, pi_saddle = lr.energy;
-      int way = 0;
-      memcpy(q->xs, q->x, (size_t)n * sizeof(double));
-      double *bestx = q->w; /* the better branch's state (w is free until the next certify) */
-      for (int s = -1; s <= 1; s += 2) {
-        for (int i = 0; i < n; ++i)
-          q->x[i] = q->xs[i] + s * eps * q->v[i];
-        q->tau = 0.0;
-        level_result lb;
-        R2I2_CALL(newton_level(q, pn, level_scale(q, pn, pmax), tol, set->max_iterations,
-                               set, st, &lb));
-        if (lb.converged && lb.energy < best) {
-          best = lb.energy;
-          way = s;
-          memcpy(bestx, q->x, (size_t)n * sizeof(double));
-        }
-      }
-      if (way == 0) {
-        memcpy(q->x, q->xs, (size_t)n * sizeof(double));
-        note(set, "membrane quasi-static: the equilibrium at %.6g Pa is unstable (lowest eigenvalue %.3g N/m) and "
-                  "neither way along its critical mode converged; the path goes on from it",
-             pn, lambda);
-        break;
-      }
-      memcpy(q->x, bestx, (size_t)n * sizeof(double));
-      m->diss += pi_saddle - best; /* a snap: the energy the jump releases */
-      note(set, "membrane quasi-static: at %.6g Pa the equilibrium on the path is unstable (lowest Hessian "
-                "eigenvalue %.3g N/m); it leaves along the critical mode (%s side) to a state %.4g mJ lower",
-           pn, lambda, way > 0 ? "+" : "-", 1e3 * (pi_saddle - best));
-      double pi = r2i2_mem_newton_energy(q, q->x, pn, q->g, q->hv);
-      lr.energy = pi;
-      lr.residual = r2i2_newton_norm2(q->g, n) / (level_scale(q, pn, pmax));
-      R2I2_CALL(certify(q, final ? set->eigen_iterations : 0, st, &stable, &lambda));
-    }
-    /* the tangent and dV/dp at this equilibrium (from the factor of H when stable) */
-    double vn = q->vol, sn = NAN;
-    have_tangent = 0;
-    if (stable) {
-      R2I2_CALL(r2i2_mem_newton_apply_inverse(q, q->gv, q->tan, st));
-      sn = r2i2_newton_dot(q->gv, q->tan, n);
-      have_tangent = isfinite(sn);
-    }
-    note(set, "membrane quasi-static: load step %d at %.6g Pa: %s in %d Newton iterations (%d factorisations so far), "
-              "residual %.3e, %.2f s so far",
-         st->load_steps + 1, pn, stable ? "a stable equilibrium" : "an equilibrium, not stable,", lr.iterations,
-         st->factorizations, lr.residual, r2i2_newton_clock() - t_start);
-    m->work += level_work(pl, pn, vl, vn, sl, sn);
-    pl = pn;
-    vl = vn;
-    sl = sn;
-    lam = next;
-    st->load_steps++;
-    st->residual = lr.residual;
-    st->energy = lr.energy;
-    st->stable = stable;
-    st->lambda_min = lambda;
-    st->lambda_scale = q->dscale;
-    memcpy(q->xs, q->x, (size_t)n * sizeof(double));
-    /* the next ratio from this step's effort: up to a dozen iterations a step is
-     * cheaper than more, smaller steps (the converged 28x28 mesh: 7 steps and 127
-     * iterations against 27 and 199 for ratios kept near 4-8 iterations a step, the
-     * same angle to 4e-6 deg; docs/performance.md) */
-    if (lr.iterations <= 6)
-      growth = fmin(set->max_growth, growth * growth);
-    else if (lr.iterations <= 12)
-      growth = fmin(set->max_growth, growth * 1.5);
-    else if (lr.iterations >= 24)
-      growth = fmax(1.1, sqrt(growth));
-    if (lam >= 1.0) {
+    R2I2_CALL(switch_branch(q, set, st, &path, pn, tol, final, &lr, &stable, &lambda));
+    R2I2_CALL(accept_level(q, set, st, &path, pn, next, &lr, stable, lambda));
+    path.growth = next_growth(set, path.growth, lr.iterations);
+    if (path.lam >= 1.0) {
       st->converged = 1;
       break;
     }
   }
-  write_back(q, q->x, pl);
+  write_back(q, q->x, path.pl);
   st->factor_nnz = r2i2_la_spd_factor_nnz(q->spd);
-  st->t_total = r2i2_newton_clock() - t_start;
+  st->t_total = r2i2_newton_clock() - path.t_start;
   if (!st->converged)
-    note(set, "membrane quasi-static: the load path stopped at %.6g Pa of %.6g Pa after %d load steps", pl, p,
+    note(set, "membrane quasi-static: the load path stopped at %.6g Pa of %.6g Pa after %d load steps", path.pl, p,
          st->load_steps + st->cut_steps);
   return 0;
 }
