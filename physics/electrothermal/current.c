@@ -104,6 +104,7 @@ static int heater_pattern(et_heater *H)
   free(rowind);
 done:
   free(pairs);
+  free(colptr);
   return rc;
 }
 
