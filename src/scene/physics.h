@@ -58,14 +58,13 @@ typedef struct {
   int (*checkpoint_read)(r2i2_scene *scene, void *content, r2i2_ckpt_in *in);
 } r2i2_physics_ops;
 
-/* The product's physics, in coupling order (R2I2_PHYSICS_LIST). An entry whose ops is
- * NULL is known but not part of this build: the planner cannot ask it, so no stage runs
- * it and the plan says it is not built. */
+/* The product's physics, in coupling order (R2I2_PHYSICS_LIST); each entry's ops are its
+ * folder's (a physics is planned by its own plan op, so every listed one is built). */
 typedef struct {
   r2i2_physics_id id;
   const char *name;
   const char *summary;
-  const r2i2_physics_ops *ops;   /* NULL: not built */
+  const r2i2_physics_ops *ops;
 } r2i2_physics_entry;
 
 const r2i2_physics_entry *r2i2_physics_table(void);

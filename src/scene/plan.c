@@ -74,10 +74,6 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
                       ps.st->until == R2I2_UNTIL_SET || ps.st->until == R2I2_UNTIL_RELEASED;
     ps.run = p->run;
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
-      if (!table[k].ops) {
-        snprintf(p->why[k], sizeof p->why[k], "not part of this build");
-        continue;
-      }
       int rc = table[k].ops->plan(&ps, p->why[k], sizeof p->why[k]);
       if (rc < 0) {
         r2i2_plan_free(plan);
@@ -88,8 +84,6 @@ int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan)
     }
     stage_done(&ps, p);
   }
-  for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
-    plan->missing[k] = plan->used[k] && !table[k].ops;
   return 0;
 }
 
@@ -104,11 +98,10 @@ void r2i2_plan_free(r2i2_plan *plan)
 
 void r2i2_plan_force_all(r2i2_plan *plan)
 {
-  const r2i2_physics_entry *table = r2i2_physics_table();
   for (int s = 0; s < plan->nstages; ++s)
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
       r2i2_stage_plan *p = &plan->stages[s];
-      if (p->run[k] || !table[k].ops)
+      if (p->run[k])
         continue;
       char why[256];
       snprintf(why, sizeof why, "forced by --all-physics (the planner skips it: %.190s)", p->why[k]);
@@ -131,7 +124,7 @@ void r2i2_plan_print(const r2i2_case *c, const r2i2_plan *plan, FILE *out)
                 st->drive[h].kind == R2I2_DRIVE_POWER ? "W" : st->drive[h].kind == R2I2_DRIVE_VOLTAGE ? "V" : "A");
     fputc('\n', out);
     for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
-      fprintf(out, "    %-14s %-4s %s%s\n", table[k].name, plan->stages[s].run[k] ? "run" : "skip",
-              plan->stages[s].why[k], plan->stages[s].run[k] && !table[k].ops ? " [not built in this version]" : "");
+      fprintf(out, "    %-14s %-4s %s\n", table[k].name, plan->stages[s].run[k] ? "run" : "skip",
+              plan->stages[s].why[k]);
   }
 }

@@ -49,7 +49,6 @@ typedef struct {
   int nstages;
   r2i2_stage_plan *stages;
   int used[R2I2_PHYS_COUNT];         /* 1 if any stage runs it */
-  int missing[R2I2_PHYS_COUNT];      /* used but not part of this build */
 } r2i2_plan;
 
 int r2i2_plan_make(const r2i2_case *c, r2i2_plan *plan);

@@ -806,16 +806,10 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     int resume_mid = st == from->stage && from->mid;
     const r2i2_stage *stage = &s->c->stages[st];
     const r2i2_stage_plan *p = &s->plan.stages[st];
-    char missing[256] = "", key[256];
-    size_t len = 0;
+    char key[256];
     int nrun = 0;
-    for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
-      if (!p->run[k])
-        continue;
-      ++nrun;
-      if (!table[k].ops)
-        len += (size_t)snprintf(missing + len, sizeof missing - len, "%s%s", len ? ", " : "", table[k].name);
-    }
+    for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
+      nrun += p->run[k];
     char where[128];
     snprintf(where, sizeof where, "before stage '%s'", stage->name);
     s->stage = st;
@@ -830,13 +824,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
     R2I2_CALL(r2i2_summary_number(s->summary, key, t, "s"));
     const char *status;
     double t_end = t + stage->duration;
-    if (len) {
-      status = "not simulated";
-      r2i2_log_warn(s->log, "stage '%s' needs %s, not built in r2i2 %s: the stage is not simulated", stage->name,
-                    missing, R2I2_VERSION);
-      snprintf(key, sizeof key, "stages.%s.not_built", stage->name);
-      R2I2_CALL(r2i2_summary_string(s->summary, key, missing));
-    } else if (nrun == 0) {
+    if (nrun == 0) {
       status = "nothing to simulate";
       r2i2_log_info(s->log, "stage '%s': no physics needed (see the plan in run.log)", stage->name);
       rep->stages_simulated++;
@@ -851,7 +839,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
           R2I2_CALL(table[k].ops->stage_end(s, s->content[k], st, t_end));
       rep->stages_simulated++;
     }
-    r2i2_progress_end(&prog, len ? -1.0 : t_end - t, status);
+    r2i2_progress_end(&prog, t_end - t, status);
     snprintf(key, sizeof key, "stages.%s.status", stage->name);
     R2I2_CALL(r2i2_summary_string(s->summary, key, status));
     snprintf(key, sizeof key, "stages.%s.end", stage->name);

@@ -99,9 +99,6 @@ int main(void)
     CHECK(p.stages[3].run[ET] && p.stages[3].run[SEAL] && !p.stages[3].run[MB]);
     CHECK(strstr(p.stages[3].why[SEAL], "release") != NULL);
     CHECK(strstr(p.stages[3].why[MB], "peel load") != NULL);
-    /* no physics is built yet: every used one is reported missing */
-    for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
-      CHECK(p.missing[k] == (p.used[k] && !r2i2_physics_table()[k].ops));
     r2i2_plan_free(&p);
     r2i2_case_destroy(&c);
   }
