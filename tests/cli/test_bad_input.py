@@ -8,37 +8,10 @@ import subprocess
 import sys
 import tempfile
 
-R2I2 = os.environ["R2I2_BINARY"]
-SRC = os.environ["R2I2_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from r2i2test import R2I2, SRC, strip_case  # noqa: E402
 
-GOOD = """\
-schema: 1
-name: t
-geometry:
-  units: mm
-  outline:
-    shape: rectangle
-    size: [60, 40]
-    seal_width: 4 mm
-  heaters:
-    - name: strip
-      side: top
-      shape: strip
-      from: [-15, 0]
-      to: [15, 0]
-      width: 4 mm
-      electrodes:
-        - {name: a, segment: [[-15, -2], [-15, 2]]}
-        - {name: b, segment: [[15, -2], [15, 2]]}
-mesh:
-  size_max: 4 mm
-  size_min: 1 mm
-stages:
-  - name: heat
-    pressure: -80 kPa
-    heaters: {strip: 2 W}
-    duration: 30 s
-"""
+GOOD = strip_case()  # the shared small strip case (tests/r2i2test.py)
 
 failures = 0
 
