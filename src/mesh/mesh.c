@@ -845,19 +845,24 @@ static int mesh_once(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *lo
                      o->algorithm == R2I2_MESH_DELAUNAY ? "Delaunay" : "Frontal-Delaunay",
                      o->size_min * MM_PER_M, o->size_max * MM_PER_M, o->grading * MM_PER_M,
                      o->threads);
-  r2i2_log_info(log, "mesh: %d triangles, %d nodes, %d embedded edges, smallest angle %.1f deg, "
-                "edges %.3g to %.3g mm", m->ntri, m->nnodes, m->nedges, m->min_angle,
-                m->h_min * MM_PER_M, m->h_max * MM_PER_M);
-  if (m->min_angle < o->min_angle_warn)
-    r2i2_log_warn(log, "mesh: smallest triangle angle %.1f deg is below %.1f deg; "
-                  "accuracy may suffer near it (try a smaller size_min or a longer grading)",
-                  m->min_angle, o->min_angle_warn);
+  r2i2_mesh_log_summary(m, o, "", log);
 done:
   work_free(&w);
   if (rc < 0)
     r2i2_mesh_destroy(&m);
   *mesh = m;
   return rc;
+}
+
+void r2i2_mesh_log_summary(const r2i2_mesh *m, const r2i2_mesh_opts *o, const char *origin, r2i2_log *log)
+{
+  r2i2_log_info(log, "mesh: %d triangles, %d nodes, %d embedded edges, smallest angle %.1f deg, "
+                "edges %.3g to %.3g mm%s", m->ntri, m->nnodes, m->nedges, m->min_angle,
+                m->h_min * MM_PER_M, m->h_max * MM_PER_M, origin);
+  if (m->min_angle < o->min_angle_warn)
+    r2i2_log_warn(log, "mesh: smallest triangle angle %.1f deg is below %.1f deg; "
+                  "accuracy may suffer near it (try a smaller size_min or a longer grading)",
+                  m->min_angle, o->min_angle_warn);
 }
 
 int r2i2_mesh_generate(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *log,

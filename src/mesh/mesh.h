@@ -70,6 +70,10 @@ typedef struct {
   double h_min, h_max;   /* shortest and longest edge, m */
 } r2i2_mesh;
 
+/* The mesh's log lines: its size and quality (origin appended, "" for a fresh mesh), and a
+ * warning when its smallest angle is below o->min_angle_warn. */
+void r2i2_mesh_log_summary(const r2i2_mesh *m, const r2i2_mesh_opts *o, const char *origin, r2i2_log *log);
+
 int r2i2_mesh_generate(const r2i2_layout *L, const r2i2_mesh_opts *o, r2i2_log *log,
                        r2i2_mesh **mesh);
 void r2i2_mesh_destroy(r2i2_mesh **mesh);

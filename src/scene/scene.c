@@ -415,14 +415,9 @@ static int cached_mesh(r2i2_scene *s, const r2i2_run_opts *o, const r2i2_mesh_op
   char file[4200];
   r2i2_mesh_cache_find(dir, &s->c->layout, mo, out, file, sizeof file);
   if (*out) {
-    const r2i2_mesh *m = *out;
-    r2i2_log_info(log, "mesh: %d triangles, %d nodes, %d embedded edges, smallest angle %.1f deg, edges %.3g to %.3g "
-                       "mm (from the mesh cache: %s)",
-                  m->ntri, m->nnodes, m->nedges, m->min_angle, m->h_min * 1e3, m->h_max * 1e3, file);
-    if (m->min_angle < mo->min_angle_warn)
-      r2i2_log_warn(log, "mesh: smallest triangle angle %.1f deg is below %.1f deg; accuracy may suffer near it (try "
-                         "a smaller size_min or a longer grading)",
-                    m->min_angle, mo->min_angle_warn);
+    char origin[4300];
+    snprintf(origin, sizeof origin, " (from the mesh cache: %s)", file);
+    r2i2_mesh_log_summary(*out, mo, origin, log);
     return 0;
   }
   R2I2_CALL(generate_mesh(s, o, mo, log, out));
