@@ -595,6 +595,9 @@ static const char *quasistatic_limit(const membrane *mb, double p)
     if (ck.isolated && !ck.empty)
       return "a chamber keeps trapped gas (its pressure follows its volume)";
   }
+  if (mb->carried && r2i2_mem_inflated(mb->m))
+    return "the seal pattern changed while inflated: the sheets move from their shape to the new equilibrium as a "
+           "transition (dynamics), not along a load path";
   return NULL;
 }
 
@@ -848,9 +851,6 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC;
   if (newton) {
     why_explicit = quasistatic_limit(mb, p);
-    if (!why_explicit && mb->carried && r2i2_mem_inflated(mb->m))
-      why_explicit = "the seal pattern changed while inflated: the sheets move from their shape to the new "
-                     "equilibrium as a transition (dynamics), not along a load path";
     newton = why_explicit == NULL;
     if (why_explicit)
       r2i2_log_info(log, "membrane: stage '%s' is solved by the explicit solver although solver.membrane.method is "
