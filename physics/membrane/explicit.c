@@ -209,6 +209,12 @@ static inline __attribute__((always_inline)) void velocity_update(r2i2_mem *m, d
   *dis_out = dis;
 }
 
+void r2i2_mem_set_tolerances(r2i2_mem *m, double residual_tol, double energy_tol)
+{
+  m->p.set.residual_tol = residual_tol;
+  m->p.set.energy_tol = energy_tol;
+}
+
 int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_mem_status *st)
 {
   memset(st, 0, sizeof *st);

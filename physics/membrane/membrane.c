@@ -37,6 +37,15 @@ typedef struct {
   double wall;                    /* s: meshing, building and solving the coarse levels */
 } coarse_stats;
 
+/* A transition carried by the explicit solver and finished by Newton
+ * (solver.membrane.handoff_tol): the explicit part. */
+typedef struct {
+  int used;                       /* 1: the stage's state is Newton's from the explicit near-rest state */
+  long steps;
+  double residual, energy_ratio;  /* at the hand-off */
+  double wall;                    /* s */
+} handoff_stats;
+
 typedef struct {
   r2i2_mem *m;
   unsigned char *sealed, *want;   /* ntri: the built seal pattern, the one a stage asks for
@@ -67,6 +76,7 @@ typedef struct {
   r2i2_mem_newton_status nst;     /* its last solve or stability check */
   int last_quasistatic;           /* the last stage's equilibrium came from it */
   coarse_stats coarse;            /* its last nested iteration (levels 0: none) */
+  handoff_stats handoff;          /* the last stage's explicit transition finished by Newton */
   int certified;                  /* nst holds a stability check of the last state */
 } membrane;
 
@@ -492,14 +502,26 @@ static int energy_balance(r2i2_summary *s, const membrane *mb, const r2i2_mem_en
   return r2i2_summary_number(s, key, bal, "1");
 }
 
+/* The method that gave the last stage's state, as summary.json names it. */
+static const char *method_name(const membrane *mb)
+{
+  return mb->handoff.used ? "explicit_then_quasistatic" : mb->last_quasistatic ? "quasistatic" : "explicit";
+}
+
 static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, double wall)
 {
   r2i2_summary *s = r2i2_scene_summary(scene);
   char k[256], k2[256];
   const r2i2_mem_status *st = &mb->last;
   R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "converged"), st->converged));
-  R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "method"),
-                                mb->last_quasistatic ? "quasistatic" : "explicit"));
+  R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "method"), method_name(mb)));
+  if (mb->handoff.used) {
+    R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "transition.steps"), mb->handoff.steps));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "transition.residual"), mb->handoff.residual, "1"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "transition.energy_ratio"), mb->handoff.energy_ratio,
+                                  "1"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "transition.wall_time"), mb->handoff.wall, "s"));
+  }
   if (mb->certified) {
     const r2i2_mem_newton_status *ns = &mb->nst;
     R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "stable"), ns->stable));
@@ -581,9 +603,12 @@ static int release_done(r2i2_scene *scene, const membrane *mb)
   return 1;
 }
 
-/* Why the quasi-static solver cannot take this stage (NULL: it can). */
-static const char *quasistatic_limit(const membrane *mb, double p)
+/* Why the quasi-static solver cannot take this stage (NULL: it can). *transition = 1
+ * when the only reason is a seal pattern changed while inflated: the explicit solver
+ * then carries the sheets through the transition and Newton finishes it. */
+static const char *quasistatic_limit(const membrane *mb, double p, int *transition)
 {
+  *transition = 0;
   if (!(p > 0))
     return "the stage is at vacuum or no pressure (the sheets pressed together in contact: a dynamic relaxation)";
   if (r2i2_mem_cohesive_pairs(mb->m) > 0)
@@ -595,9 +620,11 @@ static const char *quasistatic_limit(const membrane *mb, double p)
     if (ck.isolated && !ck.empty)
       return "a chamber keeps trapped gas (its pressure follows its volume)";
   }
-  if (mb->carried && r2i2_mem_inflated(mb->m))
+  if (mb->carried && r2i2_mem_inflated(mb->m)) {
+    *transition = 1;
     return "the seal pattern changed while inflated: the sheets move from their shape to the new equilibrium as a "
            "transition (dynamics), not along a load path";
+  }
   return NULL;
 }
 
@@ -699,6 +726,41 @@ out:
   return rc;
 }
 
+/* The quasi-static solver's settings from the case's. */
+static void newton_settings(const r2i2_case *c, r2i2_log *log, r2i2_mem_newton_settings *set)
+{
+  r2i2_mem_newton_settings_default(set);
+  set->residual_tol = fmin(set->residual_tol, c->solver.membrane.residual_tol);
+  if (c->solver.membrane.increments > 1) /* at least that many load steps from rest */
+    set->max_growth = fmin(set->max_growth, pow(1.0 / set->first_fraction, 1.0 / (c->solver.membrane.increments - 1)));
+  set->note = log_note;
+  set->note_ctx = log;
+}
+
+/* run.log's account of a quasi-static solve and its certificate. */
+static void report_quasistatic(r2i2_log *log, const r2i2_stage *stage, double p, const r2i2_mem_newton_status *ns,
+                               double tol)
+{
+  r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa (quasi-static, %d unknowns): %s in %d load steps (%d cut), %d "
+                     "Newton iterations, %d factorisations (%.3g entries in L), residual %.2e; %.2f s wall: assembly "
+                     "%.2f, factorisation %.2f, solves %.2f, eigenvalue %.2f",
+                stage->name, p, ns->unknowns, ns->converged ? "converged" : "not converged", ns->load_steps,
+                ns->cut_steps, ns->iterations, ns->factorizations, ns->factor_nnz, ns->residual, ns->t_total,
+                ns->t_assembly, ns->t_factor, ns->t_solve, ns->t_eigen);
+  if (ns->converged && ns->stable)
+    r2i2_log_info(log, "membrane: stage '%s': the equilibrium is a stable minimum (the Hessian factors as LL^T; lowest "
+                       "eigenvalue %.4g N/m, %.3g of its mean diagonal)",
+                  stage->name, ns->lambda_min, ns->lambda_min / ns->lambda_scale);
+  else if (ns->converged)
+    r2i2_log_warn(log, "membrane: stage '%s': the equilibrium reached is NOT a stable minimum (lowest Hessian "
+                       "eigenvalue %.4g N/m); the shape reported is a saddle the real sheets would leave",
+                  stage->name, ns->lambda_min);
+  else
+    r2i2_log_warn(log, "membrane: stage '%s': the quasi-static solver did not reach the stage pressure (residual "
+                       "%.2e for tolerance %.2e); the shape is the last equilibrium on the path",
+                  stage->name, ns->residual, tol);
+}
+
 /* The equilibrium at pressure p by Newton with load continuation, its stability
  * certified; the status in the explicit solver's terms for the rest of the physics. */
 static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
@@ -708,12 +770,7 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   if (!mb->nw)
     R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
   r2i2_mem_newton_settings set;
-  r2i2_mem_newton_settings_default(&set);
-  set.residual_tol = fmin(set.residual_tol, c->solver.membrane.residual_tol);
-  if (c->solver.membrane.increments > 1) /* at least that many load steps from rest */
-    set.max_growth = fmin(set.max_growth, pow(1.0 / set.first_fraction, 1.0 / (c->solver.membrane.increments - 1)));
-  set.note = log_note;
-  set.note_ctx = log;
+  newton_settings(c, log, &set);
   r2i2_mem_newton_status *ns = &mb->nst;
   mb->coarse.levels = 0;
   const int st = (int)(stage - c->stages), carried = mb->carried;
@@ -743,24 +800,35 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
   *s = (r2i2_mem_status){ns->converged, !ns->converged, ns->iterations, ns->load_steps, mb->last.time, ns->residual, 0.0};
   if (rc == 1)
     return 1;
-  r2i2_log_info(log, "membrane: stage '%s' at %.6g Pa (quasi-static, %d unknowns): %s in %d load steps (%d cut), %d "
-                     "Newton iterations, %d factorisations (%.3g entries in L), residual %.2e; %.2f s wall: assembly "
-                     "%.2f, factorisation %.2f, solves %.2f, eigenvalue %.2f",
-                stage->name, p, ns->unknowns, ns->converged ? "converged" : "not converged", ns->load_steps,
-                ns->cut_steps, ns->iterations, ns->factorizations, ns->factor_nnz, ns->residual, ns->t_total,
-                ns->t_assembly, ns->t_factor, ns->t_solve, ns->t_eigen);
-  if (ns->converged && ns->stable)
-    r2i2_log_info(log, "membrane: stage '%s': the equilibrium is a stable minimum (the Hessian factors as LL^T; lowest "
-                       "eigenvalue %.4g N/m, %.3g of its mean diagonal)",
-                  stage->name, ns->lambda_min, ns->lambda_min / ns->lambda_scale);
-  else if (ns->converged)
-    r2i2_log_warn(log, "membrane: stage '%s': the equilibrium reached is NOT a stable minimum (lowest Hessian "
-                       "eigenvalue %.4g N/m); the shape reported is a saddle the real sheets would leave",
-                  stage->name, ns->lambda_min);
-  else
-    r2i2_log_warn(log, "membrane: stage '%s': the quasi-static solver did not reach the stage pressure (residual "
-                       "%.2e for tolerance %.2e); the shape is the last equilibrium on the path",
-                  stage->name, ns->residual, set.residual_tol);
+  report_quasistatic(log, stage, p, ns, set.residual_tol);
+  return 0;
+}
+
+/* The end of a transition (the seal pattern changed while inflated) whose dynamics the
+ * explicit solver has carried until the sheets are near rest: Newton at the stage
+ * pressure from there, the state certified. Returns 1 (the explicit solver goes on to its
+ * own tolerances) when Newton cannot finish or finds no stable minimum. */
+static int finish_transition(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  r2i2_log *log = r2i2_scene_log(scene);
+  if (!mb->nw)
+    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
+  r2i2_mem_newton_settings set;
+  newton_settings(c, log, &set);
+  r2i2_mem_newton_status *ns = &mb->nst;
+  mb->coarse.levels = 0;
+  int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
+  if (rc == R2I2_NUMERIC || (rc == 0 && !(ns->converged && ns->stable))) {
+    r2i2_log_warn(log, "membrane: stage '%s': Newton from the transition's near-rest state %s; the explicit solver "
+                       "goes on to its tolerances",
+                  stage->name, rc ? r2i2_error_message() : ns->converged ? "found an equilibrium that is not stable" : "did not converge");
+    r2i2_error_clear();
+    return 1;
+  }
+  R2I2_CALL(rc);
+  *s = (r2i2_mem_status){1, 0, s->steps, 1, s->time, ns->residual, 0.0};
+  report_quasistatic(log, stage, p, ns, set.residual_tol);
   return 0;
 }
 
@@ -848,17 +916,24 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   double tau0 = mb->last.time, w0 = r2i2_wall_time(), c0 = cpu_time();
   r2i2_mem_status s;
   const char *why_explicit = NULL;
-  int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC;
+  int newton = c->solver.membrane.method == R2I2_MEMBRANE_QUASISTATIC, transition = 0;
   if (newton) {
-    why_explicit = quasistatic_limit(mb, p);
+    why_explicit = quasistatic_limit(mb, p, &transition);
     newton = why_explicit == NULL;
-    if (why_explicit)
+    transition = transition && c->solver.membrane.handoff_tol > c->solver.membrane.residual_tol;
+    if (transition)
+      r2i2_log_info(log, "membrane: stage '%s': %s; the explicit solver carries them until the residual and the "
+                         "kinetic/internal energy are below solver.membrane.handoff_tol = %.3g, and Newton finishes "
+                         "from there",
+                    stage->name, why_explicit, c->solver.membrane.handoff_tol);
+    else if (why_explicit)
       r2i2_log_info(log, "membrane: stage '%s' is solved by the explicit solver although solver.membrane.method is "
                          "quasistatic: %s",
                     stage->name, why_explicit);
   }
   mb->last_quasistatic = newton;
   mb->certified = 0;
+  mb->handoff = (handoff_stats){0};
   if (newton) {
     int rq = quasistatic_solve(scene, mb, stage, p, &s);
     R2I2_CALL(rq);
@@ -869,10 +944,37 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
     mb->certified = newton && mb->nst.converged;
   }
   if (!newton) {
+    const double tol = c->solver.membrane.handoff_tol;
+    if (transition)
+      r2i2_mem_set_tolerances(mb->m, tol, fmax(tol, c->solver.membrane.energy_tol));
     mb->in_relax = 1;
     int rrc = r2i2_mem_relax(mb->m, p, qs ? 0.0 : t1 - t0, budget, &s);
     mb->in_relax = 0;
+    if (transition)
+      r2i2_mem_set_tolerances(mb->m, c->solver.membrane.residual_tol, c->solver.membrane.energy_tol);
     R2I2_CALL(rrc);
+    if (transition && s.converged) {
+      mb->handoff = (handoff_stats){1, s.steps, s.residual, s.energy_ratio, r2i2_wall_time() - w0};
+      r2i2_log_info(log, "membrane: stage '%s': the explicit transition is near rest after %ld steps (pseudo-time "
+                         "%.4g s, %.2f s wall): residual %.2e, kinetic/internal %.2e",
+                    stage->name, s.steps, s.time - tau0, mb->handoff.wall, s.residual, s.energy_ratio);
+      int rq = finish_transition(scene, mb, stage, p, &s);
+      R2I2_CALL(rq);
+      if (rq == 0) {
+        newton = 1;
+        mb->last_quasistatic = 1;
+        mb->certified = 1;
+      } else { /* the explicit solver from Newton's last equilibrium, to its own tolerances */
+        mb->handoff.used = 0;
+        r2i2_mem_status s2;
+        mb->in_relax = 1;
+        rrc = r2i2_mem_relax(mb->m, p, qs ? 0.0 : t1 - t0 - (s.time - tau0), budget - s.steps, &s2);
+        mb->in_relax = 0;
+        R2I2_CALL(rrc);
+        s2.steps += s.steps;
+        s = s2;
+      }
+    }
   }
   mb->carried = 0;
   double wall = r2i2_wall_time() - w0;
@@ -880,7 +982,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   mb->cpu += cpu_time() - c0;
   mb->steps += s.steps;
   mb->last = s;
-  double used = newton ? fmin(t1 - t0, c->solver.membrane.ramp_time) : s.time - tau0;
+  double used = newton && !mb->handoff.used ? fmin(t1 - t0, c->solver.membrane.ramp_time) : s.time - tau0;
   *t_end = t1;
   if (s.converged && stage->until == R2I2_UNTIL_CONVERGED)
     *t_end = qs ? t1 : fmin(t1, t0 + used); /* quasi-static: at rest at the macro-step's end */
@@ -899,7 +1001,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                   stage->name, s.residual, c->solver.membrane.residual_tol, s.energy_ratio,
                   c->solver.membrane.energy_tol, used, c->solver.membrane.ramp_time);
   const int alone = !r2i2_scene_coupled(scene, st, R2I2_PHYS_MEMBRANE);
-  if (!newton && alone && s.converged && c->solver.membrane.certify && !quasistatic_limit(mb, p))
+  if (!newton && alone && s.converged && c->solver.membrane.certify && !quasistatic_limit(mb, p, &(int){0}))
     R2I2_CALL(certify_explicit(scene, mb, stage, p));
   R2I2_CALL(update_positions(mesh, mb));
   int event = 0;
@@ -994,7 +1096,7 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                 mb->cpu > 0 ? (double)mb->steps * r2i2_mem_triangles(mb->m) / mb->cpu : 0.0,
                                 "1/s"));
   R2I2_CALL(r2i2_summary_bool(s, "membrane.converged", mb->last.converged));
-  R2I2_CALL(r2i2_summary_string(s, "membrane.method", mb->last_quasistatic ? "quasistatic" : "explicit"));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.method", method_name(mb)));
   if (mb->certified) {
     R2I2_CALL(r2i2_summary_bool(s, "membrane.stable", mb->nst.stable));
     R2I2_CALL(r2i2_summary_number(s, "membrane.lowest_eigenvalue", mb->nst.lambda_min, "N/m"));

@@ -286,6 +286,7 @@ typedef struct {
   double first;           /* the first level's fraction */
   int tried_whole;        /* the whole load tried as the first level */
   double pl, vl, sl;      /* the last equilibrium's pressure, volume, dV/dp */
+  double pi0, ke0, diss0; /* the start's energy Pi, kinetic energy and dissipation */
   int have_tangent;       /* q->tan holds the last equilibrium's dx/dp */
   double t_start;
 } load_path;
@@ -318,11 +319,12 @@ static int start_path(r2i2_mem_newton *q, double p, const r2i2_mem_newton_settin
              "vacuum and the sheets pressed together are the explicit solver's",
              p, p0, q->area);
   const double first = p0 == 0.0 ? set->first_fraction : 1.0;
-  *path = (load_path){p, p0, pmax, 0.0, 2.0, first, first >= 1.0, p0, NAN, NAN, 0, t_start};
   memcpy(q->xs, q->x, (size_t)n * sizeof(double));
-  double pi0 = r2i2_mem_newton_energy(q, q->x, p0, NULL, NULL);
+  double pi0 = r2i2_mem_newton_energy(q, q->x, p0, NULL, NULL), ke0 = 0.0;
   R2I2_CHECK(isfinite(pi0), R2I2_NUMERIC, "membrane quasi-static: the starting state has a non-finite energy");
-  path->vl = q->vol;
+  for (int d = 0; d < m->ndof; ++d)
+    ke0 += 0.5 * m->mass[d] * (m->vx[d] * m->vx[d] + m->vy[d] * m->vy[d] + m->vz[d] * m->vz[d]);
+  *path = (load_path){p, p0, pmax, 0.0, 2.0, first, first >= 1.0, p0, q->vol, NAN, pi0, ke0, m->diss, 0, t_start};
   return 0;
 }
 
@@ -527,6 +529,14 @@ int r2i2_mem_newton_solve(r2i2_mem_newton *q, double p, const r2i2_mem_newton_se
       st->converged = 1;
       break;
     }
+  }
+  if (path.p0 == p) {
+    /* Newton at the stage pressure from a shape not at rest there (a transition's explicit
+     * part, a coarser mesh's shape): the work is p dV exactly, and what the real sheets'
+     * damping would take on the way, the fall of Pi and the kinetic energy left, counts
+     * as dissipated (this includes any snap of a branch switch) */
+    double pi1 = r2i2_mem_newton_energy(q, q->x, p, NULL, NULL);
+    q->m->diss = path.diss0 + path.ke0 + (path.pi0 - pi1);
   }
   write_back(q, q->x, path.pl);
   st->factor_nnz = r2i2_la_spd_factor_nnz(q->spd);

@@ -109,6 +109,9 @@ int r2i2_mem_relax(r2i2_mem *m, double p, double max_time, long max_steps, r2i2_
  * net force of a not yet closed pressurised surface) is removed every step, its kinetic
  * energy counted as dissipated. Without it the solver is bit for bit as before. */
 void r2i2_mem_set_quasi_static(r2i2_mem *m, int on);
+/* The rest tolerances of the next relaxations: residual |f|_2 / (p A) and kinetic /
+ * internal energy (built with the case's solver.membrane.residual_tol and energy_tol). */
+void r2i2_mem_set_tolerances(r2i2_mem *m, double residual_tol, double energy_tol);
 
 double r2i2_mem_stable_step(const r2i2_mem *m);      /* without mass scaling, s */
 /* Instruction set of the force pass: mode 0 the baseline, else AVX2 where the CPU has it

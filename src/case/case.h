@@ -132,6 +132,10 @@ typedef struct {
   int coarse_levels;        /* quasi-static nested iteration: the load path on a mesh this
                              * many halvings coarser, its shape carried level by level to
                              * the case mesh (0: the path on the case mesh itself) */
+  double handoff_tol;       /* method quasistatic, a seal pattern changed while inflated: the
+                             * explicit transition hands its state to Newton once the residual
+                             * and kinetic/internal energy are below this (<= residual_tol:
+                             * explicit to its own tolerances) */
 } r2i2_membrane_settings;
 
 typedef struct {
