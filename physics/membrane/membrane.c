@@ -77,6 +77,7 @@ typedef struct {
   int last_quasistatic;           /* the last stage's equilibrium came from it */
   coarse_stats coarse;            /* its last nested iteration (levels 0: none) */
   handoff_stats handoff;          /* the last stage's explicit transition finished by Newton */
+  char shape_stage[64];           /* the stage whose end state the shape measures last wrote */
   int certified;                  /* nst holds a stability check of the last state */
 } membrane;
 
@@ -486,6 +487,58 @@ static const char *stage_key(char *key, size_t n, const char *stage, const char 
   return key;
 }
 
+/* stage NULL: the top level's key membrane.NAME, else the stage's. */
+static const char *shape_key(char *key, size_t n, const char *stage, const char *name)
+{
+  if (!stage) {
+    snprintf(key, n, "membrane.%s", name);
+    return key;
+  }
+  return stage_key(key, n, stage, name);
+}
+
+/* The measures of the shape the sheets have now, for a stage's summary or (stage NULL)
+ * the top level's: bend angle both ways (end arms, and the bend axis's fit), the arm
+ * turn, twist, volume, Gaussian curvature. The log line names the stage. */
+static int shape_measures(r2i2_scene *scene, const membrane *mb, const char *stage)
+{
+  r2i2_summary *s = r2i2_scene_summary(scene);
+  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
+  char k[256];
+  r2i2_mem_energy e;
+  r2i2_mem_energy_get(mb->m, &e);
+  R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "volume"), e.volume, "m^3"));
+  R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "gaussian_curvature.min"), mb->kstat.min, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "gaussian_curvature.max"), mb->kstat.max, "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "gaussian_curvature.mean_abs"), mb->kstat.mean_abs,
+                                "1/m^2"));
+  R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "gaussian_curvature.integral"), mb->kstat.integral,
+                                "1"));
+  r2i2_bend_measure bm;
+  int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
+  R2I2_CALL(rbm < 0 ? rbm : 0);
+  if (rbm == 0) {
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "bend_angle.deflection"), bm.deflection, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "twist_angle_signed"), bm.twist_signed, "deg"));
+    if (stage)
+      r2i2_log_info(r2i2_scene_log(scene), "membrane: stage '%s': bend angle %.2f deg included (%.2f deg deflection), "
+                    "twist %+.2f deg, volume %.4g cm^3", stage, bm.included, bm.deflection, bm.twist_signed,
+                    e.volume * 1e6);
+  }
+  r2i2_bend_axis ba;
+  int rba = r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba);
+  R2I2_CALL(rba < 0 ? rba : 0);
+  if (rba == 0) {
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "bend_angle.axis_included"), ba.included, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "bend_angle.axis_deflection"), ba.deflection, "deg"));
+    R2I2_CALL(r2i2_summary_number(s, shape_key(k, sizeof k, stage, "bend_angle.arm_turn"),
+                                  fmax(ba.arm_turn[0], ba.arm_turn[1]), "deg"));
+  }
+  return 0;
+}
+
 /* (stored + kinetic + dissipated) / pressure work - 1 into key; with nested iteration the
  * work is an estimate, so the balance is null there and note_key says why. */
 static int energy_balance(r2i2_summary *s, const membrane *mb, const r2i2_mem_energy *e, const char *key,
@@ -562,28 +615,13 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "rebuilds"), mb->rb_stage_count));
   R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "start"), mb->start));
   /* the shape at the end of the stage (a case with several seal configurations gets
-   * every one; membrane.* holds the last) */
+   * every one; membrane.* holds the last, membrane.stage names it) */
   r2i2_mem_energy e;
   r2i2_mem_energy_get(mb->m, &e);
-  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "volume"), e.volume, "m^3"));
-  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.min"), mb->kstat.min, "1/m^2"));
-  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.max"), mb->kstat.max, "1/m^2"));
-  R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "gaussian_curvature.mean_abs"), mb->kstat.mean_abs,
-                                "1/m^2"));
   R2I2_CALL(energy_balance(s, mb, &e, stage_key(k, sizeof k, stage, "energy_balance_error"),
                            stage_key(k2, sizeof k2, stage, "energy_balance_note")));
-  const r2i2_mesh *mesh = r2i2_scene_mesh(scene);
-  r2i2_bend_measure bm;
-  int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
-  R2I2_CALL(rbm < 0 ? rbm : 0);
-  if (rbm == 0) {
-    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "bend_angle.included"), bm.included, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle"), bm.twist, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "twist_angle_signed"), bm.twist_signed, "deg"));
-    r2i2_log_info(r2i2_scene_log(scene), "membrane: stage '%s': bend angle %.2f deg included (%.2f deg deflection), "
-                  "twist %+.2f deg, volume %.4g cm^3", stage, bm.included, bm.deflection, bm.twist_signed,
-                  e.volume * 1e6);
-  }
+  R2I2_CALL(shape_measures(scene, mb, stage));
+  snprintf(mb->shape_stage, sizeof mb->shape_stage, "%s", stage);
   return 0;
 }
 
@@ -1030,7 +1068,6 @@ static int membrane_write(r2i2_scene *scene, void *content)
   r2i2_summary *s = r2i2_scene_summary(scene);
   r2i2_mem_energy e;
   r2i2_mem_energy_get(mb->m, &e);
-  R2I2_CALL(r2i2_summary_number(s, "membrane.volume", e.volume, "m^3"));
   {
     int nch = r2i2_mem_chambers(mb->m);
     double *buf = malloc(5 * ((size_t)nch + 1) * sizeof(double));
@@ -1062,10 +1099,6 @@ static int membrane_write(r2i2_scene *scene, void *content)
                                   "pressure, pressure work; isolated = 1: not fed by the inlet (an empty pocket, "
                                   "reported at -p_atm)"));
   }
-  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.min", mb->kstat.min, "1/m^2"));
-  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.max", mb->kstat.max, "1/m^2"));
-  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.mean_abs", mb->kstat.mean_abs, "1/m^2"));
-  R2I2_CALL(r2i2_summary_number(s, "membrane.gaussian_curvature.integral", mb->kstat.integral, "1"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.pressure_work", e.pressure_work, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.strain", e.strain_energy, "J"));
   R2I2_CALL(r2i2_summary_number(s, "membrane.energy.bending", e.bending_energy, "J"));
@@ -1105,32 +1138,25 @@ static int membrane_write(r2i2_scene *scene, void *content)
   R2I2_CALL(r2i2_summary_string(s, "membrane.displacement_field",
                                 "fields.h5 'displacement' is the mid-surface (mean of the two sheets); "
                                 "'displacement_top' and 'displacement_bottom' are the sheets"));
+  /* the shape measures of the last state, and which stage left it */
+  R2I2_CALL(shape_measures(scene, mb, NULL));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.stage", mb->shape_stage[0] ? mb->shape_stage : "none"));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.stage_meaning",
+                                "the stage whose end state membrane.* (volume, bend angle, twist, curvature) reports; "
+                                "stages.NAME.membrane.* has every stage's"));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.bend_angle.meaning",
+                                "included: angle between the two end arms (180 straight); deflection = 180 - "
+                                "included (0 straight); axis_*: the same from the fitted bend axis; arm_turn: the "
+                                "larger turn of an end arm along its length"));
+  R2I2_CALL(r2i2_summary_string(s, "membrane.twist_angle_meaning",
+                                "twist_angle: angle between the transverse directions of the end arms (0 untwisted); "
+                                "twist_angle_signed: the same, > 0 right-handed about the axis from the end at the "
+                                "smallest planar x to the other"));
   r2i2_bend_measure bm;
-  int rbm = r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm);
-  R2I2_CALL(rbm < 0 ? rbm : 0);
-  if (rbm == 0) {
-    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.included", bm.included, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.deflection", bm.deflection, "deg"));
-    R2I2_CALL(r2i2_summary_string(s, "membrane.bend_angle.meaning",
-                                  "included: angle between the two end arms (180 straight); deflection = 180 - "
-                                  "included (0 straight)"));
-    R2I2_CALL(r2i2_summary_number(s, "membrane.twist_angle", bm.twist, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, "membrane.twist_angle_signed", bm.twist_signed, "deg"));
-    R2I2_CALL(r2i2_summary_string(s, "membrane.twist_angle_meaning",
-                                  "twist_angle: angle between the transverse directions of the end arms (0 untwisted); "
-                                  "twist_angle_signed: the same, > 0 right-handed about the axis from the end at the "
-                                  "smallest planar x to the other"));
-    r2i2_log_info(r2i2_scene_log(scene), "membrane: final shape: bend angle %.2f deg included (%.2f deg deflection), "
-                  "twist %+.2f deg (right-handed about +x when > 0)", bm.included, bm.deflection, bm.twist_signed);
-  }
-  r2i2_bend_axis ba;
-  int rba = r2i2_mem_bend_axis(mesh->nnodes, mesh->xy, mesh->ntri, mesh->tri, mb->mid, &ba);
-  R2I2_CALL(rba < 0 ? rba : 0);
-  if (rba == 0) {
-    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_included", ba.included, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.axis_deflection", ba.deflection, "deg"));
-    R2I2_CALL(r2i2_summary_number(s, "membrane.bend_angle.arm_turn", fmax(ba.arm_turn[0], ba.arm_turn[1]), "deg"));
-  }
+  if (r2i2_mem_bend_measure(mesh->nnodes, mesh->xy, mb->mid, &bm) == 0)
+    r2i2_log_info(r2i2_scene_log(scene), "membrane: final shape (stage '%s'): bend angle %.2f deg included (%.2f deg "
+                  "deflection), twist %+.2f deg (right-handed about +x when > 0)",
+                  mb->shape_stage[0] ? mb->shape_stage : "none", bm.included, bm.deflection, bm.twist_signed);
   double *s1 = mb->cell;
   double smax = -INFINITY, smin = INFINITY;
   r2i2_mem_stresses(mb->m, 0, s1, NULL, NULL);
