@@ -7,6 +7,11 @@ description: >
   inflated to 15 kPa and bends. Reheating the diamond while inflated releases the seal
   (the peel load of the inflated chamber opens it once the bond is hot enough), and the
   actuator inflates straight again: the whole form / inflate / release cycle.
+  The mesh is the cheapest whose inflated angle is within 0.5 deg of the finest mesh
+  run (96.27 deg against 96.72 deg at 0.5 / 0.25 mm); the inflation is solved by
+  Newton on the energy (quasi-static, certified stable), the release and the
+  transition to the straight shape by the explicit solver (docs/membrane.md). About a
+  minute on two cores.
 geometry:
   units: mm                   # bare numbers in coordinate lists below are millimetres
   outline:
@@ -34,11 +39,14 @@ materials:
   bond: tpu-bond
   environment: still-air
 mesh:
-  size_max: 3 mm
-  size_min: 0.75 mm
+  size_max: 1 mm              # far field; 3 / 0.75 mm inflates to 144.8 deg on the explicit
+  size_min: 0.35 mm           # solver's fast ramp, 92.1 deg quasi-static (docs/membrane.md)
   grading: 6 mm
 solver:
   membrane:                   # see docs/membrane.md, "Bending actuators"
+    method: quasistatic       # the inflation by Newton with load continuation
+    coarse_levels: 1          # its load path on a 2 / 0.7 mm mesh, Newton at 15 kPa here
+    threads: 2                # the explicit stages; results do not depend on it
     ramp_time: 2 ms
     mass_scaling: 1 us
     imperfection: 0.2 mm

@@ -1275,7 +1275,7 @@ static int membrane_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in
 
 const r2i2_physics_ops r2i2_membrane_ops = {
     .name = "membrane",
-    .summary = "explicit membrane inflation of the two sheets",
+    .summary = "membrane inflation of the two sheets (explicit or quasi-static)",
     .plan = r2i2_membrane_plan,
     .setup = membrane_setup,
     .advance = membrane_advance,

@@ -28,10 +28,11 @@ code, out, err = run(["--version"])
 check(code == 0 and all(k in out for k in ["SUNDIALS", "KLU", "CHOLMOD", "GSL", "HDF5", "gmsh", "GEOS",
                                            "libyaml", "cJSON", "cairo"]), "--version names every library")
 
-# both inflations are cut to 0.5 ms of pseudo-time (a few hundred explicit steps): this
-# test is about the run and its files, not the membrane's converged shape (tests/membrane)
-code, out, err = run(["run", case, "--no-progress", "--set", "stages[2].duration=0.0005 s",
-                      "--set", "stages[4].duration=0.0005 s"])
+# on a 3 / 0.75 mm mesh, both inflations cut to 0.5 ms of pseudo-time (the explicit
+# ones: a few hundred steps): this test is about the run and its files, not the
+# membrane's converged shape (tests/membrane)
+code, out, err = run(["run", case, "--no-progress", "--set", "mesh.size_max=3 mm", "--set", "mesh.size_min=0.75 mm",
+                      "--set", "stages[2].duration=0.0005 s", "--set", "stages[4].duration=0.0005 s"])
 check(code == 0, f"run exits 0 (got {code}: {err.strip()[-300:]})")
 res = os.path.join(case, "results")
 head = open(os.path.join(res, "run.log")).read().splitlines()[:2]
@@ -126,7 +127,7 @@ check(h5.returncode == 0, "h5dump -H fields.h5 exits 0")
 first_nodes = s["mesh"]["nodes"]
 before = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
 check(any(n.endswith(".csv") for n in before) and "fields.h5" in before, "the run wrote fields and CSVs")
-code, out, err = run(["mesh", case, "--set", "mesh.size_min=1.5 mm", "-q"])
+code, out, err = run(["mesh", case, "--set", "mesh.size_max=4 mm", "--set", "mesh.size_min=1.5 mm", "-q"])
 check(code == 0, "mesh with --set exits 0")
 after = {n: open(os.path.join(res, n), "rb").read() for n in sorted(os.listdir(res))}
 check(after == before, f"r2i2 mesh left results/ as the run wrote it ({len(before)} files)")

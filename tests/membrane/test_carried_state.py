@@ -33,7 +33,7 @@ def val(d):
     return d["value"] if isinstance(d, dict) else d
 
 
-s, log = run()
+s, log = run("--set", "solver.membrane.method=explicit")
 re = s["stages"]["reinflate"]["membrane"]
 angle = val(re["bend_angle"]["included"])
 print(f"explicit: reinflate {angle:.2f} deg, {1e6 * val(re['volume']):.2f} cm^3, start {re['start']}, "
@@ -45,7 +45,7 @@ check(abs(val(s["membrane"]["energy"]["balance_error"])) < 0.01, "explicit: work
 
 # quasi-static, the transition explicit to its own tolerances (handoff_tol 0), then
 # handed to Newton near rest (handoff_tol 1e-4): one state, the work balance the same
-QS = ["--set", "solver.membrane.method=quasistatic"]
+QS = ["--set", "solver.membrane.method=quasistatic", "--set", "solver.membrane.coarse_levels=0"]
 s, log = run(*QS, "--set", "solver.membrane.handoff_tol=0")
 re = s["stages"]["reinflate"]["membrane"]
 a0, v0, b0 = val(re["bend_angle"]["included"]), val(re["volume"]), val(re["energy_balance_error"])

@@ -49,11 +49,13 @@ try:
     rc, out, _ = r2i2("check", case, *fine, "--set", "limits.max_triangles=2e7")
     check(rc == 0, f"check with the limit raised: exit {rc}: {out[-400:]}")
     check(re.search(r"limits:\n  max_triangles: 2e\+07\n", out) is not None, "resolved.yaml does not echo the raised limit")
-    # the limit also binds a small mesh: the default case (~3100 triangles) under 1000
-    rc, out, _ = r2i2("mesh", case, "--set", "limits.max_triangles=1000")
+    # the limit also binds a small mesh: the default case on a 3 / 0.75 mm mesh (~3400
+    # triangles) under 1000
+    small = ["--set", "mesh.size_max=3 mm", "--set", "mesh.size_min=0.75 mm"]
+    rc, out, _ = r2i2("mesh", case, *small, "--set", "limits.max_triangles=1000")
     check(rc == 65 and "more than limits.max_triangles = 1e+03" in out, f"limit 1000: exit {rc}: {out!r}")
-    rc, out, _ = r2i2("mesh", case, "--set", "limits.max_triangles=5000")
-    check(rc == 0, f"limit 5000 on the default case: exit {rc}: {out[-400:]}")
+    rc, out, _ = r2i2("mesh", case, *small, "--set", "limits.max_triangles=5000")
+    check(rc == 0, f"limit 5000 on the 3 / 0.75 mm mesh: exit {rc}: {out[-400:]}")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 print("test_limits_cli:", "all checks passed" if not failures else f"{failures} check(s) failed")

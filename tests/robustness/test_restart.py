@@ -201,7 +201,7 @@ def main():
         # the restart continues through the release and into the reinflation (cut to 0.5 ms:
         # the restart, not the released shape, is under test)
         coarse = ["--set", "mesh.size_min=1.5 mm", "--set", "mesh.size_max=6 mm", "--set", "solver.checkpoint_steps=200",
-                  "--set", "stages[4].duration=0.5 ms"]
+                  "--set", "stages[4].duration=0.5 ms", "--set", "solver.membrane.method=explicit"]
         r = run(bend, *coarse)
         check(r.returncode == 0, f"bend reference: exit {r.returncode}: {r.stderr}")
         want4 = json.load(open(os.path.join(bend, "results/summary.json")))
