@@ -697,6 +697,7 @@ static int et_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
   long off = 0;
   R2I2_CALL(r2i2_csv_offset(s->csv, &off));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->y, (size_t)et->neq));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, et->ys, (size_t)et->neq)); /* the last sample's state: the energies read it */
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->temperature, (size_t)et->nnodes));
   R2I2_CALL(r2i2_ckpt_put_doubles(o, et->joule, (size_t)et->ntri));
   double v[18] = {et->stored_stage0, et->stored_prev, et->stage, et->t, et->event_fired, et->t_sample,
@@ -744,6 +745,7 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   r2i2_et *et = s->et;
   int ns = r2i2_scene_case(scene)->nstages;
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->y, (size_t)et->neq, "the electrothermal state"));
+  R2I2_CALL(r2i2_ckpt_get_doubles(in, et->ys, (size_t)et->neq, "the electrothermal state at the last sample"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->temperature, (size_t)et->nnodes, "the temperatures"));
   R2I2_CALL(r2i2_ckpt_get_doubles(in, et->joule, (size_t)et->ntri, "the Joule heat"));
   double v[18];
@@ -758,6 +760,12 @@ static int et_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   et->stored_stage0 = v[0];
   et->stored_prev = v[1];
   et->stage = (int)v[2];
+  if (et->stage >= 0) { /* the laminate's coefficients of that stage (its pressure, its prescribed seals), which
+                         * the stored heat and the next steps read */
+    R2I2_CHECK(et->stage < ns, R2I2_CASE, "checkpoint '%s': electrothermal stage %d of %d", in->file, et->stage, ns);
+    et_sheet_coefficients(et, et->stage);
+    et_lumped_constants(et);
+  }
   et->t = v[3];
   et->event_fired = (int)v[4];
   et->t_sample = v[5];

@@ -19,3 +19,5 @@ r2i2_script_test(test_budgets LABEL robustness TIMEOUT 300
 r2i2_test(test_mem_restart LABEL robustness SOURCES test_mem_restart.c)
 r2i2_script_test(test_mesh_child LABEL robustness TIMEOUT 120
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_child.py)
+r2i2_script_test(test_restart_stages LABEL robustness TIMEOUT 600
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_restart_stages.py)
