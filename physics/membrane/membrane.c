@@ -62,7 +62,8 @@ typedef struct {
   int rebuilds;                   /* solver rebuilds (seal pattern changes) after the first build */
   int carried;                    /* the solver was rebuilt and took the sheets' state: not yet solved */
   const char *start;              /* how the stage's solver started: "rest" (the first build), "continued" (the
-                                     last stage's), "carried" (rebuilt from the sheets' state), "flat" (rebuilt flat) */
+                                     last stage's), "carried" (rebuilt from the sheets' state), "flat" (rebuilt flat),
+                                     "pressed" (rebuilt flat after a vacuum stage the membrane did not run) */
   int rb_stage, rb_stage_count;   /* ... of them in stage rb_stage */
   long steps;                     /* total steps taken */
   double wall;                    /* s spent relaxing */
@@ -202,6 +203,17 @@ static void stage_seals(r2i2_scene *scene, int st, unsigned char *sealed)
  * (seal_set) on a triangle whose cohesive element has opened, or a cohesive triangle is
  * neither bonded nor damaged any more (a prescribed seal the stage drops). On a rebuild
  * want keeps the still-bonded cohesive triangles. */
+/* The last vacuum stage between the membrane's last stage and st that the membrane did
+ * not run (NULL: none): the sheets were pressed together there. */
+static const char *pressed_between(const r2i2_case *c, int last, int st)
+{
+  const char *name = NULL;
+  for (int k = last < 0 ? st : last + 1; k < st; ++k)
+    if (c->stages[k].pressure < 0)
+      name = c->stages[k].name;
+  return name;
+}
+
 static int pattern_changed(r2i2_scene *scene, membrane *mb)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
@@ -902,13 +914,17 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   /* quasi-static coupling (cohesive mode, a stage that runs other physics too): every
    * macro-step relaxes to rest at that step's seals and strengths */
   const int qs = cohesive && r2i2_scene_coupled(scene, st, R2I2_PHYS_MEMBRANE);
+  /* inflated sheets a vacuum stage has since pressed together: the membrane does not
+   * simulate that deflation (the plan skips it under vacuum) and takes them flat */
+  const char *pressed = mb->m && r2i2_mem_inflated(mb->m) ? pressed_between(c, mb->rb_stage, st) : NULL;
   if (st != mb->rb_stage) {
     mb->rb_stage = st;
     mb->rb_stage_count = 0;
     mb->start = "continued";
   }
   stage_seals(scene, st, mb->want);
-  if (pattern_changed(scene, mb)) {
+  const int changed = pattern_changed(scene, mb);
+  if (changed || pressed) {
     /* the new pattern's solver goes on from the sheets' present state where it can (a
      * released seal unzips into the current shape, a formed one zips the pressed sheets
      * where they are); a seal prescribed between sheets held apart restarts them flat */
@@ -917,7 +933,13 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
     r2i2_mem_newton_destroy(&mb->nw); /* it refers to the old model */
     int rc = build_solver(scene, mb), took = 0;
     double gap = 0.0, zip = 0.1 * c->mesh.size_min;
-    if (rc == 0 && old) {
+    if (rc == 0 && old && pressed) {
+      mb->rebuilds++;
+      mb->rb_stage_count++;
+      r2i2_log_info(log, "membrane: stage '%s': the vacuum of stage '%s' pressed the inflated sheets together; the "
+                         "membrane does not simulate that deflation and starts them flat%s",
+                    stage->name, pressed, changed ? " with the new seal pattern" : "");
+    } else if (rc == 0 && old) {
       mb->rebuilds++;
       mb->rb_stage_count++;
       rc = r2i2_mem_take_state(mb->m, old, mesh, zip, &gap);
@@ -932,7 +954,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
                            "%.3g mm apart (more than %.3g mm: not pressed together); the sheets restart from flat",
                       stage->name, 1e3 * gap, 1e3 * zip);
     }
-    mb->start = !old ? "rest" : took ? "carried" : "flat";
+    mb->start = !old ? "rest" : took ? "carried" : pressed ? "pressed" : "flat";
     r2i2_mem_destroy(&old);
     R2I2_CALL(rc);
     mb->carried = took;

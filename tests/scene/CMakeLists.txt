@@ -6,6 +6,9 @@ r2i2_script_test(test_scene_plan_time_saved LABEL regression TIMEOUT 200
 # repeat: a list of stages N times (cases/cycle-50 cut to 3 cycles)
 r2i2_script_test(test_scene_repeat_cycles LABEL regression TIMEOUT 200
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_repeat_cycles.py)
+# a released seal re-forms at the next vacuum stage (the default chain twice)
+r2i2_script_test(test_scene_reform_cycle LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_reform_cycle.py)
 # the coupled release: cohesive seal reheated while inflated, the membrane decides (cases/release-strip)
 r2i2_script_test(test_scene_coupled_release LABEL regression TIMEOUT 200
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_coupled_release.py)
