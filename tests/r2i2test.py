@@ -29,6 +29,18 @@ def copy_case(name, prefix="r2i2-test-"):
     return tmp, case
 
 
+def summary_leaves(d, prefix=""):
+    """summary.json flattened: dotted key -> its leaf (a {value, unit} pair, a string, a bool, a list)."""
+    out = {}
+    for k, v in d.items():
+        p = prefix + k
+        if isinstance(v, dict) and not ("value" in v and "unit" in v):
+            out.update(summary_leaves(v, p + "."))
+        else:
+            out[p] = v
+    return out
+
+
 _STRIP_CASE = """\
 schema: 1
 name: t

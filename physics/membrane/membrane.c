@@ -811,18 +811,26 @@ static void report_quasistatic(r2i2_log *log, const r2i2_stage *stage, double p,
                   stage->name, ns->residual, tol);
 }
 
+/* Before a quasi-static solve: the solver on the present model, its settings from the
+ * case's, no coarse levels yet. */
+static int newton_begin(r2i2_scene *scene, membrane *mb, r2i2_mem_newton_settings *set)
+{
+  if (!mb->nw)
+    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
+  newton_settings(r2i2_scene_case(scene), r2i2_scene_log(scene), set);
+  mb->coarse.levels = 0;
+  return 0;
+}
+
 /* The equilibrium at pressure p by Newton with load continuation, its stability
  * certified; the status in the explicit solver's terms for the rest of the physics. */
 static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
 {
   const r2i2_case *c = r2i2_scene_case(scene);
   r2i2_log *log = r2i2_scene_log(scene);
-  if (!mb->nw)
-    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
   r2i2_mem_newton_settings set;
-  newton_settings(c, log, &set);
+  R2I2_CALL(newton_begin(scene, mb, &set));
   r2i2_mem_newton_status *ns = &mb->nst;
-  mb->coarse.levels = 0;
   const int st = (int)(stage - c->stages), carried = mb->carried;
   mb->carried = 0;
   if (c->solver.membrane.coarse_levels > 0 && r2i2_mem_at_rest_flat(mb->m))
@@ -860,14 +868,10 @@ static int quasistatic_solve(r2i2_scene *scene, membrane *mb, const r2i2_stage *
  * own tolerances) when Newton cannot finish or finds no stable minimum. */
 static int finish_transition(r2i2_scene *scene, membrane *mb, const r2i2_stage *stage, double p, r2i2_mem_status *s)
 {
-  const r2i2_case *c = r2i2_scene_case(scene);
   r2i2_log *log = r2i2_scene_log(scene);
-  if (!mb->nw)
-    R2I2_CALL(r2i2_mem_newton_create(mb->m, &mb->nw));
   r2i2_mem_newton_settings set;
-  newton_settings(c, log, &set);
+  R2I2_CALL(newton_begin(scene, mb, &set));
   r2i2_mem_newton_status *ns = &mb->nst;
-  mb->coarse.levels = 0;
   int rc = r2i2_mem_newton_solve(mb->nw, p, &set, ns);
   if (rc == R2I2_NUMERIC || (rc == 0 && !(ns->converged && ns->stable))) {
     r2i2_log_warn(log, "membrane: stage '%s': Newton from the transition's near-rest state %s; the explicit solver "

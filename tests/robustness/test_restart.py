@@ -29,6 +29,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
+from r2i2test import summary_leaves  # noqa: E402
 R2I2 = os.environ["R2I2_BINARY"]
 SRC = os.environ["R2I2_SOURCE_DIR"]
 failures = 0
@@ -43,19 +44,8 @@ def check(cond, what):
     return cond
 
 
-def leaves(d, prefix=""):
-    out = {}
-    for k, v in d.items():
-        p = prefix + k
-        if isinstance(v, dict) and not ("value" in v and "unit" in v):
-            out.update(leaves(v, p + "."))
-        else:
-            out[p] = v
-    return out
-
-
 def compare(a, b, what):
-    la, lb = leaves(a), leaves(b)
+    la, lb = summary_leaves(a), summary_leaves(b)
     skip = lambda k: k.split(".")[-1] in TIMING or k.startswith("restart.")
     ka = sorted(k for k in la if not skip(k))
     kb = sorted(k for k in lb if not skip(k))

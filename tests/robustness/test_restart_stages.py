@@ -17,26 +17,15 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.environ["R2I2_SOURCE_DIR"], "tests"))
-from r2i2test import R2I2, check, copy_case, finish  # noqa: E402
+from r2i2test import R2I2, check, copy_case, finish, summary_leaves  # noqa: E402
 
 COARSE = ["--set", "mesh.size_max=4 mm", "--set", "mesh.size_min=1.5 mm"]
 TIMING = ("wall_time", "cpu_time", "triangle_steps_per_second", "triangle_steps_per_cpu_second", "wall")
 
 
-def leaves(d, prefix=""):
-    out = {}
-    for k, v in d.items():
-        p = prefix + k
-        if isinstance(v, dict) and not ("value" in v and "unit" in v):
-            out.update(leaves(v, p + "."))
-        else:
-            out[p] = v
-    return out
-
-
 def numbers(case):
     with open(os.path.join(case, "results", "summary.json")) as f:
-        la = leaves(json.load(f))
+        la = summary_leaves(json.load(f))
     return {k: v for k, v in la.items() if k.split(".")[-1] not in TIMING and not k.startswith("restart.")}
 
 
