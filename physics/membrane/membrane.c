@@ -12,8 +12,10 @@
 #include "io/fields.h"
 #include "io/summary.h"
 #include "mesh/locate.h"
+#include "physics/membrane/chambers.h"
 #include "physics/membrane/curvature.h"
 #include "physics/membrane/measures.h"
+#include "physics/membrane/fill.h"
 #include "physics/membrane/newton.h"
 #include "physics/membrane/solver.h"
 #include "law/bond.h"
@@ -35,7 +37,18 @@ typedef struct {
   int iterations, factorizations, bifurcations;
   double p_bifurcation;           /* the first unstable equilibrium on the coarse path, Pa */
   double wall;                    /* s: meshing, building and solving the coarse levels */
+  int path_n;                     /* the coarsest level's load path: pressure (Pa) and volume (m^3) */
+  double path_p[R2I2_NEWTON_PATH_MAX], path_v[R2I2_NEWTON_PATH_MAX];
 } coarse_stats;
+
+/* A supplied stage's fill through its tube (fill.h). */
+typedef struct {
+  int computed;
+  r2i2_fill_result r;
+  double conductance;             /* m^3 / (Pa s) */
+  double reynolds_max;
+  const char *why_not;            /* when not computed */
+} fill_stats;
 
 /* A transition carried by the explicit solver and finished by Newton
  * (solver.membrane.handoff_tol): the explicit part. */
@@ -79,6 +92,7 @@ typedef struct {
   coarse_stats coarse;            /* its last nested iteration (levels 0: none) */
   handoff_stats handoff;          /* the last stage's explicit transition finished by Newton */
   char shape_stage[64];           /* the stage whose end state the shape measures last wrote */
+  fill_stats fill;                /* the last stage's fill through the inlet (a stage with `supply`) */
   int certified;                  /* nst holds a stability check of the last state */
 } membrane;
 
@@ -580,6 +594,21 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
   const r2i2_mem_status *st = &mb->last;
   R2I2_CALL(r2i2_summary_bool(s, stage_key(k, sizeof k, stage, "converged"), st->converged));
   R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "method"), method_name(mb)));
+  if (mb->fill.computed) {
+    const fill_stats *f = &mb->fill;
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "fill.time"), f->r.time, "s"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "fill.pressure_end"), f->r.p_end, "Pa"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "fill.tube_conductance"), f->conductance,
+                                  "m^3/(Pa s)"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "fill.mass_flow_max"), f->r.mass_flow_max, "kg/s"));
+    R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "fill.reynolds_max"), f->reynolds_max, "1"));
+    R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "fill.meaning"),
+                                  "time from the stage's start until the chamber, fed through the supply's tube "
+                                  "(isothermal laminar Poiseuille flow, d(P V)/dt = pi d^4 (P_s^2 - P^2) / (256 mu L)) "
+                                  "and taking the equilibrium shape at each pressure, reaches 0.99 of the supply's "
+                                  "gauge pressure; the stage ends then"));
+  } else if (mb->fill.why_not)
+    R2I2_CALL(r2i2_summary_string(s, stage_key(k, sizeof k, stage, "fill.not_computed"), mb->fill.why_not));
   if (mb->handoff.used) {
     R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "transition.steps"), mb->handoff.steps));
     R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "transition.residual"), mb->handoff.residual, "1"));
@@ -743,6 +772,11 @@ static int coarse_path(r2i2_scene *scene, membrane *mb, int st, double p, const 
       goto out;
     }
     R2I2_CALL_GOTO(rc, out, r);
+    if (k == levels) {
+      mb->coarse.path_n = ns.path_n;
+      memcpy(mb->coarse.path_p, ns.path_p, sizeof ns.path_p);
+      memcpy(mb->coarse.path_v, ns.path_v, sizeof ns.path_v);
+    }
     mb->coarse.iterations += ns.iterations;
     mb->coarse.factorizations += ns.factorizations;
     mb->coarse.bifurcations += ns.bifurcations;
@@ -809,6 +843,43 @@ static void report_quasistatic(r2i2_log *log, const r2i2_stage *stage, double p,
     r2i2_log_warn(log, "membrane: stage '%s': the quasi-static solver did not reach the stage pressure (residual "
                        "%.2e for tolerance %.2e); the shape is the last equilibrium on the path",
                   stage->name, ns->residual, tol);
+}
+
+/* The fill of a stage with `supply` from (p0, v0) along the quasi-static path just solved:
+ * the coarse level's load path (its volumes scaled to the case mesh's at the stage
+ * pressure) when nesting ran, else the case mesh's own. */
+static void supply_fill(const r2i2_case *c, membrane *mb, const r2i2_stage *stage, double p0, double v0)
+{
+  fill_stats *f = &mb->fill;
+  *f = (fill_stats){0};
+  const r2i2_mem_newton_status *ns = &mb->nst;
+  if (!mb->last_quasistatic || mb->handoff.used || !ns->converged) {
+    f->why_not = "the fill follows the quasi-static load path's volumes; this stage's equilibrium came from the "
+                 "explicit solver (a transition or a stage the quasi-static solver cannot take)";
+    return;
+  }
+  if (!(stage->pressure > p0)) {
+    f->why_not = "the stage does not raise the pressure";
+    return;
+  }
+  const int nested = mb->coarse.levels > 0 && mb->coarse.path_n > 0;
+  const int n = nested ? mb->coarse.path_n : ns->path_n;
+  double pp[R2I2_NEWTON_PATH_MAX], vv[R2I2_NEWTON_PATH_MAX];
+  const double vend = ns->path_n > 0 ? ns->path_v[ns->path_n - 1] : NAN;
+  const double scale = nested ? vend / mb->coarse.path_v[n - 1] : 1.0;
+  for (int k = 0; k < n; ++k) {
+    pp[k] = nested ? mb->coarse.path_p[k] : ns->path_p[k];
+    vv[k] = (nested ? mb->coarse.path_v[k] : ns->path_v[k]) * scale;
+  }
+  const r2i2_tube tube = {stage->tube_length, stage->tube_diameter, stage->gas_viscosity};
+  const double rt = 287.05 * r2i2_material_value(&c->materials[R2I2_CARD_ENVIRONMENT], R2I2_ENV_AMBIENT_TEMPERATURE);
+  f->conductance = r2i2_tube_conductance(&tube);
+  if (r2i2_fill_time(n, pp, vv, p0, v0, stage->pressure, R2I2_P_ATM, f->conductance, R2I2_FILL_FRACTION, rt, &f->r)) {
+    f->why_not = "the load path does not describe a fill (no accepted level above the start)";
+    return;
+  }
+  f->reynolds_max = 4.0 * f->r.mass_flow_max / (M_PI * tube.diameter * tube.viscosity);
+  f->computed = 1;
 }
 
 /* Before a quasi-static solve: the solver on the present model, its settings from the
@@ -998,6 +1069,13 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   mb->last_quasistatic = newton;
   mb->certified = 0;
   mb->handoff = (handoff_stats){0};
+  mb->fill = (fill_stats){0};
+  double p_start = r2i2_mem_held_pressure(mb->m), v_start;
+  {
+    r2i2_mem_energy e0;
+    r2i2_mem_energy_get(mb->m, &e0);
+    v_start = e0.volume;
+  }
   if (newton) {
     int rq = quasistatic_solve(scene, mb, stage, p, &s);
     R2I2_CALL(rq);
@@ -1047,6 +1125,28 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   mb->steps += s.steps;
   mb->last = s;
   double used = newton && !mb->handoff.used ? fmin(t1 - t0, c->solver.membrane.ramp_time) : s.time - tau0;
+  if (stage->tube_length > 0) { /* the stage lasts as long as the chamber takes to fill through its tube */
+    supply_fill(c, mb, stage, p_start, v_start);
+    const fill_stats *f = &mb->fill;
+    if (f->computed) {
+      used = fmin(t1 - t0, f->r.time);
+      r2i2_log_info(log, "membrane: stage '%s': the chamber fills from %.6g Pa to %.6g Pa (%g of the supply's %.6g "
+                         "Pa) through the tube (%.4g m long, %.4g mm bore: C = %.4g m^3/(Pa s)) in %.4g s along the "
+                         "load path's %d equilibria; peak mass flow %.3g kg/s, Reynolds number %.0f",
+                    stage->name, p_start, f->r.p_end, R2I2_FILL_FRACTION, stage->pressure, stage->tube_length,
+                    1e3 * stage->tube_diameter, f->conductance, f->r.time,
+                    mb->coarse.levels > 0 ? mb->coarse.path_n : mb->nst.path_n, f->r.mass_flow_max, f->reynolds_max);
+      if (f->reynolds_max > 2300)
+        r2i2_log_warn(log, "membrane: stage '%s': the tube's flow is not laminar at the start (Reynolds number %.0f > "
+                           "2300): the Poiseuille fill time is a lower bound",
+                      stage->name, f->reynolds_max);
+      if (f->r.time > t1 - t0)
+        r2i2_log_warn(log, "membrane: stage '%s' ends at its duration %.4g s before the chamber has filled (%.4g s); "
+                           "the shape reported is the equilibrium at the full pressure",
+                      stage->name, t1 - t0, f->r.time);
+    } else
+      r2i2_log_info(log, "membrane: stage '%s': no fill time through the supply's tube: %s", stage->name, f->why_not);
+  }
   *t_end = t1;
   if (s.converged && stage->until == R2I2_UNTIL_CONVERGED)
     *t_end = qs ? t1 : fmin(t1, t0 + used); /* quasi-static: at rest at the macro-step's end */

@@ -66,6 +66,8 @@ int r2i2_mem_at_rest_flat(const r2i2_mem *m) { return m->pres == 0.0 && m->step_
 
 int r2i2_mem_inflated(const r2i2_mem *m) { return m->pres > 0.0; }
 
+double r2i2_mem_held_pressure(const r2i2_mem *m) { return m->pres; }
+
 int r2i2_mem_take_state(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *from_mesh, double zip_gap,
                         double *gap)
 {

@@ -453,6 +453,11 @@ static int accept_level(r2i2_mem_newton *q, const r2i2_mem_newton_settings *set,
        st->load_steps + 1, pn, stable ? "a stable equilibrium" : "an equilibrium, not stable,", lr->iterations,
        st->factorizations, lr->residual, r2i2_newton_clock() - path->t_start);
   m->work += level_work(path->pl, pn, path->vl, vn, path->sl, sn);
+  if (st->path_n < R2I2_NEWTON_PATH_MAX) {
+    st->path_p[st->path_n] = pn;
+    st->path_v[st->path_n] = vn;
+    st->path_n++;
+  }
   path->pl = pn;
   path->vl = vn;
   path->sl = sn;

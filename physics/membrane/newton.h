@@ -34,6 +34,8 @@ typedef struct {
 
 void r2i2_mem_newton_settings_default(r2i2_mem_newton_settings *s);
 
+#define R2I2_NEWTON_PATH_MAX 256
+
 typedef struct {
   int converged;           /* the target pressure's equilibrium within residual_tol */
   int stable;              /* its Hessian is positive definite (LL^T without a shift) */
@@ -50,6 +52,8 @@ typedef struct {
   double t_assembly, t_factor, t_solve, t_eigen, t_total; /* wall s */
   double factor_nnz;       /* entries of L */
   int unknowns;            /* free coordinates */
+  int path_n;              /* accepted load levels recorded (at most R2I2_NEWTON_PATH_MAX) */
+  double path_p[R2I2_NEWTON_PATH_MAX], path_v[R2I2_NEWTON_PATH_MAX]; /* their pressure (Pa), volume (m^3) */
 } r2i2_mem_newton_status;
 
 typedef struct r2i2_mem_newton r2i2_mem_newton;
@@ -89,6 +93,8 @@ int r2i2_mem_take_state(r2i2_mem *to, const r2i2_mem *from, const r2i2_mesh *fro
 int r2i2_mem_at_rest_flat(const r2i2_mem *m);
 /* 1 when the pressure m last held is positive (the sheets inflated). */
 int r2i2_mem_inflated(const r2i2_mem *m);
+/* The pressure m last held, Pa (gauge). */
+double r2i2_mem_held_pressure(const r2i2_mem *m);
 
 /* The stability of the current state of m at pressure p (e.g. the explicit solver's
  * equilibrium): the Hessian assembled there, factored without a shift (positive

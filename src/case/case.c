@@ -360,6 +360,36 @@ static int read_stage_solver(r2i2_reader *rd, r2i2_node *s, const char *path, r2
   return r2i2_reader_close_map(sv, sub, (const char *const[]){"electrothermal", NULL});
 }
 
+/* A stage's `supply: {tube_length, tube_diameter, viscosity}`: the chamber fills from a
+ * source at the stage's pressure through that tube (the gas's viscosity: air at 20 degC,
+ * 1.81e-5 Pa s, unless given). */
+static int read_stage_supply(r2i2_reader *rd, r2i2_node *s, const char *path, r2i2_stage *st)
+{
+  st->tube_length = 0.0;
+  st->tube_diameter = 0.0;
+  st->gas_viscosity = 1.81e-5;
+  r2i2_node *n = r2i2_node_get(s, "supply");
+  if (!n)
+    return 0;
+  char sub[200];
+  snprintf(sub, sizeof sub, "%s.supply", path);
+  R2I2_CALL(r2i2_reader_expect_map(n, sub));
+  if (!(st->pressure > 0))
+    R2I2_CALL(r2i2_reader_fail(n, sub, "a supply fills the chamber from a source at the stage's pressure, which must "
+                               "be positive (it is %g Pa)", st->pressure));
+  char key[240];
+  snprintf(key, sizeof key, "%s.tube_length", sub);
+  R2I2_CALL(r2i2_read_quantity(rd, n, "tube_length", key, R2I2_Q_LENGTH, (r2i2_range){1e-3, 100, 0, 0}, R2I2_REQUIRED,
+                               &st->tube_length, NULL));
+  snprintf(key, sizeof key, "%s.tube_diameter", sub);
+  R2I2_CALL(r2i2_read_quantity(rd, n, "tube_diameter", key, R2I2_Q_LENGTH, (r2i2_range){1e-5, 0.1, 0, 0},
+                               R2I2_REQUIRED, &st->tube_diameter, NULL));
+  snprintf(key, sizeof key, "%s.viscosity", sub);
+  R2I2_CALL(r2i2_read_quantity(rd, n, "viscosity", key, R2I2_Q_VISCOSITY, (r2i2_range){1e-7, 1, 0, 0}, R2I2_OPTIONAL,
+                               &st->gas_viscosity, NULL));
+  return r2i2_reader_close_map(n, sub, (const char *const[]){"tube_length", "tube_diameter", "viscosity", NULL});
+}
+
 /* Each stage's electrothermal settings: its own keys, the case-level ones for the rest. */
 static void resolve_stage_solvers(r2i2_case *c)
 {
@@ -460,9 +490,10 @@ static int read_stage(r2i2_reader *rd, r2i2_node *s, const char *path, int index
                                untils[until]));
   }
   (void)found_until;
+  R2I2_CALL(read_stage_supply(rd, s, path, st));
   R2I2_CALL(read_stage_solver(rd, s, path, st));
   R2I2_CALL(r2i2_reader_close_map(s, path, (const char *const[]){"name", "pressure", "heaters", "sealed", "duration",
-                                                                 "until", "until_temperature", "solver", NULL}));
+                                                                 "until", "until_temperature", "supply", "solver", NULL}));
   return 0;
 }
 

@@ -50,6 +50,10 @@ typedef struct {
   double duration;          /* s; with an event, the longest the stage may last */
   r2i2_until until;
   double until_temperature; /* K, for COOLED and HOT */
+  /* `supply`: the chamber fills from a source at the stage pressure through a tube
+   * (physics/membrane/fill.h); tube_length 0: the pressure is applied as given */
+  double tube_length, tube_diameter; /* m */
+  double gas_viscosity;     /* Pa s */
 } r2i2_stage;
 
 /* Outputs a case can ask for; each is provided by one physics (see scene). */

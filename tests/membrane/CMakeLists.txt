@@ -4,6 +4,7 @@ r2i2_test(test_membrane_kernels LABEL unit SOURCES test_kernels.c)
 r2i2_test(test_membrane_hessian LABEL unit SOURCES test_hessian.c)
 r2i2_test(test_membrane_newton LABEL verification SOURCES test_newton.c TIMEOUT 300)
 r2i2_test(test_membrane_measures LABEL unit SOURCES test_measures.c)
+r2i2_test(test_membrane_fill LABEL verification SOURCES test_fill.c)
 r2i2_test(test_membrane_measures_axis LABEL unit SOURCES test_measures_axis.c)
 r2i2_test(test_membrane_threads LABEL unit SOURCES test_threads.c)
 r2i2_test(test_membrane_lanes LABEL unit SOURCES test_lanes.c)
@@ -34,7 +35,9 @@ endif()
 # seal pattern, explicit and quasi-static (about 15 s); not under the sanitizers: their
 # Newton load steps would take minutes there
 if(NOT R2I2_SANITIZE)
-  r2i2_script_test(test_membrane_carried_state LABEL regression TIMEOUT 300
+  r2i2_script_test(test_membrane_supply LABEL verification TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_supply.py)
+r2i2_script_test(test_membrane_carried_state LABEL regression TIMEOUT 300
     COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_carried_state.py)
   r2i2_script_test(test_membrane_grid_quasistatic LABEL stability TIMEOUT 300
     COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_quasistatic.py)
