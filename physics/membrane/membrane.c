@@ -37,6 +37,8 @@ typedef struct {
   int iterations, factorizations, bifurcations;
   double p_bifurcation;           /* the first unstable equilibrium on the coarse path, Pa */
   double wall;                    /* s: meshing, building and solving the coarse levels */
+  long smoothing_steps;           /* explicit steps smoothing the carried shapes (smooth_carried) */
+  double smoothing_wall, smoothing_residual; /* s; the residual after the last smoothing */
   int path_n;                     /* the coarsest level's load path: pressure (Pa) and volume (m^3) */
   double path_p[R2I2_NEWTON_PATH_MAX], path_v[R2I2_NEWTON_PATH_MAX];
 } coarse_stats;
@@ -647,6 +649,10 @@ static int stage_summary(r2i2_scene *scene, membrane *mb, const char *stage, dou
         R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "coarse.bifurcation_pressure"),
                                       mb->coarse.p_bifurcation, "Pa"));
       R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "coarse.wall_time"), mb->coarse.wall, "s"));
+      R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "coarse.smoothing_steps"),
+                                 mb->coarse.smoothing_steps));
+      R2I2_CALL(r2i2_summary_number(s, stage_key(k, sizeof k, stage, "coarse.smoothing.wall_time"),
+                                    mb->coarse.smoothing_wall, "s"));
     }
   }
   R2I2_CALL(r2i2_summary_int(s, stage_key(k, sizeof k, stage, "steps"), st->steps));
@@ -709,6 +715,26 @@ static const char *quasistatic_limit(const membrane *mb, double p, int *transiti
 
 static void log_note(void *ctx, const char *msg) { r2i2_log_info(ctx, "%s", msg); }
 
+/* A shape carried from a coarser mesh: its folds sit on the coarse mesh's hinges, an
+ * error of the finer mesh's shortest wavelengths that a few explicit relaxation steps at
+ * the stage pressure remove (the smoother of a multigrid cycle) far more cheaply than
+ * Newton's shifted first iterations (the converged 28x28 case: 20 Newton iterations and
+ * 31 factorisations on the case mesh without, 16 and 17 after 1000 steps;
+ * docs/performance.md). The steps' work and damping enter the energy accounts as any
+ * relaxation's. */
+static int smooth_carried(r2i2_mem *m, double p, long steps, coarse_stats *cs)
+{
+  if (steps <= 0)
+    return 0;
+  r2i2_mem_status sm;
+  double t0 = r2i2_wall_time();
+  R2I2_CALL(r2i2_mem_relax(m, p, 0.0, steps, &sm));
+  cs->smoothing_steps += sm.steps;
+  cs->smoothing_wall += r2i2_wall_time() - t0;
+  cs->smoothing_residual = sm.residual;
+  return 0;
+}
+
 /* Nested iteration (solver.membrane.coarse_levels = L, a stage that starts from rest):
  * the layout meshed with its element sizes doubled L times, the load path from rest
  * followed on the coarsest mesh, its shape carried to the next finer mesh
@@ -757,8 +783,10 @@ static int coarse_path(r2i2_scene *scene, membrane *mb, int st, double p, const 
     double inlet[2];
     R2I2_CALL_GOTO(rc, out, case_problem(scene, cmesh, sealed, cover, inlet, 0, &pc));
     R2I2_CALL_GOTO(rc, out, r2i2_mem_create(&pc, &cm));
-    if (prev)
+    if (prev) {
       R2I2_CALL_GOTO(rc, out, r2i2_mem_take_shape(cm, prev, prev_mesh));
+      R2I2_CALL_GOTO(rc, out, smooth_carried(cm, p, c->solver.membrane.coarse_smoothing, &mb->coarse));
+    }
     R2I2_CALL_GOTO(rc, out, r2i2_mem_newton_create(cm, &cq));
     r2i2_mem_newton_settings cs = *set;
     cs.note = NULL; /* the coarse path's steps stay out of run.log; its summary line says what it did */
@@ -795,6 +823,11 @@ static int coarse_path(r2i2_scene *scene, membrane *mb, int st, double p, const 
     cmesh = NULL;
   }
   R2I2_CALL_GOTO(rc, out, r2i2_mem_take_shape(mb->m, prev, prev_mesh));
+  R2I2_CALL_GOTO(rc, out, smooth_carried(mb->m, p, c->solver.membrane.coarse_smoothing, &mb->coarse));
+  if (mb->coarse.smoothing_steps > 0)
+    r2i2_log_info(log, "membrane: nested iteration: the carried shapes smoothed by %ld explicit steps at %.6g Pa "
+                       "(%.2f s), residual %.3e on the case mesh before Newton",
+                  mb->coarse.smoothing_steps, p, mb->coarse.smoothing_wall, mb->coarse.smoothing_residual);
   done = 1;
 out:
   mb->coarse.levels = done ? levels : 0;

@@ -639,7 +639,7 @@ static void solver_defaults(r2i2_solver_settings *s)
                                        1e-3, 1e-6, 1e-3, 0.5, 4, 1};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
   s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                          R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0, 1e-4};
+                                          R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0, 1000, 1e-4};
 }
 
 /* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map
@@ -755,6 +755,10 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_read_bool(m, "certify", "solver.membrane.certify", R2I2_OPTIONAL, &ms->certify, NULL));
     R2I2_CALL(r2i2_read_int(m, "coarse_levels", "solver.membrane.coarse_levels", R2I2_OPTIONAL, 0, 3, &lev, NULL));
     ms->coarse_levels = (int)lev;
+    long smooth = ms->coarse_smoothing;
+    R2I2_CALL(r2i2_read_int(m, "coarse_smoothing", "solver.membrane.coarse_smoothing", R2I2_OPTIONAL, 0, 1000000L,
+                            &smooth, NULL));
+    ms->coarse_smoothing = smooth;
     R2I2_CALL(r2i2_read_quantity(rd, m, "handoff_tol", "solver.membrane.handoff_tol", R2I2_Q_DIMENSIONLESS, (r2i2_range){0, 1, 0, 0}, R2I2_OPTIONAL, &ms->handoff_tol, NULL));
     const r2i2_material *ht = &c->materials[R2I2_CARD_HEATER];
     if (ms->heater_laminate && !isfinite(r2i2_material_value(ht, R2I2_HEATER_YOUNGS_MODULUS)))
@@ -765,7 +769,7 @@ static int read_solver(r2i2_reader *rd, r2i2_node *root, r2i2_case *c)
     R2I2_CALL(r2i2_reader_close_map(m, "solver.membrane",
                                     (const char *const[]){"damping", "wrinkles", "mass_scaling", "ramp_time", "residual_tol",
                                                           "energy_tol", "imperfection", "max_steps", "threads", "chambers", "increments",
-                                                          "heater_laminate", "method", "bending", "certify", "coarse_levels", "handoff_tol", NULL}));
+                                                          "heater_laminate", "method", "bending", "certify", "coarse_levels", "coarse_smoothing", "handoff_tol", NULL}));
   }
   R2I2_CALL(r2i2_reader_close_map(sv, "solver", (const char *const[]){"output_interval", "coupling_step", "checkpoint_interval", "checkpoint_steps", "electrothermal", "seal", "membrane", NULL}));
   return 0;

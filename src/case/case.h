@@ -136,6 +136,8 @@ typedef struct {
   int coarse_levels;        /* quasi-static nested iteration: the load path on a mesh this
                              * many halvings coarser, its shape carried level by level to
                              * the case mesh (0: the path on the case mesh itself) */
+  long coarse_smoothing;    /* nested iteration: explicit relaxation steps at the stage pressure
+                             * after each shape carried to a finer mesh (0: none) */
   double handoff_tol;       /* method quasistatic, a seal pattern changed while inflated: the
                              * explicit transition hands its state to Newton once the residual
                              * and kinetic/internal energy are below this (<= residual_tol:
