@@ -271,8 +271,7 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
     }
   }
   R2I2_CALL(write_fields(scene, S, t));
-  R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "bonded", S->degree));
-  R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, "set", S->set_node));
+  R2I2_CALL(r2i2_seal_width_measure(S->width, scene, name, S->degree, S->set_node, S->seal_set));
   return 0;
 }
 

@@ -65,7 +65,7 @@ int main(void)
     const r2i2_heater *Hh = &f.c->layout.heaters[0];
     double s[64], wd[64];
     int n = 0;
-    CHECK_OK(r2i2_seal_width_profile(loc, D, &Hh->centreline, 0, 1e-3, 3e-3, 0.25 * f.m->h_min, 8e-3, 64, s, wd, &n));
+    CHECK_OK(r2i2_seal_width_profile(loc, D, R2I2_ON_NODES, &Hh->centreline, 0, 1e-3, 3e-3, 0.25 * f.m->h_min, 8e-3, 64, s, wd, &n));
     CHECK(n >= 5);
     double h = 0.2e-3;
     for (int k = 0; k < n; ++k) {

@@ -47,7 +47,7 @@ int main(void)
     r2i2_polyline c = {2, (r2i2_point[]){{-0.015, 0}, {0.015, 0}}};
     double s[256], w[256];
     int n = 0;
-    CHECK_OK(r2i2_seal_width_profile(loc, f, &c, 0, 1e-3, 4e-3, 0.25 * m->h_min, 8e-3, 256, s, w, &n));
+    CHECK_OK(r2i2_seal_width_profile(loc, f, R2I2_ON_NODES, &c, 0, 1e-3, 4e-3, 0.25 * m->h_min, 8e-3, 256, s, w, &n));
     CHECK(n == 23); /* (30 - 2 x 4) mm usable, 1 mm apart: 23 stations */
     for (int k = 0; k < n; ++k) {
       CHECK_ABS(w[k], a, 1e-9);
@@ -56,7 +56,7 @@ int main(void)
     /* a zero field: zero width */
     for (int i = 0; i < m->nnodes; ++i)
       f[i] = 0;
-    CHECK_OK(r2i2_seal_width_profile(loc, f, &c, 0, 1e-3, 4e-3, 0.25 * m->h_min, 8e-3, 256, s, w, &n));
+    CHECK_OK(r2i2_seal_width_profile(loc, f, R2I2_ON_NODES, &c, 0, 1e-3, 4e-3, 0.25 * m->h_min, 8e-3, 256, s, w, &n));
     CHECK(n == 23 && w[0] == 0.0);
     free(f);
   }
