@@ -16,7 +16,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define R2I2_CKPT_VERSION 4u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters; 4: the electrothermal state at its last sample */
+#define R2I2_CKPT_VERSION 4u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters;
+                              4: the electrothermal state at its last sample, the seal width's bonded and fused
+                              profiles beside the set one */
 
 typedef struct {
   unsigned char *p;
