@@ -16,8 +16,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define R2I2_CKPT_VERSION 4u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters;
-                              4: the electrothermal state at its last sample, the seal width's bonded and fused
+#define R2I2_CKPT_VERSION 5u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters;
+                              4: the electrothermal state at its last sample; 5: the seal width's bonded and fused
                               profiles beside the set one */
 
 typedef struct {
