@@ -69,7 +69,9 @@ if [ "$mode" = test ]; then
 fi
 
 if [ "$mode" = run ]; then
-  ./build/r2i2 run cases/bend-diamond-28x28
+  # the explicit stages' two OpenMP threads wait passively at their barriers: faster alone
+  # (docs/performance.md) and far faster beside other jobs
+  OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}" ./build/r2i2 run cases/bend-diamond-28x28
   echo "r2i2 setup: results are in cases/bend-diamond-28x28/results/ (open fields.xdmf in ParaView;"
   echo "            summary.json, run.log, resolved.yaml and mesh.png beside it)"
   exit 0

@@ -1,8 +1,11 @@
 # Every test sees the source tree and the r2i2 binary. Under ASan, fontconfig's
 # process-lifetime caches (reached through cairo's text) are reported as leaks; they are
-# fontconfig's, freed only by FcFini, so tests/lsan.supp names them.
+# fontconfig's, freed only by FcFini, so tests/lsan.supp names them. Tests run two at a
+# time on two cores, and the explicit solver's OpenMP team (the cases' threads: 2) spins
+# at its barriers while another test holds a core: 29 802 steps of the default chain took
+# 270 s beside three other jobs against 20 s alone. Passive waiting gives the core back.
 set(R2I2_TEST_ENV "R2I2_SOURCE_DIR=${PROJECT_SOURCE_DIR};R2I2_BINARY=$<TARGET_FILE:r2i2>"
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" "OMP_WAIT_POLICY=PASSIVE")
 
 # One small program per behaviour, labelled unit / verification / stability /
 # regression / cli. r2i2_test(NAME LABEL <label> SOURCES <files...> [ARGS ...])
