@@ -286,6 +286,66 @@ int r2i2_summary_load(r2i2_summary *s, const char *text)
   return 0;
 }
 
+/* The leaf at a dotted path (NULL when there is none or path names a group). */
+static const cJSON *leaf_at(const r2i2_summary *s, const char *path)
+{
+  if (!s || !path)
+    return NULL;
+  const cJSON *node = s->root;
+  char part[160];
+  for (const char *p = path; node;) {
+    size_t n = strcspn(p, ".");
+    if (n == 0 || n >= sizeof part)
+      return NULL;
+    memcpy(part, p, n);
+    part[n] = '\0';
+    node = cJSON_GetObjectItemCaseSensitive(node, part);
+    if (!p[n])
+      break;
+    p += n + 1;
+  }
+  return node && leaf_index(s, node) >= 0 ? node : NULL;
+}
+
+int r2i2_summary_get_number(const r2i2_summary *s, const char *path, double *v)
+{
+  const cJSON *x = leaf_at(s, path);
+  if (x && cJSON_IsObject(x))
+    x = cJSON_GetObjectItemCaseSensitive(x, "value");
+  if (x && cJSON_IsNull(x))
+    *v = NAN;
+  else if (x && cJSON_IsNumber(x))
+    *v = x->valuedouble;
+  else if (x && cJSON_IsBool(x))
+    *v = cJSON_IsTrue(x) ? 1.0 : 0.0;
+  else
+    return 0;
+  return 1;
+}
+
+int r2i2_summary_get_array(const r2i2_summary *s, const char *path, int nmax, double *v, int *n)
+{
+  const cJSON *x = leaf_at(s, path);
+  const cJSON *a = x && cJSON_IsObject(x) ? cJSON_GetObjectItemCaseSensitive(x, "value") : NULL;
+  if (!a || !cJSON_IsArray(a))
+    return 0;
+  int k = 0;
+  for (const cJSON *e = a->child; e; e = e->next, ++k)
+    if (k < nmax)
+      v[k] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+  *n = k;
+  return 1;
+}
+
+int r2i2_summary_get_string(const r2i2_summary *s, const char *path, const char **text)
+{
+  const cJSON *x = leaf_at(s, path);
+  if (!x || !cJSON_IsString(x))
+    return 0;
+  *text = x->valuestring;
+  return 1;
+}
+
 const char *r2i2_summary_cjson_version(void)
 {
   return cJSON_Version();

@@ -20,6 +20,15 @@ int r2i2_summary_write(const r2i2_summary *s, const char *file);
 int r2i2_summary_dump(const r2i2_summary *s, char **text);
 int r2i2_summary_load(r2i2_summary *s, const char *text);
 
+/* Looking a leaf up in a summary being written (what the physics recorded, for the
+ * scene's own results): each returns 1 when path holds a leaf of that type, 0 otherwise.
+ * A number is a {"value", "unit"} object (null reads NAN), a count, or a flag (0/1); an
+ * array is {"value": [...]}, *n its length and its first nmax values in v (null: NAN);
+ * a string stays owned by the summary (valid until that leaf is set again). */
+int r2i2_summary_get_number(const r2i2_summary *s, const char *path, double *v);
+int r2i2_summary_get_array(const r2i2_summary *s, const char *path, int nmax, double *v, int *n);
+int r2i2_summary_get_string(const r2i2_summary *s, const char *path, const char **text);
+
 /* Reading a summary back (studies collect the scalars of many runs). */
 typedef struct {
   char key[160];        /* dotted path */

@@ -64,6 +64,25 @@ int main(void)
   CHECK_FAILS(r2i2_summary_write(s, "no_such_dir/summary.json"), R2I2_IO,
               "no_such_dir/summary.json.tmp");
 
+  /* Leaves read back from the summary being written: the replaced value, null as NAN,
+   * counts and flags as numbers, arrays with their length, strings; groups and missing
+   * paths are not leaves. */
+  double v = 0, a[2] = {0, 0};
+  int n = 0;
+  const char *text0 = NULL;
+  CHECK(r2i2_summary_get_number(s, "stages.heat.duration", &v) == 1 && v == 3.75e-3);
+  CHECK(r2i2_summary_get_number(s, "stages.cool.min_temperature", &v) == 1 && isnan(v));
+  CHECK(r2i2_summary_get_number(s, "mesh.nodes", &v) == 1 && v == 123456789.0);
+  CHECK(r2i2_summary_get_number(s, "converged", &v) == 1 && v == 1.0);
+  CHECK(r2i2_summary_get_number(s, "stages.heat", &v) == 0);
+  CHECK(r2i2_summary_get_number(s, "stages.heat.power", &v) == 0);
+  CHECK(r2i2_summary_get_number(s, "case.name", &v) == 0);
+  CHECK(r2i2_summary_get_number(s, "stages.heat.duration.value", &v) == 0);
+  CHECK(r2i2_summary_get_array(s, "stages.heat.profile", 2, a, &n) == 1 && n == 3 && a[0] == 1.25 && isnan(a[1]));
+  CHECK(r2i2_summary_get_array(s, "stages.heat.duration", 2, a, &n) == 0);
+  CHECK(r2i2_summary_get_string(s, "case.name", &text0) == 1 && strcmp(text0, "pillow \"A\"") == 0);
+  CHECK(r2i2_summary_get_string(s, "mesh.nodes", &text0) == 0);
+
   CHECK_OK(r2i2_summary_write(s, file));
   r2i2_summary_destroy(&s);
   CHECK(s == NULL);
