@@ -2,9 +2,11 @@
  * empty), quoted when they hold a comma or a quote; values use %.10g (ten significant
  * digits, more than any result is known to). Each row is flushed so a long run can be
  * watched and an interrupted one keeps its rows. */
+#define _POSIX_C_SOURCE 200809L /* getline */
 #include "io/csv.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -173,4 +175,112 @@ int r2i2_csv_resume(r2i2_csv *csv, const char *from, long bytes)
 done:
   fclose(in);
   return rc;
+}
+
+/* The next cell of a line at *p (quotes undone in place), or NULL past the line's end;
+ * *p moves past the cell's comma. */
+static char *next_cell(char **p)
+{
+  char *c = *p;
+  if (!c)
+    return NULL;
+  char *out = c, *cell = c;
+  int quoted = *c == '"';
+  if (quoted)
+    ++c;
+  for (; *c; ++c) {
+    if (quoted && *c == '"' && c[1] == '"')
+      ++c; /* an escaped quote */
+    else if (quoted && *c == '"') {
+      quoted = 0;
+      continue;
+    } else if (!quoted && (*c == ',' || *c == '\n' || *c == '\r'))
+      break;
+    *out++ = *c;
+  }
+  *p = *c == ',' ? c + 1 : NULL;
+  *out = '\0';
+  return cell;
+}
+
+/* A header cell's name: the text before " [unit]". */
+static void strip_unit(char *cell)
+{
+  size_t n = strlen(cell);
+  if (n > 0 && cell[n - 1] == ']') {
+    char *b = strrchr(cell, '[');
+    if (b && b > cell && b[-1] == ' ')
+      b[-1] = '\0';
+  }
+}
+
+int r2i2_csv_read_columns(const char *path, int ncols, const char *const *names, r2i2_csv_columns *out)
+{
+  R2I2_CHECK(out && path && ncols > 0 && names, R2I2_INTERNAL, "r2i2_csv_read_columns: no file, columns or output");
+  memset(out, 0, sizeof *out);
+  FILE *fp = fopen(path, "r");
+  R2I2_CHECK(fp, R2I2_MISSING, "cannot read the CSV file '%s': %s", path, strerror(errno));
+  char *line = NULL;
+  size_t cap = 0;
+  int rc = 0, *at = NULL, ncells = 0, nrows = 0, caprows = 0;
+  double *v = NULL, *cells = NULL;
+  R2I2_CHECK_GOTO(rc, done, getline(&line, &cap, fp) > 0, R2I2_IO, "CSV file '%s' has no header line", path);
+  at = malloc((size_t)ncols * sizeof *at);
+  R2I2_CHECK_GOTO(rc, done, at, R2I2_MEMORY, "cannot read '%s'", path);
+  for (int j = 0; j < ncols; ++j)
+    at[j] = -1;
+  char *p = line;
+  for (char *cell; (cell = next_cell(&p)); ++ncells) {
+    strip_unit(cell);
+    for (int j = 0; j < ncols; ++j)
+      if (at[j] < 0 && strcmp(cell, names[j]) == 0)
+        at[j] = ncells;
+  }
+  for (int j = 0; j < ncols; ++j)
+    R2I2_CHECK_GOTO(rc, done, at[j] >= 0, R2I2_MISSING, "CSV file '%s' has no column '%s'", path, names[j]);
+  cells = malloc((size_t)ncells * sizeof *cells);
+  R2I2_CHECK_GOTO(rc, done, cells, R2I2_MEMORY, "cannot read '%s'", path);
+  while (getline(&line, &cap, fp) > 0) {
+    if (line[0] == '\n')
+      continue;
+    if (nrows == caprows) {
+      caprows = caprows ? 2 * caprows : 256;
+      double *g = realloc(v, (size_t)caprows * (size_t)ncols * sizeof *g);
+      R2I2_CHECK_GOTO(rc, done, g, R2I2_MEMORY, "cannot read %d rows of '%s'", caprows, path);
+      v = g;
+    }
+    int k = 0;
+    p = line;
+    for (char *cell; (cell = next_cell(&p)) && k < ncells; ++k) {
+      char *end;
+      cells[k] = strtod(cell, &end);
+      if (end == cell || *end)
+        cells[k] = NAN;
+    }
+    for (; k < ncells; ++k)
+      cells[k] = NAN;
+    for (int j = 0; j < ncols; ++j)
+      v[(size_t)nrows * ncols + j] = cells[at[j]];
+    ++nrows;
+  }
+  out->nrows = nrows;
+  out->ncols = ncols;
+  out->v = v;
+  v = NULL;
+done:
+  free(v);
+  free(cells);
+  free(at);
+  free(line);
+  fclose(fp);
+  return rc;
+}
+
+void r2i2_csv_columns_free(r2i2_csv_columns *c)
+{
+  if (!c)
+    return;
+  free(c->v);
+  c->v = NULL;
+  c->nrows = c->ncols = 0;
 }

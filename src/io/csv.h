@@ -17,4 +17,17 @@ int r2i2_csv_close(r2i2_csv **csv);
 int r2i2_csv_offset(r2i2_csv *csv, long *bytes);
 int r2i2_csv_resume(r2i2_csv *csv, const char *from, long bytes);
 
+/* A CSV file read back (the scene's figures from what the physics streamed): the named
+ * columns (header names without their " [unit]"), in the order asked, row by row; a cell
+ * that is not a number (a label, "nan", a row cut short) reads NAN. */
+typedef struct {
+  int nrows, ncols;
+  double *v;                  /* nrows x ncols, row-major */
+} r2i2_csv_columns;
+
+/* R2I2_MISSING when the file cannot be opened or has no column of one of the names (the
+ * message names it), R2I2_IO when it has no header line. */
+int r2i2_csv_read_columns(const char *path, int ncols, const char *const *names, r2i2_csv_columns *out);
+void r2i2_csv_columns_free(r2i2_csv_columns *c);
+
 #endif

@@ -1,4 +1,5 @@
 /* CSV time series: header "name [unit]", rows with %.10g, read back and compared. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,6 +52,33 @@ int main(void)
     CHECK(fgets(line, sizeof line, fp) && strcmp(line, "1.5,300.3333333\n") == 0);
     fclose(fp);
   }
+
+  /* Read back by name: columns in the order asked, units stripped from the header (a
+   * quoted one too), a label and a row cut short read NAN. */
+  const char *names3[] = {"time", "stage", "a,b"};
+  const char *units3[] = {"s", "", "W"};
+  CHECK_OK(r2i2_csv_open(file, 3, names3, units3, &csv));
+  CHECK_OK(r2i2_csv_row_label(csv, 1, "heat", (const double[]){0.25, 0, 2.385}));
+  CHECK_OK(r2i2_csv_row_label(csv, 1, "cool, then hold", (const double[]){0.5, 0, -1.5e-3}));
+  CHECK_OK(r2i2_csv_close(&csv));
+  fp = fopen(file, "a");
+  if (fp) {
+    fputs("0.75\n", fp);
+    fclose(fp);
+  }
+  r2i2_csv_columns cols = {0};
+  CHECK_OK(r2i2_csv_read_columns(file, 3, (const char *const[]){"a,b", "time", "stage"}, &cols));
+  CHECK(cols.nrows == 3 && cols.ncols == 3);
+  if (cols.nrows == 3) {
+    CHECK(cols.v[0] == 2.385 && cols.v[1] == 0.25 && isnan(cols.v[2]));
+    CHECK(cols.v[3] == -1.5e-3 && cols.v[4] == 0.5 && isnan(cols.v[5]));
+    CHECK(isnan(cols.v[6]) && cols.v[7] == 0.75 && isnan(cols.v[8]));
+  }
+  r2i2_csv_columns_free(&cols);
+  CHECK(cols.v == NULL && cols.nrows == 0);
+  CHECK_FAILS(r2i2_csv_read_columns(file, 1, (const char *const[]){"power"}, &cols), R2I2_MISSING,
+              "no column 'power'");
+  CHECK_FAILS(r2i2_csv_read_columns("no_such_dir/x.csv", 1, names, &cols), R2I2_MISSING, "no_such_dir/x.csv");
 
   CHECK_FAILS(r2i2_csv_open("no_such_dir/x.csv", 2, names, units, &csv), R2I2_IO,
               "no_such_dir/x.csv");
