@@ -31,6 +31,13 @@ typedef struct {
   double t_release_on;         /* power on while inflated (releasing) */
   double t_released;           /* no bonded point is left */
   int nbonded_peak;
+  /* the formations and releases before the present ones (repeated cycles), oldest first,
+   * three times a transition: power on, power off, set; power on, released, converged */
+  double *past_form, *past_rel;
+  int npast_form, npast_rel, cap_form, cap_rel;
+  /* per heater (layout order): the area of its trace, for the means over its seal */
+  int nheaters;
+  double *heater_area;
   /* the coupled release (solver.seal.mode cohesive, loaded, membrane running): the
    * membrane's pair damage decides (docs/scene.md, "The coupled release") */
   int coupled_release;         /* the last release ran in such a stage */
@@ -38,7 +45,89 @@ typedef struct {
   int rel_by_membrane, rel_by_peel; /* points released by the pair damage, by the peel rule */
   r2i2_seal_width *width;
   r2i2_csv *csv;
+  double *row;                 /* a seal.csv row */
 } seal_content;
+
+enum { SEAL_CSV_FIXED = 5, SEAL_CSV_PER_HEATER = 2 };
+
+/* seal.csv: the interface as a whole, then per heater the mean bond degree over its
+ * trace and the hottest interface temperature on it (the timeline's series). */
+static int open_csv(r2i2_scene *scene, seal_content *S)
+{
+  const r2i2_case *c = r2i2_scene_case(scene);
+  int ncols = SEAL_CSV_FIXED + SEAL_CSV_PER_HEATER * S->nheaters, rc = 0;
+  const char **names = calloc((size_t)ncols, sizeof *names), **units = calloc((size_t)ncols, sizeof *units);
+  char(*buf)[96] = calloc((size_t)ncols, sizeof *buf);
+  S->row = calloc((size_t)ncols, sizeof *S->row);
+  R2I2_CHECK_GOTO(rc, done, names && units && buf && S->row, R2I2_MEMORY, "cannot allocate the seal.csv header");
+  static const char *const fixed[SEAL_CSV_FIXED] = {"time", "bonded_area", "set_area", "max_degree",
+                                                    "min_set_temperature"};
+  static const char *const fixed_units[SEAL_CSV_FIXED] = {"s", "m^2", "m^2", "1", "K"};
+  static const char *const each[SEAL_CSV_PER_HEATER] = {"degree_mean", "temperature_max"};
+  static const char *const each_units[SEAL_CSV_PER_HEATER] = {"1", "K"};
+  int k = 0;
+  for (; k < SEAL_CSV_FIXED; ++k) {
+    names[k] = fixed[k];
+    units[k] = fixed_units[k];
+  }
+  for (int h = 0; h < S->nheaters; ++h)
+    for (int j = 0; j < SEAL_CSV_PER_HEATER; ++j, ++k) {
+      snprintf(buf[k], sizeof buf[k], "%s.%s", c->layout.heaters[h].name, each[j]);
+      names[k] = buf[k];
+      units[k] = each_units[j];
+    }
+  char path[1200];
+  rc = r2i2_csv_open(r2i2_scene_path(scene, "seal.csv", path, sizeof path), ncols, names, units, &S->csv);
+done:
+  free(names);
+  free(units);
+  free(buf);
+  return rc;
+}
+
+/* The seal.csv columns of each heater at interface temperature T: the area-weighted mean
+ * bond degree over its trace (either sheet) and the hottest node on it. */
+static void heater_columns(const r2i2_mesh *m, const seal_content *S, const double *T, double *out)
+{
+  for (int h = 0; h < S->nheaters; ++h) {
+    out[SEAL_CSV_PER_HEATER * h] = 0;
+    out[SEAL_CSV_PER_HEATER * h + 1] = -INFINITY;
+  }
+  for (int t = 0; t < m->ntri; ++t) {
+    const int *v = &m->tri[3 * t];
+    double d = (S->degree[v[0]] + S->degree[v[1]] + S->degree[v[2]]) / 3.0;
+    double tmax = fmax(T[v[0]], fmax(T[v[1]], T[v[2]]));
+    for (int side = 0; side < 2; ++side) {
+      int h = side ? m->heater_bottom[t] : m->heater_top[t];
+      if (h < 0 || h >= S->nheaters || (side && m->heater_top[t] == h))
+        continue; /* a trace on both sheets counts once */
+      out[SEAL_CSV_PER_HEATER * h] += S->tri_area[t] * d;
+      out[SEAL_CSV_PER_HEATER * h + 1] = fmax(out[SEAL_CSV_PER_HEATER * h + 1], tmax);
+    }
+  }
+  for (int h = 0; h < S->nheaters; ++h) {
+    out[SEAL_CSV_PER_HEATER * h] = S->heater_area[h] > 0 ? out[SEAL_CSV_PER_HEATER * h] / S->heater_area[h] : NAN;
+    if (isinf(out[SEAL_CSV_PER_HEATER * h + 1]))
+      out[SEAL_CSV_PER_HEATER * h + 1] = NAN;
+  }
+}
+
+/* Keep a finished formation or release (three times) before the next one begins. */
+static int keep_past(double **a, int *n, int *cap, double t0, double t1, double t2)
+{
+  if (*n == *cap) {
+    int c = *cap ? 2 * *cap : 8;
+    double *g = realloc(*a, 3 * (size_t)c * sizeof *g);
+    R2I2_CHECK(g, R2I2_MEMORY, "cannot keep %d seal transitions", c);
+    *a = g;
+    *cap = c;
+  }
+  double *p = &(*a)[3 * (size_t)(*n)++];
+  p[0] = t0;
+  p[1] = t1;
+  p[2] = t2;
+  return 0;
+}
 
 static int seal_setup(r2i2_scene *scene, void **content)
 {
@@ -52,11 +141,19 @@ static int seal_setup(r2i2_scene *scene, void **content)
   S->pt = calloc((size_t)m->nnodes, sizeof *S->pt);
   S->T_prev = malloc((size_t)m->nnodes * sizeof *S->T_prev);
   S->tri_area = malloc((size_t)m->ntri * sizeof *S->tri_area);
-  R2I2_CHECK(S->pt && S->T_prev && S->tri_area, R2I2_MEMORY, "cannot allocate seal states for %d nodes", m->nnodes);
+  S->nheaters = c->layout.nheaters;
+  S->heater_area = calloc((size_t)S->nheaters + 1, sizeof *S->heater_area);
+  R2I2_CHECK(S->pt && S->T_prev && S->tri_area && S->heater_area, R2I2_MEMORY,
+             "cannot allocate seal states for %d nodes", m->nnodes);
   for (int t = 0; t < m->ntri; ++t) {
     const int *v = &m->tri[3 * t];
     const double *p = &m->xy[2 * v[0]], *q = &m->xy[2 * v[1]], *r = &m->xy[2 * v[2]];
     S->tri_area[t] = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1]));
+    int top = m->heater_top[t], bot = m->heater_bottom[t];
+    if (top >= 0 && top < S->nheaters)
+      S->heater_area[top] += S->tri_area[t];
+    if (bot >= 0 && bot < S->nheaters && bot != top)
+      S->heater_area[bot] += S->tri_area[t];
   }
   r2i2_store *st = r2i2_scene_store(scene);
   R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_BOND_DEGREE, R2I2_ON_NODES, 1, &S->degree));
@@ -65,10 +162,7 @@ static int seal_setup(r2i2_scene *scene, void **content)
   R2I2_CALL(r2i2_store_publish(st, R2I2_FIELD_SEAL_SET, R2I2_ON_CELLS, 1, &S->seal_set));
   S->t_form_on = S->t_power_off = S->t_set = S->t_release_on = S->t_released = S->t_rel_converged = NAN;
   R2I2_CALL(r2i2_seal_width_create(c, m, &S->width));
-  char path[1200];
-  static const char *const names[] = {"time", "bonded_area", "set_area", "max_degree", "min_set_temperature"};
-  static const char *const units[] = {"s", "m^2", "m^2", "1", "K"};
-  R2I2_CALL(r2i2_csv_open(r2i2_scene_path(scene, "seal.csv", path, sizeof path), 5, names, units, &S->csv));
+  R2I2_CALL(open_csv(scene, S));
   r2i2_log_info(r2i2_scene_log(scene),
                 "seal: peel load G = %.4g J/m^2; a full bond holds it below %.1f K (%.1f degC)", S->par.load,
                 r2i2_bond_set_temperature(&S->par, 1.0), r2i2_bond_set_temperature(&S->par, 1.0) - 273.15);
@@ -164,10 +258,15 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   if (t0 == stage_start) {
     int on = any_drive(c, stage), before = stage > 0 && any_drive(c, stage - 1);
     if (on && !before && st->pressure < 0) { /* a new formation */
+      if (!isnan(S->t_form_on))
+        R2I2_CALL(keep_past(&S->past_form, &S->npast_form, &S->cap_form, S->t_form_on, S->t_power_off, S->t_set));
       S->t_form_on = t0;
       S->t_power_off = S->t_set = NAN;
     }
     if (on && !before && st->pressure > 0) { /* a new release */
+      if (!isnan(S->t_release_on))
+        R2I2_CALL(keep_past(&S->past_rel, &S->npast_rel, &S->cap_rel, S->t_release_on, S->t_released,
+                            S->t_rel_converged));
       S->t_release_on = t0;
       S->t_released = S->t_rel_converged = NAN;
       S->coupled_release = coupled_stage(scene, stage);
@@ -216,8 +315,13 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
   double max_degree = 0;
   for (int i = 0; i < S->n; ++i)
     max_degree = fmax(max_degree, S->degree[i]);
-  double row[5] = {t1, area_where(m, S->tri_area, S->degree, 0.5), area_where(m, S->tri_area, S->set_node, 0.5), max_degree,
-                   isinf(min_set_T) ? NAN : min_set_T};
+  double *row = S->row;
+  row[0] = t1;
+  row[1] = area_where(m, S->tri_area, S->degree, 0.5);
+  row[2] = area_where(m, S->tri_area, S->set_node, 0.5);
+  row[3] = max_degree;
+  row[4] = isinf(min_set_T) ? NAN : min_set_T;
+  heater_columns(m, S, T, row + SEAL_CSV_FIXED);
   R2I2_CALL(r2i2_csv_row(S->csv, row));
 
   *t_end = t1;
@@ -276,6 +380,28 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
   return 0;
 }
 
+/* Every formation or release of the run, oldest first (the kept ones, then the present
+ * one when it began): PREFIX.NAME[k] for the three times of each, s, null where that
+ * moment did not come. */
+static int write_history(r2i2_summary *sm, const char *prefix, const char *const name[3], const double *past,
+                         int npast, const double now[3])
+{
+  int n = npast + !isnan(now[0]), rc = 0;
+  double *v = malloc(((size_t)n + 1) * sizeof *v);
+  R2I2_CHECK(v, R2I2_MEMORY, "cannot write %d seal transitions", n);
+  for (int j = 0; j < 3 && rc == 0; ++j) {
+    for (int k = 0; k < npast; ++k)
+      v[k] = past[3 * k + j];
+    if (n > npast)
+      v[npast] = now[j];
+    char key[128];
+    snprintf(key, sizeof key, "%s.%s", prefix, name[j]);
+    rc = r2i2_summary_array(sm, key, n, v, "s");
+  }
+  free(v);
+  return rc;
+}
+
 static int seal_write(r2i2_scene *scene, void *content)
 {
   seal_content *S = content;
@@ -308,6 +434,11 @@ static int seal_write(r2i2_scene *scene, void *content)
                   "the released shape is relaxed by the next inflation stage (quasi-static, no physical time: its "
                   "stages.NAME.membrane.converged says whether it converged)"));
   }
+  R2I2_CALL(write_history(sm, "seal.formations", (const char *const[]){"power_on", "power_off", "set"},
+                          S->past_form, S->npast_form, (const double[]){S->t_form_on, S->t_power_off, S->t_set}));
+  R2I2_CALL(write_history(sm, "seal.releases", (const char *const[]){"power_on", "released", "converged"},
+                          S->past_rel, S->npast_rel,
+                          (const double[]){S->t_release_on, S->t_released, S->t_rel_converged}));
   R2I2_CALL(r2i2_seal_width_write(S->width, scene));
   return 0;
 }
@@ -320,6 +451,10 @@ static void seal_destroy(void **content)
   free(S->pt);
   free(S->T_prev);
   free(S->tri_area);
+  free(S->heater_area);
+  free(S->past_form);
+  free(S->past_rel);
+  free(S->row);
   r2i2_seal_width_destroy(&S->width);
   r2i2_csv_close(&S->csv);
   free(S);
@@ -342,8 +477,29 @@ static int seal_ckpt_write(r2i2_scene *scene, void *content, r2i2_ckpt_out *o)
                   S->t_release_on,  S->t_released,       S->nbonded_peak,  S->coupled_release,
                   S->t_rel_converged, S->rel_by_membrane, S->rel_by_peel};
   R2I2_CALL(r2i2_ckpt_put(o, v, sizeof v));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, S->npast_form));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, S->past_form, 3 * (size_t)S->npast_form));
+  R2I2_CALL(r2i2_ckpt_put_i64(o, S->npast_rel));
+  R2I2_CALL(r2i2_ckpt_put_doubles(o, S->past_rel, 3 * (size_t)S->npast_rel));
   R2I2_CALL(r2i2_ckpt_put_i64(o, off));
   return r2i2_seal_width_save(S->width, o);
+}
+
+/* The kept formations or releases of a checkpoint, into a fresh content's empty list. */
+static int read_past(r2i2_ckpt_in *in, double **a, int *n, int *cap, const char *what)
+{
+  int64_t k;
+  R2I2_CALL(r2i2_ckpt_get_i64(in, &k, what));
+  R2I2_CHECK(k >= 0 && (uint64_t)k <= (in->len - in->pos) / (3 * sizeof(double)), R2I2_CASE,
+             "checkpoint '%s': %lld entries in %s", in->file, (long long)k, what);
+  double none;
+  if (k == 0)
+    return r2i2_ckpt_get_doubles(in, &none, 0, what);
+  double *g = realloc(*a, 3 * (size_t)k * sizeof *g);
+  R2I2_CHECK(g, R2I2_MEMORY, "cannot read %lld seal transitions", (long long)k);
+  *a = g;
+  *n = *cap = (int)k;
+  return r2i2_ckpt_get_doubles(in, g, 3 * (size_t)k, what);
 }
 
 static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
@@ -368,6 +524,8 @@ static int seal_ckpt_read(r2i2_scene *scene, void *content, r2i2_ckpt_in *in)
   S->t_rel_converged = v[8];
   S->rel_by_membrane = (int)v[9];
   S->rel_by_peel = (int)v[10];
+  R2I2_CALL(read_past(in, &S->past_form, &S->npast_form, &S->cap_form, "the seal's formations"));
+  R2I2_CALL(read_past(in, &S->past_rel, &S->npast_rel, &S->cap_rel, "the seal's releases"));
   R2I2_CALL(r2i2_ckpt_get_i64(in, &off, "the seal CSV"));
   char from[1200];
   R2I2_CALL(r2i2_csv_resume(S->csv, r2i2_scene_restart_path(scene, "seal.csv", from, sizeof from), (long)off));
