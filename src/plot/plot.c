@@ -238,9 +238,10 @@ static void draw_minor_ticks(cairo_t *cr, const plot_rect *r, const plot_axis *a
   cairo_stroke(cr);
 }
 
-/* Frame, grid lines, tick marks, tick labels and axis labels. */
+/* Frame, grid lines, tick marks, tick labels and axis labels; the x tick labels only
+ * with xtick_labels (a stacked panel above another has none). */
 static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
-                      const char *xlabel, const char *ylabel, int grid)
+                      const char *xlabel, const char *ylabel, int grid, int xtick_labels)
 {
   char buf[64];
   cairo_set_line_width(cr, 1.0);
@@ -271,6 +272,8 @@ static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, cons
     cairo_move_to(cr, px, r->y0 + r->h);
     cairo_line_to(cr, px, r->y0 + r->h + 5);
     cairo_stroke(cr);
+    if (!xtick_labels)
+      continue;
     format_tick(ax, ax->ticks[i], buf, sizeof buf);
     draw_text(cr, px, r->y0 + r->h + 9, 0.5, 0.0, buf);
   }
@@ -430,7 +433,8 @@ static void legend_place(cairo_t *cr, plot_rect *r, const plot_axis *ax, const p
   b->y = r->y0;
 }
 
-static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i2_series *s)
+/* Series k's entry in palette colour colour0 + k. */
+static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i2_series *s, int colour0)
 {
   if (!b->show)
     return;
@@ -448,7 +452,7 @@ static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i
     if (!s[k].label || !s[k].label[0])
       continue;
     double ly = y + pad + row_i * row + row / 2 - 2;
-    set_palette(cr, k);
+    set_palette(cr, colour0 + k);
     cairo_set_line_width(cr, 2);
     cairo_move_to(cr, x + pad, ly);
     cairo_line_to(cr, x + pad + sample, ly);
@@ -494,8 +498,10 @@ static double gap_limit(const r2i2_series *s)
   return med > 0 ? 4 * med : INFINITY;
 }
 
-static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
-                        const plot_axis *ay, int k, const r2i2_series *s)
+/* Series s in palette colour k: its line (unless markers_only) and its markers (discs of
+ * radius marker_r when s->markers or markers_only). */
+static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay, int k,
+                        const r2i2_series *s, int markers_only, double marker_r)
 {
   set_palette(cr, k);
   cairo_set_line_width(cr, 2);
@@ -504,7 +510,7 @@ static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
   cairo_set_dash(cr, dash, k >= PLOT_PALETTE ? 2 : 0, 0); /* second round of colours dashed */
   int pen_down = 0;
   double gap = gap_limit(s);
-  for (int i = 0; i < s->n; ++i) {
+  for (int i = 0; i < s->n && !markers_only; ++i) {
     if (!point_usable(s->x[i], s->y[i], ax->log, ay->log)) {
       pen_down = 0;
       continue;
@@ -521,7 +527,7 @@ static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
   }
   cairo_stroke(cr);
   cairo_set_dash(cr, NULL, 0, 0);
-  if (!s->markers)
+  if (!s->markers && !markers_only)
     return;
   for (int i = 0; i < s->n; ++i) {
     if (!point_usable(s->x[i], s->y[i], ax->log, ay->log))
@@ -529,7 +535,7 @@ static void draw_series(cairo_t *cr, const plot_rect *r, const plot_axis *ax,
     double px = r->x0 + axis_fraction(ax, s->x[i]) * r->w;
     double py = r->y0 + r->h - axis_fraction(ay, s->y[i]) * r->h;
     cairo_new_sub_path(cr);
-    cairo_arc(cr, px, py, 3.0, 0, 2 * plot_pi);
+    cairo_arc(cr, px, py, marker_r, 0, 2 * plot_pi);
   }
   cairo_fill(cr);
 }
@@ -600,16 +606,466 @@ int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
   legend_box legend = {0, 0, 0, 0, 0};
   legend_place(cr, &r, &ax, &ay, nseries, series, &legend);
   draw_title(cr, width, o->title);
-  draw_axes(cr, &r, &ax, &ay, o->xlabel, o->ylabel, 1);
+  draw_axes(cr, &r, &ax, &ay, o->xlabel, o->ylabel, 1, 1);
   cairo_save(cr);
   cairo_rectangle(cr, r.x0 - 5, r.y0 - 5, r.w + 10, r.h + 10); /* whole markers at the frame */
   cairo_clip(cr);
   for (int k = 0; k < nseries; ++k)
-    draw_series(cr, &r, &ax, &ay, k, &series[k]);
+    draw_series(cr, &r, &ax, &ay, k, &series[k], 0, 3.0);
   cairo_restore(cr);
-  draw_legend(cr, &legend, nseries, series);
+  draw_legend(cr, &legend, nseries, series, 0);
   R2I2_CALL(finish_png(cr, surf, png_path));
   return 0;
+}
+
+/* ---------------------------------------------------------------- stacked panels */
+
+enum { STACK_MAX_PANELS = 8, STACK_LABEL_ROWS = 6 };
+
+static const double stack_span_row = 34, stack_band_row = 18, stack_gap = 14;
+
+/* Put each of n labels, extent [a[i], b[i]] in pixels, in the first row from `first` on
+ * where it keeps 8 px from every label already in that row: row[i], or -1 when none of
+ * the STACK_LABEL_ROWS rows has room (the label is left out). Returns the rows used. */
+static int pack_rows(int n, const double *a, const double *b, int first, int *row)
+{
+  int used = 0;
+  for (int i = 0; i < n; ++i) {
+    row[i] = -1;
+    if (isnan(a[i]))
+      continue;
+    for (int r = first; r < STACK_LABEL_ROWS && row[i] < 0; ++r) {
+      int clear = 1;
+      for (int j = 0; j < i && clear; ++j)
+        clear = row[j] != r || a[i] >= b[j] + 8 || a[j] >= b[i] + 8;
+      if (clear)
+        row[i] = r;
+    }
+    if (row[i] + 1 > used)
+      used = row[i] + 1;
+  }
+  return used;
+}
+
+/* A centred label of width w over [c - w/2, c + w/2], kept inside [lo, hi]. */
+static void clamp_label(double c, double w, double lo, double hi, double *a, double *b)
+{
+  *a = fmax(lo, fmin(c - w / 2, hi - w));
+  *b = *a + w;
+}
+
+/* The y axis of a panel: its data's range (or the fixed one), padded, 4 to 5 ticks. */
+static void panel_axis(const r2i2_plot_panel *p, plot_axis *ay)
+{
+  double lo = DBL_MAX, hi = -DBL_MAX;
+  int found = 0;
+  for (int k = 0; k < p->nseries; ++k)
+    for (int i = 0; i < p->series[k].n; ++i) {
+      double x = p->series[k].x[i], y = p->series[k].y[i];
+      if (!point_usable(x, y, 0, 0))
+        continue;
+      found = 1;
+      lo = fmin(lo, y);
+      hi = fmax(hi, y);
+    }
+  if (isfinite(p->level)) {
+    found = 1;
+    lo = fmin(lo, p->level);
+    hi = fmax(hi, p->level);
+  }
+  if (isfinite(p->ymin) && isfinite(p->ymax)) {
+    lo = p->ymin;
+    hi = p->ymax;
+    found = 1;
+  }
+  if (found && p->y_from_zero && lo > 0)
+    lo = 0;
+  usable_range(&lo, &hi, found, 0);
+  if (found)
+    pad_range(&lo, &hi);
+  int fixed = isfinite(p->ymin) && isfinite(p->ymax);
+  linear_axis(ay, lo, hi, 4, !fixed);
+}
+
+/* Samples of a panel's series inside a pixel box (points_in_box on every series). */
+static int panel_points_in_box(const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                               const r2i2_plot_panel *p, double bx, double by, double bw, double bh)
+{
+  return points_in_box(r, ax, ay, p->nseries, p->series, bx, by, bw, bh);
+}
+
+/* The dashed level line and its label, in the first of six places (above or below the
+ * line, right, left or middle) where the label hides no data and crosses none of the
+ * nmarks vertical lines at columns mark[]. */
+static void draw_level(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                       const r2i2_plot_panel *p, int nmarks, const double *mark)
+{
+  if (!isfinite(p->level))
+    return;
+  double py = round(r->y0 + r->h - axis_fraction(ay, p->level) * r->h) + 0.5;
+  static const double dash[] = {6, 4};
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_set_line_width(cr, 1.2);
+  cairo_set_dash(cr, dash, 2, 0);
+  cairo_move_to(cr, r->x0, py);
+  cairo_line_to(cr, r->x0 + r->w, py);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, NULL, 0, 0);
+  if (!p->level_label || !p->level_label[0])
+    return;
+  set_font(cr, 11, 0);
+  double w = text_width(cr, p->level_label), h = 12;
+  const double bx[3] = {r->x0 + r->w - w - 8, r->x0 + 8, r->x0 + (r->w - w) / 2};
+  const double by[2] = {py - h - 4, py + 4};
+  double x = bx[0], y = by[0];
+  for (int k = 0; k < 6; ++k) {
+    double cx = bx[k % 3], cy = by[k / 3];
+    if (cy < r->y0 + 2 || cy + h > r->y0 + r->h - 2)
+      continue;
+    int crossed = 0;
+    for (int m = 0; m < nmarks && !crossed; ++m)
+      crossed = mark[m] >= cx - 3 && mark[m] <= cx + w + 3;
+    if (!crossed && panel_points_in_box(r, ax, ay, p, cx - 3, cy - 3, w + 6, h + 6) == 0) {
+      x = cx;
+      y = cy;
+      break;
+    }
+  }
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  draw_text(cr, x, y, 0.0, 0.0, p->level_label);
+}
+
+/* Each point's value beside its marker: to the right when it fits inside the panel,
+ * else to the left, above the marker's centre. */
+static void draw_values(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                        const r2i2_plot_panel *p)
+{
+  if (!p->value_unit)
+    return;
+  set_font(cr, 11, 0);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  for (int k = 0; k < p->nseries; ++k)
+    for (int i = 0; i < p->series[k].n; ++i) {
+      double x = p->series[k].x[i], y = p->series[k].y[i];
+      if (!point_usable(x, y, 0, 0))
+        continue;
+      char buf[64];
+      snprintf(buf, sizeof buf, "%.*g%s", p->value_digits < 1 ? 1 : p->value_digits > 9 ? 9 : p->value_digits, y,
+               p->value_unit);
+      double px = r->x0 + axis_fraction(ax, x) * r->w, py = r->y0 + r->h - axis_fraction(ay, y) * r->h;
+      double w = text_width(cr, buf);
+      int right = px + 8 + w <= r->x0 + r->w - 2;
+      double ty = py - 8 < r->y0 + 12 ? py + 8 : py - 8; /* below the marker near the top */
+      draw_text(cr, right ? px + 8 : px - 8, ty, right ? 0.0 : 1.0, 0.5, buf);
+    }
+}
+
+/* The legend of a panel with labelled series: the first corner where it hides no data
+ * (top right, top left, bottom right, bottom left), else top right; never beside the
+ * panel, which would break the shared x axis. */
+static void panel_legend(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const plot_axis *ay,
+                         const r2i2_plot_panel *p, int colour0)
+{
+  legend_box b;
+  legend_size(cr, p->nseries, p->series, &b);
+  if (!b.show)
+    return;
+  const double cx[4] = {r->x0 + r->w - b.w - 10, r->x0 + 10, r->x0 + r->w - b.w - 10, r->x0 + 10};
+  const double cy[4] = {r->y0 + 10, r->y0 + 10, r->y0 + r->h - b.h - 10, r->y0 + r->h - b.h - 10};
+  b.x = cx[0];
+  b.y = cy[0];
+  for (int c = 0; c < 4; ++c)
+    if (panel_points_in_box(r, ax, ay, p, cx[c] - 4, cy[c] - 4, b.w + 8, b.h + 8) == 0) {
+      b.x = cx[c];
+      b.y = cy[c];
+      break;
+    }
+  draw_legend(cr, &b, p->nseries, p->series, colour0);
+}
+
+static int check_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npanels,
+                       const r2i2_plot_panel *panels)
+{
+  R2I2_CHECK(png_path && png_path[0], R2I2_INTERNAL, "r2i2_plot_stack: no file name");
+  R2I2_CHECK(o && npanels >= 1 && npanels <= STACK_MAX_PANELS && panels, R2I2_INTERNAL,
+             "figure '%s': %d panels, expected 1 to %d", png_path, npanels, STACK_MAX_PANELS);
+  R2I2_CHECK((o->nbands == 0 || o->bands) && o->nbands >= 0 && (o->nspans == 0 || o->spans) && o->nspans >= 0,
+             R2I2_INTERNAL, "figure '%s': %d bands, %d spans without data", png_path, o->nbands, o->nspans);
+  for (int p = 0; p < npanels; ++p) {
+    R2I2_CHECK(panels[p].nseries >= 0 && (panels[p].nseries == 0 || panels[p].series), R2I2_INTERNAL,
+               "figure '%s': panel %d has %d series but no data", png_path, p, panels[p].nseries);
+    for (int k = 0; k < panels[p].nseries; ++k)
+      R2I2_CHECK(panels[p].series[k].n >= 0 &&
+                     (panels[p].series[k].n == 0 || (panels[p].series[k].x && panels[p].series[k].y)),
+                 R2I2_INTERNAL, "figure '%s': panel %d, series %d has %d points but no x or y array", png_path, p,
+                 k, panels[p].series[k].n);
+  }
+  for (int i = 0; i < o->nbands; ++i)
+    R2I2_CHECK(isfinite(o->bands[i].x0) && isfinite(o->bands[i].x1) && o->bands[i].x1 >= o->bands[i].x0,
+               R2I2_INTERNAL, "figure '%s': band %d runs from %g to %g", png_path, i, o->bands[i].x0,
+               o->bands[i].x1);
+  for (int i = 0; i < o->nspans; ++i)
+    R2I2_CHECK(isfinite(o->spans[i].x0), R2I2_INTERNAL, "figure '%s': span %d has no start", png_path, i);
+  int width = o->width > 0 ? o->width : 1000, height = o->height > 0 ? o->height : 150 + 190 * npanels;
+  return check_size(png_path, width, height);
+}
+
+/* Pixel column of x in a panel column c (its x0 and w). */
+static double x_px(const plot_rect *c, const plot_axis *ax, double x)
+{
+  return c->x0 + axis_fraction(ax, x) * c->w;
+}
+
+/* The x range: the bands' (the run) and every point's. */
+static void stack_x_axis(const r2i2_plot_stack_opts *o, int npanels, const r2i2_plot_panel *panels, plot_axis *ax)
+{
+  double lo = DBL_MAX, hi = -DBL_MAX;
+  int found = 0;
+  for (int i = 0; i < o->nbands; ++i) {
+    lo = fmin(lo, o->bands[i].x0);
+    hi = fmax(hi, o->bands[i].x1);
+    found = 1;
+  }
+  int banded = found;
+  for (int p = 0; p < npanels; ++p)
+    for (int k = 0; k < panels[p].nseries; ++k)
+      for (int i = 0; i < panels[p].series[k].n; ++i)
+        if (point_usable(panels[p].series[k].x[i], panels[p].series[k].y[i], 0, 0)) {
+          lo = fmin(lo, panels[p].series[k].x[i]);
+          hi = fmax(hi, panels[p].series[k].x[i]);
+          found = 1;
+        }
+  usable_range(&lo, &hi, found, 0);
+  if (found && !banded)
+    pad_range(&lo, &hi);
+  linear_axis(ax, lo, hi, 9, !banded); /* banded: the frame is the run, no empty margin */
+}
+
+/* Shade the bands over a panel, alternating two greys from one band at least 3 px wide
+ * to the next; a narrower band is drawn over them 3 px wide and darker. */
+static void draw_bands(cairo_t *cr, const plot_rect *r, const plot_axis *ax, const r2i2_plot_stack_opts *o)
+{
+  cairo_save(cr);
+  cairo_rectangle(cr, r->x0, r->y0, r->w, r->h);
+  cairo_clip(cr);
+  for (int pass = 0, wide = 0; pass < 2; ++pass)
+    for (int i = 0; i < o->nbands; ++i) {
+      double a = r->x0 + axis_fraction(ax, o->bands[i].x0) * r->w;
+      double b = r->x0 + axis_fraction(ax, o->bands[i].x1) * r->w, g;
+      if ((b - a < 3) != pass)
+        continue;
+      if (pass) {
+        a = round(0.5 * (a + b) - 1.5); /* whole pixels: a crisp 3 px strip */
+        b = a + 3;
+        g = 0.74;
+      } else {
+        g = wide++ % 2 ? 0.905 : 0.955;
+      }
+      cairo_set_source_rgb(cr, g, g, g + 0.02);
+      cairo_rectangle(cr, a, r->y0, b - a, r->h);
+      cairo_fill(cr);
+    }
+  cairo_restore(cr);
+}
+
+int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npanels, const r2i2_plot_panel *panels)
+{
+  R2I2_CALL(check_stack(png_path, o, npanels, panels));
+  int width = o->width > 0 ? o->width : 1000, height = o->height > 0 ? o->height : 150 + 190 * npanels;
+  plot_axis ax, ay[STACK_MAX_PANELS];
+  stack_x_axis(o, npanels, panels, &ax);
+  for (int p = 0; p < npanels; ++p)
+    panel_axis(&panels[p], &ay[p]);
+  int nlab = o->nbands + o->nspans, rc = 0;
+  double *la = malloc(((size_t)nlab + 1) * sizeof *la), *lb = malloc(((size_t)nlab + 1) * sizeof *lb);
+  int *row = malloc(((size_t)nlab + 1) * sizeof *row);
+  double *marks = malloc((2 * (size_t)o->nspans + 1) * sizeof *marks);
+  cairo_surface_t *surf = NULL;
+  cairo_t *cr = NULL;
+  if (!la || !lb || !row || !marks) {
+    free(la);
+    free(lb);
+    free(row);
+    free(marks);
+    R2I2_FAIL(R2I2_MEMORY, "figure '%s': cannot allocate %d labels", png_path, nlab);
+  }
+  R2I2_CALL_GOTO(rc, done, start_png(png_path, width, height, &surf, &cr));
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+
+  /* the columns: the widest y tick label of any panel sets the left margin of all */
+  double wide = 0;
+  int ylabels = 0;
+  for (int p = 0; p < npanels; ++p) {
+    wide = fmax(wide, widest_tick(cr, &ay[p]));
+    ylabels |= panels[p].ylabel && panels[p].ylabel[0];
+  }
+  double left = 30 + wide + (ylabels ? 16 : 0), right = fmax(25, last_tick_half_width(cr, &ax) + 10);
+  const plot_rect cols = {left, 0, width - left - right, 0};
+  double x0 = cols.x0, w = cols.w;
+
+  /* the rows above the panels: spans (transitions) from the top, then the band labels,
+   * row 0 of which holds those that fit inside their band */
+  set_font(cr, 12, 0);
+  double *sa = la, *sb = lb, *ba = la + o->nspans, *bb = lb + o->nspans;
+  int *srow = row, *brow = row + o->nspans;
+  for (int i = 0; i < o->nspans; ++i) {
+    const r2i2_plot_span *sp = &o->spans[i];
+    double a = x_px(&cols, &ax, sp->x0), b = isfinite(sp->x1) ? x_px(&cols, &ax, sp->x1) : x0 + w;
+    double tw = sp->label ? text_width(cr, sp->label) : 0, la2, lb2;
+    clamp_label(0.5 * (a + b), tw, x0, x0 + w, &la2, &lb2);
+    sa[i] = fmin(a, la2);
+    sb[i] = fmax(b, lb2);
+  }
+  int span_rows = pack_rows(o->nspans, sa, sb, 0, srow);
+  int inside_any = 0;
+  for (int i = 0; i < o->nbands; ++i) {
+    const r2i2_plot_band *bd = &o->bands[i];
+    ba[i] = bb[i] = NAN;
+    if (!bd->label || !bd->label[0])
+      continue;
+    double a = x_px(&cols, &ax, bd->x0), b = x_px(&cols, &ax, bd->x1), tw = text_width(cr, bd->label);
+    if (tw + 8 <= b - a) { /* inside: row 0, nothing else goes there */
+      inside_any = 1;
+      continue;
+    }
+    clamp_label(0.5 * (a + b), tw, x0, x0 + w, &ba[i], &bb[i]);
+  }
+  int band_rows = pack_rows(o->nbands, ba, bb, 1, brow);
+  if (band_rows == 0 && inside_any)
+    band_rows = 1;
+  double top = (o->title && o->title[0] ? 48 : 16) + (o->subtitle && o->subtitle[0] ? 22 : 0);
+  double spans_y = top, bands_y = spans_y + span_rows * stack_span_row + (span_rows ? 4 : 0);
+  double panels_y = bands_y + band_rows * stack_band_row + 6, bottom = 62;
+  double ph = (height - panels_y - bottom - stack_gap * (npanels - 1)) / npanels;
+  R2I2_CHECK_GOTO(rc, done, ph >= 40, R2I2_USAGE, "figure '%s': %d x %d pixels leave %.0f px per panel, expected "
+                  "at least 40: make it taller", png_path, width, height, ph);
+
+  draw_title(cr, width, o->title);
+  if (o->subtitle && o->subtitle[0]) {
+    set_font(cr, 12, 0);
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    draw_text(cr, width / 2.0, top - 22, 0.5, 0.0, o->subtitle);
+  }
+  /* spans: a tick at the start, an arrow to the end (open: dashed to the frame), a
+   * diamond at the mark, the label above; dashed lines down through the panels */
+  for (int i = 0; i < o->nspans; ++i) {
+    if (srow[i] < 0)
+      continue;
+    const r2i2_plot_span *sp = &o->spans[i];
+    double y = spans_y + srow[i] * stack_span_row, ly = y + 24;
+    double a = x_px(&cols, &ax, sp->x0), b = isfinite(sp->x1) ? x_px(&cols, &ax, sp->x1) : x0 + w;
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    cairo_set_line_width(cr, 1.5);
+    cairo_move_to(cr, a, ly - 5);
+    cairo_line_to(cr, a, ly + 5);
+    cairo_stroke(cr);
+    static const double open_dash[] = {4, 3};
+    cairo_set_dash(cr, open_dash, isfinite(sp->x1) ? 0 : 2, 0);
+    cairo_move_to(cr, a, ly);
+    cairo_line_to(cr, isfinite(sp->x1) ? fmax(a, b - 6) : b, ly);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+    if (isfinite(sp->xm)) { /* under the arrowhead, which stays visible when they meet */
+      double m = x_px(&cols, &ax, sp->xm);
+      cairo_move_to(cr, m, ly - 5);
+      cairo_line_to(cr, m + 5, ly);
+      cairo_line_to(cr, m, ly + 5);
+      cairo_line_to(cr, m - 5, ly);
+      cairo_close_path(cr);
+      cairo_set_source_rgb(cr, 0.84, 0.15, 0.16);
+      cairo_fill(cr);
+    }
+    if (isfinite(sp->x1)) {
+      cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+      cairo_move_to(cr, b, ly);
+      cairo_line_to(cr, b - 8, ly - 4);
+      cairo_line_to(cr, b - 8, ly + 4);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
+    if (sp->label && sp->label[0]) {
+      double la2, lb2;
+      set_font(cr, 12, 0);
+      clamp_label(0.5 * (a + b), text_width(cr, sp->label), x0, x0 + w, &la2, &lb2);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_text(cr, la2, y + 8, 0.0, 0.5, sp->label);
+    }
+  }
+  /* band labels: inside their band on row 0, else above with a leader to the band */
+  set_font(cr, 12, 0);
+  for (int i = 0; i < o->nbands; ++i) {
+    const r2i2_plot_band *bd = &o->bands[i];
+    if (!bd->label || !bd->label[0])
+      continue;
+    double a = x_px(&cols, &ax, bd->x0), b = x_px(&cols, &ax, bd->x1), c = 0.5 * (a + b);
+    double base = panels_y - 6;
+    cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
+    if (isnan(ba[i])) {
+      draw_text(cr, c, base - stack_band_row / 2, 0.5, 0.5, bd->label);
+      continue;
+    }
+    if (brow[i] < 0)
+      continue;
+    double ty = base - (brow[i] + 0.5) * stack_band_row;
+    draw_text(cr, ba[i], ty, 0.0, 0.5, bd->label);
+    cairo_set_line_width(cr, 1);
+    cairo_move_to(cr, round(c) + 0.5, ty + 8); /* from under the text */
+    cairo_line_to(cr, round(c) + 0.5, panels_y);
+    cairo_stroke(cr);
+  }
+  /* the panels, with a dashed line down through each at every span's mark and end */
+  int nmarks = 0;
+  for (int i = 0; i < o->nspans; ++i) {
+    const double at[2] = {o->spans[i].xm, o->spans[i].x1};
+    for (int j = 0; j < 2; ++j)
+      if (isfinite(at[j]))
+        marks[nmarks++] = round(x_px(&cols, &ax, at[j])) + 0.5;
+  }
+  int colour0 = 0;
+  for (int p = 0; p < npanels; ++p) {
+    const r2i2_plot_panel *pn = &panels[p];
+    plot_rect r = {x0, panels_y + p * (ph + stack_gap), w, ph};
+    int last = p == npanels - 1;
+    draw_bands(cr, &r, &ax, o);
+    draw_axes(cr, &r, &ax, &ay[p], last ? o->xlabel : NULL, pn->ylabel, 1, last);
+    cairo_save(cr);
+    cairo_rectangle(cr, r.x0, r.y0, r.w, r.h);
+    cairo_clip(cr);
+    draw_level(cr, &r, &ax, &ay[p], pn, nmarks, marks);
+    static const double mark_dash[] = {3, 3};
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    cairo_set_line_width(cr, 1);
+    cairo_set_dash(cr, mark_dash, 2, 0);
+    for (int i = 0; i < nmarks; ++i) {
+      cairo_move_to(cr, marks[i], r.y0);
+      cairo_line_to(cr, marks[i], r.y0 + r.h);
+    }
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+    cairo_restore(cr);
+    cairo_save(cr);
+    cairo_rectangle(cr, r.x0 - 6, r.y0 - 6, r.w + 12, r.h + 12); /* whole markers at the frame */
+    cairo_clip(cr);
+    for (int k = 0; k < pn->nseries; ++k)
+      draw_series(cr, &r, &ax, &ay[p], colour0 + k, &pn->series[k], pn->markers_only, pn->markers_only ? 4.5 : 3.0);
+    cairo_restore(cr);
+    draw_values(cr, &r, &ax, &ay[p], pn);
+    panel_legend(cr, &r, &ax, &ay[p], pn, colour0);
+    colour0 += pn->nseries;
+  }
+  rc = finish_png(cr, surf, png_path); /* releases both, written or not */
+  cr = NULL;
+  surf = NULL;
+done:
+  if (cr)
+    cairo_destroy(cr);
+  if (surf)
+    cairo_surface_destroy(surf);
+  free(la);
+  free(lb);
+  free(row);
+  free(marks);
+  return rc;
 }
 
 /* ---------------------------------------------------------------- mesh plots */
@@ -754,7 +1210,7 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
   r.y0 += (ah - r.h) / 2;
 
   draw_title(cr, width, title);
-  draw_axes(cr, &r, &ax, &ay, "x [mm]", "y [mm]", 0);
+  draw_axes(cr, &r, &ax, &ay, "x [mm]", "y [mm]", 0, 1);
   cairo_save(cr);
   cairo_rectangle(cr, r.x0, r.y0, r.w, r.h);
   cairo_clip(cr);

@@ -1,5 +1,5 @@
-/* r2i2 — PNG figures with cairo: line plots with labelled axes and units, and mesh
- * previews coloured by region. */
+/* r2i2 — PNG figures with cairo: line plots with labelled axes and units, stacked panels
+ * on one time axis, and mesh previews coloured by region. */
 #ifndef R2I2_PLOT_PLOT_H
 #define R2I2_PLOT_PLOT_H
 
@@ -28,6 +28,51 @@ typedef struct {
 
 int r2i2_plot_lines(const char *png_path, const r2i2_plot_opts *o, int nseries,
                     const r2i2_series *series);
+
+/* Stacked panels sharing one x axis (a run's timeline): each panel its own y axis and
+ * series; bands shade stretches of x across every panel and are labelled above them;
+ * spans are intervals marked above the bands (an arrow from x0 to x1, a diamond at xm)
+ * with a dashed line down through the panels at xm and x1. */
+typedef struct {
+  double x0, x1;
+  const char *label;   /* written inside the band when it fits, else above it with a leader */
+} r2i2_plot_band;
+
+typedef struct {
+  double x0, xm, x1;   /* start, a mark inside (NAN: none), end (NAN: open to the right) */
+  const char *label;
+} r2i2_plot_span;
+
+typedef struct {
+  const char *ylabel;  /* with unit */
+  int nseries;
+  const r2i2_series *series;
+  double ymin, ymax;   /* a fixed range, padded like the data's (NAN: the data's) */
+  int y_from_zero;
+  int markers_only;    /* the series' points as discs, no line (values at separate times) */
+  double level;        /* a dashed reference line (NAN: none), labelled level_label */
+  const char *level_label;
+  const char *value_unit; /* each point's y written beside it to value_digits significant
+                           * digits, this unit after it ("" for none; NULL: no values) */
+  int value_digits;
+} r2i2_plot_panel;
+
+typedef struct {
+  const char *title;
+  const char *subtitle; /* a line under the title (NULL: none), e.g. what the span marks mean */
+  const char *xlabel;  /* under the bottom panel, with unit */
+  int width, height;   /* pixels; 0 for 1000 x (150 + 190 per panel) */
+  int nbands;
+  const r2i2_plot_band *bands;
+  int nspans;
+  const r2i2_plot_span *spans;
+} r2i2_plot_stack_opts;
+
+/* Series colours run on from panel to panel (the first panel's first series is palette
+ * colour 0, the next series colour 1, ...). A band narrower than 3 px is drawn 3 px wide
+ * in a darker shade so that it stays visible. */
+int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npanels,
+                    const r2i2_plot_panel *panels);
 
 /* Triangles filled by a class per triangle (colour from a fixed palette, legend from
  * class_names), edges drawn when draw_edges; marked segments drawn thick (2*nseg node
