@@ -243,6 +243,25 @@ static void cells_set(const r2i2_mesh *m, seal_content *S)
   }
 }
 
+/* A seal.csv row of the present state at time t and interface temperature T. */
+static int write_row(const r2i2_mesh *m, seal_content *S, const double *T, double t)
+{
+  double min_set_T = INFINITY, max_degree = 0;
+  for (int i = 0; i < S->n; ++i) {
+    max_degree = fmax(max_degree, S->degree[i]);
+    if (S->pt[i].degree >= 0.5 && !S->pt[i].set)
+      min_set_T = fmin(min_set_T, T[i]);
+  }
+  double *row = S->row;
+  row[0] = t;
+  row[1] = area_where(m, S->tri_area, S->degree, 0.5);
+  row[2] = area_where(m, S->tri_area, S->set_node, 0.5);
+  row[3] = max_degree;
+  row[4] = isinf(min_set_T) ? NAN : min_set_T;
+  heater_columns(m, S, T, row + SEAL_CSV_FIXED);
+  return r2i2_csv_row(S->csv, row);
+}
+
 static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, double t1, double *t_end)
 {
   seal_content *S = content;
@@ -287,7 +306,6 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
                           ? r2i2_store_get(store, R2I2_FIELD_COHESIVE_DAMAGE, R2I2_ON_NODES, 1) : NULL;
   double dt = t1 - t0;
   int nbonded = 0, nset = 0, nreleased = 0, npair = 0, nrel_mem = 0, nrel_peel = 0;
-  double min_set_T = INFINITY;
   for (int i = 0; i < S->n; ++i) {
     r2i2_bond_point *p = &S->pt[i];
     int was_set = p->set;
@@ -305,24 +323,12 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
     publish_point(S, i, T[i]);
     nbonded += p->degree >= 0.5;
     nset += p->degree >= 0.5 && p->set;
-    if (p->degree >= 0.5 && !p->set)
-      min_set_T = fmin(min_set_T, T[i]);
   }
   memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
   cells_set(m, S);
   if (nbonded > S->nbonded_peak)
     S->nbonded_peak = nbonded;
-  double max_degree = 0;
-  for (int i = 0; i < S->n; ++i)
-    max_degree = fmax(max_degree, S->degree[i]);
-  double *row = S->row;
-  row[0] = t1;
-  row[1] = area_where(m, S->tri_area, S->degree, 0.5);
-  row[2] = area_where(m, S->tri_area, S->set_node, 0.5);
-  row[3] = max_degree;
-  row[4] = isinf(min_set_T) ? NAN : min_set_T;
-  heater_columns(m, S, T, row + SEAL_CSV_FIXED);
-  R2I2_CALL(r2i2_csv_row(S->csv, row));
+  R2I2_CALL(write_row(m, S, T, t1));
 
   *t_end = t1;
   int all_set = nbonded > 0 && nset == nbonded;
@@ -363,6 +369,8 @@ static int seal_stage_end(r2i2_scene *scene, void *content, int stage, double t)
       nbonded += p->degree >= 0.5;
     }
     cells_set(r2i2_scene_mesh(scene), S);
+    if (nrel > 0 && T) /* the caught-up state, so that seal.csv ends where the seal does */
+      R2I2_CALL(write_row(r2i2_scene_mesh(scene), S, T, t));
     S->rel_by_membrane += nrel;
     if (nrel > 0 && nbonded == 0 && isnan(S->t_released))
       note_released(scene, S, t);
