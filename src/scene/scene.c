@@ -19,6 +19,7 @@
 #include "scene/checkpoint.h"
 #include "scene/meshcache.h"
 #include "scene/progress.h"
+#include "scene/transitions.h"
 
 struct r2i2_scene {
   const r2i2_case *c;
@@ -845,6 +846,7 @@ static int run_stages(r2i2_scene *s, const r2i2_run_opts *o, r2i2_run_report *re
   for (int k = 0; k < R2I2_PHYS_COUNT; ++k)
     if (s->built[k] && table[k].ops->write)
       R2I2_CALL(table[k].ops->write(s, s->content[k]));
+  R2I2_CALL(r2i2_transitions_write(s)); /* from what the physics have just written */
   /* which physics were built, and the wall time each took (setup and advance) */
   for (int k = 0; k < R2I2_PHYS_COUNT; ++k) {
     char key[128];
