@@ -293,7 +293,11 @@ static int seal_advance(r2i2_scene *scene, void *content, int stage, double t0, 
     }
     if (!on && before && isnan(S->t_power_off) && !isnan(S->t_form_on))
       S->t_power_off = t0;
-    if (!S->have_T) {
+    /* the step from the last temperature the seal saw: after a stage it did not run in
+     * that one is stale (the end of a release, hundreds of kelvin above a cooled
+     * laminate, healed the pressed sheets of the next formation within its first step),
+     * so the stage's first step is taken at the present temperature */
+    if (!S->have_T || (stage > 0 && !r2i2_scene_runs(scene, stage - 1, R2I2_PHYS_SEAL))) {
       memcpy(S->T_prev, T, (size_t)S->n * sizeof *T);
       S->have_T = 1;
     }
