@@ -816,6 +816,12 @@ static double x_px(const plot_rect *c, const plot_axis *ax, double x)
   return c->x0 + axis_fraction(ax, x) * c->w;
 }
 
+/* The pixel column where a span's line ends: its end, else its mark, else the right edge. */
+static double span_end(const plot_rect *c, const plot_axis *ax, const r2i2_plot_span *sp)
+{
+  return isfinite(sp->x1) ? x_px(c, ax, sp->x1) : isfinite(sp->xm) ? x_px(c, ax, sp->xm) : c->x0 + c->w;
+}
+
 /* The x range: the bands' (the run) and every point's. */
 static void stack_x_axis(const r2i2_plot_stack_opts *o, int npanels, const r2i2_plot_panel *panels, plot_axis *ax)
 {
@@ -910,7 +916,7 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
   int *srow = row, *brow = row + o->nspans;
   for (int i = 0; i < o->nspans; ++i) {
     const r2i2_plot_span *sp = &o->spans[i];
-    double a = x_px(&cols, &ax, sp->x0), b = isfinite(sp->x1) ? x_px(&cols, &ax, sp->x1) : x0 + w;
+    double a = x_px(&cols, &ax, sp->x0), b = span_end(&cols, &ax, sp);
     double tw = sp->label ? text_width(cr, sp->label) : 0, la2, lb2;
     clamp_label(0.5 * (a + b), tw, x0, x0 + w, &la2, &lb2);
     sa[i] = fmin(a, la2);
@@ -953,14 +959,15 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
       continue;
     const r2i2_plot_span *sp = &o->spans[i];
     double y = spans_y + srow[i] * stack_span_row, ly = y + 24;
-    double a = x_px(&cols, &ax, sp->x0), b = isfinite(sp->x1) ? x_px(&cols, &ax, sp->x1) : x0 + w;
+    double a = x_px(&cols, &ax, sp->x0), b = span_end(&cols, &ax, sp);
+    int open = !isfinite(sp->x1) && !isfinite(sp->xm);
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
     cairo_set_line_width(cr, 1.5);
     cairo_move_to(cr, a, ly - 5);
     cairo_line_to(cr, a, ly + 5);
     cairo_stroke(cr);
     static const double open_dash[] = {4, 3};
-    cairo_set_dash(cr, open_dash, isfinite(sp->x1) ? 0 : 2, 0);
+    cairo_set_dash(cr, open_dash, open ? 2 : 0, 0);
     cairo_move_to(cr, a, ly);
     cairo_line_to(cr, isfinite(sp->x1) ? fmax(a, b - 6) : b, ly);
     cairo_stroke(cr);

@@ -39,7 +39,9 @@ typedef struct {
 } r2i2_plot_band;
 
 typedef struct {
-  double x0, xm, x1;   /* start, a mark inside (NAN: none), end (NAN: open to the right) */
+  double x0, xm, x1;   /* start, a mark inside and the end (arrowhead); without an end the
+                        * span stops at its mark, without either it runs dashed to the
+                        * right edge (NAN: none) */
   const char *label;
 } r2i2_plot_span;
 
