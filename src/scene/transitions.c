@@ -244,7 +244,11 @@ static void settling_criterion(r2i2_scene *s, const stage_span *sp, const transi
   else
     snprintf(span, sizeof span, "the stage's %.4g ms on the clock are that %s, not seconds of real motion", 1e3 * dt,
              strcmp(method, "explicit") ? "load ramp's length" : "relaxation's pseudo-time");
-  snprintf(buf, n, "%s%s. %s; %s.", rest, cert, pseudo, span);
+  const char *bound = c->stages[t->settle_stage].until == R2I2_UNTIL_CONVERGED
+                          ? ""
+                          : " (it ran for its duration, not until: converged, so the shape had come to rest by then "
+                            "at the latest)";
+  snprintf(buf, n, "%s%s. %s%s; %s.", rest, cert, pseudo, bound, span);
 }
 
 /* ---------------------------------------------------------------- summary.json */

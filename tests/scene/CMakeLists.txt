@@ -12,3 +12,6 @@ r2i2_script_test(test_scene_coupled_release LABEL regression TIMEOUT 200
 # the mesh cache of sweeps and studies: one meshing per layout, the same bits, damaged files missed
 r2i2_script_test(test_scene_mesh_cache LABEL regression TIMEOUT 300
   COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_cache.py)
+# transition times and the timeline figure on the default chain, coarse (cases/bend-diamond-28x28)
+r2i2_script_test(test_scene_transitions LABEL regression TIMEOUT 300
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_transitions.py)
