@@ -242,8 +242,10 @@ static void settling_criterion(r2i2_scene *s, const stage_span *sp, const transi
     snprintf(span, sizeof span, "the stage's %.4g s are the macro-steps of the physics it couples; each "
              "relaxation's own pseudo-time is not on the clock", dt);
   else
-    snprintf(span, sizeof span, "the stage's %.4g ms on the clock are that %s, not seconds of real motion", 1e3 * dt,
-             strcmp(method, "explicit") ? "load ramp's length" : "relaxation's pseudo-time");
+    snprintf(span, sizeof span, "the stage's %.4g ms on the clock are %s, not seconds of real motion", 1e3 * dt,
+             !strcmp(method, "quasistatic") ? "Newton's load ramp (solver.membrane.ramp_time)"
+             : !strcmp(method, "explicit") ? "the relaxation's pseudo-time"
+                                           : "the explicit relaxation's pseudo-time up to the hand-off");
   const char *bound = c->stages[t->settle_stage].until == R2I2_UNTIL_CONVERGED
                           ? ""
                           : " (it ran for its duration, not until: converged, so the shape had come to rest by then "
