@@ -888,13 +888,8 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
   double *marks = malloc((2 * (size_t)o->nspans + 1) * sizeof *marks);
   cairo_surface_t *surf = NULL;
   cairo_t *cr = NULL;
-  if (!la || !lb || !row || !marks) {
-    free(la);
-    free(lb);
-    free(row);
-    free(marks);
-    R2I2_FAIL(R2I2_MEMORY, "figure '%s': cannot allocate %d labels", png_path, nlab);
-  }
+  R2I2_CHECK_GOTO(rc, done, la && lb && row && marks, R2I2_MEMORY, "figure '%s': cannot allocate %d labels", png_path,
+                  nlab);
   R2I2_CALL_GOTO(rc, done, start_png(png_path, width, height, &surf, &cr));
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
 
@@ -952,8 +947,9 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
     draw_text(cr, width / 2.0, top - 22, 0.5, 0.0, o->subtitle);
   }
-  /* spans: a tick at the start, an arrow to the end (open: dashed to the frame), a
-   * diamond at the mark, the label above; dashed lines down through the panels */
+  /* spans: a tick at the start, a line to the end with an arrowhead (to the mark when
+   * there is no end, dashed to the frame when there is neither), a diamond at the mark,
+   * the label above */
   for (int i = 0; i < o->nspans; ++i) {
     if (srow[i] < 0)
       continue;

@@ -422,7 +422,7 @@ static int write_timeline(r2i2_scene *s, const stage_span *sp, const transition 
                                        (const double[]){-273.15, 0.0}, &tl.sl_t, &tl.sl_v, &tl.sl_n));
   r2i2_plot_panel panel[TL_PANELS];
   int np = 0, k = 0;
-  const char *named = nh > 1 ? "" : NULL; /* heater names label the series only when there are several */
+  const int named = nh > 1; /* heater names label the series only when there are several */
   if (tl.et_n > 0) {
     for (int h = 0; h < nh; ++h)
       tl.series[k + h] = (r2i2_series){tl.et_n, tl.et_t, tl.et_v + (size_t)h * tl.et_n,
