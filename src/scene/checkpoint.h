@@ -16,7 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define R2I2_CKPT_VERSION 3u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters */
+#define R2I2_CKPT_VERSION 4u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters; 4: every formation and release of the seal */
 
 typedef struct {
   unsigned char *p;
