@@ -16,9 +16,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define R2I2_CKPT_VERSION 5u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters;
+#define R2I2_CKPT_VERSION 6u /* 2: membrane load increment in the state; 3: release times, membrane rebuild counters;
                               4: the electrothermal state at its last sample; 5: the seal width's bonded and fused
-                              profiles beside the set one */
+                              profiles beside the set one; 6: every formation and release of the seal */
 
 typedef struct {
   unsigned char *p;
