@@ -238,7 +238,12 @@ static void settling_criterion(r2i2_scene *s, const stage_span *sp, const transi
     snprintf(cert, sizeof cert, "; stability certificate: %s", stable == 1.0 ? "a stable minimum (the Hessian "
              "factors as LL^T)" : "NOT a stable minimum (the Hessian does not factor as LL^T)");
   double dt = sp[t->settle_stage].end - sp[t->settle_stage].start;
-  if (r2i2_scene_coupled(s, t->settle_stage, R2I2_PHYS_MEMBRANE))
+  double fill = stage_number(sm, name, "membrane.fill.time");
+  if (isfinite(fill)) /* a stage fed through its supply's tube lasts the fill: real time */
+    snprintf(span, sizeof span, "the stage's %.4g s on the clock are the chamber's fill through the supply's tube "
+             "to 0.99 of its pressure (stages.%s.membrane.fill), real time; only the sheets' own motion is not on it",
+             dt, name);
+  else if (r2i2_scene_coupled(s, t->settle_stage, R2I2_PHYS_MEMBRANE))
     snprintf(span, sizeof span, "the stage's %.4g s are the macro-steps of the physics it couples; each "
              "relaxation's own pseudo-time is not on the clock", dt);
   else

@@ -42,6 +42,11 @@ check(abs(dur - t1) < 1e-9 * (1 + t1), "the stage lasts as long as the fill")
 check(val(m1["fill"]["reynolds_max"]) < 2300 and "not laminar" not in out1, "the 1 mm bore's flow is laminar")
 check(abs(val(m1["fill"]["pressure_end"]) - 0.99 * 15000) < 1e-6, "the fill ends at 0.99 of the supply's pressure")
 
+tr = s1["transitions"]["formation_1"]
+check("fill through the supply's tube" in tr["settling_criterion"] and
+      abs(val(tr["settled_time"]) - val(s1["stages"]["inflate"]["end"])) < 1e-9,
+      "the formation's shape settles when the fill ends, and its criterion says so")
+
 s2, out2 = run("0.5 mm")
 m2 = s2["stages"]["inflate"]["membrane"]
 t2 = val(m2["fill"]["time"])
