@@ -33,21 +33,12 @@ static double cross_norm(const double *a, const double *b)
   return sqrt(dot(c, c));
 }
 
-int r2i2_mem_gaussian_curvature(int nnodes, int ntri, const int *tri, const double *x, double *K,
-                                r2i2_curvature_stats *st)
+int r2i2_mem_boundary_nodes(int nnodes, int ntri, const int *tri, unsigned char *bnd)
 {
   size_t ne = 3 * (size_t)ntri;
   edge *ed = malloc((ne + 1) * sizeof *ed);
-  double *angle = calloc((size_t)nnodes + 1, sizeof *angle), *area = calloc((size_t)nnodes + 1, sizeof *area);
-  unsigned char *bnd = calloc((size_t)nnodes + 1, 1), *used = calloc((size_t)nnodes + 1, 1);
-  if (!ed || !angle || !area || !bnd || !used) {
-    free(ed);
-    free(angle);
-    free(area);
-    free(bnd);
-    free(used);
-    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the curvature of %d nodes", nnodes);
-  }
+  R2I2_CHECK(ed, R2I2_MEMORY, "cannot allocate the %zu edges of %d triangles", ne, ntri);
+  memset(bnd, 0, (size_t)nnodes);
   for (int t = 0; t < ntri; ++t)
     for (int i = 0; i < 3; ++i) {
       int a = tri[3 * t + i], b = tri[3 * t + (i + 1) % 3];
@@ -63,6 +54,21 @@ int r2i2_mem_gaussian_curvature(int nnodes, int ntri, const int *tri, const doub
     i = j;
   }
   free(ed);
+  return 0;
+}
+
+int r2i2_mem_gaussian_curvature(int nnodes, int ntri, const int *tri, const double *x, double *K,
+                                r2i2_curvature_stats *st)
+{
+  double *angle = calloc((size_t)nnodes + 1, sizeof *angle), *area = calloc((size_t)nnodes + 1, sizeof *area);
+  unsigned char *bnd = calloc((size_t)nnodes + 1, 1), *used = calloc((size_t)nnodes + 1, 1);
+  if (!angle || !area || !bnd || !used || r2i2_mem_boundary_nodes(nnodes, ntri, tri, bnd) < 0) {
+    free(angle);
+    free(area);
+    free(bnd);
+    free(used);
+    R2I2_FAIL(R2I2_MEMORY, "cannot allocate the curvature of %d nodes", nnodes);
+  }
   /* angles and mixed areas (Meyer et al. 2003, Fig. 4) */
   for (int t = 0; t < ntri; ++t) {
     const int *v = &tri[3 * t];

@@ -23,4 +23,8 @@ typedef struct {
 int r2i2_mem_gaussian_curvature(int nnodes, int ntri, const int *tri, const double *x, double *K,
                                 r2i2_curvature_stats *st);
 
+/* bnd[nnodes]: 1 at the nodes on an edge used by one triangle (the boundary nodes
+ * above), else 0. Returns 0 or R2I2_MEMORY. */
+int r2i2_mem_boundary_nodes(int nnodes, int ntri, const int *tri, unsigned char *bnd);
+
 #endif
