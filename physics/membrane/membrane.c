@@ -14,6 +14,7 @@
 #include "mesh/locate.h"
 #include "physics/membrane/chambers.h"
 #include "physics/membrane/curvature.h"
+#include "physics/membrane/figure.h"
 #include "physics/membrane/measures.h"
 #include "physics/membrane/fill.h"
 #include "physics/membrane/newton.h"
@@ -1214,6 +1215,7 @@ static int membrane_advance(r2i2_scene *scene, void *content, int st, double t0,
   if (*t_end >= t1 || s.converged) {
     R2I2_CALL(write_fields(scene, mb, *t_end));
     R2I2_CALL(stage_summary(scene, mb, stage->name, wall));
+    R2I2_CALL(r2i2_mem_shape_figure(scene, stage, mb->m, mb->mid, mb->curv));
   }
   return event;
 }
