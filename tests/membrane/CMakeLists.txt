@@ -71,3 +71,7 @@ if(NOT R2I2_SANITIZE)
   r2i2_script_test(test_membrane_converged_quasistatic LABEL regression TIMEOUT 1200
     COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_converged_quasistatic.py)
 endif()
+# the inflated shape's figure on the converged 28x28 case's coarse mesh (three runs of a few
+# seconds each)
+r2i2_script_test(test_membrane_shape_figure LABEL regression TIMEOUT 600
+  COMMAND ${R2I2_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shape_figure.py)
