@@ -7,7 +7,10 @@
  *   u = e x r = (-sin theta sin phi, sin theta cos phi, cos theta).
  * The picture's layout is arithmetic on the image size alone (bands for the titles, the
  * colour bar, the scale bar and the triad; text scaled with the image), so that
- * r2i2_plot_surface_pixel places a point exactly where the figure draws it. */
+ * r2i2_plot_surface_pixel places a point exactly where the figure draws it.
+ *
+ * With plot.c (line and mesh figures, the same fonts and white ground) this is where r2i2
+ * calls cairo; the text and PNG helpers below follow plot.c's. */
 #include "plot/surface.h"
 
 #include <cairo.h>
