@@ -8,6 +8,7 @@
  * Mesh plots: triangles filled by class, optional edges, thick marked segments, legend
  * to the right, axes in mm with equal scales on x and y. */
 #include "plot/plot.h"
+#include "plot/plot_text.h"
 
 #include <cairo.h>
 #include <float.h>
@@ -182,14 +183,14 @@ typedef struct {
   double x0, y0, w, h; /* plot rectangle in pixels */
 } plot_rect;
 
-static void set_font(cairo_t *cr, double size, int bold)
+void r2i2_plot_font(cairo_t *cr, double size, int bold)
 {
   cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
 }
 
-static double text_width(cairo_t *cr, const char *s)
+double r2i2_plot_text_width(cairo_t *cr, const char *s)
 {
   cairo_text_extents_t te;
   cairo_text_extents(cr, s, &te);
@@ -198,11 +199,11 @@ static double text_width(cairo_t *cr, const char *s)
 
 /* Text anchored at (x, y): ax 0 left, 0.5 centre, 1 right; ay 0 top, 0.5 middle,
  * 1 bottom, measured on the font's ascent so labels of one row line up. */
-static void draw_text(cairo_t *cr, double x, double y, double ax, double ay, const char *s)
+void r2i2_plot_text(cairo_t *cr, double x, double y, double ax, double ay, const char *s)
 {
   cairo_font_extents_t fe;
   cairo_font_extents(cr, &fe);
-  double w = text_width(cr, s);
+  double w = r2i2_plot_text_width(cr, s);
   double asc = fe.ascent * 0.75; /* cap height, about */
   cairo_move_to(cr, x - ax * w, y + asc * (1.0 - ay));
   cairo_show_text(cr, s);
@@ -213,8 +214,8 @@ static void draw_title(cairo_t *cr, double width, const char *title)
   if (!title || !title[0])
     return;
   cairo_set_source_rgb(cr, 0, 0, 0);
-  set_font(cr, 18, 1);
-  draw_text(cr, width / 2, 16, 0.5, 0.0, title);
+  r2i2_plot_font(cr, 18, 1);
+  r2i2_plot_text(cr, width / 2, 16, 0.5, 0.0, title);
 }
 
 /* Unlabelled ticks at 2..9 x 10^k on a log axis with a tick every decade. */
@@ -265,7 +266,7 @@ static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, cons
 
   draw_minor_ticks(cr, r, ax, 1);
   draw_minor_ticks(cr, r, ay, 0);
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   double ylab_w = 0;
   for (int i = 0; i < ax->nticks; ++i) {
     double px = round(r->x0 + axis_fraction(ax, ax->ticks[i]) * r->w) + 0.5;
@@ -275,7 +276,7 @@ static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, cons
     if (!xtick_labels)
       continue;
     format_tick(ax, ax->ticks[i], buf, sizeof buf);
-    draw_text(cr, px, r->y0 + r->h + 9, 0.5, 0.0, buf);
+    r2i2_plot_text(cr, px, r->y0 + r->h + 9, 0.5, 0.0, buf);
   }
   for (int i = 0; i < ay->nticks; ++i) {
     double py = round(r->y0 + r->h - axis_fraction(ay, ay->ticks[i]) * r->h) + 0.5;
@@ -283,17 +284,17 @@ static void draw_axes(cairo_t *cr, const plot_rect *r, const plot_axis *ax, cons
     cairo_line_to(cr, r->x0, py);
     cairo_stroke(cr);
     format_tick(ay, ay->ticks[i], buf, sizeof buf);
-    ylab_w = fmax(ylab_w, text_width(cr, buf));
-    draw_text(cr, r->x0 - 8, py, 1.0, 0.5, buf);
+    ylab_w = fmax(ylab_w, r2i2_plot_text_width(cr, buf));
+    r2i2_plot_text(cr, r->x0 - 8, py, 1.0, 0.5, buf);
   }
-  set_font(cr, 14, 0);
+  r2i2_plot_font(cr, 14, 0);
   if (xlabel && xlabel[0])
-    draw_text(cr, r->x0 + r->w / 2, r->y0 + r->h + 34, 0.5, 0.0, xlabel);
+    r2i2_plot_text(cr, r->x0 + r->w / 2, r->y0 + r->h + 34, 0.5, 0.0, xlabel);
   if (ylabel && ylabel[0]) {
     cairo_save(cr);
     cairo_translate(cr, r->x0 - 14 - ylab_w, r->y0 + r->h / 2);
     cairo_rotate(cr, -plot_pi / 2);
-    draw_text(cr, 0, 0, 0.5, 1.0, ylabel);
+    r2i2_plot_text(cr, 0, 0, 0.5, 1.0, ylabel);
     cairo_restore(cr);
   }
 }
@@ -303,10 +304,10 @@ static double widest_tick(cairo_t *cr, const plot_axis *a)
 {
   char buf[64];
   double w = 0;
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   for (int i = 0; i < a->nticks; ++i) {
     format_tick(a, a->ticks[i], buf, sizeof buf);
-    w = fmax(w, text_width(cr, buf));
+    w = fmax(w, r2i2_plot_text_width(cr, buf));
   }
   return w;
 }
@@ -317,9 +318,9 @@ static double last_tick_half_width(cairo_t *cr, const plot_axis *a)
   char buf[64];
   if (a->nticks == 0)
     return 0;
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   format_tick(a, a->ticks[a->nticks - 1], buf, sizeof buf);
-  return text_width(cr, buf) / 2;
+  return r2i2_plot_text_width(cr, buf) / 2;
 }
 
 /* ---------------------------------------------------------------- output */
@@ -400,11 +401,11 @@ static void legend_size(cairo_t *cr, int nseries, const r2i2_series *s, legend_b
 {
   int nlab = 0;
   double wmax = 0;
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   for (int k = 0; k < nseries; ++k)
     if (s[k].label && s[k].label[0]) {
       ++nlab;
-      wmax = fmax(wmax, text_width(cr, s[k].label));
+      wmax = fmax(wmax, r2i2_plot_text_width(cr, s[k].label));
     }
   b->show = nlab > 0;
   b->w = 8 + 28 + 6 + wmax + 8;
@@ -440,7 +441,7 @@ static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i
     return;
   const double row = 18, pad = 8, sample = 28;
   double x = b->x, y = b->y;
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   cairo_rectangle(cr, x, y, b->w, b->h);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
   cairo_fill_preserve(cr);
@@ -462,7 +463,7 @@ static void draw_legend(cairo_t *cr, const legend_box *b, int nseries, const r2i
       cairo_fill(cr);
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, x + pad + sample + 6, ly, 0.0, 0.5, s[k].label);
+    r2i2_plot_text(cr, x + pad + sample + 6, ly, 0.0, 0.5, s[k].label);
     ++row_i;
   }
 }
@@ -713,8 +714,8 @@ static void draw_level(cairo_t *cr, const plot_rect *r, const plot_axis *ax, con
   cairo_set_dash(cr, NULL, 0, 0);
   if (!p->level_label || !p->level_label[0])
     return;
-  set_font(cr, 11, 0);
-  double w = text_width(cr, p->level_label), h = 12;
+  r2i2_plot_font(cr, 11, 0);
+  double w = r2i2_plot_text_width(cr, p->level_label), h = 12;
   const double bx[3] = {r->x0 + r->w - w - 8, r->x0 + 8, r->x0 + (r->w - w) / 2};
   const double by[2] = {py - h - 4, py + 4};
   double x = bx[0], y = by[0];
@@ -732,7 +733,7 @@ static void draw_level(cairo_t *cr, const plot_rect *r, const plot_axis *ax, con
     }
   }
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  draw_text(cr, x, y, 0.0, 0.0, p->level_label);
+  r2i2_plot_text(cr, x, y, 0.0, 0.0, p->level_label);
 }
 
 /* Each point's value beside its marker: to the right when it fits inside the panel,
@@ -742,7 +743,7 @@ static void draw_values(cairo_t *cr, const plot_rect *r, const plot_axis *ax, co
 {
   if (!p->value_unit)
     return;
-  set_font(cr, 11, 0);
+  r2i2_plot_font(cr, 11, 0);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   for (int k = 0; k < p->nseries; ++k)
     for (int i = 0; i < p->series[k].n; ++i) {
@@ -753,10 +754,10 @@ static void draw_values(cairo_t *cr, const plot_rect *r, const plot_axis *ax, co
       snprintf(buf, sizeof buf, "%.*g%s", p->value_digits < 1 ? 1 : p->value_digits > 9 ? 9 : p->value_digits, y,
                p->value_unit);
       double px = r->x0 + axis_fraction(ax, x) * r->w, py = r->y0 + r->h - axis_fraction(ay, y) * r->h;
-      double w = text_width(cr, buf);
+      double w = r2i2_plot_text_width(cr, buf);
       int right = px + 8 + w <= r->x0 + r->w - 2;
       double ty = py - 8 < r->y0 + 12 ? py + 8 : py - 8; /* below the marker near the top */
-      draw_text(cr, right ? px + 8 : px - 8, ty, right ? 0.0 : 1.0, 0.5, buf);
+      r2i2_plot_text(cr, right ? px + 8 : px - 8, ty, right ? 0.0 : 1.0, 0.5, buf);
     }
 }
 
@@ -906,13 +907,13 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
 
   /* the rows above the panels: spans (transitions) from the top, then the band labels,
    * row 0 of which holds those that fit inside their band */
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   double *sa = la, *sb = lb, *ba = la + o->nspans, *bb = lb + o->nspans;
   int *srow = row, *brow = row + o->nspans;
   for (int i = 0; i < o->nspans; ++i) {
     const r2i2_plot_span *sp = &o->spans[i];
     double a = x_px(&cols, &ax, sp->x0), b = span_end(&cols, &ax, sp);
-    double tw = sp->label ? text_width(cr, sp->label) : 0, la2, lb2;
+    double tw = sp->label ? r2i2_plot_text_width(cr, sp->label) : 0, la2, lb2;
     clamp_label(0.5 * (a + b), tw, x0, x0 + w, &la2, &lb2);
     sa[i] = fmin(a, la2);
     sb[i] = fmax(b, lb2);
@@ -924,7 +925,7 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
     ba[i] = bb[i] = NAN;
     if (!bd->label || !bd->label[0])
       continue;
-    double a = x_px(&cols, &ax, bd->x0), b = x_px(&cols, &ax, bd->x1), tw = text_width(cr, bd->label);
+    double a = x_px(&cols, &ax, bd->x0), b = x_px(&cols, &ax, bd->x1), tw = r2i2_plot_text_width(cr, bd->label);
     if (tw + 8 <= b - a) { /* inside: row 0, nothing else goes there */
       inside_any = 1;
       continue;
@@ -943,9 +944,9 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
 
   draw_title(cr, width, o->title);
   if (o->subtitle && o->subtitle[0]) {
-    set_font(cr, 12, 0);
+    r2i2_plot_font(cr, 12, 0);
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    draw_text(cr, width / 2.0, top - 22, 0.5, 0.0, o->subtitle);
+    r2i2_plot_text(cr, width / 2.0, top - 22, 0.5, 0.0, o->subtitle);
   }
   /* spans: a tick at the start, a line to the end with an arrowhead (to the mark when
    * there is no end, dashed to the frame when there is neither), a diamond at the mark,
@@ -988,14 +989,14 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
     }
     if (sp->label && sp->label[0]) {
       double la2, lb2;
-      set_font(cr, 12, 0);
-      clamp_label(0.5 * (a + b), text_width(cr, sp->label), x0, x0 + w, &la2, &lb2);
+      r2i2_plot_font(cr, 12, 0);
+      clamp_label(0.5 * (a + b), r2i2_plot_text_width(cr, sp->label), x0, x0 + w, &la2, &lb2);
       cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_text(cr, la2, y + 8, 0.0, 0.5, sp->label);
+      r2i2_plot_text(cr, la2, y + 8, 0.0, 0.5, sp->label);
     }
   }
   /* band labels: inside their band on row 0, else above with a leader to the band */
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   for (int i = 0; i < o->nbands; ++i) {
     const r2i2_plot_band *bd = &o->bands[i];
     if (!bd->label || !bd->label[0])
@@ -1004,13 +1005,13 @@ int r2i2_plot_stack(const char *png_path, const r2i2_plot_stack_opts *o, int npa
     double base = panels_y - 6;
     cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
     if (isnan(ba[i])) {
-      draw_text(cr, c, base - stack_band_row / 2, 0.5, 0.5, bd->label);
+      r2i2_plot_text(cr, c, base - stack_band_row / 2, 0.5, 0.5, bd->label);
       continue;
     }
     if (brow[i] < 0)
       continue;
     double ty = base - (brow[i] + 0.5) * stack_band_row;
-    draw_text(cr, ba[i], ty, 0.0, 0.5, bd->label);
+    r2i2_plot_text(cr, ba[i], ty, 0.0, 0.5, bd->label);
     cairo_set_line_width(cr, 1);
     cairo_move_to(cr, round(c) + 0.5, ty + 8); /* from under the text */
     cairo_line_to(cr, round(c) + 0.5, panels_y);
@@ -1088,7 +1089,7 @@ static int class_present(int k, int ntri, const int *tri_class)
 static int mesh_legend(cairo_t *cr, double x, double y, int nclasses,
                        const char *const *class_names, int ntri, const int *tri_class)
 {
-  set_font(cr, 12, 0);
+  r2i2_plot_font(cr, 12, 0);
   int row = 0;
   for (int k = 0; k < nclasses; ++k) {
     if (!class_names[k] || !class_present(k, ntri, tri_class))
@@ -1101,7 +1102,7 @@ static int mesh_legend(cairo_t *cr, double x, double y, int nclasses,
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, x + 22, cy + 7, 0.0, 0.5, class_names[k]);
+    r2i2_plot_text(cr, x + 22, cy + 7, 0.0, 0.5, class_names[k]);
     ++row;
   }
   return row;
@@ -1191,15 +1192,15 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
   R2I2_CALL(start_png(png_path, width, height, &surf, &cr));
   double legend_w = 0;
   if (class_names && nclasses > 0) {
-    set_font(cr, 12, 0);
+    r2i2_plot_font(cr, 12, 0);
     for (int k = 0; k < nclasses; ++k)
       if (class_names[k] && class_present(k, ntri, tri_class))
-        legend_w = fmax(legend_w, 22 + text_width(cr, class_names[k]) + 20);
+        legend_w = fmax(legend_w, 22 + r2i2_plot_text_width(cr, class_names[k]) + 20);
   }
   const int marked = mark && mark_label && isfinite(mark[0]) && isfinite(mark[1]);
   if (marked) {
-    set_font(cr, 12, 0);
-    legend_w = fmax(legend_w, 22 + text_width(cr, mark_label) + 20);
+    r2i2_plot_font(cr, 12, 0);
+    legend_w = fmax(legend_w, 22 + r2i2_plot_text_width(cr, mark_label) + 20);
   }
   plot_axis ax, ay;
   linear_axis(&ax, xmin, xmax, 6, 0);
@@ -1271,7 +1272,7 @@ int r2i2_plot_mesh(const char *png_path, const char *title, int nnodes, const do
       double lx = width - right - legend_w + 16, ly = r.y0 + rows * 22;
       draw_point_marker(cr, lx + 7, ly + 7, 6.0);
       cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_text(cr, lx + 22, ly + 7, 0.0, 0.5, mark_label);
+      r2i2_plot_text(cr, lx + 22, ly + 7, 0.0, 0.5, mark_label);
     }
   }
   R2I2_CALL(finish_png(cr, surf, png_path));

@@ -22,6 +22,7 @@
 
 #include "core/error.h"
 #include "plot/plot.h"
+#include "plot/plot_text.h"
 
 enum { SURF_MAX_SIZE = 20000, SURF_VIRIDIS_STOPS = 17, SURF_COOLWARM_STOPS = 33, SURF_MAX_TICKS = 32 };
 
@@ -481,40 +482,16 @@ static int draw_faces(const char *png, cairo_t *cr, const surf_frame *f, const d
 
 /* ---------------------------------------------------------------- text */
 
-static void set_font(cairo_t *cr, double size, int bold)
-{
-  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-}
-
-static double text_width(cairo_t *cr, const char *s)
-{
-  cairo_text_extents_t te;
-  cairo_text_extents(cr, s, &te);
-  return te.x_advance;
-}
-
-/* Text anchored at (x, y): ax 0 left, 0.5 centre, 1 right; ay 0 top, 0.5 middle, 1
- * bottom of the capitals. */
-static void draw_text(cairo_t *cr, double x, double y, double ax, double ay, const char *s)
-{
-  cairo_font_extents_t fe;
-  cairo_font_extents(cr, &fe);
-  double cap = 0.75 * fe.ascent;
-  cairo_move_to(cr, x - ax * text_width(cr, s), y + cap * (1.0 - ay));
-  cairo_show_text(cr, s);
-}
-
 /* A line of text centred at y, its size reduced until it fits the width. */
 static void draw_line_fitted(cairo_t *cr, const surf_frame *f, double y, double size, int bold, const char *s)
 {
   if (!s || !s[0])
     return;
-  set_font(cr, size, bold);
-  double w = text_width(cr, s), room = f->width - 40 * f->s;
+  r2i2_plot_font(cr, size, bold);
+  double w = r2i2_plot_text_width(cr, s), room = f->width - 40 * f->s;
   if (w > room)
-    set_font(cr, fmax(6.0, size * room / w), bold);
-  draw_text(cr, 0.5 * f->width, y, 0.5, 0.0, s);
+    r2i2_plot_font(cr, fmax(6.0, size * room / w), bold);
+  r2i2_plot_text(cr, 0.5 * f->width, y, 0.5, 0.0, s);
 }
 
 static void draw_titles(cairo_t *cr, const surf_frame *f, const r2i2_surface_opts *o)
@@ -599,7 +576,7 @@ static double bar_ticks(cairo_t *cr, const surf_frame *f, const bar_rect *b, con
   char buf[80];
   double step = round_step((rg->hi - rg->lo) / 4.0, 0) /* 4 to 11 ticks */, big = fmax(fabs(rg->lo), fabs(rg->hi)),
          wmax = 0;
-  set_font(cr, 15 * f->s, 0);
+  r2i2_plot_font(cr, 15 * f->s, 0);
   double first = ceil(rg->lo / step - 1e-9);
   for (int i = 0; i < SURF_MAX_TICKS; ++i) {
     double v = (first + i) * step;
@@ -612,8 +589,8 @@ static double bar_ticks(cairo_t *cr, const surf_frame *f, const bar_rect *b, con
     cairo_stroke(cr);
     format_tick(v, step, big, buf, sizeof buf);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, b->x0 + b->w + 10 * f->s, y, 0.0, 0.5, buf);
-    wmax = fmax(wmax, text_width(cr, buf));
+    r2i2_plot_text(cr, b->x0 + b->w + 10 * f->s, y, 0.0, 0.5, buf);
+    wmax = fmax(wmax, r2i2_plot_text_width(cr, buf));
   }
   return wmax;
 }
@@ -627,8 +604,8 @@ static void bar_nan(cairo_t *cr, const surf_frame *f, double x, double y)
   cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
   cairo_stroke(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
-  set_font(cr, 15 * f->s, 0);
-  draw_text(cr, x + 32 * f->s, y + 8 * f->s, 0.0, 0.5, "no value");
+  r2i2_plot_font(cr, 15 * f->s, 0);
+  r2i2_plot_text(cr, x + 32 * f->s, y + 8 * f->s, 0.0, 0.5, "no value");
 }
 
 static void draw_colour_bar(cairo_t *cr, const surf_frame *f, const r2i2_surface_opts *o, const surf_range *rg,
@@ -657,12 +634,12 @@ static void draw_colour_bar(cairo_t *cr, const surf_frame *f, const r2i2_surface
     snprintf(label, sizeof label, "%s [%s]", name, o->value_unit);
   else
     snprintf(label, sizeof label, "%s", name);
-  set_font(cr, 16 * s, 0);
+  r2i2_plot_font(cr, 16 * s, 0);
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_save(cr);
   cairo_translate(cr, b.x0 + b.w + 22 * s + wlab, b.y0 + 0.5 * b.h);
   cairo_rotate(cr, -0.5 * surf_pi);
-  draw_text(cr, 0, 0, 0.5, 0.0, label); /* reads upward, to the right of the tick labels */
+  r2i2_plot_text(cr, 0, 0, 0.5, 0.0, label); /* reads upward, to the right of the tick labels */
   cairo_restore(cr);
 }
 
@@ -688,8 +665,8 @@ static void draw_scale_bar(cairo_t *cr, const surf_frame *f)
   cairo_stroke(cr);
   char buf[64];
   snprintf(buf, sizeof buf, "%g mm", mm);
-  set_font(cr, 15 * s, 0);
-  draw_text(cr, x + 0.5 * len, y + 14 * s, 0.5, 0.0, buf);
+  r2i2_plot_font(cr, 15 * s, 0);
+  r2i2_plot_text(cr, x + 0.5 * len, y + 14 * s, 0.5, 0.0, buf);
 }
 
 /* x, y and z as arrows from one point, nearest drawn last, each in its palette colour. */
@@ -706,7 +683,7 @@ static void draw_triad(cairo_t *cr, const surf_frame *f)
         order[i] = order[j];
         order[j] = t;
       }
-  set_font(cr, 15 * s, 1);
+  r2i2_plot_font(cr, 15 * s, 1);
   cairo_set_line_width(cr, 2.2 * s);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (int i = 0; i < 3; ++i) {
@@ -727,7 +704,7 @@ static void draw_triad(cairo_t *cr, const surf_frame *f)
       cairo_fill(cr);
     }
     double lx = l > 1e-9 ? dx / l : 0, ly = l > 1e-9 ? dy / l : -1;
-    draw_text(cr, cx + dx + lx * 16 * s, cy + dy + ly * 16 * s, 0.5, 0.5, names[a]);
+    r2i2_plot_text(cr, cx + dx + lx * 16 * s, cy + dy + ly * 16 * s, 0.5, 0.5, names[a]);
   }
 }
 
