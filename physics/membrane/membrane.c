@@ -719,9 +719,9 @@ static void log_note(void *ctx, const char *msg) { r2i2_log_info(ctx, "%s", msg)
 /* A shape carried from a coarser mesh: its folds sit on the coarse mesh's hinges, an
  * error of the finer mesh's shortest wavelengths that a few explicit relaxation steps at
  * the stage pressure remove (the smoother of a multigrid cycle) far more cheaply than
- * Newton's shifted first iterations (the converged 28x28 case: 20 Newton iterations and
- * 31 factorisations on the case mesh without, 16 and 17 after 1000 steps;
- * docs/performance.md). The steps' work and damping enter the energy accounts as any
+ * Newton's shifted first iterations (design 3 with two coarse levels: the middle level's
+ * Newton 43 iterations and 82 factorisations without, 11 and 20 after 1000 steps, the run
+ * 31 % shorter; docs/performance.md). The steps' work and damping enter the energy accounts as any
  * relaxation's. */
 static int smooth_carried(r2i2_mem *m, double p, long steps, coarse_stats *cs)
 {
