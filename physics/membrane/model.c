@@ -24,8 +24,7 @@ void r2i2_mem_problem_default(r2i2_mem_problem *p)
   p->bending = 1;
   p->bending_scale = 1.0;
   p->p_atm = R2I2_P_ATM;
-  p->set = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                    R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0, 1000, 1e-4};
+  p->set = r2i2_membrane_settings_default();
 }
 
 void r2i2_mem_destroy(r2i2_mem **mp)

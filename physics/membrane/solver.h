@@ -60,7 +60,7 @@ typedef struct {
  * left out). Without heaters: E (n h)^3 / 12(1-nu^2). */
 double r2i2_mem_laminate_bending(const r2i2_mem_problem *p, int nsheets, int top, int bottom);
 
-/* Defaults: settings as case.c's defaults, bending on with scale 1, no clamps. */
+/* Defaults: the case's default settings (r2i2_membrane_settings_default), bending on with scale 1, no clamps. */
 void r2i2_mem_problem_default(r2i2_mem_problem *p);
 
 typedef struct {

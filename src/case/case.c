@@ -638,8 +638,13 @@ static void solver_defaults(r2i2_solver_settings *s)
   s->thermal = (r2i2_thermal_settings){R2I2_FIDELITY_SHEET, {R2I2_CONVECTION_CONSTANT, R2I2_CONVECTION_CONSTANT},
                                        1e-3, 1e-6, 1e-3, 0.5, 4, 1};
   s->seal = (r2i2_seal_settings){R2I2_SEALMODE_FUSED, NAN, 0.02, 1e-4};
-  s->membrane = (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
-                                          R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0, 1000, 1e-4};
+  s->membrane = r2i2_membrane_settings_default();
+}
+
+r2i2_membrane_settings r2i2_membrane_settings_default(void)
+{
+  return (r2i2_membrane_settings){R2I2_DAMPING_KINETIC, R2I2_WRINKLE_RESOLVED, 0, 0.02, 1e-6, 1e-8, 1e-5, 2000000, 1,
+                                  R2I2_CHAMBERS_CONNECTED, 1, 0, R2I2_MEMBRANE_EXPLICIT, 1, 1, 0, 1000, 1e-4};
 }
 
 /* solver.electrothermal.convection: `constant` or `natural` for both faces, or a map

@@ -144,6 +144,9 @@ typedef struct {
                              * explicit to its own tolerances) */
 } r2i2_membrane_settings;
 
+/* The membrane settings a case gets when it writes none (docs/case-format.md). */
+r2i2_membrane_settings r2i2_membrane_settings_default(void);
+
 typedef struct {
   double output_interval;   /* s between field outputs (0: stage ends only) */
   double coupling_step;     /* s: macro-step of physics advancing together in a stage */
