@@ -25,6 +25,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "strip_layout.h"
 #include "geom/geom.h"
 #include "mesh/locate.h"
 #include "physics/seal/width.h"
@@ -149,29 +150,12 @@ static int in_square_band(double x, double y)
 }
 
 /* (2) the trace of a gmsh-meshed strip heater set. */
-static void rect(r2i2_region *g, double x0, double y0, double x1, double y1)
-{
-  r2i2_point p[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  r2i2_shape_polygon(4, p, g);
-}
-
 static int on_trace(const double *p) { return fabs(p[0]) <= 15e-3 + 1e-9 && fabs(p[1]) <= 2e-3 + 1e-9; }
 
 static void gmsh_strip(void)
 {
   r2i2_layout L;
-  r2i2_layout_init(&L);
-  rect(&L.outline, -0.03, -0.03, 0.03, 0.03);
-  L.perimeter_width = 0.004;
-  CHECK_OK(r2i2_layout_build_perimeter(&L));
-  L.heaters = calloc(1, sizeof *L.heaters);
-  L.nheaters = 1;
-  r2i2_heater *H = &L.heaters[0];
-  CHECK_OK(r2i2_shape_strip((r2i2_point){-0.015, 0}, (r2i2_point){0.015, 0}, 0.004, &H->shape));
-  H->electrodes = calloc(2, sizeof *H->electrodes);
-  H->nelectrodes = 2;
-  H->electrodes[0] = (r2i2_electrode){"a", R2I2_ELECTRODE_SEGMENT, 1, {-0.015, -0.002}, {-0.015, 0.002}, {0, NULL}};
-  H->electrodes[1] = (r2i2_electrode){"b", R2I2_ELECTRODE_SEGMENT, -1, {0.015, -0.002}, {0.015, 0.002}, {0, NULL}};
+  r2i2_heater *H = strip_layout(&L);
   H->centreline.pts = malloc(2 * sizeof *H->centreline.pts);
   H->centreline.pts[0] = (r2i2_point){-0.015, 0};
   H->centreline.pts[1] = (r2i2_point){0.015, 0};
